@@ -1,0 +1,11 @@
+add_library(sv_core
+  src/knots.cpp
+  src/bspline_curve.cpp
+  src/bspline_surface.cpp
+  src/model.cpp
+  src/bezier_extraction.cpp
+  src/normal_field.cpp
+)
+add_library(sv::core ALIAS sv_core)
+target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sv_core PUBLIC glm::glm Threads::Threads PRIVATE sv_warnings)

@@ -1,0 +1,13 @@
+include(GoogleTest)
+# Real parts beside the project's root (../shared/data/step); tests skip visibly without them.
+set(SV_SHARED_STEP_DIR "${CMAKE_SOURCE_DIR}/../shared/data/step" CACHE PATH "Folder of real STEP parts")
+add_subdirectory(shadowvol)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/occ_bridge/CMakeLists.txt)
+  add_subdirectory(occ_bridge)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/samples/CMakeLists.txt)
+  add_subdirectory(samples)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
