@@ -1,5 +1,9 @@
 #include "shadowvol/normal_field.h"
 
+#include "shadowvol/tolerances.h"
+
+#include <cmath>
+
 namespace sv {
 
 namespace {
@@ -46,6 +50,76 @@ BezierPatch<double> silhouetteField(const BezierPatch<glm::dvec4>& Sw, const Lig
   BezierPatch<glm::dvec3> D = cartesianPart(Sw);
   for (size_t k = 0; k < D.c.size(); ++k) D.c[k] -= light.v * Sw.c[k].w;
   return dot(D, N);
+}
+
+namespace {
+
+// Absolute-value counterparts of the symbolic operations: each gives, per coefficient, the sum
+// of the absolute values of the terms the exact operation adds up.
+template <class T>
+BezierPatch<T> absDerivU(const BezierPatch<T>& F) {
+  BezierPatch<T> D = derivU(F);
+  if (F.du == 0) return D;
+  const double k = F.du / (F.u1 - F.u0);
+  for (int i = 0; i < F.du; ++i)
+    for (int j = 0; j <= F.dv; ++j) D.at(i, j) = k * (F.at(i + 1, j) + F.at(i, j));
+  return D;
+}
+template <class T>
+BezierPatch<T> absDerivV(const BezierPatch<T>& F) {
+  BezierPatch<T> D = derivV(F);
+  if (F.dv == 0) return D;
+  const double k = F.dv / (F.v1 - F.v0);
+  for (int i = 0; i <= F.du; ++i)
+    for (int j = 0; j < F.dv; ++j) D.at(i, j) = k * (F.at(i, j + 1) + F.at(i, j));
+  return D;
+}
+BezierPatch<glm::dvec3> absCross(const BezierPatch<glm::dvec3>& a, const BezierPatch<glm::dvec3>& b) {
+  return product(a, b, [](const glm::dvec3& x, const glm::dvec3& y) {
+    return glm::dvec3(x.y * y.z + x.z * y.y, x.z * y.x + x.x * y.z, x.x * y.y + x.y * y.x);
+  });
+}
+
+}  // namespace
+
+BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light) {
+  // Absolute values of the inputs.
+  BezierPatch<glm::dvec3> P(Sw.du, Sw.dv);
+  P.setDomain(Sw.u0, Sw.u1, Sw.v0, Sw.v1);
+  BezierPatch<double> w(Sw.du, Sw.dv);
+  w.setDomain(Sw.u0, Sw.u1, Sw.v0, Sw.v1);
+  for (size_t k = 0; k < Sw.c.size(); ++k) {
+    P.c[k] = glm::abs(glm::dvec3(Sw.c[k]));
+    w.c[k] = std::abs(Sw.c[k].w);
+  }
+  // The same expression as normalNumerator / silhouetteField, on absolute values.
+  const BezierPatch<glm::dvec3> Pu = absDerivU(P), Pv = absDerivV(P);
+  BezierPatch<glm::dvec3> N;
+  if (hasConstantWeight(Sw)) {
+    N = absCross(Pu, Pv);
+  } else {
+    const BezierPatch<double> wu = absDerivU(w), wv = absDerivV(w);
+    N = scale(w, absCross(Pu, Pv));
+    N = add(N, scale(wv, absCross(P, Pu)));
+    N = add(N, scale(wu, absCross(Pv, P)));
+  }
+  BezierPatch<double> A;
+  if (light.kind == Light::Kind::Directional) {
+    A = BezierPatch<double>(N.du, N.dv);
+    A.setDomain(N.u0, N.u1, N.v0, N.v1);
+    const glm::dvec3 Va = glm::abs(light.v);
+    for (size_t k = 0; k < N.c.size(); ++k) A.c[k] = glm::dot(Va, N.c[k]);
+  } else {
+    BezierPatch<glm::dvec3> D = P;
+    const glm::dvec3 la = glm::abs(light.v);
+    for (size_t k = 0; k < D.c.size(); ++k) D.c[k] += la * w.c[k];
+    A = dot(D, N);
+  }
+  // Roundings along the longest chain: inputs, derivatives, two products, sums of up to
+  // (degree+1)² terms per product. gamma(K) with K = 16 + 4(du + dv) covers it generously.
+  const double g = tol::gamma(16 + 4 * (A.du + A.dv));
+  for (double& c : A.c) c *= g;
+  return A;
 }
 
 }  // namespace sv

@@ -29,4 +29,10 @@ BezierPatch<glm::dvec3> normalNumerator(const BezierPatch<glm::dvec4>& Sw);
 /// the light travels along n, i.e. the surface (with this normal) faces away from the light.
 BezierPatch<double> silhouetteField(const BezierPatch<glm::dvec4>& Sw, const Light& light);
 
+/// A bound on the absolute rounding error of every coefficient of silhouetteField(Sw, light):
+/// the same expression evaluated on absolute values (|a|·|b| for products, |a| + |b| for
+/// differences), times gamma(K) for a chain of K roundings (pbrt's error analysis). A sign of a
+/// coefficient is trusted only where |c| exceeds its bound.
+BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light);
+
 }  // namespace sv

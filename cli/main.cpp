@@ -1,0 +1,46 @@
+/// \file main.cpp
+/// The `shadowvol` command: dispatches to the subcommands declared in commands.h.
+///
+/// Exit codes (every subcommand):
+///   0  success
+///   2  usage error (unknown subcommand or option, missing argument)
+///   3  input file error: missing, unreadable, not a STEP file, truncated STEP, the transfer
+///      yields no shape, or the shape has no faces
+///   4  partial: the model was read but some faces could not be converted (the summary is
+///      still printed; the first problem goes to stderr)
+/// Errors go to stderr as one line "shadowvol: <file>: <reason>".
+#include <iostream>
+
+#include "commands.h"
+
+namespace sv::cli {
+
+void reportError(const std::string& message) {
+  std::string line = message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::cerr << "shadowvol: " << line << '\n';
+}
+
+}  // namespace sv::cli
+
+int main(int argc, char** argv) {
+  using namespace sv::cli;
+  CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
+  app.require_subcommand(1);
+
+  // Subcommands.
+  InfoOptions info;
+  CLI::App* infoCommand = addInfoCommand(app, info);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    reportError(std::string(e.what()) + " (see shadowvol --help)");
+    return kExitUsage;
+  }
+  if (*infoCommand) return runInfo(info);
+  reportError("no subcommand (see shadowvol --help)");
+  return kExitUsage;
+}

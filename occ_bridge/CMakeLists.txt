@@ -1,0 +1,27 @@
+# occ_bridge: the only module that sees OpenCASCADE. STEP in (readStep) and out
+# (writeCurvesStep, writeSurfacesStep); OCCT is linked privately and never appears in the
+# public headers.
+add_library(sv_occ
+  src/geom_conversion.cpp
+  src/step_loading.cpp
+  src/shape_conversion.cpp
+  src/step_reader.cpp
+  src/step_writer.cpp
+)
+add_library(sv::occ ALIAS sv_occ)
+
+# The OpenCASCADE toolkits the bridge uses (modelling data and algorithms, healing, STEP and
+# XCAF data exchange, OCAF documents).
+set(SV_OCC_LIBRARIES
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKPrim TKBO
+  TKShHealing TKBool TKXSBase TKSTEPBase TKSTEP TKSTEPAttr TKSTEP209 TKXCAF TKXDESTEP
+  TKLCAF TKCAF TKCDF TKV3d TKService
+  CACHE INTERNAL "OpenCASCADE toolkits linked by sv::occ")
+
+target_include_directories(sv_occ
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(sv_occ SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(sv_occ
+  PUBLIC sv::core
+  PRIVATE ${SV_OCC_LIBRARIES} sv_warnings)

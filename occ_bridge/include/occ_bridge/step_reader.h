@@ -1,0 +1,69 @@
+#pragma once
+/// \file step_reader.h
+/// Reading a STEP file (AP203/AP214/AP242) into the project's model. No OpenCASCADE type
+/// appears here; every OpenCASCADE exception is turned into a status at this boundary.
+#include <string>
+
+#include "shadowvol/model.h"
+
+namespace sv::occ {
+
+/// Outcome of readStep. Everything except Ok and Partial leaves the model empty.
+enum class ReadStatus {
+  Ok,              ///< every face converted
+  Partial,         ///< the model is usable but some faces are listed in Model::problems
+  FileMissing,     ///< the path does not exist or is not a regular file
+  FileUnreadable,  ///< the file exists but cannot be opened or read
+  NotStep,         ///< the file does not start with the ISO-10303-21 header
+  Truncated,       ///< the file has no END-ISO-10303-21 trailer
+  ReadFailed,      ///< OpenCASCADE could not parse the file
+  NoShape,         ///< the transfer produced no shape
+  NoFaces,         ///< the shape has no face
+  Failed           ///< any other failure (an OpenCASCADE exception outside a face)
+};
+const char* toString(ReadStatus s);
+
+/// True for the statuses that come with a usable model (Ok, Partial).
+inline bool hasModel(ReadStatus s) { return s == ReadStatus::Ok || s == ReadStatus::Partial; }
+
+/// Options of readStep.
+struct ReadOptions {
+  /// Heal the transferred shape with ShapeFix_Shape before conversion (default true).
+  bool heal = true;
+  /// Bounding box from BRepBndLib::AddOptimal (tight, exact on the geometry; default true).
+  /// When false, or when AddOptimal fails, BRepBndLib::Add (may be loose for B-splines).
+  bool optimalBox = true;
+};
+
+/// Result of readStep: a status, a one-line message and the model.
+struct ReadResult {
+  ReadStatus status = ReadStatus::Failed;
+  /// One line "<path>: <reason>" for every status but Ok; on Ok a short summary "<path>: N faces".
+  std::string message;
+  Model model;
+  double readMs = 0;     ///< parsing, transfer and healing, in milliseconds
+  double convertMs = 0;  ///< conversion to the project's model, in milliseconds
+
+  bool ok() const { return status == ReadStatus::Ok; }
+};
+
+/// Read a STEP file through XCAF (names and colours kept), heal it, and convert every face in
+/// TopExp_Explorer(shape, TopAbs_FACE) order to a trimmed B-spline face with explicit edges.
+///
+/// - Face::surface holds homogeneous poles in the (u, v) parameterisation of the converted
+///   surface; every pcurve of the face is in that same (u, v) and is parameterised like the
+///   edge's 3D curve (same parameter) on [Edge::t0, Edge::t1].
+/// - Face::reversed is true when the face is REVERSED in the shape: its outward normal is
+///   −(Su × Sv). Loops are taken from the FORWARD face, so material lies to the left in uv
+///   with respect to Su × Sv.
+/// - Face::name is the face's own name in the file, else the name of the part or solid it
+///   belongs to; Face::color likewise (face colour, else the solid's, else the part's).
+///   Names and colours of instances placed by an assembly are looked up on the part only.
+/// - Face::solid is the index of its solid (0..solidCount−1); faces in a shell outside any
+///   solid get solidCount + the index of that shell among such shells; −1 otherwise.
+/// - Faces that cannot be converted are listed in Model::problems (0-based) and the status
+///   is Partial; the message names the first of them with its 1-based index.
+/// Never throws for bad input.
+ReadResult readStep(const std::string& path, const ReadOptions& options = {});
+
+}  // namespace sv::occ

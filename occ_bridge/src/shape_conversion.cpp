@@ -1,0 +1,567 @@
+/// \file shape_conversion.cpp
+#include "shape_conversion.h"
+
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_NurbsConvert.hxx>
+#include <BRepTools.hxx>
+#include <BRepTools_WireExplorer.hxx>
+#include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <Bnd_Box2d.hxx>
+#include <GeomProjLib.hxx>
+#include <Precision.hxx>
+#include <Geom2d_BSplineCurve.hxx>
+#include <Geom2d_Curve.hxx>
+#include <Geom_Curve.hxx>
+#include <Geom_RectangularTrimmedSurface.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_DataMapOfShapeInteger.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Iterator.hxx>
+#include <TopoDS_Wire.hxx>
+#include <gp_Vec2d.hxx>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "geom_conversion.h"
+#include "glm_occt.h"
+#include "occt_guard.h"
+
+namespace sv::occ::detail {
+namespace {
+
+/// A pcurve whose parameter range differs from its edge's 3D range by more than this
+/// (relative to the range) is mapped affinely onto the 3D range (edges that are not SameRange).
+constexpr double kRangeMismatch = 1e-12;
+
+/// A pcurve whose middle lies further than this (relative to the period) outside a periodic
+/// surface's first period is shifted by whole periods into it.
+constexpr double kPeriodSlack = 1e-9;
+
+/// Samples of the same-parameter checks below (evenly spaced, ends included).
+constexpr int kGapSamples = 16;
+
+/// A converted co-edge is suspect when its same-parameter gap exceeds this many times the
+/// original co-edge's (gap or edge tolerance, whichever is larger), plus Precision::Confusion(),
+/// AND exceeds kConvertedGapRelative of the face's size. NurbsConvert's approximations of
+/// reparameterised pcurves reach ~4e-6 of the face's size on the real parts (accepted); the
+/// pcurves it spoils are off by 1e-2 of the size and more. Suspect co-edges are repaired by
+/// projection, else the face is retried with the fallback, else reported.
+constexpr double kGapGrowth = 2.0;
+constexpr double kConvertedGapRelative = 1e-3;
+
+// Worst same-parameter distance |C(t) − S(p(t))| over [t0, t1], with (u, v) clamped to the
+// surface's domain as the project evaluates (OCCT would extrapolate a B-spline beyond it).
+double sameParameterGap(const Handle(Geom_Curve)& C, const Handle(Geom2d_Curve)& p, const Handle(Geom_Surface)& S,
+                        double t0, double t1) {
+  double u0, u1, v0, v1;
+  S->Bounds(u0, u1, v0, v1);
+  const bool clamp = !Precision::IsInfinite(u0) && !Precision::IsInfinite(u1) && !Precision::IsInfinite(v0) &&
+                     !Precision::IsInfinite(v1);
+  double worst = 0;
+  for (int k = 0; k <= kGapSamples; ++k) {
+    const double t = t0 + (t1 - t0) * k / kGapSamples;
+    gp_Pnt2d uv = p->Value(t);
+    if (clamp) uv.SetCoord(std::clamp(uv.X(), u0, u1), std::clamp(uv.Y(), v0, v1));
+    worst = std::max(worst, S->Value(uv.X(), uv.Y()).Distance(C->Value(t)));
+  }
+  return worst;
+}
+
+// The gap a co-edge may have after conversion: that of the original co-edge (edge `original`
+// with the orientation of `converted` on the FORWARD original face), grown by kGapGrowth.
+double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, const TopoDS_Face& originalFace,
+                  double faceSize) {
+  const TopoDS_Edge e = TopoDS::Edge(original.Oriented(orientation));
+  double gap = BRep_Tool::Tolerance(e);
+  double t0, t1, a, b;
+  const Handle(Geom_Curve) C = BRep_Tool::Curve(e, t0, t1);
+  const Handle(Geom2d_Curve) p = BRep_Tool::CurveOnSurface(e, originalFace, a, b);
+  if (!C.IsNull() && !p.IsNull()) gap = std::max(gap, sameParameterGap(C, p, BRep_Tool::Surface(originalFace), t0, t1));
+  return std::max(kGapGrowth * gap + Precision::Confusion(), kConvertedGapRelative * faceSize);
+}
+
+// Co-edges of a wire in traversal order: BRepTools_WireExplorer when it visits every edge of
+// the wire, else the stored order (wires BRepTools_WireExplorer cannot chain).
+std::vector<TopoDS_Edge> orderedEdges(const TopoDS_Wire& wire, const TopoDS_Face& face) {
+  std::vector<TopoDS_Edge> stored, chained;
+  for (TopoDS_Iterator it(wire); it.More(); it.Next())
+    if (it.Value().ShapeType() == TopAbs_EDGE) stored.push_back(TopoDS::Edge(it.Value()));
+  for (BRepTools_WireExplorer wex(wire, face); wex.More(); wex.Next()) chained.push_back(wex.Current());
+  return chained.size() == stored.size() ? chained : stored;
+}
+
+// Map the knots of c affinely from [a, b] onto [t0, t1] (the curve's shape is unchanged).
+void remapRange(const Handle(Geom2d_BSplineCurve)& c, double a, double b, double t0, double t1) {
+  TColStd_Array1OfReal k(1, c->NbKnots());
+  c->Knots(k);
+  for (int i = k.Lower(); i <= k.Upper(); ++i) k.SetValue(i, t0 + (k.Value(i) - a) * (t1 - t0) / (b - a));
+  c->SetKnots(k);
+}
+
+// Shift a pcurve on a periodic surface by whole periods so that its middle is in [lo, hi]
+// (period 0: not periodic in that direction).
+void shiftIntoPeriod(const Handle(Geom2d_BSplineCurve)& c, double periodU, double periodV, double u0, double u1,
+                     double v0, double v1) {
+  const gp_Pnt2d mid = c->Value(0.5 * (c->FirstParameter() + c->LastParameter()));
+  auto shift = [](double x, double lo, double hi, double period) {
+    const double slack = kPeriodSlack * period;
+    if (period <= 0 || (x >= lo - slack && x <= hi + slack)) return 0.0;
+    return -std::floor((x - lo) / period) * period;
+  };
+  const double du = shift(mid.X(), u0, u1, periodU);
+  const double dv = shift(mid.Y(), v0, v1, periodV);
+  if (du != 0.0 || dv != 0.0) c->Translate(gp_Vec2d(du, dv));
+}
+
+}  // namespace
+
+SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
+  switch (BRepAdaptor_Surface(face, false).GetType()) {
+    case GeomAbs_Plane: return SurfaceType::Plane;
+    case GeomAbs_Cylinder: return SurfaceType::Cylinder;
+    case GeomAbs_Cone: return SurfaceType::Cone;
+    case GeomAbs_Sphere: return SurfaceType::Sphere;
+    case GeomAbs_Torus: return SurfaceType::Torus;
+    case GeomAbs_BSplineSurface: return SurfaceType::BSpline;
+    case GeomAbs_BezierSurface: return SurfaceType::Bezier;
+    case GeomAbs_SurfaceOfRevolution: return SurfaceType::Revolution;
+    case GeomAbs_SurfaceOfExtrusion: return SurfaceType::Extrusion;
+    case GeomAbs_OffsetSurface: return SurfaceType::Offset;
+    default: return SurfaceType::Other;
+  }
+}
+
+// The fallback when NurbsConvert spoils a face: the original surface itself, trimmed to the
+// face's tight uv box, converted by GeomConvert; cf.converted is the original FORWARD face and
+// its pcurves are made by projection (convertShape, cf.byProjection). False if it fails.
+bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
+  const Handle(Geom_Surface) s0 = BRep_Tool::Surface(fwd);
+  if (s0.IsNull()) return false;
+  // Tight uv box from the original pcurves.
+  Bnd_Box2d tight;
+  for (TopExp_Explorer ex(fwd, TopAbs_EDGE); ex.More(); ex.Next()) {
+    double a, b;
+    const Handle(Geom2d_Curve) p = BRep_Tool::CurveOnSurface(TopoDS::Edge(ex.Current()), fwd, a, b);
+    if (p.IsNull()) return false;
+    for (int k = 0; k <= 4 * kGapSamples; ++k) tight.Add(p->Value(a + (b - a) * k / (4 * kGapSamples)));
+  }
+  if (tight.IsVoid()) return false;
+  double u0, v0, u1, v1;
+  tight.Get(u0, v0, u1, v1);
+  double bu0, bu1, bv0, bv1;
+  s0->Bounds(bu0, bu1, bv0, bv1);
+  if (s0->IsUPeriodic())
+    u1 = std::min(u1, u0 + s0->UPeriod());
+  else
+    u0 = std::max(u0, bu0), u1 = std::min(u1, bu1);
+  if (s0->IsVPeriodic())
+    v1 = std::min(v1, v0 + s0->VPeriod());
+  else
+    v0 = std::max(v0, bv0), v1 = std::min(v1, bv1);
+  Handle(Geom_BSplineSurface) b =
+      clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(s0, u0, u1, v0, v1)));
+  if (b.IsNull()) return false;
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
+  cf.origin.Clear();
+  for (int i = 1; i <= edges.Extent(); ++i) cf.origin.Bind(edges(i), edges(i));
+  cf.converted = fwd;
+  cf.reversed = cf.original.Orientation() == TopAbs_REVERSED;
+  cf.surface = b;
+  cf.periodU = cf.periodV = 0;
+  cf.byProjection = true;
+  cf.originalBox = {u0, u1, v0, v1};
+  return true;
+}
+
+ConvertedFace convertFaceByProjection(const TopoDS_Face& face) {
+  ConvertedFace cf;
+  cf.original = face;
+  std::string error;
+  bool made = false;
+  const bool ok = guarded(
+      [&] {
+        cf.originalType = surfaceTypeOf(face);
+        const TopoDS_Face fwd = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
+        Bnd_Box faceBox;
+        BRepBndLib::Add(fwd, faceBox, false);
+        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
+        made = convertByProjectionInto(fwd, cf);
+      },
+      error);
+  if (!ok || !made) cf.error = error.empty() ? "the fallback conversion failed" : error;
+  return cf;
+}
+
+ConvertedFace convertFace(const TopoDS_Face& face) {
+  ConvertedFace cf;
+  cf.original = face;
+  std::string error;
+  const bool ok = guarded(
+      [&] {
+        cf.originalType = surfaceTypeOf(face);
+        // Convert the FORWARD face; surface, pcurves and 3D curves come out consistent.
+        const TopoDS_Face fwd = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
+        BRepBuilderAPI_NurbsConvert conv;
+        conv.Perform(fwd, /*Copy=*/true);
+        if (!conv.IsDone()) {
+          error = "BRepBuilderAPI_NurbsConvert failed";
+          return;
+        }
+        const TopoDS_Shape result = conv.Shape();
+        if (result.IsNull() || result.ShapeType() != TopAbs_FACE) {
+          error = "BRepBuilderAPI_NurbsConvert gave no face";
+          return;
+        }
+        cf.reversed = (face.Orientation() == TopAbs_REVERSED) != (result.Orientation() == TopAbs_REVERSED);
+        cf.converted = TopoDS::Face(result.Oriented(TopAbs_FORWARD));
+        // Converted edge → original edge.
+        TopTools_IndexedMapOfShape edges;
+        TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
+        for (int i = 1; i <= edges.Extent(); ++i) {
+          const TopoDS_Shape e = conv.ModifiedShape(edges(i));
+          if (!e.IsNull()) cf.origin.Bind(e, edges(i));
+        }
+        // The surface, clamped.
+        const Handle(Geom_Surface) s = BRep_Tool::Surface(cf.converted);
+        if (s.IsNull()) {
+          error = "the converted face has no surface";
+          return;
+        }
+        cf.periodU = s->IsUPeriodic() ? s->UPeriod() : 0.0;
+        cf.periodV = s->IsVPeriodic() ? s->VPeriod() : 0.0;
+        Bnd_Box faceBox;
+        BRepBndLib::Add(fwd, faceBox, false);
+        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
+        cf.surface = clampedBSpline(s);
+        if (cf.surface.IsNull()) {
+          error = "the surface could not be converted to a B-spline";
+          return;
+        }
+
+      },
+      error);
+  if (!ok || !error.empty()) {
+    cf.error = error.empty() ? "conversion failed" : error;
+    cf.surface.Nullify();
+  }
+  return cf;
+}
+
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox) {
+  Model m;
+  std::string error;
+
+  // Edges: one per key of the edge → faces map, classified by their face uses.
+  TopTools_IndexedDataMapOfShapeListOfShape edgeFaces;
+  if (!guarded([&] { TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edgeFaces); }, error)) {
+    m.problems.push_back({-1, "edge map failed: " + error});
+    return m;
+  }
+  m.edges.resize(edgeFaces.Extent());
+  for (int i = 1; i <= edgeFaces.Extent(); ++i) {
+    Edge& edge = m.edges[i - 1];
+    guarded(
+        [&] {
+          const TopoDS_Edge e = TopoDS::Edge(edgeFaces.FindKey(i));
+          const TopTools_ListOfShape& uses = edgeFaces(i);
+          std::vector<TopoDS_Shape> distinct;
+          for (TopTools_ListOfShape::Iterator it(uses); it.More(); it.Next()) {
+            bool seen = false;
+            for (const TopoDS_Shape& f : distinct) seen = seen || f.IsSame(it.Value());
+            if (!seen) distinct.push_back(it.Value());
+          }
+          if (BRep_Tool::Degenerated(e))
+            edge.kind = EdgeKind::Degenerate;
+          else if (distinct.size() == 1)
+            edge.kind = BRep_Tool::IsClosed(e, TopoDS::Face(distinct.front())) ? EdgeKind::Seam : EdgeKind::Free;
+          else if (distinct.size() == 2 && uses.Extent() == 2)
+            edge.kind = EdgeKind::Shared;
+          else
+            edge.kind = EdgeKind::NonManifold;
+        },
+        error);
+  }
+
+  // Bodies: solids first, then shells outside any solid.
+  TopTools_DataMapOfShapeInteger faceBody;
+  guarded(
+      [&] {
+        TopTools_IndexedMapOfShape solids, shells, shellsInSolids;
+        TopExp::MapShapes(shape, TopAbs_SOLID, solids);
+        TopExp::MapShapes(shape, TopAbs_SHELL, shells);
+        m.solidCount = solids.Extent();
+        m.shellCount = shells.Extent();
+        for (int k = 1; k <= solids.Extent(); ++k) {
+          TopExp::MapShapes(solids(k), TopAbs_SHELL, shellsInSolids);
+          for (TopExp_Explorer ex(solids(k), TopAbs_FACE); ex.More(); ex.Next())
+            if (!faceBody.IsBound(ex.Current())) faceBody.Bind(ex.Current(), k - 1);
+        }
+        int body = m.solidCount;
+        for (int k = 1; k <= shells.Extent(); ++k) {
+          if (shellsInSolids.Contains(shells(k))) continue;
+          for (TopExp_Explorer ex(shells(k), TopAbs_FACE); ex.More(); ex.Next())
+            if (!faceBody.IsBound(ex.Current())) faceBody.Bind(ex.Current(), body);
+          ++body;
+        }
+      },
+      error);
+
+  // Faces, in explorer order.
+  std::vector<TopoDS_Face> faces;
+  guarded(
+      [&] {
+        for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
+      },
+      error);
+  std::vector<bool> edgeHasCurve(m.edges.size(), false);
+
+  // Convert one face and commit it with its co-edges, or record why it failed.
+  auto processFace = [&](int index, const ConvertedFace& cf) {
+    // Build the face and its co-edges aside; commit only if the whole face succeeds.
+    Face face;
+    std::vector<CoEdge> coedges;
+    std::vector<std::pair<int, Edge>> edgeCurves;  // edges seen first here: index, range and curve
+    const int faceIndex = static_cast<int>(m.faces.size());
+    const int coedgeBase = static_cast<int>(m.coedges.size());
+    std::string faceError;
+    const TopoDS_Face originalFwd = TopoDS::Face(cf.original.Oriented(TopAbs_FORWARD));
+    const bool ok = guarded(
+        [&] {
+          face.sourceIndex = index;
+          face.surface = toSv(cf.surface);
+          if (!face.surface.isValid()) {
+            faceError = "the converted surface is not a valid clamped B-spline";
+            return;
+          }
+          face.reversed = cf.reversed;
+          face.originalType = cf.originalType;
+          if (attributes.IsBound(cf.original)) {
+            face.name = attributes.Find(cf.original).name;
+            face.color = attributes.Find(cf.original).color;
+          }
+          if (faceBody.IsBound(cf.original)) face.solid = faceBody.Find(cf.original);
+          const double u0 = face.surface.u0(), u1 = face.surface.u1(), v0 = face.surface.v0(), v1 = face.surface.v1();
+
+          // Loops: the outer wire first, then the others in stored order.
+          const TopoDS_Wire outer = BRepTools::OuterWire(cf.converted);
+          std::vector<TopoDS_Wire> wires;
+          if (!outer.IsNull()) wires.push_back(outer);
+          for (TopoDS_Iterator it(cf.converted); it.More(); it.Next())
+            if (it.Value().ShapeType() == TopAbs_WIRE && !it.Value().IsSame(outer)) wires.push_back(TopoDS::Wire(it.Value()));
+
+          for (const TopoDS_Wire& wire : wires) {
+            Loop loop;
+            loop.outer = wire.IsSame(outer);
+            for (const TopoDS_Edge& e : orderedEdges(wire, cf.converted)) {
+              // The original edge and its index.
+              if (!cf.origin.IsBound(e)) {
+                faceError = "an edge of the converted face has no original";
+                return;
+              }
+              const int edgeIndex = edgeFaces.FindIndex(cf.origin.Find(e)) - 1;
+              if (edgeIndex < 0) {
+                faceError = "an edge of the face is not in the shape's edge map";
+                return;
+              }
+              const bool degenerate = BRep_Tool::Degenerated(e);
+              const bool seam = BRep_Tool::IsClosed(e, cf.converted);
+              if (cf.byProjection && degenerate) {
+                faceError = "NurbsConvert failed on the face and the fallback does not handle degenerate edges";
+                return;
+              }
+              // The 3D curve and range: the model's, else this face's (recorded for the edge).
+              double t0 = 0, t1 = 0;
+              const Curve3* known = nullptr;
+              if (edgeHasCurve[edgeIndex]) {
+                t0 = m.edges[edgeIndex].t0, t1 = m.edges[edgeIndex].t1;
+                if (m.edges[edgeIndex].curve) known = &*m.edges[edgeIndex].curve;
+              } else {
+                bool fresh = true;
+                for (const auto& [k, ed] : edgeCurves)
+                  if (k == edgeIndex) {
+                    t0 = ed.t0, t1 = ed.t1, fresh = false;
+                    if (ed.curve) known = &*ed.curve;
+                  }
+                if (fresh) {
+                  Edge rec;
+                  double f = 0, l = 0;
+                  const Handle(Geom_Curve) c3 = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
+                  if (!c3.IsNull())
+                    rec.curve = toSv(clampedBSpline(c3, f, l));
+                  else
+                    BRep_Tool::Range(e, cf.converted, f, l);
+                  rec.t0 = f;
+                  rec.t1 = l;
+                  t0 = f, t1 = l;
+                  edgeCurves.emplace_back(edgeIndex, std::move(rec));
+                  if (edgeCurves.back().second.curve) known = &*edgeCurves.back().second.curve;
+                }
+              }
+              const Handle(Geom_Curve) c3 = known != nullptr ? Handle(Geom_Curve)(toOcct(*known)) : Handle(Geom_Curve)();
+
+              // The pcurve on the converted surface, on the edge's range.
+              Handle(Geom2d_BSplineCurve) pc;
+              double a = 0, b = 0;
+              const Handle(Geom2d_Curve) c2 = BRep_Tool::CurveOnSurface(e, cf.converted, a, b);
+              if (c2.IsNull()) {
+                faceError = "an edge has no pcurve on the face";
+                return;
+              }
+              if (!cf.byProjection) {
+                pc = clampedBSpline(c2, a, b);
+                if (pc.IsNull()) {
+                  faceError = "a pcurve could not be converted to a B-spline";
+                  return;
+                }
+                const double range = std::abs(t1 - t0);
+                if (std::abs(a - t0) > kRangeMismatch * range || std::abs(b - t1) > kRangeMismatch * range)
+                  remapRange(pc, a, b, t0, t1);
+                shiftIntoPeriod(pc, cf.periodU, cf.periodV, u0, u1, v0, v1);
+              }
+
+              // Check the pcurve against the 3D curve; NurbsConvert can spoil a pcurve (seen on
+              // cylinders whose face straddles the B-spline's seam), and the fallback makes
+              // every pcurve by projecting the 3D curve onto the clamped surface.
+              if (!c3.IsNull()) {
+                const double allowed = allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size);
+                double gap = pc.IsNull() ? 2 * allowed + 1 : sameParameterGap(c3, pc, cf.surface, t0, t1);
+                if (gap > allowed && (!seam || cf.byProjection)) {
+                  Handle(Geom2d_BSplineCurve) projected;
+                  const Handle(Geom2d_Curve) raw = GeomProjLib::Curve2d(c3, t0, t1, cf.surface);
+                  if (!raw.IsNull()) projected = clampedBSpline(raw, t0, t1);
+                  // On a seam the projection may land on either side: snap it to this co-edge's
+                  // side, read from the original pcurve (an iso line at the box's bound).
+                  if (!projected.IsNull() && seam) {
+                    const gp_Pnt2d p0 = c2->Value(a), p1 = c2->Value(b);
+                    const UVBox& ob = cf.originalBox;
+                    const bool isoU = std::abs(p0.X() - p1.X()) < Precision::PConfusion();
+                    const double side = isoU ? (std::abs(p0.X() - ob.u0) < std::abs(p0.X() - ob.u1) ? u0 : u1)
+                                             : (std::abs(p0.Y() - ob.v0) < std::abs(p0.Y() - ob.v1) ? v0 : v1);
+                    for (int i = 1; i <= projected->NbPoles(); ++i) {
+                      const gp_Pnt2d q = projected->Pole(i);
+                      projected->SetPole(i, isoU ? gp_Pnt2d(side, q.Y()) : gp_Pnt2d(q.X(), side));
+                    }
+                  }
+                  if (!projected.IsNull()) {
+                    const double projectedGap = sameParameterGap(c3, projected, cf.surface, t0, t1);
+                    if (projectedGap < gap) pc = projected, gap = projectedGap;
+                  }
+                }
+                if (gap > allowed || pc.IsNull()) {
+                  faceError = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
+                              " from its 3D curve after conversion (allowed " + std::to_string(allowed) +
+                              (seam ? ", a seam)" : ")");
+                  return;
+                }
+              } else if (cf.byProjection) {
+                faceError = "NurbsConvert failed on the face and an edge has no 3D curve to project";
+                return;
+              }
+
+              CoEdge ce;
+              ce.edge = edgeIndex;
+              ce.face = faceIndex;
+              ce.pcurve = toSv(pc);
+              if (!ce.pcurve.isValid()) {
+                faceError = "a converted pcurve is not a valid clamped B-spline";
+                return;
+              }
+              ce.reversed = e.Orientation() == TopAbs_REVERSED;
+              loop.coedges.push_back(coedgeBase + static_cast<int>(coedges.size()));
+              coedges.push_back(std::move(ce));
+            }
+            face.loops.push_back(std::move(loop));
+          }
+        },
+        error);
+    if (!ok || !faceError.empty()) {
+      m.problems.push_back({index, faceError.empty() ? error : faceError});
+      return;
+    }
+    // Commit.
+    for (auto& [k, ed] : edgeCurves) {
+      m.edges[k].t0 = ed.t0;
+      m.edges[k].t1 = ed.t1;
+      m.edges[k].curve = std::move(ed.curve);
+      edgeHasCurve[k] = true;
+    }
+    for (CoEdge& ce : coedges) {
+      m.edges[ce.edge].coedges.push_back(static_cast<int>(m.coedges.size()));
+      m.coedges.push_back(std::move(ce));
+    }
+    m.faces.push_back(std::move(face));
+  };
+
+  // Faces NurbsConvert handled first; those it spoilt are retried with the projection
+  // fallback afterwards, so that they project the 3D curves their neighbours already fixed.
+  std::vector<std::pair<int, std::string>> deferred;
+  for (int index = 0; index < static_cast<int>(faces.size()); ++index) {
+    const ConvertedFace cf = convertFace(faces[index]);
+    if (!cf.error.empty()) {
+      m.problems.push_back({index, cf.error});
+      continue;
+    }
+    const size_t before = m.problems.size();
+    processFace(index, cf);
+    if (m.problems.size() > before) {
+      deferred.emplace_back(index, m.problems.back().reason);
+      m.problems.pop_back();
+    }
+  }
+  for (const auto& [index, firstError] : deferred) {
+    const ConvertedFace cf = convertFaceByProjection(faces[index]);
+    if (!cf.error.empty()) {
+      m.problems.push_back({index, firstError + "; fallback: " + cf.error});
+      continue;
+    }
+    const size_t before = m.problems.size();
+    processFace(index, cf);
+    if (m.problems.size() > before) m.problems.back().reason = firstError + "; fallback: " + m.problems.back().reason;
+  }
+
+  // Back to explorer order (faces and problems).
+  if (!deferred.empty()) {
+    std::vector<int> order(m.faces.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int x, int y) { return m.faces[x].sourceIndex < m.faces[y].sourceIndex; });
+    std::vector<int> newIndex(order.size());
+    std::vector<Face> sorted;
+    sorted.reserve(order.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+      newIndex[order[i]] = static_cast<int>(i);
+      sorted.push_back(std::move(m.faces[order[i]]));
+    }
+    m.faces = std::move(sorted);
+    for (CoEdge& ce : m.coedges) ce.face = newIndex[ce.face];
+  }
+  std::stable_sort(m.problems.begin(), m.problems.end(),
+                   [](const FaceProblem& x, const FaceProblem& y) { return x.face < y.face; });
+
+  // Bounding box: tight when AddOptimal works, else the classic one.
+  Bnd_Box box;
+  bool boxed = optimalBox && guarded([&] { BRepBndLib::AddOptimal(shape, box, false, false); }, error);
+  if (!boxed || box.IsVoid()) {
+    box.SetVoid();
+    guarded([&] { BRepBndLib::Add(shape, box, false); }, error);
+  }
+  if (!box.IsVoid()) {
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    m.box.add(glm::dvec3(x0, y0, z0));
+    m.box.add(glm::dvec3(x1, y1, z1));
+  }
+  return m;
+}
+
+}  // namespace sv::occ::detail

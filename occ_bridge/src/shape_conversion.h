@@ -1,0 +1,53 @@
+#pragma once
+/// \file shape_conversion.h
+/// OpenCASCADE shape → the project's model (private to the bridge; the tests use
+/// convertFace as the OpenCASCADE-side oracle for the converted surfaces).
+#include <Geom_BSplineSurface.hxx>
+#include <TopTools_DataMapOfShapeShape.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+
+#include <string>
+
+#include "shadowvol/model.h"
+#include "geom_conversion.h"
+#include "step_loading.h"
+
+namespace sv::occ::detail {
+
+/// One face converted to a B-spline face by BRepBuilderAPI_NurbsConvert.
+struct ConvertedFace {
+  TopoDS_Face original;                  ///< as explored in the shape
+  TopoDS_Face converted;                 ///< converted copy, FORWARD
+  bool reversed = false;                 ///< the face's outward normal is −(Su × Sv) of surface
+  Handle(Geom_BSplineSurface) surface;   ///< clamped surface of `converted`, model space
+  double periodU = 0, periodV = 0;       ///< periods of the converted surface before clamping (0: none)
+  TopTools_DataMapOfShapeShape origin;   ///< converted edge → original edge (IsSame keys)
+  SurfaceType originalType = SurfaceType::Other;
+  bool byProjection = false;             ///< fallback: `converted` is the original face, pcurves are projected
+  UVBox originalBox{};                   ///< with byProjection: the original surface's uv box of the face
+  double size = 0;                       ///< diagonal of the face's box (scale of its tolerances)
+  std::string error;                     ///< why the conversion failed; empty on success
+};
+
+/// The surface type of the face as read (BRepAdaptor_Surface::GetType).
+SurfaceType surfaceTypeOf(const TopoDS_Face& face);
+
+/// Convert one face on its own: its FORWARD copy goes through BRepBuilderAPI_NurbsConvert, so
+/// the surface, the pcurves and the 3D curves of `converted` share one parameterisation.
+/// Never throws; failures are in ConvertedFace::error.
+ConvertedFace convertFace(const TopoDS_Face& face);
+
+/// The fallback conversion (byProjection): the original surface trimmed to the face's uv box,
+/// converted by GeomConvert; convertShape projects the 3D curves onto it for the pcurves.
+ConvertedFace convertFaceByProjection(const TopoDS_Face& face);
+
+/// Convert every face of the shape in TopExp_Explorer(shape, TopAbs_FACE) order (faces that
+/// fail go to Model::problems; a face whose converted pcurves miss their 3D curves — OCCT 7.6's
+/// NurbsConvert does this on some cylinders whose face straddles the B-spline's seam — is
+/// retried with convertFaceByProjection after all others), with edges from TopExp::MapShapesAndAncestors(shape, EDGE, FACE)
+/// (Model::edges[i] is the map's (i+1)-th key), solid and shell counts and the bounding box.
+/// Never throws.
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox);
+
+}  // namespace sv::occ::detail

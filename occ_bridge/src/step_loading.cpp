@@ -1,0 +1,318 @@
+/// \file step_loading.cpp
+#include "step_loading.h"
+
+#include <BRep_Builder.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <Quantity_Color.hxx>
+#include <STEPCAFControl_Reader.hxx>
+#include <ShapeBuild_ReShape.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <TCollection_AsciiString.hxx>
+#include <TCollection_ExtendedString.hxx>
+#include <TDF_Label.hxx>
+#include <TDF_LabelSequence.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopAbs_ShapeEnum.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_ColorTool.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+#include <vector>
+
+#include "occt_guard.h"
+
+namespace sv::occ::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// How many bytes at each end of the file are searched for the header and the trailer.
+constexpr std::streamoff kStepProbeBytes = 4096;
+
+std::string fail(const std::string& path, const std::string& reason) { return path + ": " + reason; }
+
+// Name of a label, "" if none.
+std::string labelName(const TDF_Label& label) {
+  Handle(TDataStd_Name) name;
+  if (!label.FindAttribute(TDataStd_Name::GetID(), name)) return {};
+  return TCollection_AsciiString(name->Get(), '?').ToCString();
+}
+
+// Surface colour of a label (surface, else generic), if any.
+std::optional<std::array<double, 3>> labelColor(const Handle(XCAFDoc_ColorTool)& colors, const TDF_Label& label) {
+  Quantity_Color c;
+  if (colors->GetColor(label, XCAFDoc_ColorSurf, c) || colors->GetColor(label, XCAFDoc_ColorGen, c))
+    return std::array<double, 3>{c.Red(), c.Green(), c.Blue()};
+  return std::nullopt;
+}
+
+// Attributes of `inner` with the blanks filled from `outer`.
+FaceAttributes inherit(FaceAttributes inner, const FaceAttributes& outer) {
+  if (inner.name.empty()) inner.name = outer.name;
+  if (!inner.color) inner.color = outer.color;
+  return inner;
+}
+
+/// Walks the XCAF label tree and records the attributes of every face of every part, keyed by
+/// the face as it sits in the document's assembled shape (part face moved by the instance
+/// locations) and, as a fallback, by the part's unlocated face.
+class AttributeCollector {
+ public:
+  AttributeCollector(Handle(XCAFDoc_ShapeTool) shapes, Handle(XCAFDoc_ColorTool) colors)
+      : shapes_(std::move(shapes)), colors_(std::move(colors)) {}
+
+  void walk(const TDF_Label& label, const TopLoc_Location& loc, const FaceAttributes& outer) {
+    FaceAttributes here = inherit({labelName(label), labelColor(colors_, label)}, outer);
+    if (XCAFDoc_ShapeTool::IsReference(label)) {
+      // An instance: its own name/colour override the part's defaults.
+      TDF_Label referred;
+      if (!XCAFDoc_ShapeTool::GetReferredShape(label, referred)) return;
+      FaceAttributes part{labelName(referred), labelColor(colors_, referred)};
+      FaceAttributes merged{here.name, here.color};
+      if (merged.name.empty()) merged.name = part.name;
+      if (!merged.color) merged.color = part.color;
+      walkPart(referred, loc * XCAFDoc_ShapeTool::GetLocation(label), merged);
+      return;
+    }
+    walkPart(label, loc, here);
+  }
+
+  FaceAttributeMap located, unlocated;
+
+ private:
+  void walkPart(const TDF_Label& label, const TopLoc_Location& loc, const FaceAttributes& here) {
+    if (XCAFDoc_ShapeTool::IsAssembly(label)) {
+      TDF_LabelSequence components;
+      XCAFDoc_ShapeTool::GetComponents(label, components, false);
+      for (int i = 1; i <= components.Length(); ++i) walk(components.Value(i), loc, here);
+      return;
+    }
+    const TopoDS_Shape part = XCAFDoc_ShapeTool::GetShape(label);
+    if (part.IsNull()) return;
+    // Attributes of sub-shape labels (faces, shells, solids), most specific last.
+    FaceAttributeMap own;
+    TDF_LabelSequence subs;
+    XCAFDoc_ShapeTool::GetSubShapes(label, subs);
+    std::vector<std::pair<TopoDS_Shape, FaceAttributes>> containers, faces;
+    for (int i = 1; i <= subs.Length(); ++i) {
+      const TopoDS_Shape sub = XCAFDoc_ShapeTool::GetShape(subs.Value(i));
+      FaceAttributes a{labelName(subs.Value(i)), labelColor(colors_, subs.Value(i))};
+      if (sub.IsNull() || (a.name.empty() && !a.color)) continue;
+      (sub.ShapeType() == TopAbs_FACE ? faces : containers).emplace_back(sub, a);
+    }
+    for (const auto& [shape, a] : containers)
+      for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) own.Bind(ex.Current(), a);
+    for (const auto& [shape, a] : faces) {
+      FaceAttributes merged = a;
+      if (own.IsBound(shape)) merged = inherit(a, own.Find(shape));
+      own.Bind(shape, merged);
+    }
+    for (TopExp_Explorer ex(part, TopAbs_FACE); ex.More(); ex.Next()) {
+      const TopoDS_Shape& f = ex.Current();
+      const FaceAttributes a = own.IsBound(f) ? inherit(own.Find(f), here) : here;
+      if (a.name.empty() && !a.color) continue;
+      located.Bind(f.Moved(loc), a);
+      if (!unlocated.IsBound(f.Located(TopLoc_Location()))) unlocated.Bind(f.Located(TopLoc_Location()), a);
+    }
+  }
+
+  Handle(XCAFDoc_ShapeTool) shapes_;
+  Handle(XCAFDoc_ColorTool) colors_;
+};
+
+// Attributes of the faces of `shape`, looked up located first, then unlocated.
+FaceAttributeMap attributesOf(const TopoDS_Shape& shape, const AttributeCollector& c) {
+  FaceAttributeMap out;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Shape& f = ex.Current();
+    if (c.located.IsBound(f))
+      out.Bind(f, c.located.Find(f));
+    else if (c.unlocated.IsBound(f.Located(TopLoc_Location())))
+      out.Bind(f, c.unlocated.Find(f.Located(TopLoc_Location())));
+  }
+  return out;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+std::pair<ReadStatus, std::string> checkStepFile(const std::string& path) {
+  // Existence and kind.
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return {ReadStatus::FileMissing, fail(path, "no such file")};
+  if (!fs::is_regular_file(st)) return {ReadStatus::FileUnreadable, fail(path, "not a regular file")};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {ReadStatus::FileUnreadable, fail(path, "cannot open the file for reading")};
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) return {ReadStatus::FileUnreadable, fail(path, "cannot read the file")};
+  if (size == 0) return {ReadStatus::NotStep, fail(path, "empty file, not a STEP file")};
+
+  // Header: "ISO-10303-21" after an optional UTF-8 BOM and white space.
+  in.seekg(0);
+  std::string head(static_cast<size_t>(std::min(size, kStepProbeBytes)), '\0');
+  if (!in.read(head.data(), static_cast<std::streamsize>(head.size())))
+    return {ReadStatus::FileUnreadable, fail(path, "cannot read the file")};
+  size_t p = head.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
+  if (head.compare(p, 12, "ISO-10303-21") != 0)
+    return {ReadStatus::NotStep, fail(path, "not a STEP file (no ISO-10303-21 header)")};
+
+  // Trailer: "END-ISO-10303-21" near the end; a file cut short has none.
+  const std::streamoff tailSize = std::min(size, kStepProbeBytes);
+  in.seekg(size - tailSize);
+  std::string tail(static_cast<size_t>(tailSize), '\0');
+  if (!in.read(tail.data(), static_cast<std::streamsize>(tail.size())))
+    return {ReadStatus::FileUnreadable, fail(path, "cannot read the file")};
+  if (tail.find("END-ISO-10303-21") == std::string::npos)
+    return {ReadStatus::Truncated, fail(path, "truncated STEP file (no END-ISO-10303-21 trailer)")};
+  return {ReadStatus::Ok, {}};
+}
+
+LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
+  LoadedStep out;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto [status, message] = checkStepFile(path);
+  if (status != ReadStatus::Ok) {
+    out.status = status;
+    out.message = message;
+    return out;
+  }
+
+  Handle(XCAFApp_Application) app;
+  Handle(TDocStd_Document) doc;
+  std::string error;
+  // Parse the file into an XCAF document.
+  IFSelect_ReturnStatus readStatus = IFSelect_RetVoid;
+  bool transferred = false;
+  STEPCAFControl_Reader reader;
+  const bool parsed = guarded(
+      [&] {
+        app = XCAFApp_Application::GetApplication();
+        app->NewDocument(TCollection_ExtendedString("MDTV-XCAF"), doc);
+        Interface_Static::SetIVal("read.stepcaf.subshapes.name", 1);
+        reader.SetColorMode(true);
+        reader.SetNameMode(true);
+        reader.SetLayerMode(false);
+        readStatus = reader.ReadFile(path.c_str());
+        if (readStatus == IFSelect_RetDone) transferred = reader.Transfer(doc);
+      },
+      error);
+  auto closeDoc = [&] {
+    std::string ignored;
+    guarded([&] { if (!app.IsNull() && !doc.IsNull()) app->Close(doc); }, ignored);
+  };
+  if (!parsed) {
+    out.status = ReadStatus::ReadFailed;
+    out.message = fail(path, "STEP reader failed: " + error);
+    closeDoc();
+    return out;
+  }
+  if (readStatus != IFSelect_RetDone) {
+    out.status = ReadStatus::ReadFailed;
+    out.message = fail(path, "STEP reader could not parse the file (status " + std::to_string(readStatus) + ")");
+    closeDoc();
+    return out;
+  }
+
+  // Collect the free shapes and the attributes of their faces.
+  TopoDS_Shape shape;
+  AttributeCollector collector{Handle(XCAFDoc_ShapeTool)(), Handle(XCAFDoc_ColorTool)()};
+  const bool collected = guarded(
+      [&] {
+        if (!transferred) return;
+        Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+        Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+        collector = AttributeCollector(shapes, colors);
+        TDF_LabelSequence roots;
+        shapes->GetFreeShapes(roots);
+        std::vector<TopoDS_Shape> parts;
+        for (int i = 1; i <= roots.Length(); ++i) {
+          const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(roots.Value(i));
+          if (s.IsNull()) continue;
+          parts.push_back(s);
+          collector.walk(roots.Value(i), TopLoc_Location(), {});
+        }
+        if (parts.size() == 1) {
+          shape = parts.front();
+        } else if (parts.size() > 1) {
+          TopoDS_Compound c;
+          BRep_Builder b;
+          b.MakeCompound(c);
+          for (const TopoDS_Shape& s : parts) b.Add(c, s);
+          shape = c;
+        }
+      },
+      error);
+  closeDoc();
+  if (!collected) {
+    out.status = ReadStatus::Failed;
+    out.message = fail(path, "reading the transferred shapes failed: " + error);
+    return out;
+  }
+  bool empty = shape.IsNull();
+  if (!empty) guarded([&] { empty = !TopExp_Explorer(shape, TopAbs_VERTEX).More(); }, error);
+  if (empty) {
+    out.status = ReadStatus::NoShape;
+    out.message = fail(path, "no shape: the STEP transfer produced nothing (empty result)");
+    return out;
+  }
+
+  // Heal; attributes follow the faces through the healing history.
+  FaceAttributeMap attributes = attributesOf(shape, collector);
+  if (options.heal) {
+    TopoDS_Shape healed;
+    Handle(ShapeBuild_ReShape) history;
+    const bool ok = guarded(
+        [&] {
+          Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
+          fix->Perform();
+          healed = fix->Shape();
+          history = fix->Context();
+        },
+        error);
+    if (ok && !healed.IsNull()) {
+      FaceAttributeMap moved;
+      guarded(
+          [&] {
+            for (FaceAttributeMap::Iterator it(attributes); it.More(); it.Next()) {
+              const TopoDS_Shape now = history.IsNull() ? it.Key() : history->Value(it.Key());
+              if (now.IsNull()) continue;
+              if (now.ShapeType() == TopAbs_FACE) {
+                moved.Bind(now, it.Value());
+                continue;
+              }
+              for (TopExp_Explorer ex(now, TopAbs_FACE); ex.More(); ex.Next()) moved.Bind(ex.Current(), it.Value());
+            }
+          },
+          error);
+      shape = healed;
+      attributes = std::move(moved);
+    }
+    // A healing failure keeps the shape as transferred (conversion may still succeed).
+  }
+  out.shape = shape;
+  out.attributes = std::move(attributes);
+  out.status = ReadStatus::Ok;
+  out.readMs = msSince(t0);
+  return out;
+}
+
+}  // namespace sv::occ::detail

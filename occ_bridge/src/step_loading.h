@@ -1,0 +1,43 @@
+#pragma once
+/// \file step_loading.h
+/// Reading a STEP file into a healed OpenCASCADE shape with the names and colours XCAF found
+/// for its faces (private to the bridge; the tests use it as the OpenCASCADE-side oracle).
+#include <NCollection_DataMap.hxx>
+#include <TopTools_ShapeMapHasher.hxx>
+#include <TopoDS_Shape.hxx>
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "occ_bridge/step_reader.h"
+
+namespace sv::occ::detail {
+
+/// Name and colour XCAF gives a face (its own, else those of the solid or part around it).
+struct FaceAttributes {
+  std::string name;
+  std::optional<std::array<double, 3>> color;
+};
+
+/// Keyed by face (orientation ignored, location kept: TopoDS_Shape::IsSame).
+using FaceAttributeMap = NCollection_DataMap<TopoDS_Shape, FaceAttributes, TopTools_ShapeMapHasher>;
+
+struct LoadedStep {
+  ReadStatus status = ReadStatus::Failed;
+  std::string message;  ///< "<path>: <reason>" unless Ok
+  TopoDS_Shape shape;   ///< healed shape (all free shapes of the file in one compound if several)
+  FaceAttributeMap attributes;
+  double readMs = 0;
+};
+
+/// Check that path is a readable, complete ISO-10303-21 file (header and trailer) without
+/// OpenCASCADE. Returns Ok or the failing status with its message.
+std::pair<ReadStatus, std::string> checkStepFile(const std::string& path);
+
+/// checkStepFile, then STEPCAFControl_Reader into an XCAF document, then ShapeFix_Shape when
+/// options.heal. status is Ok, or the error status (NoShape when the transfer gives nothing;
+/// NoFaces is left to the caller).
+LoadedStep loadStep(const std::string& path, const ReadOptions& options);
+
+}  // namespace sv::occ::detail

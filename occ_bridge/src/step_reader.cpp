@@ -1,0 +1,67 @@
+/// \file step_reader.cpp
+#include "occ_bridge/step_reader.h"
+
+#include <chrono>
+
+#include "shape_conversion.h"
+#include "step_loading.h"
+
+namespace sv::occ {
+
+const char* toString(ReadStatus s) {
+  switch (s) {
+    case ReadStatus::Ok: return "ok";
+    case ReadStatus::Partial: return "partial";
+    case ReadStatus::FileMissing: return "file missing";
+    case ReadStatus::FileUnreadable: return "file unreadable";
+    case ReadStatus::NotStep: return "not a STEP file";
+    case ReadStatus::Truncated: return "truncated STEP file";
+    case ReadStatus::ReadFailed: return "STEP read failed";
+    case ReadStatus::NoShape: return "no shape";
+    case ReadStatus::NoFaces: return "no faces";
+    case ReadStatus::Failed: return "failed";
+  }
+  return "?";
+}
+
+ReadResult readStep(const std::string& path, const ReadOptions& options) {
+  ReadResult r;
+  // Read, transfer and heal.
+  detail::LoadedStep loaded = detail::loadStep(path, options);
+  r.readMs = loaded.readMs;
+  if (loaded.status != ReadStatus::Ok) {
+    r.status = loaded.status;
+    r.message = loaded.message;
+    return r;
+  }
+
+  // Convert to the project's model.
+  const auto t0 = std::chrono::steady_clock::now();
+  Model model = detail::convertShape(loaded.shape, loaded.attributes, options.optimalBox);
+  r.convertMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  model.source = path;
+  const size_t total = model.faces.size() + model.problems.size();
+  if (total == 0) {
+    r.status = ReadStatus::NoFaces;
+    r.message = path + ": the shape has no faces";
+    return r;
+  }
+  if (model.faces.empty() && model.problems.size() == 1 && model.problems.front().face < 0) {
+    r.status = ReadStatus::Failed;
+    r.message = path + ": " + model.problems.front().reason;
+    return r;
+  }
+  if (!model.problems.empty()) {
+    const FaceProblem& first = model.problems.front();
+    r.status = ReadStatus::Partial;
+    r.message = path + ": " + std::to_string(model.problems.size()) + " of " + std::to_string(total) +
+                " faces not converted (face " + std::to_string(first.face + 1) + ": " + first.reason + ")";
+  } else {
+    r.status = ReadStatus::Ok;
+    r.message = path + ": " + std::to_string(total) + " faces";
+  }
+  r.model = std::move(model);
+  return r;
+}
+
+}  // namespace sv::occ

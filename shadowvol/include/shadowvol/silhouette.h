@@ -1,0 +1,80 @@
+#pragma once
+/// \file silhouette.h
+/// Interior silhouettes of one B-spline face for one light (section 3.1 of the paper):
+/// the zero set of V·n (Eq. 2) or (S − l)·n (Eq. 4), found by Bernstein subdivision, refined by
+/// Newton onto F = 0, linked into maximal curves, clipped to the trimmed domain and fitted as
+/// B-spline curves in (u, v) and in 3D with a measured error.
+#include <string>
+#include <vector>
+
+#include "shadowvol/bspline_curve.h"
+#include "shadowvol/model.h"
+#include "shadowvol/normal_field.h"
+#include "shadowvol/tolerances.h"
+
+namespace sv {
+
+struct SilhouetteOptions {
+  /// Distance tolerance relative to `diagonal` (the model's bounding-box diagonal): every point
+  /// of an output curve lies within tol·diagonal of the true zero set. Default 1e-7.
+  double tol = tol::kDefaultModelTol;
+  /// The model's bounding-box diagonal (model units). 0 = use the face's own pole box.
+  double diagonal = 0.0;
+  /// Prune patches whose coefficients share a sign (the first skip). Off only to measure it.
+  bool prune = true;
+  /// Clip curves to the face's trimming loops.
+  bool clipToTrim = true;
+  /// Stop subdividing a patch below this size, relative to the face's domain; such a patch
+  /// holds a singular point of F (a crossing or an isolated zero) and is reported.
+  double minPatchRel = 1e-7;
+  /// Upper bound on subdivided patches per face (work bound); beyond it the face is reported
+  /// as not finished.
+  long maxPatches = 2'000'000;
+};
+
+/// Where an open curve ends.
+enum class CurveEnd { DomainBoundary, TrimBoundary, Singular, Pole, Unresolved };
+const char* toString(CurveEnd e);
+
+struct SilhouetteCurve {
+  Curve2 uv;        ///< in the face's (u, v); may run past a periodic seam (unwrapped)
+  Curve3 xyz;       ///< in model space
+  bool closed = false;
+  CurveEnd startEnd = CurveEnd::DomainBoundary, endEnd = CurveEnd::DomainBoundary;
+  double maxResidual = 0;   ///< max |V̂·n̂| sampled densely along the uv curve
+  double maxDistance = 0;   ///< max distance (model units) of the 3D curve to the zero set
+  double length = 0;        ///< 3D length (model units)
+};
+
+struct SilhouetteStats {
+  long patchesVisited = 0;   ///< Bézier patches and sub-patches examined
+  long patchesPruned = 0;    ///< dropped because F has one sign on them
+  long leaves = 0;           ///< patches traced as one simple piece each
+  long singularBoxes = 0;    ///< unresolved tiny patches (crossings, isolated zeros)
+  long newtonSteps = 0;
+  double millis = 0;
+};
+
+struct FaceSilhouettes {
+  bool edgeOn = false;     ///< F ≡ 0 on the whole face (e.g. a plane seen edge-on): no curves
+  bool finished = true;    ///< false when the work bound was hit
+  std::string message;     ///< why not finished, or notes
+  std::vector<SilhouetteCurve> curves;
+  std::vector<glm::dvec2> singularPoints;  ///< uv of crossings / isolated points of F = 0
+  SilhouetteStats stats;
+};
+
+/// Silhouettes of a face (its surface, clipped to its trims) for one light.
+FaceSilhouettes faceSilhouettes(const Face& face, const Model* model, const Light& light,
+                                const SilhouetteOptions& opt = {});
+
+/// Silhouettes of an untrimmed surface (the whole domain) for one light.
+FaceSilhouettes surfaceSilhouettes(const BSplineSurface& s, const Light& light, const SilhouetteOptions& opt = {});
+
+/// |V̂·n̂| at (u, v) with per-point unit vectors (V = S − l for a point light); 0 where n = 0.
+double silhouetteResidual(const BSplineSurface& s, const Light& light, double u, double v);
+
+/// Evaluate a surface at unwrapped parameters (periodic seams wrap when the surface is closed).
+glm::dvec3 evalWrapped(const BSplineSurface& s, double u, double v);
+
+}  // namespace sv

@@ -1,0 +1,39 @@
+#pragma once
+/// \file trim.h
+/// The trimmed domain of a face in (u, v): its loops as dense polygons, point classification.
+#include <glm/vec2.hpp>
+#include <vector>
+
+#include "shadowvol/model.h"
+
+namespace sv {
+
+class TrimRegion {
+ public:
+  /// Polygons from the face's loops (each pcurve sampled `samplesPerSpan` times per Bézier
+  /// span). When the loops only run along the domain rectangle, the region is the whole
+  /// domain and classification is trivially true.
+  TrimRegion(const Face& face, const Model& model, int samplesPerSpan = 64);
+  /// The whole domain of a surface.
+  explicit TrimRegion(const BSplineSurface& s);
+
+  bool wholeDomain() const { return whole_; }
+  /// Inside the trimmed domain (points within `eps` of a loop count as inside). (u, v) may
+  /// be unwrapped past a periodic seam; it is wrapped into the domain first.
+  bool inside(glm::dvec2 uv) const;
+  const std::vector<std::vector<glm::dvec2>>& polygons() const { return polys_; }
+
+ private:
+  glm::dvec2 wrap(glm::dvec2 uv) const;
+  std::vector<std::vector<glm::dvec2>> polys_;
+  double u0_, u1_, v0_, v1_;
+  bool periodicU_ = false, periodicV_ = false;
+  bool whole_ = true;
+  double eps_ = 0;
+};
+
+/// Whether a surface closes on itself along u (first and last pole columns coincide in 3D) or v.
+bool closedInU(const BSplineSurface& s);
+bool closedInV(const BSplineSurface& s);
+
+}  // namespace sv

@@ -1,0 +1,53 @@
+#pragma once
+/// \file zero_set.h
+/// The zero set of a piecewise-Bernstein scalar field F(u, v) by subdivision (in the manner of
+/// Elber's solvers): prune patches whose coefficients share a sign, subdivide until F is
+/// monotone in u or in v on a patch (then each zero-set piece there is a graph over the other
+/// parameter), and trace each piece with Newton/bisection onto F = 0.
+#include <atomic>
+#include <glm/vec2.hpp>
+#include <vector>
+
+#include "shadowvol/bezier_patch.h"
+
+namespace sv {
+
+/// One Bézier patch of the field, with its per-coefficient rounding bounds.
+struct FieldPatch {
+  BezierPatch<double> F;    ///< the field
+  BezierPatch<double> E;    ///< |rounding error| bound per coefficient of F (≥ 0)
+  /// Sides whose 3D image is a single point (a pole): 0 = u0, 1 = u1, 2 = v0, 3 = v1. F vanishes
+  /// there identically because n = 0, which is no silhouette.
+  bool collapsed[4] = {false, false, false, false};
+  /// Sides lying on the domain boundary of the face.
+  bool onDomainBoundary[4] = {false, false, false, false};
+};
+
+struct ZeroSetOptions {
+  bool prune = true;         ///< drop patches of one sign (off only to measure the saving)
+  double minPatchU = 1e-9;   ///< smallest patch extent along u (absolute parameter units)
+  double minPatchV = 1e-9;   ///< along v
+  double rootTolRel = 1e-13; ///< parameter tolerance of roots, relative to the patch extent
+  int samplesPerPiece = 6;   ///< interior samples per traced leaf piece (the fitter adds more)
+  long maxPatches = 2'000'000;
+  const std::atomic<bool>* cancel = nullptr;  ///< optional cancellation flag
+};
+
+/// A piece of the zero set inside one leaf: points on F = 0 in order.
+struct ZeroPiece {
+  std::vector<glm::dvec2> pts;
+};
+
+/// A zero-set segment lying exactly along a patch side (a silhouette on a knot line).
+struct ZeroSetResult {
+  std::vector<ZeroPiece> pieces;
+  std::vector<glm::dvec4> singularBoxes;  ///< (u0, v0, u1, v1) of unresolved tiny patches
+  long visited = 0, pruned = 0, leaves = 0, zeroPatches = 0, deflated = 0;
+  bool finished = true;
+};
+
+/// Zero set of F over all patches. Pieces from neighbouring leaves share end points (up to
+/// root tolerance); linking them is the caller's job.
+ZeroSetResult zeroSet(const std::vector<FieldPatch>& patches, const ZeroSetOptions& opt);
+
+}  // namespace sv

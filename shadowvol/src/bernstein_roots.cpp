@@ -1,0 +1,113 @@
+#include "shadowvol/bernstein_roots.h"
+
+#include <cmath>
+
+namespace sv {
+
+namespace {
+
+/// Split ratio off the middle, so that roots at "nice" parameters (0.5, knots) never fall
+/// exactly on a split point and vanish from both halves.
+constexpr double kSplitRatio = 0.5123456789;
+constexpr int kMaxNewton = 80;
+
+double deCasteljau(const std::vector<double>& c, double s) {
+  std::vector<double> t = c;
+  for (size_t r = 1; r < t.size(); ++r)
+    for (size_t i = 0; i + r < t.size(); ++i) t[i] = (1 - s) * t[i] + s * t[i + 1];
+  return t[0];
+}
+
+double deCasteljauDeriv(const std::vector<double>& c, double s) {
+  const int n = static_cast<int>(c.size()) - 1;
+  if (n == 0) return 0.0;
+  std::vector<double> d(n);
+  for (int i = 0; i < n; ++i) d[i] = n * (c[i + 1] - c[i]);
+  return deCasteljau(d, s);
+}
+
+void split(const std::vector<double>& c, double s, std::vector<double>& L, std::vector<double>& R) {
+  const size_t n = c.size();
+  std::vector<double> t = c;
+  L.resize(n);
+  R.resize(n);
+  L[0] = t[0];
+  R[n - 1] = t[n - 1];
+  for (size_t r = 1; r < n; ++r) {
+    for (size_t i = 0; i + r < n; ++i) t[i] = (1 - s) * t[i] + s * t[i + 1];
+    L[r] = t[0];
+    R[n - 1 - r] = t[n - 1 - r];
+  }
+}
+
+/// The single root of c on [0, 1] (c(0), c(1) of opposite strict sign) by Newton safeguarded
+/// with bisection.
+double bracketedRoot(const std::vector<double>& c, double stol) {
+  double lo = 0, hi = 1;
+  const double flo = c.front();
+  double s = flo / (flo - c.back());  // secant start
+  for (int it = 0; it < kMaxNewton && hi - lo > stol; ++it) {
+    const double f = deCasteljau(c, s);
+    if (f == 0) return s;
+    if ((f < 0) == (flo < 0)) lo = s;
+    else hi = s;
+    const double d = deCasteljauDeriv(c, s);
+    double next = (d != 0) ? s - f / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - s) < 0.25 * stol) return next;
+    s = next;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void isolate(const std::vector<double>& c, const std::vector<double>& e, double lo, double hi, double ptol,
+             std::vector<double>& out, int depth) {
+  // All coefficients certainly of one sign: no root (convex hull property).
+  bool pos = true, neg = true;
+  for (size_t i = 0; i < c.size(); ++i) {
+    pos = pos && c[i] > e[i];
+    neg = neg && c[i] < -e[i];
+  }
+  if (pos || neg) return;
+  const double f0 = c.front(), f1 = c.back();
+  // Count sign variations of the coefficients (Descartes' rule in Bernstein form).
+  int var = 0;
+  double prev = 0;
+  for (double x : c) {
+    if (x == 0) continue;
+    if (prev != 0 && (x < 0) != (prev < 0)) ++var;
+    prev = x;
+  }
+  const bool opposite = (f0 < 0 && f1 > 0) || (f0 > 0 && f1 < 0);
+  if (var == 1 && opposite) {
+    out.push_back(lo + (hi - lo) * bracketedRoot(c, ptol / (hi - lo)));
+    return;
+  }
+  if (hi - lo <= ptol || depth > 200) {
+    if (opposite) out.push_back(0.5 * (lo + hi));
+    return;
+  }
+  std::vector<double> L, R, EL, ER;
+  split(c, kSplitRatio, L, R);
+  split(e, kSplitRatio, EL, ER);
+  const double mid = lo + kSplitRatio * (hi - lo);
+  isolate(L, EL, lo, mid, ptol, out, depth + 1);
+  isolate(R, ER, mid, hi, ptol, out, depth + 1);
+}
+
+}  // namespace
+
+double Bernstein1::evalLocal(double s) const { return deCasteljau(c, s); }
+double Bernstein1::derivLocal(double s) const { return deCasteljauDeriv(c, s); }
+
+std::vector<double> signChangeRoots(const Bernstein1& f, double paramTol) {
+  std::vector<double> out;
+  if (f.c.empty()) return out;
+  std::vector<double> e = f.err;
+  e.resize(f.c.size(), 0.0);
+  isolate(f.c, e, 0.0, 1.0, paramTol, out, 0);
+  for (double& t : out) t = f.a + t * (f.b - f.a);
+  return out;
+}
+
+}  // namespace sv

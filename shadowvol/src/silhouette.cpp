@@ -1,0 +1,583 @@
+#include "shadowvol/silhouette.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <cstdio>
+#include <cstdlib>
+
+#include "shadowvol/bezier_extraction.h"
+#include "shadowvol/curve_fit.h"
+#include "shadowvol/knots.h"
+#include "shadowvol/trim.h"
+#include "shadowvol/zero_set.h"
+
+namespace sv {
+
+namespace {
+
+/// Piece end points closer than this (relative to the domain extent per axis) are one node.
+constexpr double kLinkRel = 1e-8;
+/// Second, looser linking pass for ends left alone (roots near tangencies are ill-conditioned).
+constexpr double kLinkLooseRel = 1e-5;
+/// Newton projection onto F = 0 stops at this step size, relative to the domain extent.
+constexpr double kProjectStepRel = 1e-15;
+constexpr int kProjectMaxIter = 30;
+/// Bisections locating a trim crossing along a chain.
+constexpr int kTrimBisections = 60;
+/// The fitter aims at this fraction of the tolerance, leaving room for what dense checking
+/// between samples might find.
+constexpr double kFitSafety = 0.5;
+constexpr int kFitMaxRounds = 40;
+/// Check points per data interval when measuring a fitted curve.
+constexpr int kChecksPerInterval = 3;
+/// Upper bound on knot spans of one fitted curve (a work bound).
+constexpr int kMaxFitSpans = 1 << 16;
+/// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
+constexpr double kDegenerateNormalRel = 1e-12;
+
+double periodU(const BSplineSurface& s) { return s.u1() - s.u0(); }
+double periodV(const BSplineSurface& s) { return s.v1() - s.v0(); }
+
+struct Ctx {
+  const BSplineSurface& s;
+  const Light& light;
+  bool closedU, closedV;
+  double du, dv;  // domain extents
+};
+
+glm::dvec2 wrapUV(const Ctx& c, glm::dvec2 uv) {
+  if (c.closedU) uv.x = c.s.u0() + std::fmod(std::fmod(uv.x - c.s.u0(), c.du) + c.du, c.du);
+  if (c.closedV) uv.y = c.s.v0() + std::fmod(std::fmod(uv.y - c.s.v0(), c.dv) + c.dv, c.dv);
+  return uv;
+}
+
+/// f = V·n (Eq. 2) or (S − l)·n (Eq. 4) and its gradient from the surface's derivatives.
+/// ∂n/∂u = Suu × Sv + Su × Suv, ∂n/∂v = Suv × Sv + Su × Svv; for the point light the extra
+/// term Su·n vanishes.
+glm::dvec3 fieldAndGradient(const Ctx& c, glm::dvec2 uv) {
+  const glm::dvec2 w = wrapUV(c, uv);
+  const SurfaceDerivs D = c.s.derivs(w.x, w.y);
+  const glm::dvec3 n = glm::cross(D.Su, D.Sv);
+  const glm::dvec3 nu = glm::cross(D.Suu, D.Sv) + glm::cross(D.Su, D.Suv);
+  const glm::dvec3 nv = glm::cross(D.Suv, D.Sv) + glm::cross(D.Su, D.Svv);
+  const glm::dvec3 V = c.light.kind == Light::Kind::Directional ? c.light.v : D.S - c.light.v;
+  return {glm::dot(V, n), glm::dot(V, nu), glm::dot(V, nv)};
+}
+
+/// Newton onto F = 0 along the gradient from uv (the "foot" of a point): the zero-set point
+/// the acceptance criterion measures against.
+glm::dvec2 project(const Ctx& c, glm::dvec2 uv, long* steps = nullptr) {
+  const double stop = kProjectStepRel * std::max(c.du, c.dv);
+  for (int it = 0; it < kProjectMaxIter; ++it) {
+    const glm::dvec3 f = fieldAndGradient(c, uv);
+    const double g2 = f.y * f.y + f.z * f.z;
+    if (g2 == 0) break;
+    const glm::dvec2 step = (f.x / g2) * glm::dvec2(f.y, f.z);
+    // Damp steps that would leave the patch far behind (Newton far from the zero set).
+    const double L = glm::length(step), cap = 0.05 * std::max(c.du, c.dv);
+    uv -= L > cap ? step * (cap / L) : step;
+    if (steps) ++*steps;
+    if (L <= stop) break;
+  }
+  if (!c.closedU) uv.x = std::clamp(uv.x, c.s.u0(), c.s.u1());
+  if (!c.closedV) uv.y = std::clamp(uv.y, c.s.v0(), c.s.v1());
+  return uv;
+}
+
+glm::dvec3 evalAt(const Ctx& c, glm::dvec2 uv) {
+  const glm::dvec2 w = wrapUV(c, uv);
+  return c.s.eval(w.x, w.y);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Linking pieces into chains.
+
+struct Chain {
+  std::vector<glm::dvec2> pts;
+  bool closed = false;
+  CurveEnd startEnd = CurveEnd::DomainBoundary, endEnd = CurveEnd::DomainBoundary;
+};
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(int n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) { return p[x] == x ? x : p[x] = find(p[x]); }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+/// Canonical key of an end point: wrapped onto the domain so seam ends meet.
+glm::dvec2 nodeKey(const Ctx& c, glm::dvec2 p) {
+  glm::dvec2 w = wrapUV(c, p);
+  // A point on the far seam u1 is the same as on u0.
+  if (c.closedU && std::abs(w.x - c.s.u1()) <= kLinkRel * c.du) w.x = c.s.u0();
+  if (c.closedV && std::abs(w.y - c.s.v1()) <= kLinkRel * c.dv) w.y = c.s.v0();
+  return {(w.x - c.s.u0()) / c.du, (w.y - c.s.v0()) / c.dv};
+}
+
+void uniteClose(const std::vector<glm::dvec2>& keys, const std::vector<int>& which, double tol, UnionFind& uf) {
+  // Sweep along x over the sorted keys.
+  std::vector<int> idx = which;
+  std::sort(idx.begin(), idx.end(), [&](int a, int b) { return keys[a].x < keys[b].x || (keys[a].x == keys[b].x && a < b); });
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (size_t j = i + 1; j < idx.size() && keys[idx[j]].x - keys[idx[i]].x <= tol; ++j)
+      if (std::abs(keys[idx[j]].y - keys[idx[i]].y) <= tol) uf.unite(idx[i], idx[j]);
+}
+
+CurveEnd classifyEnd(const Ctx& c, glm::dvec2 p, const std::vector<glm::dvec4>& singular) {
+  for (const auto& b : singular) {
+    const double mu = 4 * (b.z - b.x) + kLinkLooseRel * c.du, mv = 4 * (b.w - b.y) + kLinkLooseRel * c.dv;
+    if (p.x >= b.x - mu && p.x <= b.z + mu && p.y >= b.y - mv && p.y <= b.w + mv) return CurveEnd::Singular;
+  }
+  const glm::dvec2 w = wrapUV(c, p);
+  const double eu = kLinkLooseRel * c.du, ev = kLinkLooseRel * c.dv;
+  if ((!c.closedU && (std::abs(w.x - c.s.u0()) <= eu || std::abs(w.x - c.s.u1()) <= eu)) ||
+      (!c.closedV && (std::abs(w.y - c.s.v0()) <= ev || std::abs(w.y - c.s.v1()) <= ev)))
+    return CurveEnd::DomainBoundary;
+  return CurveEnd::Unresolved;
+}
+
+std::vector<Chain> linkPieces(const Ctx& c, const std::vector<ZeroPiece>& pieces, const std::vector<glm::dvec4>& singular,
+                              std::vector<glm::dvec2>& crossings) {
+  const int np = static_cast<int>(pieces.size());
+  std::vector<glm::dvec2> keys(2 * np);
+  for (int i = 0; i < np; ++i) {
+    keys[2 * i] = nodeKey(c, pieces[i].pts.front());
+    keys[2 * i + 1] = nodeKey(c, pieces[i].pts.back());
+  }
+  UnionFind uf(2 * np);
+  std::vector<int> all(2 * np);
+  std::iota(all.begin(), all.end(), 0);
+  uniteClose(keys, all, kLinkRel, uf);
+  // Second pass: ends still alone may join other lone ends at a looser tolerance.
+  {
+    std::map<int, int> count;
+    for (int e = 0; e < 2 * np; ++e) ++count[uf.find(e)];
+    std::vector<int> lone;
+    for (int e = 0; e < 2 * np; ++e)
+      if (count[uf.find(e)] == 1 && classifyEnd(c, pieces[e / 2].pts[e % 2 ? pieces[e / 2].pts.size() - 1 : 0], {}) ==
+                                        CurveEnd::Unresolved)
+        lone.push_back(e);
+    uniteClose(keys, lone, kLinkLooseRel, uf);
+  }
+  // Graph: nodes = classes of ends; pieces = edges.
+  std::map<int, std::vector<int>> incident;  // node -> ends
+  for (int e = 0; e < 2 * np; ++e) incident[uf.find(e)].push_back(e);
+  for (const auto& [node, ends] : incident)
+    if (ends.size() > 2) crossings.push_back(evalAt(c, {0, 0}).x * 0 + pieces[ends[0] / 2].pts[ends[0] % 2 ? pieces[ends[0] / 2].pts.size() - 1 : 0]);
+
+  std::vector<bool> used(np, false);
+  auto endPoint = [&](int e) -> glm::dvec2 {
+    const auto& P = pieces[e / 2].pts;
+    return e % 2 ? P.back() : P.front();
+  };
+  // Append piece (entered at end e) to the chain, shifted by whole periods to continue it.
+  auto append = [&](Chain& ch, int e) {
+    const auto& P = pieces[e / 2].pts;
+    std::vector<glm::dvec2> q(P.begin(), P.end());
+    if (e % 2) std::reverse(q.begin(), q.end());
+    if (!ch.pts.empty()) {
+      glm::dvec2 shift(0.0);
+      const glm::dvec2 d = ch.pts.back() - q.front();
+      if (c.closedU) shift.x = std::round(d.x / c.du) * c.du;
+      if (c.closedV) shift.y = std::round(d.y / c.dv) * c.dv;
+      for (auto& x : q) x += shift;
+      ch.pts.insert(ch.pts.end(), q.begin() + 1, q.end());
+    } else {
+      ch.pts = q;
+    }
+  };
+  auto walk = [&](int startEnd) {
+    Chain ch;
+    int e = startEnd;
+    for (;;) {
+      const int piece = e / 2;
+      used[piece] = true;
+      append(ch, e);
+      const int other = e ^ 1;
+      const auto& ends = incident[uf.find(other)];
+      if (ends.size() != 2) break;  // a curve end or a crossing
+      const int next = ends[0] == other ? ends[1] : ends[0];
+      if (used[next / 2]) {
+        ch.closed = (uf.find(next) == uf.find(startEnd));
+        break;
+      }
+      e = next;
+    }
+    return ch;
+  };
+  std::vector<Chain> chains;
+  // Open chains start at nodes that are not of degree 2.
+  for (const auto& [node, ends] : incident) {
+    if (ends.size() == 2) continue;
+    for (int e : ends)
+      if (!used[e / 2]) chains.push_back(walk(e));
+  }
+  // What remains are closed loops.
+  for (int i = 0; i < np; ++i)
+    if (!used[i]) chains.push_back(walk(2 * i));
+  for (auto& ch : chains) {
+    if (ch.closed) continue;
+    ch.startEnd = classifyEnd(c, ch.pts.front(), singular);
+    ch.endEnd = classifyEnd(c, ch.pts.back(), singular);
+  }
+  return chains;
+}
+
+/// Orient a chain so that the front-facing side (F < 0, V·n < 0) lies to its left in (u, v).
+void orientChain(const Ctx& c, Chain& ch) {
+  if (ch.pts.size() < 2) return;
+  const size_t k = ch.pts.size() / 2;
+  const glm::dvec2 t = ch.pts[std::min(k + 1, ch.pts.size() - 1)] - ch.pts[k == ch.pts.size() - 1 ? k - 1 : k];
+  const glm::dvec3 f = fieldAndGradient(c, ch.pts[k]);
+  const glm::dvec2 left(-t.y, t.x);
+  if (glm::dot(left, glm::dvec2(f.y, f.z)) > 0) {
+    std::reverse(ch.pts.begin(), ch.pts.end());
+    std::swap(ch.startEnd, ch.endEnd);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trimming.
+
+std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& trim) {
+  if (trim.wholeDomain()) return {ch};
+  std::vector<Chain> out;
+  Chain cur;
+  bool prevIn = trim.inside(ch.pts[0]);
+  if (prevIn) {
+    cur.pts.push_back(ch.pts[0]);
+    cur.startEnd = ch.closed ? CurveEnd::TrimBoundary : ch.startEnd;
+  }
+  bool allIn = prevIn;
+  for (size_t k = 1; k < ch.pts.size(); ++k) {
+    const bool in = trim.inside(ch.pts[k]);
+    allIn = allIn && in;
+    if (in != prevIn) {
+      // Bisection between the two samples, each midpoint projected onto F = 0.
+      glm::dvec2 a = ch.pts[k - 1], b = ch.pts[k];
+      for (int it = 0; it < kTrimBisections; ++it) {
+        const glm::dvec2 m = project(c, 0.5 * (a + b));
+        if (trim.inside(m) == prevIn) a = m;
+        else b = m;
+        if (glm::length(b - a) <= kProjectStepRel * std::max(c.du, c.dv)) break;
+      }
+      const glm::dvec2 x = prevIn ? a : b;
+      if (prevIn) {
+        cur.pts.push_back(x);
+        cur.endEnd = CurveEnd::TrimBoundary;
+        out.push_back(std::move(cur));
+        cur = Chain{};
+      } else {
+        cur.pts.push_back(x);
+        cur.startEnd = CurveEnd::TrimBoundary;
+      }
+    }
+    if (in) cur.pts.push_back(ch.pts[k]);
+    prevIn = in;
+  }
+  if (allIn) return {ch};
+  if (prevIn && cur.pts.size() >= 2) {
+    cur.endEnd = ch.closed ? CurveEnd::TrimBoundary : ch.endEnd;
+    // A closed chain cut once or more: its last and first runs are one run.
+    if (ch.closed && !out.empty() && trim.inside(ch.pts[0])) {
+      Chain merged = cur;
+      merged.pts.insert(merged.pts.end(), out.front().pts.begin() + 1, out.front().pts.end());
+      merged.endEnd = out.front().endEnd;
+      out.front() = merged;
+    } else {
+      out.push_back(std::move(cur));
+    }
+  }
+  std::vector<Chain> kept;
+  for (auto& o : out)
+    if (o.pts.size() >= 2) kept.push_back(std::move(o));
+  return kept;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fitting and measuring.
+
+/// True iff uv lies on an interior knot line of the surface (or on a periodic seam): there
+/// the zero set is only as smooth as the surface, so the fit puts a knot there.
+bool onKnotLine(const Ctx& c, glm::dvec2 uv, const std::vector<double>& ku, const std::vector<double>& kv) {
+  const glm::dvec2 w = wrapUV(c, uv);
+  const double eu = 1e-11 * c.du, ev = 1e-11 * c.dv;
+  for (size_t i = 1; i + 1 < ku.size(); ++i)
+    if (std::abs(w.x - ku[i]) <= eu) return true;
+  for (size_t i = 1; i + 1 < kv.size(); ++i)
+    if (std::abs(w.y - kv[i]) <= ev) return true;
+  if (c.closedU && (std::abs(w.x - c.s.u0()) <= eu || std::abs(w.x - c.s.u1()) <= eu)) return true;
+  if (c.closedV && (std::abs(w.y - c.s.v0()) <= ev || std::abs(w.y - c.s.v1()) <= ev)) return true;
+  return false;
+}
+
+bool finiteCurve(const Curve2& a, const Curve3& b) {
+  for (const auto& P : a.poles)
+    if (!std::isfinite(P.x) || !std::isfinite(P.y)) return false;
+  for (const auto& P : b.poles)
+    if (!std::isfinite(P.x) || !std::isfinite(P.y) || !std::isfinite(P.z)) return false;
+  return true;
+}
+
+/// Fit one segment of a chain (between knot-line crossings, where the zero set is analytic)
+/// with B-spline curves in uv and 3D sharing one knot vector ("data reduction", section 3.1).
+/// The ends interpolate the segment's exact end points; the data are zero-set points placed
+/// 2p per span (so every span is well determined), each the Newton projection onto F = 0 of a
+/// reference curve: the chain's polyline first, then the previous fit, which is smooth, so the
+/// data's parameterisation is smooth and few poles suffice. Spans double until both curves stay
+/// within kFitSafety·tol of the zero set at every check point between the data.
+bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vector<glm::dvec3>& X, int p, double tolAbs,
+                Curve2& cuv, Curve3& c3, double& worst, long& steps) {
+  const std::vector<double> tau = chordParams<3>(X);
+  auto polylineAt = [&](double x) {
+    const size_t k = std::min<size_t>(std::upper_bound(tau.begin(), tau.end(), x) - tau.begin(), tau.size() - 1);
+    if (k == 0) return P.front();
+    const double a = (x - tau[k - 1]) / std::max(tau[k] - tau[k - 1], 1e-300);
+    return (1 - a) * P[k - 1] + a * P[k];
+  };
+  int spans = 1;
+  for (int round = 0; round < kFitMaxRounds; ++round) {
+    std::vector<double> U(p + 1, 0.0), t;
+    for (int j = 1; j < spans; ++j) U.push_back(static_cast<double>(j) / spans);
+    U.insert(U.end(), p + 1, 1.0);
+    for (int k = 0; k < spans; ++k)
+      for (int i = 0; i < 2 * p; ++i) t.push_back((k + static_cast<double>(i) / (2 * p)) / spans);
+    t.push_back(1.0);
+    std::vector<glm::dvec2> duv;
+    std::vector<glm::dvec3> dxyz;
+    for (double x : t) {
+      const glm::dvec2 ref = round == 0 ? polylineAt(x) : cuv.eval(x);
+      const glm::dvec2 q = (x == 0.0) ? P.front() : (x == 1.0 ? P.back() : project(c, ref, &steps));
+      duv.push_back(q);
+      dxyz.push_back(evalAt(c, q));
+    }
+    cuv = fitLeastSquares<2>(duv, t, p, U);
+    c3 = fitLeastSquares<3>(dxyz, t, p, U);
+    if (!finiteCurve(cuv, c3)) return false;
+    worst = 0;
+    for (size_t k = 0; k + 1 < t.size(); ++k)
+      for (int sI = 0; sI <= kChecksPerInterval; ++sI) {
+        const double x = t[k] + (t[k + 1] - t[k]) * (sI + 0.5) / (kChecksPerInterval + 1);
+        const glm::dvec2 q = cuv.eval(x);
+        const glm::dvec3 Z = evalAt(c, project(c, q, &steps));
+        const double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
+        worst = std::max(worst, std::isfinite(d) ? d : INFINITY);
+      }
+    if (worst <= kFitSafety * tolAbs) return true;
+    spans *= 2;
+    if (spans > kMaxFitSpans) return false;
+  }
+  return false;
+}
+
+/// Join curves end to end into one curve over [0, 1], segment k on [b_k, b_(k+1)] with
+/// b proportional to the cumulative 3D length; junctions get full multiplicity p (C0 in the
+/// parameter, G1 in shape as the zero set is).
+template <int Dim>
+BSplineCurve<Dim> joinCurves(const std::vector<BSplineCurve<Dim>>& parts, const std::vector<double>& b) {
+  BSplineCurve<Dim> r;
+  r.degree = parts[0].degree;
+  const int p = r.degree;
+  r.knots.assign(p + 1, 0.0);
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const auto& c = parts[k];
+    for (size_t i = p + 1; i + p + 1 < c.knots.size(); ++i) r.knots.push_back(b[k] + (b[k + 1] - b[k]) * c.knots[i]);
+    r.knots.insert(r.knots.end(), k + 1 < parts.size() ? p : p + 1, b[k + 1]);
+    r.poles.insert(r.poles.end(), c.poles.begin() + (k == 0 ? 0 : 1), c.poles.end());
+  }
+  r.knots.back() = 1.0;
+  for (int i = 0; i <= p; ++i) r.knots[r.knots.size() - 1 - i] = 1.0;
+  return r;
+}
+
+bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, SilhouetteCurve& out, long& steps) {
+  // Step 1: the chain's points without repeats, closed chains ending on their start.
+  std::vector<glm::dvec2> P;
+  std::vector<glm::dvec3> X;
+  for (const auto& p : chIn.pts) {
+    const glm::dvec3 x = evalAt(c, p);
+    if (!X.empty() && glm::length(x - X.back()) <= 1e-3 * tolAbs) continue;
+    P.push_back(p);
+    X.push_back(x);
+  }
+  if (P.size() < 2) return false;
+  // Step 2: cut at the knot-line crossings.
+  const auto ku = distinctKnots(c.s.knotsU), kv = distinctKnots(c.s.knotsV);
+  std::vector<size_t> cut{0};
+  for (size_t k = 1; k + 1 < P.size(); ++k)
+    if (onKnotLine(c, P[k], ku, kv)) cut.push_back(k);
+  cut.push_back(P.size() - 1);
+  const int p = tolRel >= 1e-6 ? 3 : 5;
+  // Step 3: fit each segment, then join them.
+  std::vector<Curve2> puv;
+  std::vector<Curve3> pxyz;
+  std::vector<double> lens{0.0};
+  double worstAll = 0;
+  for (size_t k = 0; k + 1 < cut.size(); ++k) {
+    std::vector<glm::dvec2> sp(P.begin() + cut[k], P.begin() + cut[k + 1] + 1);
+    std::vector<glm::dvec3> sx(X.begin() + cut[k], X.begin() + cut[k + 1] + 1);
+    Curve2 cu;
+    Curve3 cx;
+    double worst = 0;
+    if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) return false;
+    worstAll = std::max(worstAll, worst);
+    double L = 0;
+    for (size_t i = 1; i < sx.size(); ++i) L += glm::length(sx[i] - sx[i - 1]);
+    lens.push_back(lens.back() + std::max(L, 1e-300));
+    puv.push_back(std::move(cu));
+    pxyz.push_back(std::move(cx));
+  }
+  for (double& l : lens) l /= lens.back();
+  const Curve2 cuv = joinCurves(puv, lens);
+  const Curve3 c3 = joinCurves(pxyz, lens);
+  // Residual |V̂·n̂| along the uv curve, densely, and the 3D length.
+  double resid = 0, len = 0;
+  const int dense = std::max(256, 8 * cuv.poleCount());
+  glm::dvec3 prev = c3.eval(0);
+  for (int k = 0; k <= dense; ++k) {
+    const double x = static_cast<double>(k) / dense;
+    const glm::dvec2 q = wrapUV(c, cuv.eval(x));
+    resid = std::max(resid, silhouetteResidual(c.s, c.light, q.x, q.y));
+    const glm::dvec3 Xk = c3.eval(x);
+    len += glm::length(Xk - prev);
+    prev = Xk;
+  }
+  out.uv = cuv;
+  out.xyz = c3;
+  out.maxResidual = resid;
+  out.maxDistance = worstAll;
+  out.length = len;
+  return true;
+}
+
+FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Light& light, const SilhouetteOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FaceSilhouettes res;
+  const double diag = opt.diagonal > 0 ? opt.diagonal : s.poleBox().diagonal();
+  const double tolAbs = opt.tol * diag;
+  Ctx c{s, light, closedInU(s), closedInV(s), periodU(s), periodV(s)};
+
+  // Step 1: the field F per Bézier patch (Eq. 2 / Eq. 4), with rounding bounds.
+  const PatchGrid<glm::dvec4> grid = bezierPatches(s);
+  std::vector<FieldPatch> fps;
+  const double poleTol = 1e-12 * std::max(diag, 1e-300);
+  for (int a = 0; a < grid.spansU(); ++a)
+    for (int b = 0; b < grid.spansV(); ++b) {
+      const auto& Sw = grid.at(a, b);
+      FieldPatch fp{silhouetteField(Sw, light), silhouetteFieldBound(Sw, light)};
+      auto same = [&](int i0, int j0, int di, int dj, int n) {
+        const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
+        for (int k = 1; k < n; ++k) {
+          const auto& Q = Sw.at(i0 + k * di, j0 + k * dj);
+          if (glm::length(glm::dvec3(Q) / Q.w - P0) > poleTol) return false;
+        }
+        return true;
+      };
+      fp.collapsed[0] = same(0, 0, 0, 1, Sw.dv + 1);
+      fp.collapsed[1] = same(Sw.du, 0, 0, 1, Sw.dv + 1);
+      fp.collapsed[2] = same(0, 0, 1, 0, Sw.du + 1);
+      fp.collapsed[3] = same(0, Sw.dv, 1, 0, Sw.du + 1);
+      fp.onDomainBoundary[0] = a == 0;
+      fp.onDomainBoundary[1] = a == grid.spansU() - 1;
+      fp.onDomainBoundary[2] = b == 0;
+      fp.onDomainBoundary[3] = b == grid.spansV() - 1;
+      fps.push_back(std::move(fp));
+    }
+
+  // Step 2: the zero set by subdivision.
+  ZeroSetOptions zo;
+  zo.prune = opt.prune;
+  zo.minPatchU = opt.minPatchRel * c.du;
+  zo.minPatchV = opt.minPatchRel * c.dv;
+  zo.maxPatches = opt.maxPatches;
+  const ZeroSetResult zs = zeroSet(fps, zo);
+  res.stats.patchesVisited = zs.visited;
+  res.stats.patchesPruned = zs.pruned;
+  res.stats.leaves = zs.leaves;
+  res.stats.singularBoxes = static_cast<long>(zs.singularBoxes.size());
+  res.finished = zs.finished;
+  if (!zs.finished) res.message = "work bound reached (" + std::to_string(opt.maxPatches) + " patches)";
+  if (zs.zeroPatches == static_cast<long>(fps.size())) {
+    res.edgeOn = true;  // F ≡ 0: the face contributes through its edges only
+    res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  }
+  for (const auto& b : zs.singularBoxes) res.singularPoints.emplace_back(0.5 * (b.x + b.z), 0.5 * (b.y + b.w));
+
+  // Step 3: link into maximal chains, orient, clip to the trims.
+  std::vector<glm::dvec2> crossings;
+  std::vector<Chain> chains = linkPieces(c, zs.pieces, zs.singularBoxes, crossings);
+  for (const auto& x : crossings) res.singularPoints.push_back(x);
+  std::vector<Chain> clipped;
+  for (auto& ch : chains) {
+    if (ch.pts.size() < 2) continue;
+    orientChain(c, ch);
+    if (trim && opt.clipToTrim) {
+      for (auto& piece : clipChain(c, ch, *trim)) clipped.push_back(std::move(piece));
+    } else {
+      clipped.push_back(std::move(ch));
+    }
+  }
+
+  // Step 4: fit each chain with as few poles as meet the tolerance, and measure it.
+  for (const auto& ch : clipped) {
+    SilhouetteCurve sc;
+    if (!fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps)) continue;
+    sc.closed = ch.closed;
+    sc.startEnd = ch.startEnd;
+    sc.endEnd = ch.endEnd;
+    if (sc.length <= 10 * tolAbs && !sc.closed) continue;  // a zero-length stub is no curve
+    res.curves.push_back(std::move(sc));
+  }
+  res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace
+
+const char* toString(CurveEnd e) {
+  switch (e) {
+    case CurveEnd::DomainBoundary: return "domain_boundary";
+    case CurveEnd::TrimBoundary: return "trim_boundary";
+    case CurveEnd::Singular: return "singular_point";
+    case CurveEnd::Pole: return "pole";
+    case CurveEnd::Unresolved: return "unresolved";
+  }
+  return "unresolved";
+}
+
+glm::dvec3 evalWrapped(const BSplineSurface& s, double u, double v) {
+  const Light dummy;
+  Ctx c{s, dummy, closedInU(s), closedInV(s), periodU(s), periodV(s)};
+  return evalAt(c, {u, v});
+}
+
+double silhouetteResidual(const BSplineSurface& s, const Light& light, double u, double v) {
+  const SurfaceDerivs D = s.derivs(u, v);
+  const glm::dvec3 n = glm::cross(D.Su, D.Sv);
+  const double ln = glm::length(n);
+  if (ln <= kDegenerateNormalRel * glm::length(D.Su) * glm::length(D.Sv) || ln == 0) return 0.0;
+  const glm::dvec3 V = light.kind == Light::Kind::Directional ? light.v : D.S - light.v;
+  const double lv = glm::length(V);
+  if (lv == 0) return 0.0;
+  return std::abs(glm::dot(V, n)) / (lv * ln);
+}
+
+FaceSilhouettes surfaceSilhouettes(const BSplineSurface& s, const Light& light, const SilhouetteOptions& opt) {
+  return solve(s, nullptr, light, opt);
+}
+
+FaceSilhouettes faceSilhouettes(const Face& face, const Model* model, const Light& light, const SilhouetteOptions& opt) {
+  if (!model) return solve(face.surface, nullptr, light, opt);
+  const TrimRegion trim(face, *model);
+  return solve(face.surface, &trim, light, opt);
+}
+
+}  // namespace sv

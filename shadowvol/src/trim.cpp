@@ -1,0 +1,101 @@
+#include "shadowvol/trim.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "shadowvol/knots.h"
+
+namespace sv {
+
+namespace {
+
+/// Poles closer than this, relative to the pole box diagonal, are the same point.
+constexpr double kSamePoleRel = 1e-10;
+/// Loops within this of the domain border (relative to the domain extent) run along it.
+constexpr double kOnBorderRel = 1e-9;
+/// Points within this of a loop (relative to the domain extent) count as inside.
+constexpr double kInsideMarginRel = 1e-9;
+
+bool columnsMatch(const BSplineSurface& s, bool alongU) {
+  const double tol = kSamePoleRel * std::max(s.poleBox().diagonal(), 1e-300);
+  if (alongU) {
+    for (int j = 0; j < s.nv; ++j)
+      if (glm::length(s.pole(0, j) - s.pole(s.nu - 1, j)) > tol) return false;
+  } else {
+    for (int i = 0; i < s.nu; ++i)
+      if (glm::length(s.pole(i, 0) - s.pole(i, s.nv - 1)) > tol) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool closedInU(const BSplineSurface& s) { return columnsMatch(s, true); }
+bool closedInV(const BSplineSurface& s) { return columnsMatch(s, false); }
+
+TrimRegion::TrimRegion(const BSplineSurface& s)
+    : u0_(s.u0()), u1_(s.u1()), v0_(s.v0()), v1_(s.v1()), periodicU_(closedInU(s)), periodicV_(closedInV(s)) {}
+
+TrimRegion::TrimRegion(const Face& face, const Model& model, int samplesPerSpan) : TrimRegion(face.surface) {
+  const double du = u1_ - u0_, dv = v1_ - v0_;
+  eps_ = kInsideMarginRel * std::max(du, dv);
+  bool allOnBorder = true;
+  for (const Loop& loop : face.loops) {
+    std::vector<glm::dvec2> poly;
+    for (int ci : loop.coedges) {
+      const CoEdge& ce = model.coedges[ci];
+      const Curve2& c = ce.pcurve;
+      const auto ks = distinctKnots(c.knots);
+      std::vector<glm::dvec2> pts;
+      for (size_t k = 0; k + 1 < ks.size(); ++k)
+        for (int s = 0; s < samplesPerSpan; ++s) pts.push_back(c.eval(ks[k] + (ks[k + 1] - ks[k]) * s / samplesPerSpan));
+      pts.push_back(c.eval(c.lastParam()));
+      if (ce.reversed) std::reverse(pts.begin(), pts.end());
+      for (const auto& p : pts) {
+        const bool border = std::abs(p.x - u0_) <= kOnBorderRel * du || std::abs(p.x - u1_) <= kOnBorderRel * du ||
+                            std::abs(p.y - v0_) <= kOnBorderRel * dv || std::abs(p.y - v1_) <= kOnBorderRel * dv;
+        allOnBorder = allOnBorder && border;
+      }
+      poly.insert(poly.end(), pts.begin(), pts.end());
+    }
+    if (poly.size() >= 3) polys_.push_back(std::move(poly));
+  }
+  whole_ = allOnBorder || polys_.empty();
+}
+
+glm::dvec2 TrimRegion::wrap(glm::dvec2 uv) const {
+  if (periodicU_) {
+    const double P = u1_ - u0_;
+    uv.x = u0_ + std::fmod(std::fmod(uv.x - u0_, P) + P, P);
+  }
+  if (periodicV_) {
+    const double P = v1_ - v0_;
+    uv.y = v0_ + std::fmod(std::fmod(uv.y - v0_, P) + P, P);
+  }
+  return uv;
+}
+
+bool TrimRegion::inside(glm::dvec2 uv) const {
+  if (whole_) return true;
+  uv = wrap(uv);
+  // Even–odd rule over all loops (independent of their orientation); near a loop: inside.
+  bool in = false;
+  for (const auto& poly : polys_) {
+    const size_t n = poly.size();
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+      const glm::dvec2 a = poly[j], b = poly[i];
+      // Distance to the segment, for the margin.
+      const glm::dvec2 ab = b - a;
+      const double L2 = glm::dot(ab, ab);
+      const double t = L2 > 0 ? std::clamp(glm::dot(uv - a, ab) / L2, 0.0, 1.0) : 0.0;
+      if (glm::length(uv - (a + t * ab)) <= eps_) return true;
+      if ((a.y > uv.y) != (b.y > uv.y)) {
+        const double x = a.x + (uv.y - a.y) * (b.x - a.x) / (b.y - a.y);
+        if (uv.x < x) in = !in;
+      }
+    }
+  }
+  return in;
+}
+
+}  // namespace sv

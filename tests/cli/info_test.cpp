@@ -1,0 +1,151 @@
+/// \file info_test.cpp
+/// `shadowvol info`: exit codes, summary and one-line errors, on generated and bad files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "occ_bridge/step_writer.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string& folder() {
+  static const std::string f = [] {
+    const fs::path p = fs::temp_directory_path() / ("sv_cli_tests_" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p.string();
+  }();
+  return f;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+// Outcome `shadowvol <args>` with stdout and stderr captured.
+Outcome run(const std::string& args) {
+  const std::string out = folder() + "/stdout.txt", err = folder() + "/stderr.txt";
+  const std::string cmd = std::string("'") + SHADOWVOL_EXE + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  Outcome r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+// A two-face STEP file written by the bridge.
+const std::string& goodFile() {
+  static const std::string path = [] {
+    sv::BSplineSurface s;
+    s.degreeU = s.degreeV = 1;
+    s.knotsU = s.knotsV = {0, 0, 1, 1};
+    s.nu = s.nv = 2;
+    s.poles = {{0, 0, 0, 1}, {0, 1, 0, 1}, {1, 0, 0, 1}, {1, 1, 0.5, 1}};
+    sv::BSplineSurface t = s;
+    for (auto& p : t.poles) p.z += 2;
+    const std::string p = folder() + "/good.step";
+    const sv::occ::WriteResult w = sv::occ::writeSurfacesStep(p, {{"g", {{"a", s, std::nullopt, false}, {"b", t, std::nullopt, false}}}});
+    EXPECT_TRUE(w.ok()) << w.message;
+    return p;
+  }();
+  return path;
+}
+
+std::string writeText(const std::string& name, const std::string& text) {
+  const std::string p = folder() + "/" + name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+// stderr is exactly one line "shadowvol: <file>: <reason>".
+void expectOneLineError(const Outcome& r, const std::string& file) {
+  const std::string prefix = "shadowvol: " + file + ": ";
+  EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << r.err;
+  EXPECT_GT(r.err.size(), prefix.size() + 1) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.back(), '\n');
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
+
+TEST(CliInfo, SummaryOfAGoodFile) {
+  const Outcome r = run("info " + quoted(goodFile()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_NE(r.out.find("faces:       2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("free 8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("diagonal"), std::string::npos) << r.out;
+}
+
+TEST(CliInfo, Json) {
+  const Outcome r = run("info --json " + quoted(goodFile()));
+  EXPECT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["faces"]["total"], 2);
+  EXPECT_EQ(j["edges"]["free"], 8);
+  EXPECT_EQ(j["status"], "ok");
+}
+
+TEST(CliInfo, MissingFile) {
+  const std::string p = folder() + "/missing.step";
+  const Outcome r = run("info " + quoted(p));
+  EXPECT_EQ(r.code, 3);
+  expectOneLineError(r, p);
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(CliInfo, NotStep) {
+  const std::string p = writeText("notes.txt", "hello\n");
+  const Outcome r = run("info " + quoted(p));
+  EXPECT_EQ(r.code, 3);
+  expectOneLineError(r, p);
+}
+
+TEST(CliInfo, EmptyFile) {
+  const std::string p = writeText("empty.step", "");
+  const Outcome r = run("info " + quoted(p));
+  EXPECT_EQ(r.code, 3);
+  expectOneLineError(r, p);
+}
+
+TEST(CliInfo, Truncated) {
+  const std::string text = slurp(goodFile());
+  const std::string p = writeText("half.step", text.substr(0, text.size() / 2));
+  const Outcome r = run("info " + quoted(p));
+  EXPECT_EQ(r.code, 3);
+  expectOneLineError(r, p);
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+}
+
+TEST(CliUsage, NoSubcommand) {
+  const Outcome r = run("");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("shadowvol: ", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
+
+TEST(CliUsage, UnknownSubcommand) { EXPECT_EQ(run("frobnicate x").code, 2); }
+TEST(CliUsage, InfoWithoutFile) { EXPECT_EQ(run("info").code, 2); }
+TEST(CliUsage, UnknownOption) { EXPECT_EQ(run("info --bogus " + quoted(goodFile())).code, 2); }
+TEST(CliUsage, Help) {
+  const Outcome r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,67 @@
+/// \file step_bad_input_test.cpp
+/// readStep on inputs that are not usable STEP files: an error status naming the file, no crash.
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "occ_bridge/step_reader.h"
+#include "test_support.h"
+
+namespace sv::test {
+namespace {
+
+std::string writeText(const std::string& name, const std::string& text) {
+  const std::string path = tempFolder() + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+void expectError(const std::string& path, occ::ReadStatus status) {
+  const occ::ReadResult r = occ::readStep(path);
+  EXPECT_EQ(r.status, status) << occ::toString(r.status) << ": " << r.message;
+  EXPECT_FALSE(occ::hasModel(r.status));
+  EXPECT_EQ(r.message.rfind(path + ": ", 0), 0u) << r.message;
+  EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+  EXPECT_TRUE(r.model.faces.empty());
+}
+
+TEST(StepBadInput, MissingFile) { expectError(tempFolder() + "/does_not_exist.step", occ::ReadStatus::FileMissing); }
+
+TEST(StepBadInput, Folder) { expectError(tempFolder(), occ::ReadStatus::FileUnreadable); }
+
+TEST(StepBadInput, EmptyFile) { expectError(writeText("empty.step", ""), occ::ReadStatus::NotStep); }
+
+TEST(StepBadInput, TextFile) {
+  expectError(writeText("text.step", "solid cube\n  facet normal 0 0 1\nendsolid\n"), occ::ReadStatus::NotStep);
+}
+
+TEST(StepBadInput, HeaderOnlyGarbage) {
+  expectError(writeText("garbage.step", "ISO-10303-21;\nthis is not a STEP exchange structure at all\nEND-ISO-10303-21;\n"),
+              occ::ReadStatus::ReadFailed);
+}
+
+TEST(StepBadInput, TruncatedFile) {
+  // The first half of a real part if there is one, else of a box written here.
+  std::string source = std::string(SV_SHARED_STEP_DIR) + "/t20_data.step";
+  if (!std::filesystem::exists(source)) source = writeStepFile(BRepPrimAPI_MakeBox(1, 1, 1).Shape(), "whole.step");
+  std::ifstream in(source, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(text.size(), 100u);
+  expectError(writeText("truncated.step", text.substr(0, text.size() / 2)), occ::ReadStatus::Truncated);
+}
+
+TEST(StepBadInput, NoFaces) {
+  // A valid exchange structure with no geometry.
+  const std::string text =
+      "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('x','2024-01-01T00:00:00',(''),(''),'','','');\n"
+      "FILE_SCHEMA(('AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }'));\nENDSEC;\nDATA;\nENDSEC;\nEND-ISO-10303-21;\n";
+  const occ::ReadResult r = occ::readStep(writeText("nothing.step", text));
+  EXPECT_FALSE(occ::hasModel(r.status)) << r.message;
+  EXPECT_NE(r.message.find("nothing.step: "), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace sv::test

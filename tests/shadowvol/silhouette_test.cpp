@@ -1,0 +1,254 @@
+// Silhouette solver tests against independent oracles: analytic silhouettes, the dense grid of
+// sign changes of V̂·n̂ refined by bisection, and Newton distance to the true zero set.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "analytic_surfaces.h"
+#include "random_surfaces.h"
+#include "shadowvol/silhouette.h"
+#include "silhouette_oracle.h"
+
+namespace sv {
+namespace {
+
+/// Every oracle point must lie this close (relative to the diagonal) to an output curve.
+constexpr double kCoverRel = 1e-5;
+/// Dense samples per output curve for the coverage and distance checks.
+constexpr int kDense = 4000;
+/// Grid size of the oracle on analytic faces (the acceptance asks for at least 1000×1000).
+constexpr int kAnalyticGrid = 1000;
+
+struct Check {
+  int curves = 0;
+  double worstCover = 0;  // relative to diag
+  double worstDist = 0;   // relative to diag
+  double totalLength = 0;
+};
+
+/// Run the solver and compare with the oracles; returns what it measured.
+Check checkFace(const BSplineSurface& s, const Light& L, double T, int grid, const std::string& what,
+                FaceSilhouettes* keep = nullptr, double diag = 0) {
+  SilhouetteOptions opt;
+  opt.tol = T;
+  if (diag <= 0) diag = s.poleBox().diagonal();
+  opt.diagonal = diag;
+  const FaceSilhouettes r = surfaceSilhouettes(s, L, opt);
+  EXPECT_TRUE(r.finished) << what;
+  Check c;
+  c.curves = static_cast<int>(r.curves.size());
+  std::vector<std::vector<glm::dvec3>> polys;
+  for (const auto& cu : r.curves) {
+    polys.push_back(test::densePolyline(cu.xyz, kDense));
+    c.totalLength += cu.length;
+    EXPECT_LE(cu.maxDistance, T * diag) << what << ": reported distance";
+    // Every curve point, densely, lies within T·diag of the true zero set.
+    for (int k = 0; k <= 400; ++k) {
+      const double t = cu.xyz.firstParam() + (cu.xyz.lastParam() - cu.xyz.firstParam()) * (k + 0.37) / 401.0;
+      glm::dvec2 uv = cu.uv.eval(t);
+      uv.x = s.u0() + std::fmod(std::fmod(uv.x - s.u0(), s.u1() - s.u0()) + (s.u1() - s.u0()), s.u1() - s.u0());
+      uv.y = s.v0() + std::fmod(std::fmod(uv.y - s.v0(), s.v1() - s.v0()) + (s.v1() - s.v0()), s.v1() - s.v0());
+      const double d = test::distanceToZeroSet(s, L, cu.xyz.eval(t), uv) / diag;
+      c.worstDist = std::max(c.worstDist, d);
+    }
+  }
+  for (const auto& X : test::oraclePoints(s, L, grid)) {
+    double best = INFINITY;
+    for (const auto& P : polys) best = std::min(best, test::distanceToPolyline(X, P));
+    c.worstCover = std::max(c.worstCover, best / diag);
+  }
+  EXPECT_LE(c.worstCover, std::max(kCoverRel, T)) << what << ": an oracle point is far from every curve";
+  EXPECT_LE(c.worstDist, T) << what << ": a curve point is far from the zero set";
+  if (keep) *keep = r;
+  return c;
+}
+
+const double kTols[] = {1e-4, 1e-7, 1e-10};
+
+TEST(Silhouette, SphereDirectionalIsOneGreatCircle) {
+  const auto s = test::sphere(1.0);
+  const glm::dvec3 V = glm::normalize(glm::dvec3(1, 0.3, 0.3));
+  for (double T : kTols) {
+    FaceSilhouettes r;
+    const Check c = checkFace(s, Light::directional(V), T, kAnalyticGrid, "sphere T=" + std::to_string(T), &r);
+    EXPECT_EQ(c.curves, 1);
+    ASSERT_FALSE(r.curves.empty());
+    EXPECT_TRUE(r.curves[0].closed);
+    EXPECT_NEAR(c.totalLength, 2 * M_PI, 1e-3);
+    // Analytic: |X| = 1 and X·V = 0 along the great circle.
+    for (int k = 0; k <= 100; ++k) {
+      const glm::dvec3 X = r.curves[0].xyz.eval(k / 100.0);
+      EXPECT_NEAR(glm::length(X), 1.0, 2 * T * s.poleBox().diagonal());
+      EXPECT_NEAR(glm::dot(X, V), 0.0, 2 * T * s.poleBox().diagonal());
+    }
+  }
+}
+
+TEST(Silhouette, SphereLitAlongItsAxisHasTheEquatorOnAKnotLine) {
+  const auto s = test::sphere(1.0);
+  FaceSilhouettes r;
+  const Check c = checkFace(s, Light::directional({0, 0, -1}), 1e-7, kAnalyticGrid, "sphere axis", &r);
+  EXPECT_EQ(c.curves, 1);
+  EXPECT_NEAR(c.totalLength, 2 * M_PI, 1e-3);
+  for (const auto& cu : r.curves)
+    for (int k = 0; k <= 50; ++k) EXPECT_NEAR(cu.xyz.eval(k / 50.0).z, 0.0, 1e-9);
+}
+
+TEST(Silhouette, SpherePointLightIsItsAnalyticCircle) {
+  const auto s = test::sphere(1.0);
+  const glm::dvec3 l(3, 1, 2);
+  FaceSilhouettes r;
+  const Check c = checkFace(s, Light::point(l), 1e-7, kAnalyticGrid, "sphere point", &r);
+  EXPECT_EQ(c.curves, 1);
+  // Points X with (X − l)·X = 0 and |X| = 1: the circle of radius sqrt(1 − 1/d²).
+  const double d = glm::length(l);
+  EXPECT_NEAR(c.totalLength, 2 * M_PI * std::sqrt(1 - 1 / (d * d)), 1e-3);
+  for (const auto& cu : r.curves)
+    for (int k = 0; k <= 50; ++k) {
+      const glm::dvec3 X = cu.xyz.eval(k / 50.0);
+      EXPECT_NEAR(glm::dot(X - l, X), 0.0, 1e-6);
+    }
+}
+
+TEST(Silhouette, PointLightVeryCloseToTheSurface) {
+  const auto s = test::sphere(1.0);
+  const glm::dvec3 l = glm::normalize(glm::dvec3(0.3, -0.5, 0.8)) * 1.001;
+  const Check c = checkFace(s, Light::point(l), 1e-7, kAnalyticGrid, "sphere close point");
+  EXPECT_EQ(c.curves, 1);
+  EXPECT_NEAR(c.totalLength, 2 * M_PI * std::sqrt(1 - 1 / (1.001 * 1.001)), 1e-3);
+}
+
+TEST(Silhouette, ObliqueTorusHasTwoLoopsAndTheFourCuspStarStaysSmoothInUV) {
+  const auto s = test::torus(2.0, 0.5);
+  for (const glm::dvec3 V : {glm::dvec3(1, 0.3, 0.3), glm::dvec3(1, 0.2, 0.8)}) {
+    for (double T : kTols) {
+      FaceSilhouettes r;
+      const Check c = checkFace(s, Light::directional(glm::normalize(V)), T, kAnalyticGrid, "torus", &r);
+      EXPECT_EQ(c.curves, 2) << "V " << V.x << "," << V.y << "," << V.z << " T " << T;
+      for (const auto& cu : r.curves) EXPECT_TRUE(cu.closed);
+      EXPECT_TRUE(r.singularPoints.empty());
+    }
+  }
+}
+
+TEST(Silhouette, TorusPointLight) {
+  const auto s = test::torus(2.0, 0.5);
+  const Check c = checkFace(s, Light::point({3, 1, 4}), 1e-7, kAnalyticGrid, "torus point");
+  EXPECT_EQ(c.curves, 2);
+}
+
+TEST(Silhouette, TorusLitPerpendicularToItsAxisReportsTheCrossings) {
+  // V·n ∝ cos v · cos u: the parabolic circles and two meridians, all on knot lines, crossing
+  // at four points where F = 0 and ∇F = 0. Total length 2·(2π·0.5) + 2·(2π·2) = 10π.
+  const auto s = test::torus(2.0, 0.5);
+  FaceSilhouettes r;
+  const Check c = checkFace(s, Light::directional({1, 0, 0}), 1e-7, kAnalyticGrid, "torus perpendicular", &r);
+  EXPECT_NEAR(c.totalLength, 10 * M_PI, 1e-3) << "a branch is duplicated or dropped";
+  EXPECT_FALSE(r.singularPoints.empty()) << "the crossings must be reported";
+}
+
+TEST(Silhouette, CylinderHasTwoRulingsAndIsEdgeOnAlongItsAxis) {
+  const auto s = test::cylinder(1.0, 2.0);
+  FaceSilhouettes r;
+  const Check c = checkFace(s, Light::directional(glm::normalize(glm::dvec3(1, 0.2, 0.3))), 1e-7, kAnalyticGrid, "cylinder", &r);
+  EXPECT_EQ(c.curves, 2);
+  EXPECT_NEAR(c.totalLength, 4.0, 1e-6);
+  const FaceSilhouettes e = surfaceSilhouettes(s, Light::directional({0, 0, -1}));
+  EXPECT_TRUE(e.edgeOn);
+  EXPECT_TRUE(e.curves.empty());
+}
+
+TEST(Silhouette, PlaneSeenEdgeOnIsReportedAndPlaneSeenObliquelyHasNone) {
+  const BSplineSurface plane = BSplineSurface::fromPoles(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, 2, 2,
+                                                         {{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}});
+  const FaceSilhouettes e = surfaceSilhouettes(plane, Light::directional(glm::normalize(glm::dvec3(1, 1, 0))));
+  EXPECT_TRUE(e.edgeOn);
+  const FaceSilhouettes o = surfaceSilhouettes(plane, Light::directional(glm::normalize(glm::dvec3(1, 1, -1))));
+  EXPECT_FALSE(o.edgeOn);
+  EXPECT_TRUE(o.curves.empty());
+  EXPECT_EQ(o.stats.patchesPruned, 1);
+  // A point light in the plane of the face: (S − l)·n ≡ 0, edge-on too.
+  EXPECT_TRUE(surfaceSilhouettes(plane, Light::point({2, 3, 0})).edgeOn);
+  EXPECT_FALSE(surfaceSilhouettes(plane, Light::point({2, 3, 1})).edgeOn);
+}
+
+TEST(Silhouette, ConeApexGivesNoSpuriousCurve) {
+  const auto s = test::cone(1.0, 2.0);
+  for (const Light L : {Light::directional(glm::normalize(glm::dvec3(1, 0.1, 0.2))), Light::point({3, 0.5, 1.0})}) {
+    FaceSilhouettes r;
+    const Check c = checkFace(s, L, 1e-7, kAnalyticGrid, "cone", &r);
+    EXPECT_EQ(c.curves, 2);
+    EXPECT_NEAR(c.totalLength, 2 * std::sqrt(5.0), 1e-6);  // two rulings of slant length √5
+  }
+}
+
+TEST(Silhouette, SpherePolesGiveNoSpuriousCurve) {
+  // Light perpendicular to the axis: the great circle passes through both poles (collapsed
+  // sides); nothing may run along the collapsed sides themselves.
+  const auto s = test::sphere(1.0);
+  const Check c = checkFace(s, Light::directional({1, 0, 0}), 1e-7, kAnalyticGrid, "sphere through poles");
+  EXPECT_NEAR(c.totalLength, 2 * M_PI, 1e-3);
+}
+
+TEST(Silhouette, TangentToTheDomainBoundary) {
+  // The lower part of the sphere up to the latitude of v = 0.7, lit so that the great
+  // circle's highest point is exactly on that boundary.
+  const auto full = test::sphere(1.0);
+  const auto [low, high] = splitSurfaceV(full, 0.7);
+  const double alpha = std::asin(full.eval(0, 0.7).z);
+  const double theta = M_PI / 2 - alpha;
+  const glm::dvec3 V(std::sin(theta), 0, std::cos(theta));
+  const Check c = checkFace(low, Light::directional(V), 1e-7, kAnalyticGrid, "tangent to boundary", nullptr,
+                            full.poleBox().diagonal());
+  EXPECT_GE(c.curves, 1);
+  EXPECT_LE(c.curves, 2);
+  EXPECT_NEAR(c.totalLength, 2 * M_PI, 1e-3);
+}
+
+TEST(Silhouette, FarFromTheOriginTolerancesAreRelative) {
+  const glm::dvec3 off(1e5, -1e5, 1e5);
+  const auto s = test::sphere(1.0, off);
+  const glm::dvec3 V = glm::normalize(glm::dvec3(1, 0.3, 0.3));
+  FaceSilhouettes r;
+  const Check c = checkFace(s, Light::directional(V), 1e-7, 400, "far sphere", &r);
+  EXPECT_EQ(c.curves, 1);
+  const Check p = checkFace(s, Light::point(off + glm::dvec3(3, 1, 2)), 1e-7, 400, "far sphere point");
+  EXPECT_EQ(p.curves, 1);
+}
+
+TEST(Silhouette, ExtremeWeightsAndHighDegree) {
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    std::mt19937_64 rng(seed);
+    BSplineSurface s = test::randomSurface(rng, 7 + static_cast<int>(seed % 3), 7, true);
+    std::uniform_real_distribution<double> E(-3.0, 3.0);
+    for (auto& P : s.poles) {
+      const double w = std::pow(10.0, E(rng));  // weights from 1e-3 to 1e3
+      P = glm::dvec4(glm::dvec3(P) / P.w * w, w);
+    }
+    const glm::dvec3 V = glm::normalize(glm::dvec3(E(rng), E(rng), E(rng)));
+    checkFace(s, Light::directional(V), 1e-7, 256, "weights seed " + std::to_string(seed));
+  }
+}
+
+/// Random faces: the acceptance's 1,000+ seeded cases (degrees 1–7, rational and polynomial,
+/// both light kinds), 256×256 oracle each. Failures name the seed.
+TEST(SilhouetteRandom, ThousandSeededFaces) {
+  const int n = std::getenv("SV_RANDOM_FACES") ? std::atoi(std::getenv("SV_RANDOM_FACES")) : 1000;
+  int failures = 0;
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(n); ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_int_distribution<int> D(1, 7);
+    const int p = D(rng), q = D(rng);
+    const BSplineSurface s = test::randomSurface(rng, p, q, seed % 2 == 0);
+    std::uniform_real_distribution<double> U(-1, 1);
+    const Light L = seed % 3 == 0 ? Light::point(glm::dvec3(U(rng), U(rng), 2 + U(rng)) * 4.0)
+                                  : Light::directional(glm::normalize(glm::dvec3(U(rng), U(rng), U(rng))));
+    const int before = ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count();
+    checkFace(s, L, 1e-7, 256, "random seed " + std::to_string(seed) + " degree " + std::to_string(p) + "x" + std::to_string(q));
+    if (::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count() != before) ++failures;
+    if (failures > 10) FAIL() << "stopping after 10 failing seeds";
+  }
+}
+
+}  // namespace
+}  // namespace sv
