@@ -10,6 +10,7 @@ add_library(sv_core
   src/curve_fit.cpp
   src/trim.cpp
   src/silhouette.cpp
+  src/model_silhouettes.cpp
 )
 add_library(sv::core ALIAS sv_core)
 target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
