@@ -1,1 +1,21 @@
-# bench: see issues
+# Benchmarks: shadowvol's silhouettes against OpenCASCADE's Contap_Contour on the same faces.
+# The bench may use OCCT directly (it reads the STEP files a second time to get OCCT faces).
+set(SV_BENCH_OCCT_LIBS
+  TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKHLR TKShHealing
+  TKXSBase TKSTEPBase TKSTEP TKSTEPAttr TKSTEP209 TKXCAF TKXDESTEP TKLCAF TKCAF TKCDF)
+if(NOT DEFINED SV_SHARED_STEP_DIR)
+  set(SV_SHARED_STEP_DIR "${CMAKE_SOURCE_DIR}/../shared/data/step" CACHE PATH "Folder of real STEP parts")
+endif()
+
+add_executable(silhouette_bench silhouette_bench.cpp)
+target_include_directories(silhouette_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(silhouette_bench PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_LIBS} sv_warnings)
+target_compile_definitions(silhouette_bench PRIVATE
+  SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
+  SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+
+if(SV_BUILD_TESTS)
+  add_test(NAME bench.silhouette_quick
+           COMMAND silhouette_bench ${CMAKE_CURRENT_BINARY_DIR}/bench-out-quick --quick)
+  set_tests_properties(bench.silhouette_quick PROPERTIES LABELS "bench" TIMEOUT 300)
+endif()

@@ -1,6 +1,9 @@
 # The `shadowvol` command. No algorithm here: it calls the modules and prints.
 add_executable(shadowvol
   main.cpp
+  light_spec.cpp
+  scene_file.cpp
   cmd_info.cpp
+  cmd_silhouettes.cpp
 )
-target_link_libraries(shadowvol PRIVATE sv::occ sv::core CLI11::CLI11 nlohmann_json::nlohmann_json sv_warnings)
+target_link_libraries(shadowvol PRIVATE sv::occ sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sv_warnings)

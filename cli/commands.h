@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace sv::cli {
 
@@ -14,7 +15,9 @@ enum ExitCode : int {
   kExitOk = 0,       ///< success
   kExitUsage = 2,    ///< bad command line
   kExitInput = 3,    ///< the input file is missing, unreadable, not STEP, truncated, has no shape/faces
-  kExitPartial = 4,  ///< the model was read but some faces were not converted
+  kExitPartial = 4,  ///< the model was read but some faces were not converted (or not finished)
+  kExitOutput = 5,   ///< an output file could not be written (e.g. its folder is missing)
+  kExitInterrupted = 130,  ///< stopped by SIGINT before anything was written
 };
 
 /// Print "shadowvol: <message>" as one line on stderr (line breaks in message become spaces).
@@ -27,5 +30,20 @@ struct InfoOptions {
 };
 CLI::App* addInfoCommand(CLI::App& app, InfoOptions& options);
 int runInfo(const InfoOptions& options);
+
+/// `shadowvol silhouettes MODEL.step --light SPEC [--light SPEC ...] -o CURVES.step [--tol T]
+/// [--report R.json] [--threads N] [--scene FILE]`: interior silhouettes of every face for
+/// every light, written as one STEP curve group per light plus an optional JSON report.
+struct SilhouettesOptions {
+  std::string model;                ///< path of the STEP file
+  std::vector<std::string> lights;  ///< light specs from the command line (override the scene's)
+  std::string output;               ///< CURVES.step
+  double tol = 1e-7;                ///< relative to the model's bounding-box diagonal
+  std::string report;               ///< R.json; empty = none
+  int threads = 0;                  ///< 0 = all hardware threads
+  std::string scene;                ///< scene preset; its lights are used when no --light is given
+};
+CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
+int runSilhouettes(const SilhouettesOptions& options);
 
 }  // namespace sv::cli

@@ -7,7 +7,11 @@
 ///   3  input file error: missing, unreadable, not a STEP file, truncated STEP, the transfer
 ///      yields no shape, or the shape has no faces
 ///   4  partial: the model was read but some faces could not be converted (the summary is
-///      still printed; the first problem goes to stderr)
+///      still printed; the first problem goes to stderr); `silhouettes` also when the solver
+///      could not finish a face (outputs are written, the faces are listed in the report)
+///   5  an output file could not be written (missing folder, write or rename failure); nothing
+///      is left at the output path
+/// 130  interrupted (SIGINT) before the outputs were written
 /// Errors go to stderr as one line "shadowvol: <file>: <reason>".
 #include <iostream>
 
@@ -32,6 +36,8 @@ int main(int argc, char** argv) {
   // Subcommands.
   InfoOptions info;
   CLI::App* infoCommand = addInfoCommand(app, info);
+  SilhouettesOptions silhouettes;
+  CLI::App* silhouettesCommand = addSilhouettesCommand(app, silhouettes);
 
   try {
     app.parse(argc, argv);
@@ -41,6 +47,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (*infoCommand) return runInfo(info);
+  if (*silhouettesCommand) return runSilhouettes(silhouettes);
   reportError("no subcommand (see shadowvol --help)");
   return kExitUsage;
 }

@@ -12,7 +12,9 @@ ctest --test-dir "$here/build" --output-on-failure -j "$jobs"
 
 if [ "$sanitize" -eq 1 ]; then
   "$here/scripts/setup.sh" "$here/build-asan" -DSV_SANITIZE=ON -DSV_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
-  ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  # The sanitizer pass runs the same suites; the seeded random-face property test uses fewer
+  # seeds there (it is ~10x slower under ASan), the Release pass runs all 1,000.
+  SV_RANDOM_FACES=100 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE slow
 fi
 echo "test.sh: all tests passed"

@@ -9,7 +9,6 @@
 #include <GeomConvert.hxx>
 #include <Precision.hxx>
 #include <Geom_BezierCurve.hxx>
-#include <Geom_Conic.hxx>
 #include <Geom_Line.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -103,14 +102,11 @@ Handle(Geom2d_BSplineCurve) clampedBSpline(const Handle(Geom2d_Curve)& c, double
 }
 
 Handle(Geom_BSplineCurve) clampedBSpline(const Handle(Geom_Curve)& c, double t0, double t1) {
-  Handle(Geom_Curve) basis = c;
-  while (auto tc = Handle(Geom_TrimmedCurve)::DownCast(basis)) basis = tc->BasisCurve();
+  // Conics too go through the default (Convert_TgtThetaOver2) conversion: exact, on [t0, t1],
+  // the conic's parameter at the knots. Convert_Polynomial would give a curve on [0, 1] whose
+  // parameter drifts from the conic's by ~1e-3 of the radius over a quarter circle.
   Handle(Geom_TrimmedCurve) trimmed = new Geom_TrimmedCurve(c, t0, t1);
-  Handle(Geom_BSplineCurve) b;
-  if (basis->IsKind(STANDARD_TYPE(Geom_Conic)))
-    b = GeomConvert::CurveToBSplineCurve(trimmed, Convert_Polynomial);
-  else
-    b = GeomConvert::CurveToBSplineCurve(trimmed);
+  Handle(Geom_BSplineCurve) b = GeomConvert::CurveToBSplineCurve(trimmed);
   clampEnds(b);
   return b;
 }

@@ -25,11 +25,13 @@ struct UVBox {
 /// Null when the conversion fails.
 Handle(Geom_BSplineSurface) clampedBSpline(const Handle(Geom_Surface)& s);
 
-/// The curve restricted to [t0, t1] as a clamped B-spline with the SAME parameterisation:
-/// B-spline, Bézier and line bases are converted exactly; conics through the polynomial
-/// parameterisation (Convert_Polynomial), which follows the conic's own parameter up to the
-/// approximation error; anything else through the default conversion (may reparameterise —
-/// the tests check point-wise agreement).
+/// The curve restricted to [t0, t1] as a clamped B-spline. B-spline, Bézier and line bases are
+/// converted exactly with the SAME parameterisation. 2D conics go through the polynomial
+/// parameterisation (Convert_Polynomial), which comes out on [0, 1] (callers map the range onto
+/// [t0, t1]) and then follows the conic's own parameter up to the approximation error. 3D conics
+/// and anything else go through the default conversion, on [t0, t1]: exact for conics, whose
+/// parameter it keeps only at the knots (callers that need pcurves consistent with it project
+/// them from it) — the tests check point-wise agreement.
 Handle(Geom2d_BSplineCurve) clampedBSpline(const Handle(Geom2d_Curve)& c, double t0, double t1);
 Handle(Geom_BSplineCurve) clampedBSpline(const Handle(Geom_Curve)& c, double t0, double t1);
 

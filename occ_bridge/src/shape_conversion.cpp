@@ -11,10 +11,14 @@
 #include <Bnd_Box2d.hxx>
 #include <GeomProjLib.hxx>
 #include <Precision.hxx>
+#include <ShapeConstruct_ProjectCurveOnSurface.hxx>
 #include <Geom2d_BSplineCurve.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_ConicalSurface.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_ElementarySurface.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
@@ -45,6 +49,14 @@ constexpr double kRangeMismatch = 1e-12;
 /// A pcurve whose middle lies further than this (relative to the period) outside a periodic
 /// surface's first period is shifted by whole periods into it.
 constexpr double kPeriodSlack = 1e-9;
+
+/// A re-origined surface must reproduce the original, S'(u, v) = S(u + u0, v), within this
+/// fraction of the face's size at the points checked (rotations are exact up to rounding).
+constexpr double kReoriginAgreement = 1e-9;
+
+/// A periodic direction whose uv extent is within this fraction of the period of a full
+/// period is treated as exactly one period.
+constexpr double kFullPeriodSlack = 1e-9;
 
 /// Samples of the same-parameter checks below (evenly spaced, ends included).
 constexpr int kGapSamples = 16;
@@ -122,6 +134,28 @@ void shiftIntoPeriod(const Handle(Geom2d_BSplineCurve)& c, double periodU, doubl
   if (du != 0.0 || dv != 0.0) c->Translate(gp_Vec2d(du, dv));
 }
 
+/// The ways projectedPcurve projects a 3D curve, in the order convertShape tries them.
+constexpr int kProjectionMethods = 2;
+
+// The pcurve of the 3D curve C on [t0, t1] on the surface S, as a clamped B-spline on [t0, t1],
+// by method 0, GeomProjLib::Curve2d, or 1, ShapeConstruct_ProjectCurveOnSurface, which also
+// copes with curves that end on the boundary of a closed surface's domain (GeomProjLib's
+// approximation gives up on some of those, e.g. an arc from the seam of a full cylinder).
+// Null if the method fails. Callers run this inside guarded().
+Handle(Geom2d_BSplineCurve) projectedPcurve(int method, const Handle(Geom_Curve)& C, double t0, double t1,
+                                            const Handle(Geom_Surface)& S) {
+  Handle(Geom2d_Curve) raw;
+  if (method == 0) {
+    raw = GeomProjLib::Curve2d(C, t0, t1, S);
+  } else {
+    Handle(ShapeConstruct_ProjectCurveOnSurface) pcos = new ShapeConstruct_ProjectCurveOnSurface;
+    pcos->Init(S, Precision::Confusion());
+    Handle(Geom_Curve) c3 = C;
+    if (!pcos->Perform(c3, t0, t1, raw)) raw.Nullify();
+  }
+  return raw.IsNull() ? Handle(Geom2d_BSplineCurve)() : clampedBSpline(raw, t0, t1);
+}
+
 }  // namespace
 
 SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
@@ -140,9 +174,49 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
   }
 }
 
+// An elementary surface (cylinder, cone, sphere, torus) rotated about its axis so that its u
+// parameter starts at u0 of s: S'(u, v) = S(u + u0, v). Null for other surfaces, or when the
+// rotated surface does not reproduce s within tol at (0, v) and (1, v).
+//
+// Why: GeomConvert::SurfaceToBSplineSurface converts a cylinder, cone or sphere trimmed to one
+// full period in u as the whole periodic surface (knots from 0) and then CheckAndSegment's it at
+// [u0, u0 + 2π] in B-spline parameter — which equals the angle only at the knots, so for u0 off a
+// knot the B-spline's seam is rotated away from the face's (by 0.0376 rad for u0 = −π/2) and a
+// face bounded by that seam crosses it. Re-origined, the face's extent is [0, 2π] and no
+// segmenting happens. Does not handle the v direction (no OCCT conversion segments a closed v).
+Handle(Geom_Surface) reoriginedU(const Handle(Geom_Surface)& s, double u0, double v, double tol) {
+  const Handle(Geom_ElementarySurface) e = Handle(Geom_ElementarySurface)::DownCast(s);
+  if (e.IsNull() || !e->IsUPeriodic()) return Handle(Geom_Surface)();
+  // The rotation's sign follows the handedness of the surface's frame (u turns clockwise about
+  // the axis for an indirect frame).
+  const double angle = e->Position().Direct() ? u0 : -u0;
+  const Handle(Geom_Surface) r = Handle(Geom_Surface)::DownCast(e->Rotated(e->Axis(), angle));
+  if (r.IsNull()) return r;
+  for (double u : {0.0, 1.0})
+    if (r->Value(u, v).Distance(s->Value(u + u0, v)) > tol) return Handle(Geom_Surface)();
+  return r;
+}
+
+// True when NurbsConvert is known to misplace the face's seam (see reoriginedU): a cylinder or
+// cone face spanning one full period in u (BRepTools::UVBounds, as NurbsConvert trims it) from a
+// u0 that is not a multiple of the period, without degenerate edges (which the fallback does not
+// handle). Such faces go to the fallback first (convertShape).
+bool nurbsConvertMisplacesSeam(const TopoDS_Face& face) {
+  const Handle(Geom_Surface) s = BRep_Tool::Surface(face);
+  if (s.IsNull() || !(s->IsKind(STANDARD_TYPE(Geom_CylindricalSurface)) || s->IsKind(STANDARD_TYPE(Geom_ConicalSurface))))
+    return false;
+  for (TopExp_Explorer ex(face, TopAbs_EDGE); ex.More(); ex.Next())
+    if (BRep_Tool::Degenerated(TopoDS::Edge(ex.Current()))) return false;
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  const double P = s->UPeriod();
+  return u1 - u0 > P * (1 - kFullPeriodSlack) && std::abs(std::remainder(u0, P)) > kFullPeriodSlack * P;
+}
+
 // The fallback when NurbsConvert spoils a face: the original surface itself, trimmed to the
-// face's tight uv box, converted by GeomConvert; cf.converted is the original FORWARD face and
-// its pcurves are made by projection (convertShape, cf.byProjection). False if it fails.
+// face's tight uv box (re-origined in u when it is periodic, see reoriginedU), converted by
+// GeomConvert; cf.converted is the original FORWARD face and its pcurves are made by
+// projection (convertShape, cf.byProjection). False if it fails.
 bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
   const Handle(Geom_Surface) s0 = BRep_Tool::Surface(fwd);
   if (s0.IsNull()) return false;
@@ -159,16 +233,32 @@ bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
   tight.Get(u0, v0, u1, v1);
   double bu0, bu1, bv0, bv1;
   s0->Bounds(bu0, bu1, bv0, bv1);
-  if (s0->IsUPeriodic())
-    u1 = std::min(u1, u0 + s0->UPeriod());
-  else
+  // Periodic directions: at most one period (an extent within kFullPeriodSlack of it is one).
+  // The box is the pcurves' as sampled, not unwrapped: pcurves of one face that lie in different
+  // periods give a box wider than a period, cut here, and the checks in convertShape report it.
+  if (s0->IsUPeriodic()) {
+    const double P = s0->UPeriod();
+    if (u1 - u0 > P * (1 - kFullPeriodSlack)) u1 = u0 + P;
+  } else {
     u0 = std::max(u0, bu0), u1 = std::min(u1, bu1);
-  if (s0->IsVPeriodic())
-    v1 = std::min(v1, v0 + s0->VPeriod());
-  else
+  }
+  if (s0->IsVPeriodic()) {
+    const double P = s0->VPeriod();
+    if (v1 - v0 > P * (1 - kFullPeriodSlack)) v1 = v0 + P;
+  } else {
     v0 = std::max(v0, bv0), v1 = std::min(v1, bv1);
+  }
+  // Re-origin u so that the trimmed extent starts at 0 (exact for elementary surfaces; other
+  // surfaces are trimmed as they are — Geom_RectangularTrimmedSurface then moves u0 into the
+  // surface's first period, which changes the B-spline's domain but not its shape).
+  Handle(Geom_Surface) basis = s0;
+  double du = 0;
+  if (s0->IsUPeriodic()) {
+    const Handle(Geom_Surface) r = reoriginedU(s0, u0, 0.5 * (v0 + v1), std::max(kReoriginAgreement * cf.size, Precision::Confusion()));
+    if (!r.IsNull()) basis = r, du = u0;
+  }
   Handle(Geom_BSplineSurface) b =
-      clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(s0, u0, u1, v0, v1)));
+      clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(basis, u0 - du, u1 - du, v0, v1)));
   if (b.IsNull()) return false;
   TopTools_IndexedMapOfShape edges;
   TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
@@ -436,23 +526,22 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
                 const double allowed = allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size);
                 double gap = pc.IsNull() ? 2 * allowed + 1 : sameParameterGap(c3, pc, cf.surface, t0, t1);
                 if (gap > allowed && (!seam || cf.byProjection)) {
-                  Handle(Geom2d_BSplineCurve) projected;
-                  const Handle(Geom2d_Curve) raw = GeomProjLib::Curve2d(c3, t0, t1, cf.surface);
-                  if (!raw.IsNull()) projected = clampedBSpline(raw, t0, t1);
-                  // On a seam the projection may land on either side: snap it to this co-edge's
-                  // side, read from the original pcurve (an iso line at the box's bound).
-                  if (!projected.IsNull() && seam) {
-                    const gp_Pnt2d p0 = c2->Value(a), p1 = c2->Value(b);
-                    const UVBox& ob = cf.originalBox;
-                    const bool isoU = std::abs(p0.X() - p1.X()) < Precision::PConfusion();
-                    const double side = isoU ? (std::abs(p0.X() - ob.u0) < std::abs(p0.X() - ob.u1) ? u0 : u1)
-                                             : (std::abs(p0.Y() - ob.v0) < std::abs(p0.Y() - ob.v1) ? v0 : v1);
-                    for (int i = 1; i <= projected->NbPoles(); ++i) {
-                      const gp_Pnt2d q = projected->Pole(i);
-                      projected->SetPole(i, isoU ? gp_Pnt2d(side, q.Y()) : gp_Pnt2d(q.X(), side));
+                  for (int method = 0; method < kProjectionMethods && gap > allowed; ++method) {
+                    const Handle(Geom2d_BSplineCurve) projected = projectedPcurve(method, c3, t0, t1, cf.surface);
+                    if (projected.IsNull()) continue;
+                    // On a seam the projection may land on either side: snap it to this co-edge's
+                    // side, read from the original pcurve (an iso line at the box's bound).
+                    if (seam) {
+                      const gp_Pnt2d p0 = c2->Value(a), p1 = c2->Value(b);
+                      const UVBox& ob = cf.originalBox;
+                      const bool isoU = std::abs(p0.X() - p1.X()) < Precision::PConfusion();
+                      const double side = isoU ? (std::abs(p0.X() - ob.u0) < std::abs(p0.X() - ob.u1) ? u0 : u1)
+                                               : (std::abs(p0.Y() - ob.v0) < std::abs(p0.Y() - ob.v1) ? v0 : v1);
+                      for (int i = 1; i <= projected->NbPoles(); ++i) {
+                        const gp_Pnt2d q = projected->Pole(i);
+                        projected->SetPole(i, isoU ? gp_Pnt2d(side, q.Y()) : gp_Pnt2d(q.X(), side));
+                      }
                     }
-                  }
-                  if (!projected.IsNull()) {
                     const double projectedGap = sameParameterGap(c3, projected, cf.surface, t0, t1);
                     if (projectedGap < gap) pc = projected, gap = projectedGap;
                   }
@@ -504,8 +593,16 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
 
   // Faces NurbsConvert handled first; those it spoilt are retried with the projection
   // fallback afterwards, so that they project the 3D curves their neighbours already fixed.
-  std::vector<std::pair<int, std::string>> deferred;
+  // Faces whose seam NurbsConvert is known to misplace skip it (it is slow on them, ~3 times
+  // the fallback) and go to the fallback directly, with NurbsConvert as their retry.
+  std::vector<std::pair<int, std::string>> deferred;  // index, NurbsConvert's error ("": not tried)
   for (int index = 0; index < static_cast<int>(faces.size()); ++index) {
+    bool misplaced = false;
+    guarded([&] { misplaced = nurbsConvertMisplacesSeam(faces[index]); }, error);
+    if (misplaced) {
+      deferred.emplace_back(index, std::string());
+      continue;
+    }
     const ConvertedFace cf = convertFace(faces[index]);
     if (!cf.error.empty()) {
       m.problems.push_back({index, cf.error});
@@ -519,14 +616,32 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
     }
   }
   for (const auto& [index, firstError] : deferred) {
+    std::string fallbackError;
     const ConvertedFace cf = convertFaceByProjection(faces[index]);
-    if (!cf.error.empty()) {
-      m.problems.push_back({index, firstError + "; fallback: " + cf.error});
-      continue;
+    if (cf.error.empty()) {
+      const size_t before = m.problems.size();
+      processFace(index, cf);
+      if (m.problems.size() == before) continue;
+      fallbackError = m.problems.back().reason;
+      m.problems.pop_back();
+    } else {
+      fallbackError = cf.error;
     }
-    const size_t before = m.problems.size();
-    processFace(index, cf);
-    if (m.problems.size() > before) m.problems.back().reason = firstError + "; fallback: " + m.problems.back().reason;
+    if (firstError.empty()) {
+      // Sent here without NurbsConvert: try it after all.
+      const ConvertedFace nc = convertFace(faces[index]);
+      std::string nurbsError = nc.error;
+      if (nurbsError.empty()) {
+        const size_t before = m.problems.size();
+        processFace(index, nc);
+        if (m.problems.size() == before) continue;
+        nurbsError = m.problems.back().reason;
+        m.problems.pop_back();
+      }
+      m.problems.push_back({index, "fallback: " + fallbackError + "; NurbsConvert: " + nurbsError});
+    } else {
+      m.problems.push_back({index, firstError + "; fallback: " + fallbackError});
+    }
   }
 
   // Back to explorer order (faces and problems).

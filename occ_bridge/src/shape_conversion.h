@@ -38,16 +38,20 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face);
 /// Never throws; failures are in ConvertedFace::error.
 ConvertedFace convertFace(const TopoDS_Face& face);
 
-/// The fallback conversion (byProjection): the original surface trimmed to the face's uv box,
-/// converted by GeomConvert; convertShape projects the 3D curves onto it for the pcurves.
+/// The fallback conversion (byProjection): the original surface trimmed to the face's uv box
+/// (periodic elementary surfaces re-origined so that the box starts at u = 0, which keeps the
+/// B-spline's seam on the face's), converted by GeomConvert; convertShape projects the 3D
+/// curves onto it for the pcurves. Does not handle faces with degenerate edges.
 ConvertedFace convertFaceByProjection(const TopoDS_Face& face);
 
 /// Convert every face of the shape in TopExp_Explorer(shape, TopAbs_FACE) order (faces that
-/// fail go to Model::problems; a face whose converted pcurves miss their 3D curves — OCCT 7.6's
-/// NurbsConvert does this on some cylinders whose face straddles the B-spline's seam — is
-/// retried with convertFaceByProjection after all others), with edges from TopExp::MapShapesAndAncestors(shape, EDGE, FACE)
-/// (Model::edges[i] is the map's (i+1)-th key), solid and shell counts and the bounding box.
-/// Never throws.
+/// fail go to Model::problems; a face whose converted pcurves miss their 3D curves is retried
+/// with convertFaceByProjection after all others). OCCT 7.6's NurbsConvert does this on
+/// cylinders and cones spanning a full period from u0 off the period's origin (GeomConvert
+/// segments the periodic B-spline at u0 in B-spline parameter, not angle, moving its seam off
+/// the face's): such faces go to convertFaceByProjection directly, with convertFace as their
+/// retry. Edges come from TopExp::MapShapesAndAncestors(shape, EDGE, FACE) (Model::edges[i] is
+/// the map's (i+1)-th key); also solid and shell counts and the bounding box. Never throws.
 Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox);
 
 }  // namespace sv::occ::detail

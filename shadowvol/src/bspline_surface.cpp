@@ -50,7 +50,7 @@ glm::dvec3 BSplineSurface::eval(double u, double v) const {
   u = std::clamp(u, u0(), u1());
   v = std::clamp(v, v0(), v1());
   const int ku = findSpan(nu - 1, degreeU, u, knotsU), kv = findSpan(nv - 1, degreeV, v, knotsV);
-  std::vector<double> Nu, Nv;
+  static thread_local std::vector<double> Nu, Nv;
   basisDerivs(ku, u, degreeU, 0, knotsU, Nu);
   basisDerivs(kv, v, degreeV, 0, knotsV, Nv);
   glm::dvec4 Sw(0.0);
@@ -68,7 +68,7 @@ SurfaceDerivs BSplineSurface::derivs(double u, double v) const {
   u = std::clamp(u, u0(), u1());
   v = std::clamp(v, v0(), v1());
   const int ku = findSpan(nu - 1, degreeU, u, knotsU), kv = findSpan(nv - 1, degreeV, v, knotsV);
-  std::vector<double> Nu, Nv;
+  static thread_local std::vector<double> Nu, Nv;
   basisDerivs(ku, u, degreeU, d, knotsU, Nu);
   basisDerivs(kv, v, degreeV, d, knotsV, Nv);
   glm::dvec4 Aw[d + 1][d + 1];
@@ -198,6 +198,28 @@ std::pair<BSplineSurface, BSplineSurface> splitSurfaceV(const BSplineSurface& s,
   auto pr = splitSurfaceU(transposeSurface(s), v);
   return {transposeSurface(pr.first), transposeSurface(pr.second)};
 }
+
+BSplineCurve<3> isoCurveAtU(const BSplineSurface& s, double u) {
+  u = std::clamp(snap(s.knotsU, u), s.u0(), s.u1());
+  BSplineSurface r = s;
+  if (u > s.u0() && u < s.u1()) r = insertKnotU(s, u, s.degreeU - knotMultiplicity(s.knotsU, u));
+  // The column whose basis function is the only one non-zero at u.
+  int i = 0;
+  if (u >= r.u1()) {
+    i = r.nu - 1;
+  } else if (u > r.u0()) {
+    const long lastU = static_cast<long>(std::upper_bound(r.knotsU.begin(), r.knotsU.end(), u) - r.knotsU.begin()) - 1;
+    i = static_cast<int>(lastU - r.degreeU);
+  }
+  BSplineCurve<3> c;
+  c.degree = r.degreeV;
+  c.knots = r.knotsV;
+  c.rational = r.rational;
+  for (int j = 0; j < r.nv; ++j) c.poles.push_back(r.hpole(i, j));
+  return c;
+}
+
+BSplineCurve<3> isoCurveAtV(const BSplineSurface& s, double v) { return isoCurveAtU(transposeSurface(s), v); }
 
 BSplineSurface elevateDegree(const BSplineSurface& s, int tu, int tv) {
   BSplineSurface r = s;

@@ -34,7 +34,12 @@ void basisDerivs(int k, double t, int p, int d, const std::vector<double>& U, st
   // NURBS Book A2.3: basis functions and derivatives by the triangular table ndu.
   const int w = p + 1;
   ders.assign(static_cast<size_t>(d + 1) * w, 0.0);
-  std::vector<double> ndu(static_cast<size_t>(w) * w), left(w), right(w), a(2 * w);
+  // Scratch space reused across calls (evaluation is the solver's inner loop).
+  static thread_local std::vector<double> ndu, left, right, a;
+  ndu.resize(static_cast<size_t>(w) * w);
+  left.resize(w);
+  right.resize(w);
+  a.resize(2 * w);
   auto NDU = [&](int r, int c) -> double& { return ndu[static_cast<size_t>(r) * w + c]; };
   NDU(0, 0) = 1.0;
   for (int j = 1; j <= p; ++j) {

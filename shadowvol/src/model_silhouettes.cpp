@@ -12,6 +12,7 @@ ModelSilhouettes modelSilhouettes(const Model& model, const Light& light, const 
   const int n = static_cast<int>(model.faces.size());
   out.faces.resize(n);
   SilhouetteOptions fo = opt.face;
+  if (!fo.cancel) fo.cancel = opt.cancel;
   if (fo.diagonal <= 0) fo.diagonal = model.box.diagonal();
   int threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min(threads, n));

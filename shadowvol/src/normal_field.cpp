@@ -82,14 +82,33 @@ BezierPatch<glm::dvec3> absCross(const BezierPatch<glm::dvec3>& a, const BezierP
 
 }  // namespace
 
-BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light) {
+namespace {
+BezierPatch<double> absField(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs);
+}
+
+BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs) {
+  BezierPatch<double> A = absField(Sw, light, 0.0);
+  // Roundings along the longest chain: inputs, derivatives, two products, sums of up to
+  // (degree+1)² terms per product. gamma(K) with K = 16 + 4(du + dv) covers it generously.
+  const double g = tol::gamma(16 + 4 * (A.du + A.dv));
+  for (double& c : A.c) c *= g;
+  if (inputAbs > 0) {
+    const BezierPatch<double> B = absField(Sw, light, inputAbs), A0 = absField(Sw, light, 0.0);
+    for (size_t k = 0; k < A.c.size(); ++k) A.c[k] += (B.c[k] - A0.c[k]) * (1 + g);
+  }
+  return A;
+}
+
+namespace {
+
+BezierPatch<double> absField(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs) {
   // Absolute values of the inputs.
   BezierPatch<glm::dvec3> P(Sw.du, Sw.dv);
   P.setDomain(Sw.u0, Sw.u1, Sw.v0, Sw.v1);
   BezierPatch<double> w(Sw.du, Sw.dv);
   w.setDomain(Sw.u0, Sw.u1, Sw.v0, Sw.v1);
   for (size_t k = 0; k < Sw.c.size(); ++k) {
-    P.c[k] = glm::abs(glm::dvec3(Sw.c[k]));
+    P.c[k] = glm::abs(glm::dvec3(Sw.c[k])) + glm::dvec3(inputAbs * std::abs(Sw.c[k].w));
     w.c[k] = std::abs(Sw.c[k].w);
   }
   // The same expression as normalNumerator / silhouetteField, on absolute values.
@@ -115,11 +134,9 @@ BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, cons
     for (size_t k = 0; k < D.c.size(); ++k) D.c[k] += la * w.c[k];
     A = dot(D, N);
   }
-  // Roundings along the longest chain: inputs, derivatives, two products, sums of up to
-  // (degree+1)² terms per product. gamma(K) with K = 16 + 4(du + dv) covers it generously.
-  const double g = tol::gamma(16 + 4 * (A.du + A.dv));
-  for (double& c : A.c) c *= g;
   return A;
 }
+
+}  // namespace
 
 }  // namespace sv

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 
@@ -32,9 +33,9 @@ constexpr int kTrimBisections = 60;
 constexpr double kFitSafety = 0.5;
 constexpr int kFitMaxRounds = 40;
 /// Check points per data interval when measuring a fitted curve.
-constexpr int kChecksPerInterval = 3;
+constexpr int kChecksPerInterval = 1;
 /// Upper bound on knot spans of one fitted curve (a work bound).
-constexpr int kMaxFitSpans = 1 << 16;
+constexpr int kMaxFitSpans = 1 << 12;
 /// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
 constexpr double kDegenerateNormalRel = 1e-12;
 
@@ -71,6 +72,7 @@ glm::dvec3 fieldAndGradient(const Ctx& c, glm::dvec2 uv) {
 /// the acceptance criterion measures against.
 glm::dvec2 project(const Ctx& c, glm::dvec2 uv, long* steps = nullptr) {
   const double stop = kProjectStepRel * std::max(c.du, c.dv);
+  double prevL = INFINITY;
   for (int it = 0; it < kProjectMaxIter; ++it) {
     const glm::dvec3 f = fieldAndGradient(c, uv);
     const double g2 = f.y * f.y + f.z * f.z;
@@ -80,7 +82,9 @@ glm::dvec2 project(const Ctx& c, glm::dvec2 uv, long* steps = nullptr) {
     const double L = glm::length(step), cap = 0.05 * std::max(c.du, c.dv);
     uv -= L > cap ? step * (cap / L) : step;
     if (steps) ++*steps;
-    if (L <= stop) break;
+    // Converged, or stalled at the rounding noise of f (Newton no longer halves the step).
+    if (L <= stop || (it >= 3 && L >= 0.5 * prevL)) break;
+    prevL = L;
   }
   if (!c.closedU) uv.x = std::clamp(uv.x, c.s.u0(), c.s.u1());
   if (!c.closedV) uv.y = std::clamp(uv.y, c.s.v0(), c.s.v1());
@@ -97,6 +101,7 @@ glm::dvec3 evalAt(const Ctx& c, glm::dvec2 uv) {
 
 struct Chain {
   std::vector<glm::dvec2> pts;
+  std::vector<int> iso;  ///< per edge (pts[k], pts[k+1]): −1 traced, 0 along u = const, 1 along v = const
   bool closed = false;
   CurveEnd startEnd = CurveEnd::DomainBoundary, endEnd = CurveEnd::DomainBoundary;
 };
@@ -192,6 +197,7 @@ std::vector<Chain> linkPieces(const Ctx& c, const std::vector<ZeroPiece>& pieces
     } else {
       ch.pts = q;
     }
+    ch.iso.insert(ch.iso.end(), q.size() - 1, pieces[e / 2].iso);
   };
   auto walk = [&](int startEnd) {
     Chain ch;
@@ -239,6 +245,7 @@ void orientChain(const Ctx& c, Chain& ch) {
   const glm::dvec2 left(-t.y, t.x);
   if (glm::dot(left, glm::dvec2(f.y, f.z)) > 0) {
     std::reverse(ch.pts.begin(), ch.pts.end());
+    std::reverse(ch.iso.begin(), ch.iso.end());
     std::swap(ch.startEnd, ch.endEnd);
   }
 }
@@ -250,36 +257,41 @@ std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& tr
   if (trim.wholeDomain()) return {ch};
   std::vector<Chain> out;
   Chain cur;
+  auto push = [&](const glm::dvec2& p, int iso) {
+    if (!cur.pts.empty()) cur.iso.push_back(iso);
+    cur.pts.push_back(p);
+  };
   bool prevIn = trim.inside(ch.pts[0]);
   if (prevIn) {
-    cur.pts.push_back(ch.pts[0]);
+    push(ch.pts[0], -1);
     cur.startEnd = ch.closed ? CurveEnd::TrimBoundary : ch.startEnd;
   }
   bool allIn = prevIn;
   for (size_t k = 1; k < ch.pts.size(); ++k) {
     const bool in = trim.inside(ch.pts[k]);
+    const int iso = ch.iso[k - 1];
     allIn = allIn && in;
     if (in != prevIn) {
-      // Bisection between the two samples, each midpoint projected onto F = 0.
+      // Bisection between the two samples, each midpoint projected onto F = 0 (or kept on
+      // its knot line for iso edges).
       glm::dvec2 a = ch.pts[k - 1], b = ch.pts[k];
       for (int it = 0; it < kTrimBisections; ++it) {
-        const glm::dvec2 m = project(c, 0.5 * (a + b));
+        const glm::dvec2 m = iso < 0 ? project(c, 0.5 * (a + b)) : 0.5 * (a + b);
         if (trim.inside(m) == prevIn) a = m;
         else b = m;
         if (glm::length(b - a) <= kProjectStepRel * std::max(c.du, c.dv)) break;
       }
-      const glm::dvec2 x = prevIn ? a : b;
       if (prevIn) {
-        cur.pts.push_back(x);
+        push(a, iso);
         cur.endEnd = CurveEnd::TrimBoundary;
         out.push_back(std::move(cur));
         cur = Chain{};
       } else {
-        cur.pts.push_back(x);
+        push(b, -1);
         cur.startEnd = CurveEnd::TrimBoundary;
       }
     }
-    if (in) cur.pts.push_back(ch.pts[k]);
+    if (in) push(ch.pts[k], iso);
     prevIn = in;
   }
   if (allIn) return {ch};
@@ -289,6 +301,7 @@ std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& tr
     if (ch.closed && !out.empty() && trim.inside(ch.pts[0])) {
       Chain merged = cur;
       merged.pts.insert(merged.pts.end(), out.front().pts.begin() + 1, out.front().pts.end());
+      merged.iso.insert(merged.iso.end(), out.front().iso.begin(), out.front().iso.end());
       merged.endEnd = out.front().endEnd;
       out.front() = merged;
     } else {
@@ -306,15 +319,21 @@ std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& tr
 
 /// True iff uv lies on an interior knot line of the surface (or on a periodic seam): there
 /// the zero set is only as smooth as the surface, so the fit puts a knot there.
-bool onKnotLine(const Ctx& c, glm::dvec2 uv, const std::vector<double>& ku, const std::vector<double>& kv) {
+/// dir 0: on a u knot line (u = knot) or the u seam; 1: on a v knot line or the v seam;
+/// −1: either.
+bool onKnotLine(const Ctx& c, glm::dvec2 uv, const std::vector<double>& ku, const std::vector<double>& kv, int dir = -1) {
   const glm::dvec2 w = wrapUV(c, uv);
   const double eu = 1e-11 * c.du, ev = 1e-11 * c.dv;
-  for (size_t i = 1; i + 1 < ku.size(); ++i)
-    if (std::abs(w.x - ku[i]) <= eu) return true;
-  for (size_t i = 1; i + 1 < kv.size(); ++i)
-    if (std::abs(w.y - kv[i]) <= ev) return true;
-  if (c.closedU && (std::abs(w.x - c.s.u0()) <= eu || std::abs(w.x - c.s.u1()) <= eu)) return true;
-  if (c.closedV && (std::abs(w.y - c.s.v0()) <= ev || std::abs(w.y - c.s.v1()) <= ev)) return true;
+  if (dir != 1) {
+    for (size_t i = 1; i + 1 < ku.size(); ++i)
+      if (std::abs(w.x - ku[i]) <= eu) return true;
+    if (c.closedU && (std::abs(w.x - c.s.u0()) <= eu || std::abs(w.x - c.s.u1()) <= eu)) return true;
+  }
+  if (dir != 0) {
+    for (size_t i = 1; i + 1 < kv.size(); ++i)
+      if (std::abs(w.y - kv[i]) <= ev) return true;
+    if (c.closedV && (std::abs(w.y - c.s.v0()) <= ev || std::abs(w.y - c.s.v1()) <= ev)) return true;
+  }
   return false;
 }
 
@@ -371,7 +390,11 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
         worst = std::max(worst, std::isfinite(d) ? d : INFINITY);
       }
     if (worst <= kFitSafety * tolAbs) return true;
-    spans *= 2;
+    // The error of a degree-p fit falls like h^(p+1): jump to the span count that should
+    // meet the target, with a margin, but at least double (the estimate is rough early on).
+    const double ratio = std::isfinite(worst) ? worst / (kFitSafety * tolAbs) : 1e6;
+    const double grow = std::clamp(1.25 * std::pow(ratio, 1.0 / (p + 1)), 2.0, 16.0);
+    spans = static_cast<int>(std::ceil(spans * grow));
     if (spans > kMaxFitSpans) return false;
   }
   return false;
@@ -390,50 +413,114 @@ BSplineCurve<Dim> joinCurves(const std::vector<BSplineCurve<Dim>>& parts, const 
     const auto& c = parts[k];
     for (size_t i = p + 1; i + p + 1 < c.knots.size(); ++i) r.knots.push_back(b[k] + (b[k + 1] - b[k]) * c.knots[i]);
     r.knots.insert(r.knots.end(), k + 1 < parts.size() ? p : p + 1, b[k + 1]);
-    r.poles.insert(r.poles.end(), c.poles.begin() + (k == 0 ? 0 : 1), c.poles.end());
+    // Homogeneous poles: scale this part's weights so that its first pole is the previous
+    // part's last one (a rational curve is unchanged by scaling all its weights).
+    const double scale = k == 0 ? 1.0 : r.poles.back()[Dim] / c.poles.front()[Dim];
+    for (size_t i = (k == 0 ? 0 : 1); i < c.poles.size(); ++i) r.poles.push_back(c.poles[i] * scale);
+    r.rational = r.rational || c.rational;
   }
   r.knots.back() = 1.0;
   for (int i = 0; i <= p; ++i) r.knots[r.knots.size() - 1 - i] = 1.0;
   return r;
 }
 
+/// The exact 3D curve and straight uv curve of a run along a knot line, from uv a to b,
+/// both of degree p on [0, 1].
+void isoSegment(const Ctx& c, glm::dvec2 a, glm::dvec2 b, int iso, int p, Curve2& cu, Curve3& cx) {
+  const glm::dvec2 wa = wrapUV(c, a);
+  const glm::dvec2 d = b - a;
+  Curve3 full = iso == 0 ? isoCurveAtU(c.s, wa.x) : isoCurveAtV(c.s, wa.y);
+  double ta = iso == 0 ? wa.y : wa.x, tb = ta + (iso == 0 ? d.y : d.x);
+  const bool rev = tb < ta;
+  if (rev) std::swap(ta, tb);
+  // Bring the run into the domain across a periodic seam (runs are cut at seams).
+  const bool closed = iso == 0 ? c.closedV : c.closedU;
+  const double lo = iso == 0 ? c.s.v0() : c.s.u0(), hi = iso == 0 ? c.s.v1() : c.s.u1(), per = hi - lo;
+  if (closed && ta < lo - 1e-12 * per) {
+    ta += per;
+    tb += per;
+  }
+  if (closed && tb > hi + 1e-12 * per) {
+    ta -= per;
+    tb -= per;
+  }
+  Curve3 part = restrictCurve(full, std::max(ta, lo), std::min(tb, hi));
+  if (rev) part = reverseCurve(part);
+  part = reparameterize(part, 0.0, 1.0);
+  if (part.degree < p) part = elevateDegree(part, p - part.degree);
+  cx = part;
+  Curve2 line = Curve2::fromPoles(1, {0, 0, 1, 1}, {a, b});
+  cu = elevateDegree(line, p - 1);
+  // Match the knot vectors: refine each curve with the other's interior knots.
+  for (double k : distinctKnots(cx.knots))
+    if (k > 0 && k < 1) cu = insertKnot(cu, k, knotMultiplicity(cx.knots, k) - knotMultiplicity(cu.knots, k));
+  if (cu.degree > cx.degree) cx = elevateDegree(cx, cu.degree - cx.degree);
+}
+
 bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, SilhouetteCurve& out, long& steps) {
-  // Step 1: the chain's points without repeats, closed chains ending on their start.
+  // Step 1: the chain's points without repeats, with the kind of each edge.
   std::vector<glm::dvec2> P;
   std::vector<glm::dvec3> X;
-  for (const auto& p : chIn.pts) {
-    const glm::dvec3 x = evalAt(c, p);
-    if (!X.empty() && glm::length(x - X.back()) <= 1e-3 * tolAbs) continue;
-    P.push_back(p);
+  std::vector<int> iso;
+  for (size_t k = 0; k < chIn.pts.size(); ++k) {
+    const glm::dvec3 x = evalAt(c, chIn.pts[k]);
+    if (!X.empty() && glm::length(x - X.back()) <= 1e-3 * tolAbs) {
+      if (k > 0 && chIn.iso[k - 1] >= 0 && !iso.empty()) iso.back() = chIn.iso[k - 1];
+      continue;
+    }
+    if (!P.empty()) iso.push_back(chIn.iso[k - 1]);
+    P.push_back(chIn.pts[k]);
     X.push_back(x);
   }
   if (P.size() < 2) return false;
-  // Step 2: cut at the knot-line crossings.
+  // Step 2: cut where the edge kind changes and, on traced runs, at knot-line crossings.
   const auto ku = distinctKnots(c.s.knotsU), kv = distinctKnots(c.s.knotsV);
   std::vector<size_t> cut{0};
   for (size_t k = 1; k + 1 < P.size(); ++k)
-    if (onKnotLine(c, P[k], ku, kv)) cut.push_back(k);
+    // Traced runs: at every knot-line crossing. Runs along a knot line: where they cross a
+    // knot line of the other direction or a seam (an iso-curve is extracted per span range).
+    if (iso[k - 1] != iso[k] || (iso[k] < 0 && onKnotLine(c, P[k], ku, kv)) ||
+        (iso[k] >= 0 && onKnotLine(c, P[k], ku, kv, 1 - iso[k])))
+      cut.push_back(k);
   cut.push_back(P.size() - 1);
   const int p = tolRel >= 1e-6 ? 3 : 5;
-  // Step 3: fit each segment, then join them.
+  // Step 3: fit each segment (exactly along knot lines), then join them.
   std::vector<Curve2> puv;
   std::vector<Curve3> pxyz;
   std::vector<double> lens{0.0};
+  std::vector<bool> isoSeg;
   double worstAll = 0;
   for (size_t k = 0; k + 1 < cut.size(); ++k) {
     std::vector<glm::dvec2> sp(P.begin() + cut[k], P.begin() + cut[k + 1] + 1);
     std::vector<glm::dvec3> sx(X.begin() + cut[k], X.begin() + cut[k + 1] + 1);
     Curve2 cu;
     Curve3 cx;
-    double worst = 0;
-    if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) return false;
-    worstAll = std::max(worstAll, worst);
+    const int kind = iso[cut[k]];
+    if (kind >= 0) {
+      const glm::dvec2 d = sp.back() - sp.front();
+      if (std::abs(kind == 0 ? d.y : d.x) <= 1e-14 * (kind == 0 ? c.dv : c.du)) continue;  // zero length
+      isoSegment(c, sp.front(), sp.back(), kind, p, cu, cx);
+    } else {
+      double worst = 0;
+      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) return false;
+      worstAll = std::max(worstAll, worst);
+    }
     double L = 0;
     for (size_t i = 1; i < sx.size(); ++i) L += glm::length(sx[i] - sx[i - 1]);
     lens.push_back(lens.back() + std::max(L, 1e-300));
+    isoSeg.push_back(kind >= 0);
     puv.push_back(std::move(cu));
     pxyz.push_back(std::move(cx));
   }
+  if (puv.empty()) return false;
+  // All parts at one degree (iso parts may have come out higher).
+  int pmax = 0;
+  for (const auto& cu : puv) pmax = std::max(pmax, cu.degree);
+  for (const auto& cx : pxyz) pmax = std::max(pmax, cx.degree);
+  for (auto& cu : puv)
+    if (cu.degree < pmax) cu = elevateDegree(cu, pmax - cu.degree);
+  for (auto& cx : pxyz)
+    if (cx.degree < pmax) cx = elevateDegree(cx, pmax - cx.degree);
   for (double& l : lens) l /= lens.back();
   const Curve2 cuv = joinCurves(puv, lens);
   const Curve3 c3 = joinCurves(pxyz, lens);
@@ -444,7 +531,9 @@ bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, Sil
   for (int k = 0; k <= dense; ++k) {
     const double x = static_cast<double>(k) / dense;
     const glm::dvec2 q = wrapUV(c, cuv.eval(x));
-    resid = std::max(resid, silhouetteResidual(c.s, c.light, q.x, q.y));
+    // Crease runs are silhouettes of the Eq. 5 kind, not zeros of V·n: no residual there.
+    const size_t seg = std::min<size_t>(std::upper_bound(lens.begin(), lens.end(), x) - lens.begin(), lens.size() - 1) - 1;
+    if (!isoSeg[std::min(seg, isoSeg.size() - 1)]) resid = std::max(resid, silhouetteResidual(c.s, c.light, q.x, q.y));
     const glm::dvec3 Xk = c3.eval(x);
     len += glm::length(Xk - prev);
     prev = Xk;
@@ -465,13 +554,62 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
   Ctx c{s, light, closedInU(s), closedInV(s), periodU(s), periodV(s)};
 
   // Step 1: the field F per Bézier patch (Eq. 2 / Eq. 4), with rounding bounds.
-  const PatchGrid<glm::dvec4> grid = bezierPatches(s);
+  // The field is invariant under translating the surface and the light together, so build it
+  // about the pole box's centre: far from the origin (1e5 offsets) the products would
+  // otherwise cancel catastrophically and no sign could be trusted.
+  const glm::dvec3 centre = s.poleBox().center();
+  BSplineSurface local = s;
+  for (auto& P : local.poles) P = glm::dvec4((glm::dvec3(P) / P.w - centre) * P.w, P.w);
+  // Sides of the domain that collapse to a point (poles) are made exactly one point, so F
+  // vanishes there exactly and is divided out rather than left as rounding noise.
+  const double snapTol = 1e-12 * std::max(diag, 1e-300) + 64 * tol::kMachineEpsilon * glm::length(centre);
+  auto snapRow = [&](bool alongV, int idx) {
+    const int n = alongV ? local.nv : local.nu;
+    auto at = [&](int k) -> glm::dvec4& { return alongV ? local.hpole(idx, k) : local.hpole(k, idx); };
+    const glm::dvec3 P0 = glm::dvec3(at(0)) / at(0).w;
+    for (int k = 1; k < n; ++k)
+      if (glm::length(glm::dvec3(at(k)) / at(k).w - P0) > snapTol) return;
+    for (int k = 1; k < n; ++k) at(k) = glm::dvec4(P0 * at(k).w, at(k).w);
+  };
+  snapRow(true, 0);
+  snapRow(true, local.nu - 1);
+  snapRow(false, 0);
+  snapRow(false, local.nv - 1);
+  // What the translation itself rounds: a few ulps of the original coordinates.
+  const double inputAbs = 4 * tol::kMachineEpsilon * (glm::length(centre) + diag);
+  Light localLight = light;
+  if (light.kind == Light::Kind::Point) localLight.v = light.v - centre;
+  const PatchGrid<glm::dvec4> grid = bezierPatches(local);
+  // C0 knot lines whose neighbouring pole rows are not collinear with the knot-line row: the
+  // tangent plane jumps there (a crease). Full multiplicity with collinear rows (the NURBS
+  // circle's double knots) is G1 and no crease.
+  auto creases = [&](bool alongU) {
+    const auto& K = alongU ? s.knotsU : s.knotsV;
+    const int p = alongU ? s.degreeU : s.degreeV;
+    const auto ks = distinctKnots(K);
+    std::vector<bool> out(ks.size(), false);
+    for (size_t i = 1; i + 1 < ks.size(); ++i) {
+      if (knotMultiplicity(K, ks[i]) < p) continue;
+      const long last = static_cast<long>(std::upper_bound(K.begin(), K.end(), ks[i]) - K.begin()) - 1;
+      const int k = static_cast<int>(last - p);  // the pole row on the knot line
+      const int n = alongU ? s.nv : s.nu;
+      for (int j = 0; j < n && !out[i]; ++j) {
+        auto P = [&](int r) { return alongU ? s.pole(r, j) : s.pole(j, r); };
+        const glm::dvec3 d0 = P(k) - P(k - 1), d1 = P(k + 1) - P(k);
+        const double l0 = glm::length(d0), l1 = glm::length(d1);
+        if (l0 <= 1e-9 * diag || l1 <= 1e-9 * diag) continue;  // a collapsed row decides nothing
+        out[i] = glm::length(glm::cross(d0, d1)) > 1e-9 * l0 * l1 || glm::dot(d0, d1) <= 0;
+      }
+    }
+    return out;
+  };
+  const std::vector<bool> creaseU = creases(true), creaseV = creases(false);
   std::vector<FieldPatch> fps;
   const double poleTol = 1e-12 * std::max(diag, 1e-300);
   for (int a = 0; a < grid.spansU(); ++a)
     for (int b = 0; b < grid.spansV(); ++b) {
       const auto& Sw = grid.at(a, b);
-      FieldPatch fp{silhouetteField(Sw, light), silhouetteFieldBound(Sw, light)};
+      FieldPatch fp{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
       auto same = [&](int i0, int j0, int di, int dj, int n) {
         const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
         for (int k = 1; k < n; ++k) {
@@ -484,6 +622,10 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
       fp.collapsed[1] = same(Sw.du, 0, 0, 1, Sw.dv + 1);
       fp.collapsed[2] = same(0, 0, 1, 0, Sw.du + 1);
       fp.collapsed[3] = same(0, Sw.dv, 1, 0, Sw.du + 1);
+      fp.gridU = a;
+      fp.gridV = b;
+      fp.crease[1] = a + 1 < grid.spansU() && creaseU[a + 1];
+      fp.crease[3] = b + 1 < grid.spansV() && creaseV[b + 1];
       fp.onDomainBoundary[0] = a == 0;
       fp.onDomainBoundary[1] = a == grid.spansU() - 1;
       fp.onDomainBoundary[2] = b == 0;
@@ -497,13 +639,22 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
   zo.minPatchU = opt.minPatchRel * c.du;
   zo.minPatchV = opt.minPatchRel * c.dv;
   zo.maxPatches = opt.maxPatches;
+  zo.cancel = opt.cancel;
+  const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(opt.timeBudgetMs * 1000));
+  if (opt.timeBudgetMs > 0) zo.deadline = &deadline;
   const ZeroSetResult zs = zeroSet(fps, zo);
   res.stats.patchesVisited = zs.visited;
   res.stats.patchesPruned = zs.pruned;
   res.stats.leaves = zs.leaves;
   res.stats.singularBoxes = static_cast<long>(zs.singularBoxes.size());
   res.finished = zs.finished;
-  if (!zs.finished) res.message = "work bound reached (" + std::to_string(opt.maxPatches) + " patches)";
+  if (!zs.finished) {
+    const bool late = opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline;
+    const bool cancelled = opt.cancel && opt.cancel->load();
+    res.message = cancelled ? "cancelled"
+                  : late    ? "time budget reached during subdivision"
+                            : "work bound reached (" + std::to_string(opt.maxPatches) + " patches)";
+  }
   if (zs.zeroPatches == static_cast<long>(fps.size())) {
     res.edgeOn = true;  // F ≡ 0: the face contributes through its edges only
     res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -528,8 +679,19 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
 
   // Step 4: fit each chain with as few poles as meet the tolerance, and measure it.
   for (const auto& ch : clipped) {
+    if ((opt.cancel && opt.cancel->load()) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline)) {
+      res.finished = false;
+      res.message += (res.message.empty() ? "" : "; ") + std::string("stopped before fitting every curve (time budget or cancel)");
+      break;
+    }
     SilhouetteCurve sc;
-    if (!fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps)) continue;
+    if (!fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps)) {
+      // Never dropped silently: the face is reported as not finished.
+      res.finished = false;
+      res.message += (res.message.empty() ? "" : "; ") + std::string("a curve of ") + std::to_string(ch.pts.size()) +
+                     " points could not be fitted within the tolerance";
+      continue;
+    }
     sc.closed = ch.closed;
     sc.startEnd = ch.startEnd;
     sc.endEnd = ch.endEnd;
@@ -570,14 +732,37 @@ double silhouetteResidual(const BSplineSurface& s, const Light& light, double u,
   return std::abs(glm::dot(V, n)) / (lv * ln);
 }
 
+namespace {
+
+/// The solver's failures (a programmer error surfacing as an exception, or memory) end the
+/// face, reported, never the program.
+FaceSilhouettes guarded(const BSplineSurface& s, const TrimRegion* trim, const Light& light, const SilhouetteOptions& opt) {
+  try {
+    if (!s.isValid()) {
+      FaceSilhouettes r;
+      r.finished = false;
+      r.message = "invalid surface (non-finite poles, weights <= 0 or a bad knot vector)";
+      return r;
+    }
+    return solve(s, trim, light, opt);
+  } catch (const std::exception& e) {
+    FaceSilhouettes r;
+    r.finished = false;
+    r.message = std::string("internal error: ") + e.what();
+    return r;
+  }
+}
+
+}  // namespace
+
 FaceSilhouettes surfaceSilhouettes(const BSplineSurface& s, const Light& light, const SilhouetteOptions& opt) {
-  return solve(s, nullptr, light, opt);
+  return guarded(s, nullptr, light, opt);
 }
 
 FaceSilhouettes faceSilhouettes(const Face& face, const Model* model, const Light& light, const SilhouetteOptions& opt) {
-  if (!model) return solve(face.surface, nullptr, light, opt);
+  if (!model) return guarded(face.surface, nullptr, light, opt);
   const TrimRegion trim(face, *model);
-  return solve(face.surface, &trim, light, opt);
+  return guarded(face.surface, &trim, light, opt);
 }
 
 }  // namespace sv

@@ -1,7 +1,11 @@
 #include "shadowvol/zero_set.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <map>
+#include <cstdio>
+#include <cstdlib>
 
 #include "shadowvol/bernstein_roots.h"
 
@@ -20,14 +24,18 @@ struct Work {
   ZeroSetResult& out;
 };
 
+/// No coefficient is certainly negative: F ≥ 0 up to rounding, so F has no sign change that
+/// rounding could not explain (a transversal zero always leaves coefficients of both certain
+/// signs in every patch larger than rounding/|∇F|). Tangential zeros (F ≥ 0 touching 0 along a
+/// curve: no silhouette) are pruned here instead of being subdivided without end.
 bool certainlyPositive(const BezierPatch<double>& F, const BezierPatch<double>& E) {
   for (size_t k = 0; k < F.c.size(); ++k)
-    if (!(F.c[k] > E.c[k])) return false;
+    if (!(F.c[k] >= -E.c[k])) return false;
   return true;
 }
 bool certainlyNegative(const BezierPatch<double>& F, const BezierPatch<double>& E) {
   for (size_t k = 0; k < F.c.size(); ++k)
-    if (!(F.c[k] < -E.c[k])) return false;
+    if (!(F.c[k] <= E.c[k])) return false;
   return true;
 }
 
@@ -56,14 +64,25 @@ BezierPatch<double> transposePatch(const BezierPatch<double>& F) {
   return T;
 }
 
-Bernstein1 columnU(const BezierPatch<double>& F, const BezierPatch<double>& E, int i) {
-  // F(u_i side, v) for i = 0 (u0) or du (u1): a polynomial in v.
+/// F on one side of the patch as a polynomial along that side (side 0/1: in v; 2/3: in u).
+Bernstein1 sidePolynomial(const BezierPatch<double>& F, const BezierPatch<double>& E, int side) {
   Bernstein1 b;
-  b.a = F.v0;
-  b.b = F.v1;
-  for (int j = 0; j <= F.dv; ++j) {
-    b.c.push_back(F.at(i, j));
-    b.err.push_back(E.at(i, j));
+  if (side < 2) {
+    const int i = side == 0 ? 0 : F.du;
+    b.a = F.v0;
+    b.b = F.v1;
+    for (int j = 0; j <= F.dv; ++j) {
+      b.c.push_back(F.at(i, j));
+      b.err.push_back(E.at(i, j));
+    }
+  } else {
+    const int j = side == 2 ? 0 : F.dv;
+    b.a = F.u0;
+    b.b = F.u1;
+    for (int i = 0; i <= F.du; ++i) {
+      b.c.push_back(F.at(i, j));
+      b.err.push_back(E.at(i, j));
+    }
   }
   return b;
 }
@@ -110,7 +129,7 @@ double monotoneRoot(const Bernstein1& f, double stol) {
 /// Trace the pieces of a leaf on which F is monotone in u: each piece is u = f(v). When
 /// `transposed`, the patch was transposed and points are swapped back on output.
 void traceLeaf(const BezierPatch<double>& F, const BezierPatch<double>& E, bool transposed, Work& w) {
-  const Bernstein1 A = columnU(F, E, 0), B = columnU(F, E, F.du);
+  const Bernstein1 A = sidePolynomial(F, E, 0), B = sidePolynomial(F, E, 1);
   const double vt = w.opt.rootTolRel;
   std::vector<double> brk{F.v0};
   for (double r : signChangeRoots(A, vt)) brk.push_back(r);
@@ -154,7 +173,8 @@ std::pair<BezierPatch<T>, BezierPatch<T>> splitDir(const BezierPatch<T>& F, bool
 
 void subdivide(const BezierPatch<double>& F, const BezierPatch<double>& E, Work& w) {
   if (!w.out.finished) return;
-  if (++w.out.visited > w.opt.maxPatches || (w.opt.cancel && w.opt.cancel->load(std::memory_order_relaxed))) {
+  if (++w.out.visited > w.opt.maxPatches || (w.opt.cancel && w.opt.cancel->load(std::memory_order_relaxed)) ||
+      ((w.out.visited & 1023) == 0 && w.opt.deadline && std::chrono::steady_clock::now() > *w.opt.deadline)) {
     w.out.finished = false;
     return;
   }
@@ -230,6 +250,49 @@ void deflate(BezierPatch<double>& F, int side) {
   F = G;
 }
 
+/// Silhouettes along C0 knot lines: where F just left of the line and F just right of it have
+/// opposite signs (Eq. 5 with the two sides of the crease as the two faces).
+void creasePieces(const std::vector<FieldPatch>& patches, const ZeroSetOptions& opt, ZeroSetResult& out) {
+  std::map<std::pair<int, int>, const FieldPatch*> grid;
+  for (const auto& fp : patches) grid[{fp.gridU, fp.gridV}] = &fp;
+  for (const auto& fp : patches) {
+    for (int side : {1, 3}) {
+      if (!fp.crease[side]) continue;
+      const auto it = grid.find(side == 1 ? std::make_pair(fp.gridU + 1, fp.gridV) : std::make_pair(fp.gridU, fp.gridV + 1));
+      if (it == grid.end()) continue;
+      const FieldPatch& nb = *it->second;
+      // A side where F vanishes identically is handled by deflation instead.
+      if (sideIsZero(fp.F, fp.E, side) || sideIsZero(nb.F, nb.E, side - 1)) continue;
+      const Bernstein1 a = sidePolynomial(fp.F, fp.E, side), b = sidePolynomial(nb.F, nb.E, side - 1);
+      std::vector<double> brk{a.a};
+      for (double r : signChangeRoots(a, opt.rootTolRel)) brk.push_back(r);
+      for (double r : signChangeRoots(b, opt.rootTolRel)) brk.push_back(r);
+      brk.push_back(a.b);
+      std::sort(brk.begin(), brk.end());
+      auto opposite = [&](double t) { return (a.eval(t) < 0) != (b.eval(t) < 0) && a.eval(t) != 0 && b.eval(t) != 0; };
+      size_t k = 0;
+      while (k + 1 < brk.size()) {
+        if (!(brk[k + 1] > brk[k]) || !opposite(0.5 * (brk[k] + brk[k + 1]))) {
+          ++k;
+          continue;
+        }
+        size_t e = k + 1;
+        while (e + 1 < brk.size() && (!(brk[e + 1] > brk[e]) || opposite(0.5 * (brk[e] + brk[e + 1])))) ++e;
+        ZeroPiece piece;
+        piece.iso = side == 1 ? 0 : 1;
+        const double line = side == 1 ? fp.F.u1 : fp.F.v1;
+        const int m = opt.samplesPerPiece + 1;
+        for (int sI = 0; sI <= m; ++sI) {
+          const double t = brk[k] + (brk[e] - brk[k]) * sI / m;
+          piece.pts.push_back(side == 1 ? glm::dvec2(line, t) : glm::dvec2(t, line));
+        }
+        out.pieces.push_back(std::move(piece));
+        k = e;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ZeroSetResult zeroSet(const std::vector<FieldPatch>& patches, const ZeroSetOptions& opt) {
@@ -257,6 +320,8 @@ ZeroSetResult zeroSet(const std::vector<FieldPatch>& patches, const ZeroSetOptio
         ++mult;
       }
       out.deflated += mult;
+      if (mult > 0 && std::getenv("SV_DEBUG"))
+        fprintf(stderr, "side %d of patch [%g,%g]x[%g,%g] zero x%d collapsed %d\n", side, F.u0, F.u1, F.v0, F.v1, mult, fp.collapsed[side]);
       if (mult % 2 == 1 && !fp.collapsed[side] && (side == 1 || side == 3 || fp.onDomainBoundary[side])) {
         ZeroPiece piece;
         const int m = opt.samplesPerPiece + 1;
@@ -265,12 +330,14 @@ ZeroSetResult zeroSet(const std::vector<FieldPatch>& patches, const ZeroSetOptio
           if (side < 2) piece.pts.emplace_back(side == 0 ? F.u0 : F.u1, F.v0 + x * (F.v1 - F.v0));
           else piece.pts.emplace_back(F.u0 + x * (F.u1 - F.u0), side == 2 ? F.v0 : F.v1);
         }
+        piece.iso = side < 2 ? 0 : 1;
         out.pieces.push_back(std::move(piece));
       }
     }
     subdivide(F, E, w);
     if (!out.finished) break;
   }
+  creasePieces(patches, opt, out);
   return out;
 }
 

@@ -1,6 +1,8 @@
 /// \file info_test.cpp
 /// `shadowvol info`: exit codes, summary and one-line errors, on generated and bad files.
 #include <gtest/gtest.h>
+
+#include "cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,38 +18,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string& folder() {
-  static const std::string f = [] {
-    const fs::path p = fs::temp_directory_path() / ("sv_cli_tests_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p.string();
-  }();
-  return f;
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-// Outcome `shadowvol <args>` with stdout and stderr captured.
-Outcome run(const std::string& args) {
-  const std::string out = folder() + "/stdout.txt", err = folder() + "/stderr.txt";
-  const std::string cmd = std::string("'") + SHADOWVOL_EXE + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+const std::string& folder() { return sv::test::cliFolder(); }
+using sv::test::Outcome;
+using sv::test::slurp;
+Outcome run(const std::string& args) { return sv::test::runShadowvol(args); }
+using sv::test::quoted;
 
 // A two-face STEP file written by the bridge.
 const std::string& goodFile() {

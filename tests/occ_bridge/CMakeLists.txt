@@ -6,6 +6,7 @@ add_executable(occ_bridge_tests
   step_real_files_test.cpp
   step_bad_input_test.cpp
   step_writer_test.cpp
+  shape_conversion_test.cpp
   no_occt_in_public_headers_test.cpp
 )
 target_include_directories(occ_bridge_tests PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)

@@ -2,6 +2,8 @@
 /// The dense-sampling oracle for silhouettes, independent of the solver: sign changes of
 /// V̂·n̂ (per-point unit vectors, from the surface evaluator only) on a grid, refined by
 /// bisection; and the distance of a 3D point to the true zero set.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "shadowvol/bspline_surface.h"

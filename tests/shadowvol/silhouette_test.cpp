@@ -19,6 +19,19 @@ constexpr int kDense = 4000;
 /// Grid size of the oracle on analytic faces (the acceptance asks for at least 1000×1000).
 constexpr int kAnalyticGrid = 1000;
 
+/// True iff uv lies on an interior knot line of multiplicity ≥ degree (a C0 crease).
+bool onCrease(const BSplineSurface& s, glm::dvec2 uv) {
+  auto on = [](const std::vector<double>& K, int p, double x, double ext) {
+    for (size_t i = p + 1; i + p + 1 < K.size(); ++i) {
+      int m = 0;
+      for (double k : K) m += k == K[i];
+      if (m >= p && std::abs(x - K[i]) <= 1e-9 * ext) return true;
+    }
+    return false;
+  };
+  return on(s.knotsU, s.degreeU, uv.x, s.u1() - s.u0()) || on(s.knotsV, s.degreeV, uv.y, s.v1() - s.v0());
+}
+
 struct Check {
   int curves = 0;
   double worstCover = 0;  // relative to diag
@@ -27,14 +40,19 @@ struct Check {
 };
 
 /// Run the solver and compare with the oracles; returns what it measured.
+/// `oracleSurface`, `oracleShift`: the grid oracle may run on the same surface built at the
+/// origin (oracleSurface = s − oracleShift), where unit normals near poles are not rounding
+/// noise, with the light shifted alike; its points are shifted back. Translation changes no
+/// silhouette.
 Check checkFace(const BSplineSurface& s, const Light& L, double T, int grid, const std::string& what,
-                FaceSilhouettes* keep = nullptr, double diag = 0) {
+                FaceSilhouettes* keep = nullptr, double diag = 0, glm::dvec3 oracleShift = glm::dvec3(0.0),
+                const BSplineSurface* oracleSurface = nullptr) {
   SilhouetteOptions opt;
   opt.tol = T;
   if (diag <= 0) diag = s.poleBox().diagonal();
   opt.diagonal = diag;
   const FaceSilhouettes r = surfaceSilhouettes(s, L, opt);
-  EXPECT_TRUE(r.finished) << what;
+  EXPECT_TRUE(r.finished) << what << ": " << r.message << " [visited " << r.stats.patchesVisited << " leaves " << r.stats.leaves << " curves " << r.curves.size() << "]";
   Check c;
   c.curves = static_cast<int>(r.curves.size());
   std::vector<std::vector<glm::dvec3>> polys;
@@ -48,11 +66,18 @@ Check checkFace(const BSplineSurface& s, const Light& L, double T, int grid, con
       glm::dvec2 uv = cu.uv.eval(t);
       uv.x = s.u0() + std::fmod(std::fmod(uv.x - s.u0(), s.u1() - s.u0()) + (s.u1() - s.u0()), s.u1() - s.u0());
       uv.y = s.v0() + std::fmod(std::fmod(uv.y - s.v0(), s.v1() - s.v0()) + (s.v1() - s.v0()), s.v1() - s.v0());
+      // Points on a C0 knot line (a crease) are silhouettes of the shared-edge kind (Eq. 5),
+      // not zeros of V·n: the Newton oracle does not apply there.
+      if (onCrease(s, uv)) continue;
       const double d = test::distanceToZeroSet(s, L, cu.xyz.eval(t), uv) / diag;
       c.worstDist = std::max(c.worstDist, d);
     }
   }
-  for (const auto& X : test::oraclePoints(s, L, grid)) {
+  const BSplineSurface& so = oracleSurface ? *oracleSurface : s;
+  Light Lo = L;
+  if (L.kind == Light::Kind::Point) Lo.v -= oracleShift;
+  for (const auto& Xo : test::oraclePoints(so, Lo, grid)) {
+    const glm::dvec3 X = Xo + oracleShift;
     double best = INFINITY;
     for (const auto& P : polys) best = std::min(best, test::distanceToPolyline(X, P));
     c.worstCover = std::max(c.worstCover, best / diag);
@@ -196,8 +221,8 @@ TEST(Silhouette, TangentToTheDomainBoundary) {
   const auto full = test::sphere(1.0);
   const auto [low, high] = splitSurfaceV(full, 0.7);
   const double alpha = std::asin(full.eval(0, 0.7).z);
-  const double theta = M_PI / 2 - alpha;
-  const glm::dvec3 V(std::sin(theta), 0, std::cos(theta));
+  // The great circle ⊥ V reaches the height sin(angle(V, z)): tilt V from z by alpha.
+  const glm::dvec3 V(std::sin(alpha), 0, std::cos(alpha));
   const Check c = checkFace(low, Light::directional(V), 1e-7, kAnalyticGrid, "tangent to boundary", nullptr,
                             full.poleBox().diagonal());
   EXPECT_GE(c.curves, 1);
@@ -210,9 +235,10 @@ TEST(Silhouette, FarFromTheOriginTolerancesAreRelative) {
   const auto s = test::sphere(1.0, off);
   const glm::dvec3 V = glm::normalize(glm::dvec3(1, 0.3, 0.3));
   FaceSilhouettes r;
-  const Check c = checkFace(s, Light::directional(V), 1e-7, 400, "far sphere", &r);
+  const auto atOrigin = test::sphere(1.0);
+  const Check c = checkFace(s, Light::directional(V), 1e-7, 400, "far sphere", &r, 0, off, &atOrigin);
   EXPECT_EQ(c.curves, 1);
-  const Check p = checkFace(s, Light::point(off + glm::dvec3(3, 1, 2)), 1e-7, 400, "far sphere point");
+  const Check p = checkFace(s, Light::point(off + glm::dvec3(3, 1, 2)), 1e-7, 400, "far sphere point", nullptr, 0, off, &atOrigin);
   EXPECT_EQ(p.curves, 1);
 }
 

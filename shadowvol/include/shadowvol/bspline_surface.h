@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "shadowvol/box.h"
+#include "shadowvol/bspline_curve.h"
 
 namespace sv {
 
@@ -62,6 +63,11 @@ std::pair<BSplineSurface, BSplineSurface> splitSurfaceV(const BSplineSurface& s,
 
 /// Raise the degree by tu along u and tv along v (exact; multiplicities grow with the degree).
 BSplineSurface elevateDegree(const BSplineSurface& s, int tu, int tv);
+
+/// The iso-parametric curve v ↦ S(u, v) at a fixed u (exact: knot insertion to full
+/// multiplicity, then one column of poles), and u ↦ S(u, v) at a fixed v.
+BSplineCurve<3> isoCurveAtU(const BSplineSurface& s, double u);
+BSplineCurve<3> isoCurveAtV(const BSplineSurface& s, double v);
 
 /// Transpose the parameters: result(v, u) = s(u, v).
 BSplineSurface transposeSurface(const BSplineSurface& s);

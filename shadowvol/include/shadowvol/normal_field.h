@@ -33,6 +33,8 @@ BezierPatch<double> silhouetteField(const BezierPatch<glm::dvec4>& Sw, const Lig
 /// the same expression evaluated on absolute values (|a|·|b| for products, |a| + |b| for
 /// differences), times gamma(K) for a chain of K roundings (pbrt's error analysis). A sign of a
 /// coefficient is trusted only where |c| exceeds its bound.
-BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light);
+/// `inputAbs` is the absolute uncertainty of the Cartesian poles themselves (e.g. the rounding
+/// of a translation): its first-order effect, the same expression with |P| + inputAbs, is added.
+BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs = 0.0);
 
 }  // namespace sv

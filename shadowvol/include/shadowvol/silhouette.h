@@ -4,6 +4,7 @@
 /// the zero set of V·n (Eq. 2) or (S − l)·n (Eq. 4), found by Bernstein subdivision, refined by
 /// Newton onto F = 0, linked into maximal curves, clipped to the trimmed domain and fitted as
 /// B-spline curves in (u, v) and in 3D with a measured error.
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,12 @@ struct SilhouetteOptions {
   double minPatchRel = 1e-7;
   /// Upper bound on subdivided patches per face (work bound); beyond it the face is reported
   /// as not finished.
-  long maxPatches = 2'000'000;
+  long maxPatches = 200'000;
+  /// Time budget per face in milliseconds (0 = none); beyond it the face is reported as not
+  /// finished and whatever else was asked still completes.
+  double timeBudgetMs = 0;
+  /// Optional flag to stop the face early (e.g. Ctrl-C); the face is reported as not finished.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Where an open curve ends.

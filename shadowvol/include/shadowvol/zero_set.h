@@ -5,6 +5,7 @@
 /// monotone in u or in v on a patch (then each zero-set piece there is a graph over the other
 /// parameter), and trace each piece with Newton/bisection onto F = 0.
 #include <atomic>
+#include <chrono>
 #include <glm/vec2.hpp>
 #include <vector>
 
@@ -21,6 +22,11 @@ struct FieldPatch {
   bool collapsed[4] = {false, false, false, false};
   /// Sides lying on the domain boundary of the face.
   bool onDomainBoundary[4] = {false, false, false, false};
+  /// Sides on a C0 knot line (multiplicity ≥ degree): the normal jumps there, so the
+  /// surface has a crease that acts like a shared edge (Eq. 5): where the two sides' signs
+  /// differ, the crease itself is a silhouette.
+  bool crease[4] = {false, false, false, false};
+  int gridU = 0, gridV = 0;  ///< position in the face's patch grid
 };
 
 struct ZeroSetOptions {
@@ -31,11 +37,14 @@ struct ZeroSetOptions {
   int samplesPerPiece = 6;   ///< interior samples per traced leaf piece (the fitter adds more)
   long maxPatches = 2'000'000;
   const std::atomic<bool>* cancel = nullptr;  ///< optional cancellation flag
+  const std::chrono::steady_clock::time_point* deadline = nullptr;  ///< optional time limit
 };
 
 /// A piece of the zero set inside one leaf: points on F = 0 in order.
 struct ZeroPiece {
   std::vector<glm::dvec2> pts;
+  /// −1: a traced curve; 0: lies along a line u = const (a knot line or side); 1: v = const.
+  int iso = -1;
 };
 
 /// A zero-set segment lying exactly along a patch side (a silhouette on a knot line).

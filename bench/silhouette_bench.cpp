@@ -1,0 +1,705 @@
+/// \file silhouette_bench.cpp
+/// shadowvol's interior silhouettes (sv::faceSilhouettes) against OpenCASCADE's Contap_Contour,
+/// in the same run, on the same faces: every sample (samples/*.step) and every real part of
+/// SV_SHARED_STEP_DIR, for the light travelling along (−0.3, −0.5, −0.8) and, for torus_sphere,
+/// its preset light. Then a tolerance sweep 1e-2..1e-10 on the torus face of torus_sphere.
+///
+///   silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS]
+///
+/// OUT_DIR (default ./bench-out) receives models.csv (one row per model × light × method),
+/// faces.csv (one row per model × light × face, both methods), sweep.csv (tolerance sweep).
+/// --quick: one repetition on torus_sphere only (the ctest smoke test).
+///
+/// What is measured
+/// - shadowvol: wall time of faceSilhouettes per face (median of the repetitions; the model's
+///   time is the median of the per-repetition totals), single-threaded; patches visited/pruned,
+///   curves, poles of the 3D curves, max |V̂·n̂| and max distance to the zero set as reported by
+///   the solver (max distance relative to the bounding-box diagonal).
+/// - Contap: wall time of Contap_Contour::Perform only (BRepTopAdaptor_Tool built outside the
+///   timing) on the OCCT face (orientation FORWARD), read from the same file with OCCT here and
+///   paired with the bridge's faces by TopExp_Explorer index (Face::sourceIndex). Residual
+///   |V̂·n̂| with unit vectors measured by us: at the walking points and at the (u, v) midpoint
+///   of consecutive walking points ("mid-segment"); Lin/Circle lines are sampled between their
+///   vertices and projected on the face's surface; Restriction lines (boundary arcs returned
+///   as contours) are sampled on their arc and reported apart. Gap = the largest 3D distance
+///   between consecutive walking points (relative to the diagonal).
+/// - Each face is first run once in a forked child with a time limit, for each method: a face
+///   that exceeds it or crashes is reported (status column) and left out of the medians.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Adaptor2d_Curve2d.hxx>
+#include <Adaptor3d_Surface.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepTopAdaptor_TopolTool.hxx>
+#include <BRepTopAdaptor_Tool.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <Contap_Contour.hxx>
+#include <Contap_Line.hxx>
+#include <Contap_Point.hxx>
+#include <ElCLib.hxx>
+#include <GeomAPI_ProjectPointOnSurf.hxx>
+#include <Geom_Surface.hxx>
+#include <IntSurf_PntOn2S.hxx>
+#include <Precision.hxx>
+#include <STEPCAFControl_Reader.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <Standard_ErrorHandler.hxx>
+#include <Standard_Failure.hxx>
+#include <TDF_LabelSequence.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Face.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+#include <gp_Circ.hxx>
+#include <gp_Lin.hxx>
+
+#include "occ_bridge/step_reader.h"
+#include "shadowvol/model.h"
+#include "shadowvol/silhouette.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+/// Samples per Lin/Circle/Restriction line when measuring Contap's residual.
+constexpr int kLineSamples = 65;
+/// The sweep's tolerances (relative to the diagonal).
+const std::vector<double> kSweepTols = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
+
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> x) {
+  if (x.empty()) return std::nan("");
+  std::sort(x.begin(), x.end());
+  const size_t n = x.size();
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+std::string g(double x, int digits = 4) {
+  if (std::isnan(x)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+struct Args {
+  std::string outDir = "bench-out";
+  bool quick = false;
+  int reps = 5;
+  double faceTimeoutS = 20;
+};
+
+struct NamedLight {
+  std::string name;  ///< as the CLI writes it
+  sv::Light light;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Running one face once in a child process with a time limit (hangs and crashes are results).
+
+enum class Probe { Ok, Timeout, Crash };
+const char* toString(Probe p) { return p == Probe::Ok ? "ok" : p == Probe::Timeout ? "timeout" : "crash"; }
+
+Probe probe(const std::function<void()>& work, double seconds, double& ms) {
+  std::fflush(nullptr);
+  const auto t0 = Clock::now();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    work();
+    ::_exit(0);
+  }
+  if (pid < 0) {
+    work();  // no fork: run in place, no time limit
+    ms = msSince(t0);
+    return Probe::Ok;
+  }
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (msSince(t0) > seconds * 1000) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ms = msSince(t0);
+      return Probe::Timeout;
+    }
+    ::usleep(2000);
+  }
+  ms = msSince(t0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? Probe::Ok : Probe::Crash;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The OCCT faces of a file, in the order the bridge numbers them.
+
+/// Read with XCAF as the bridge does (free shapes, one compound if several, ShapeFix_Shape),
+/// so that TopExp_Explorer order matches Face::sourceIndex.
+std::vector<TopoDS_Face> occtFaces(const std::string& path) {
+  std::vector<TopoDS_Face> faces;
+  try {
+    OCC_CATCH_SIGNALS
+    Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
+    Handle(TDocStd_Document) doc;
+    app->NewDocument(TCollection_ExtendedString("MDTV-XCAF"), doc);
+    STEPCAFControl_Reader reader;
+    reader.SetColorMode(true);
+    reader.SetNameMode(true);
+    reader.SetLayerMode(false);
+    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone || !reader.Transfer(doc)) {
+      app->Close(doc);
+      return faces;
+    }
+    Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+    TDF_LabelSequence roots;
+    shapes->GetFreeShapes(roots);
+    std::vector<TopoDS_Shape> parts;
+    for (int i = 1; i <= roots.Length(); ++i) {
+      const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(roots.Value(i));
+      if (!s.IsNull()) parts.push_back(s);
+    }
+    app->Close(doc);
+    TopoDS_Shape shape;
+    if (parts.size() == 1) {
+      shape = parts.front();
+    } else if (parts.size() > 1) {
+      TopoDS_Compound c;
+      BRep_Builder b;
+      b.MakeCompound(c);
+      for (const TopoDS_Shape& s : parts) b.Add(c, s);
+      shape = c;
+    }
+    if (shape.IsNull()) return faces;
+    Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
+    fix->Perform();
+    if (!fix->Shape().IsNull()) shape = fix->Shape();
+    for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
+  } catch (const Standard_Failure& e) {
+    std::cerr << path << ": OCCT read failed: " << e.GetMessageString() << "\n";
+    faces.clear();
+  }
+  return faces;
+}
+
+/// The bridge's surface type name of an OCCT face (to check the pairing).
+sv::SurfaceType typeOf(const TopoDS_Face& f) {
+  try {
+    OCC_CATCH_SIGNALS
+    switch (BRepAdaptor_Surface(f, false).GetType()) {
+      case GeomAbs_Plane: return sv::SurfaceType::Plane;
+      case GeomAbs_Cylinder: return sv::SurfaceType::Cylinder;
+      case GeomAbs_Cone: return sv::SurfaceType::Cone;
+      case GeomAbs_Sphere: return sv::SurfaceType::Sphere;
+      case GeomAbs_Torus: return sv::SurfaceType::Torus;
+      case GeomAbs_BezierSurface: return sv::SurfaceType::Bezier;
+      case GeomAbs_BSplineSurface: return sv::SurfaceType::BSpline;
+      case GeomAbs_SurfaceOfRevolution: return sv::SurfaceType::Revolution;
+      case GeomAbs_SurfaceOfExtrusion: return sv::SurfaceType::Extrusion;
+      case GeomAbs_OffsetSurface: return sv::SurfaceType::Offset;
+      default: return sv::SurfaceType::Other;
+    }
+  } catch (const Standard_Failure&) {
+    return sv::SurfaceType::Other;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Contap on one face, and the measurement of what it returns.
+
+struct ContapMeasure {
+  bool done = false;
+  std::string error;
+  int lines = 0, walking = 0, analytic = 0, restriction = 0, points = 0;
+  double pointResidual = 0;     ///< max |V̂·n̂| at walking points
+  double midResidual = 0;       ///< max |V̂·n̂| at mid-segment (u, v) of walking lines
+  std::vector<double> mids;     ///< every mid-segment residual (for the median)
+  double analyticResidual = 0;  ///< max over Lin/Circle samples
+  double restrictionResidual = 0;
+  double maxGap = 0;  ///< model units
+};
+
+/// |V̂·n̂| of the adaptor at (u, v); 0 where the normal vanishes.
+double residualAt(const Adaptor3d_Surface& s, const gp_Vec& Vhat, double u, double v) {
+  gp_Pnt P;
+  gp_Vec Su, Sv;
+  s.D1(u, v, P, Su, Sv);
+  const gp_Vec n = Su.Crossed(Sv);
+  const double len = n.Magnitude();
+  return len > 0 ? std::abs(Vhat.Dot(n) / len) : 0.0;
+}
+
+/// Contap's lines for a directional light travelling along V (run Perform only).
+struct ContapRun {
+  TopoDS_Face face;
+  std::unique_ptr<BRepTopAdaptor_Tool> tool;
+  Contap_Contour contour;
+  bool ok = false;
+  std::string error;
+
+  ContapRun(const TopoDS_Face& f) : face(f) { face.Orientation(TopAbs_FORWARD); }
+  /// Build the adaptor and topology tool (not timed).
+  void prepare() { tool = std::make_unique<BRepTopAdaptor_Tool>(face, Precision::PConfusion()); }
+  void perform(const gp_Vec& V) {
+    try {
+      OCC_CATCH_SIGNALS
+      contour.Perform(tool->GetSurface(), tool->GetTopolTool(), V);
+      ok = contour.IsDone();
+      if (!ok) error = "not done";
+    } catch (const Standard_Failure& e) {
+      ok = false;
+      error = e.GetMessageString();
+    }
+  }
+};
+
+ContapMeasure measureContap(ContapRun& run, const gp_Vec& V) {
+  ContapMeasure m;
+  m.done = run.ok;
+  m.error = run.error;
+  if (!run.ok) return m;
+  const gp_Vec Vhat = V.Normalized();
+  const Handle(Adaptor3d_Surface) S = run.tool->GetSurface();
+  const Handle(Geom_Surface) geom = BRep_Tool::Surface(run.face);
+  try {
+    OCC_CATCH_SIGNALS
+    const bool uPer = S->IsUPeriodic(), vPer = S->IsVPeriodic();
+    const double uP = uPer ? S->UPeriod() : 0, vP = vPer ? S->VPeriod() : 0;
+    m.lines = run.contour.NbLines();
+    for (int i = 1; i <= m.lines; ++i) {
+      const Contap_Line& line = run.contour.Line(i);
+      switch (line.TypeContour()) {
+        case Contap_Walking: {
+          // Walking points, then the midpoints in (u, v) of consecutive points.
+          ++m.walking;
+          const int n = line.NbPnts();
+          m.points += n;
+          double pu = 0, pv = 0;
+          gp_Pnt prev;
+          for (int j = 1; j <= n; ++j) {
+            double u, v;
+            line.Point(j).ParametersOnS2(u, v);
+            const gp_Pnt P = S->Value(u, v);
+            m.pointResidual = std::max(m.pointResidual, residualAt(*S, Vhat, u, v));
+            if (j > 1) {
+              m.maxGap = std::max(m.maxGap, P.Distance(prev));
+              // A step across a periodic seam has no meaningful (u, v) midpoint.
+              const bool wraps = (uPer && std::abs(u - pu) > 0.5 * uP) || (vPer && std::abs(v - pv) > 0.5 * vP);
+              if (!wraps) {
+                const double r = residualAt(*S, Vhat, 0.5 * (u + pu), 0.5 * (v + pv));
+                m.mids.push_back(r);
+                m.midResidual = std::max(m.midResidual, r);
+              }
+            }
+            pu = u;
+            pv = v;
+            prev = P;
+          }
+          break;
+        }
+        case Contap_Lin:
+        case Contap_Circle: {
+          // Sample between the extreme vertices (a whole circle when there are fewer than two).
+          ++m.analytic;
+          double t0 = 0, t1 = 2 * M_PI;
+          if (line.NbVertex() >= 2) {
+            t0 = 1e300;
+            t1 = -1e300;
+            for (int k = 1; k <= line.NbVertex(); ++k) {
+              t0 = std::min(t0, line.Vertex(k).ParameterOnLine());
+              t1 = std::max(t1, line.Vertex(k).ParameterOnLine());
+            }
+          } else if (line.TypeContour() == Contap_Lin) {
+            break;  // an unbounded line: nothing to sample
+          }
+          for (int k = 0; k < kLineSamples; ++k) {
+            const double t = t0 + (t1 - t0) * k / (kLineSamples - 1);
+            const gp_Pnt P = line.TypeContour() == Contap_Lin ? ElCLib::Value(t, line.Line()) : ElCLib::Value(t, line.Circle());
+            GeomAPI_ProjectPointOnSurf proj(P, geom);
+            if (proj.NbPoints() == 0) continue;
+            double u, v;
+            proj.LowerDistanceParameters(u, v);
+            m.analyticResidual = std::max(m.analyticResidual, residualAt(*S, Vhat, u, v));
+          }
+          break;
+        }
+        case Contap_Restriction: {
+          // A boundary arc returned as a contour: sample it between its vertices.
+          ++m.restriction;
+          const Handle(Adaptor2d_Curve2d)& arc = line.Arc();
+          if (arc.IsNull()) break;
+          double t0 = arc->FirstParameter(), t1 = arc->LastParameter();
+          if (line.NbVertex() >= 2) {
+            t0 = 1e300;
+            t1 = -1e300;
+            for (int k = 1; k <= line.NbVertex(); ++k) {
+              t0 = std::min(t0, line.Vertex(k).ParameterOnArc());
+              t1 = std::max(t1, line.Vertex(k).ParameterOnArc());
+            }
+          }
+          if (!std::isfinite(t0) || !std::isfinite(t1)) break;
+          for (int k = 0; k < kLineSamples; ++k) {
+            const gp_Pnt2d p = arc->Value(t0 + (t1 - t0) * k / (kLineSamples - 1));
+            m.restrictionResidual = std::max(m.restrictionResidual, residualAt(*S, Vhat, p.X(), p.Y()));
+          }
+          break;
+        }
+      }
+    }
+  } catch (const Standard_Failure& e) {
+    m.error = std::string("measuring: ") + e.GetMessageString();
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rows.
+
+struct FaceRow {
+  int face = 0;  ///< 1-based source index
+  std::string type;
+  // shadowvol
+  std::string svStatus = "ok";
+  double svMs = std::nan("");
+  long visited = 0, pruned = 0;
+  int curves = 0, poles = 0;
+  double svResidual = 0, svDistRel = 0;
+  bool unfinished = false, edgeOn = false;
+  std::string svMessage;
+  // Contap
+  std::string ctStatus = "ok";
+  double ctMs = std::nan("");
+  ContapMeasure ct;
+};
+
+struct ModelRow {
+  std::string model, light;
+  int faces = 0, svFailed = 0, ctFailed = 0, unfinished = 0, pairingMismatches = 0;
+  double svMs = 0, ctMs = 0;
+  long visited = 0, pruned = 0;
+  int curves = 0, poles = 0;
+  double svResidual = 0, svDistRel = 0;
+  int ctLines = 0, ctPoints = 0, ctRestriction = 0;
+  double ctPointResidual = 0, ctMid = 0, ctMidMedian = std::nan(""), ctAnalytic = 0, ctRestrictionResidual = 0,
+         ctGapRel = 0;
+};
+
+struct Output {
+  std::ofstream models, faces, sweep;
+  std::vector<ModelRow> table;
+};
+
+std::string shortName(const std::string& path) { return fs::path(path).filename().string(); }
+
+/// Both methods on every face of one model for one light.
+void benchModelLight(const std::string& path, const sv::Model& model, const std::vector<TopoDS_Face>& occt,
+                     const NamedLight& light, const Args& args, Output& out) {
+  const double diag = model.box.diagonal();
+  sv::SilhouetteOptions opt;
+  opt.diagonal = diag;
+  const gp_Vec V(light.light.v.x, light.light.v.y, light.light.v.z);
+  const int n = static_cast<int>(model.faces.size());
+  std::vector<FaceRow> rows(n);
+  ModelRow mr;
+  mr.model = shortName(path);
+  mr.light = light.name;
+  mr.faces = n;
+
+  // Probe every face in a child with a time limit, for both methods.
+  for (int i = 0; i < n; ++i) {
+    const sv::Face& f = model.faces[i];
+    FaceRow& r = rows[i];
+    r.face = f.sourceIndex + 1;
+    r.type = sv::toString(f.originalType);
+    double ms = 0;
+    const Probe ps = probe([&] { sv::faceSilhouettes(f, &model, light.light, opt); }, args.faceTimeoutS, ms);
+    if (ps != Probe::Ok) {
+      r.svStatus = std::string(toString(ps)) + (ps == Probe::Timeout ? " >" + g(args.faceTimeoutS) + "s" : "");
+      ++mr.svFailed;
+      std::cerr << "  shadowvol " << toString(ps) << ": " << mr.model << " face " << r.face << " (" << r.type << ") light "
+                << light.name << "\n";
+    }
+    if (f.sourceIndex < 0 || f.sourceIndex >= static_cast<int>(occt.size())) {
+      r.ctStatus = "no OCCT face";
+      ++mr.ctFailed;
+      continue;
+    }
+    if (typeOf(occt[f.sourceIndex]) != f.originalType) ++mr.pairingMismatches;
+    const Probe pc = probe(
+        [&] {
+          ContapRun run(occt[f.sourceIndex]);
+          run.prepare();
+          run.perform(V);
+        },
+        args.faceTimeoutS, ms);
+    if (pc != Probe::Ok) {
+      r.ctStatus = std::string(toString(pc)) + (pc == Probe::Timeout ? " >" + g(args.faceTimeoutS) + "s" : "");
+      ++mr.ctFailed;
+      std::cerr << "  Contap " << toString(pc) << ": " << mr.model << " face " << r.face << " light " << light.name << "\n";
+    }
+  }
+
+  // shadowvol: repetitions over all faces that passed the probe.
+  std::vector<std::vector<double>> svTimes(n), ctTimes(n);
+  std::vector<double> svTotals, ctTotals;
+  std::vector<sv::FaceSilhouettes> last(n);
+  for (int rep = 0; rep < args.reps; ++rep) {
+    double total = 0;
+    for (int i = 0; i < n; ++i) {
+      if (rows[i].svStatus != "ok") continue;
+      const auto t0 = Clock::now();
+      last[i] = sv::faceSilhouettes(model.faces[i], &model, light.light, opt);
+      const double ms = msSince(t0);
+      svTimes[i].push_back(ms);
+      total += ms;
+    }
+    svTotals.push_back(total);
+  }
+  // Contap: the same, Perform only.
+  std::vector<ContapMeasure> measured(n);
+  for (int rep = 0; rep < args.reps; ++rep) {
+    double total = 0;
+    for (int i = 0; i < n; ++i) {
+      if (rows[i].ctStatus != "ok") continue;
+      ContapRun run(occt[model.faces[i].sourceIndex]);
+      run.prepare();
+      const auto t0 = Clock::now();
+      run.perform(V);
+      const double ms = msSince(t0);
+      ctTimes[i].push_back(ms);
+      total += ms;
+      if (rep + 1 == args.reps) measured[i] = measureContap(run, V);
+    }
+    ctTotals.push_back(total);
+  }
+
+  // Per-face rows and model sums.
+  std::vector<double> allMids;
+  for (int i = 0; i < n; ++i) {
+    FaceRow& r = rows[i];
+    if (r.svStatus == "ok") {
+      const sv::FaceSilhouettes& s = last[i];
+      r.svMs = median(svTimes[i]);
+      r.visited = s.stats.patchesVisited;
+      r.pruned = s.stats.patchesPruned;
+      r.curves = static_cast<int>(s.curves.size());
+      for (const auto& c : s.curves) {
+        r.poles += c.xyz.poleCount();
+        r.svResidual = std::max(r.svResidual, c.maxResidual);
+        r.svDistRel = std::max(r.svDistRel, diag > 0 ? c.maxDistance / diag : 0.0);
+      }
+      r.unfinished = !s.finished;
+      r.edgeOn = s.edgeOn;
+      r.svMessage = s.message;
+      mr.visited += r.visited;
+      mr.pruned += r.pruned;
+      mr.curves += r.curves;
+      mr.poles += r.poles;
+      mr.svResidual = std::max(mr.svResidual, r.svResidual);
+      mr.svDistRel = std::max(mr.svDistRel, r.svDistRel);
+      mr.unfinished += r.unfinished ? 1 : 0;
+    }
+    if (r.ctStatus == "ok") {
+      r.ctMs = median(ctTimes[i]);
+      r.ct = measured[i];
+      if (!r.ct.done) {
+        r.ctStatus = "failed: " + r.ct.error;
+        ++mr.ctFailed;
+      }
+      mr.ctLines += r.ct.lines;
+      mr.ctPoints += r.ct.points;
+      mr.ctRestriction += r.ct.restriction;
+      mr.ctPointResidual = std::max(mr.ctPointResidual, r.ct.pointResidual);
+      mr.ctMid = std::max(mr.ctMid, r.ct.midResidual);
+      mr.ctAnalytic = std::max(mr.ctAnalytic, r.ct.analyticResidual);
+      mr.ctRestrictionResidual = std::max(mr.ctRestrictionResidual, r.ct.restrictionResidual);
+      mr.ctGapRel = std::max(mr.ctGapRel, diag > 0 ? r.ct.maxGap / diag : 0.0);
+      allMids.insert(allMids.end(), r.ct.mids.begin(), r.ct.mids.end());
+    }
+    out.faces << mr.model << ",\"" << light.name << "\"," << r.face << ',' << r.type << ',' << r.svStatus << ','
+              << g(r.svMs) << ',' << r.visited << ',' << r.pruned << ',' << r.curves << ',' << r.poles << ','
+              << g(r.svResidual) << ',' << g(r.svDistRel) << ',' << (r.unfinished ? 1 : 0) << ',' << (r.edgeOn ? 1 : 0)
+              << ',' << '"' << r.svMessage << '"' << ',' << '"' << r.ctStatus << '"' << ',' << g(r.ctMs) << ','
+              << r.ct.lines << ',' << r.ct.walking << ',' << r.ct.analytic << ',' << r.ct.restriction << ','
+              << r.ct.points << ',' << g(r.ct.pointResidual) << ',' << g(r.ct.midResidual) << ','
+              << g(median(r.ct.mids)) << ',' << g(r.ct.analyticResidual) << ',' << g(r.ct.restrictionResidual) << ','
+              << g(diag > 0 ? r.ct.maxGap / diag : 0.0) << '\n';
+  }
+  mr.svMs = median(svTotals);
+  mr.ctMs = median(ctTotals);
+  mr.ctMidMedian = median(allMids);
+
+  // One row per method.
+  out.models << mr.model << ",\"" << mr.light << "\",shadowvol," << mr.faces << ',' << mr.svFailed << ',' << mr.unfinished
+             << ',' << g(mr.svMs) << ',' << mr.visited << ',' << mr.pruned << ',' << mr.curves << ',' << mr.poles << ','
+             << g(mr.svResidual) << ",," << g(mr.svDistRel) << ",,,," << mr.pairingMismatches << '\n';
+  out.models << mr.model << ",\"" << mr.light << "\",contap," << mr.faces << ',' << mr.ctFailed << ",0," << g(mr.ctMs)
+             << ",,," << mr.ctLines << ',' << mr.ctPoints << ',' << g(mr.ctMid) << ',' << g(mr.ctMidMedian) << ",,"
+             << g(mr.ctGapRel) << ',' << g(mr.ctPointResidual) << ',' << mr.ctRestriction << ','
+             << g(mr.ctRestrictionResidual) << ',' << mr.pairingMismatches << '\n';
+  out.models.flush();
+  out.faces.flush();
+  out.table.push_back(mr);
+}
+
+/// Tolerance sweep on the torus face of torus_sphere for its preset light.
+void sweep(const sv::Model& model, const NamedLight& light, const Args& args, Output& out) {
+  const sv::Face* torus = nullptr;
+  for (const sv::Face& f : model.faces)
+    if (f.originalType == sv::SurfaceType::Torus) torus = &f;
+  if (!torus) {
+    std::cerr << "sweep: no torus face in torus_sphere\n";
+    return;
+  }
+  const double diag = model.box.diagonal();
+  std::printf("\nTolerance sweep: torus_sphere face %d (torus), light %s\n", torus->sourceIndex + 1, light.name.c_str());
+  std::printf("%10s %10s %6s %7s %12s %12s %12s %s\n", "tol", "ms", "curves", "poles", "max_dist_rel", "max_residual",
+              "visited", "finished");
+  for (double tol : kSweepTols) {
+    sv::SilhouetteOptions opt;
+    opt.diagonal = diag;
+    opt.tol = tol;
+    std::vector<double> times;
+    sv::FaceSilhouettes s;
+    for (int rep = 0; rep < args.reps; ++rep) {
+      const auto t0 = Clock::now();
+      s = sv::faceSilhouettes(*torus, &model, light.light, opt);
+      times.push_back(msSince(t0));
+    }
+    int poles = 0;
+    double dist = 0, res = 0;
+    for (const auto& c : s.curves) {
+      poles += c.xyz.poleCount();
+      dist = std::max(dist, c.maxDistance);
+      res = std::max(res, c.maxResidual);
+    }
+    out.sweep << g(tol, 2) << ',' << g(median(times)) << ',' << s.curves.size() << ',' << poles << ',' << g(dist) << ','
+              << g(dist / diag) << ',' << g(res) << ',' << s.stats.patchesVisited << ',' << (s.finished ? 1 : 0) << '\n';
+    std::printf("%10s %10s %6zu %7d %12s %12s %12ld %s%s\n", g(tol, 2).c_str(), g(median(times)).c_str(), s.curves.size(),
+                poles, g(dist / diag).c_str(), g(res).c_str(), s.stats.patchesVisited, s.finished ? "yes" : "NO",
+                dist / diag > tol ? "  (max distance above tol)" : "");
+  }
+}
+
+void printTable(const std::vector<ModelRow>& table) {
+  std::printf("\n%-18s %-20s %5s %9s %9s %7s %9s %9s %9s %8s %9s %9s %s\n", "model", "light", "faces", "sv_ms", "contap_ms",
+              "t_ratio", "sv_res", "ct_midres", "res_ratio", "sv_poles", "sv_dist", "ct_gap", "notes");
+  for (const ModelRow& r : table) {
+    std::string notes;
+    if (r.svFailed) notes += "sv failed " + std::to_string(r.svFailed) + "; ";
+    if (r.unfinished) notes += "sv unfinished " + std::to_string(r.unfinished) + "; ";
+    if (r.ctFailed) notes += "contap failed " + std::to_string(r.ctFailed) + "; ";
+    if (r.ctRestriction)
+      notes += "contap restriction lines " + std::to_string(r.ctRestriction) + " res " + g(r.ctRestrictionResidual, 2) + "; ";
+    if (r.pairingMismatches) notes += "type mismatch " + std::to_string(r.pairingMismatches) + "; ";
+    std::printf("%-18s %-20s %5d %9s %9s %7s %9s %9s %9s %8d %9s %9s %s\n", r.model.c_str(), r.light.c_str(), r.faces,
+                g(r.svMs).c_str(), g(r.ctMs).c_str(), g(r.svMs / r.ctMs, 3).c_str(), g(r.svResidual, 2).c_str(),
+                g(r.ctMid, 2).c_str(), g(r.svResidual > 0 ? r.ctMid / r.svResidual : std::nan(""), 3).c_str(), r.poles,
+                g(r.svDistRel, 2).c_str(), g(r.ctGapRel, 2).c_str(), notes.c_str());
+  }
+  std::printf("t_ratio = shadowvol time / Contap time; res_ratio = Contap mid-segment residual / shadowvol residual;\n"
+              "sv_dist = shadowvol max distance / diagonal; ct_gap = Contap max 3D gap between points / diagonal\n");
+}
+
+std::vector<std::string> stepFiles(const std::string& folder) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    std::cerr << "skipping missing folder " << folder << "\n";
+    return files;
+  }
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (e.is_regular_file() && (ext == ".step" || ext == ".stp")) files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") {
+      args.quick = true;
+    } else if (a == "--reps" && i + 1 < argc) {
+      args.reps = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--face-timeout" && i + 1 < argc) {
+      args.faceTimeoutS = std::atof(argv[++i]);
+    } else if (!a.empty() && a[0] != '-') {
+      args.outDir = a;
+    } else {
+      std::cerr << "usage: silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS]\n";
+      return 2;
+    }
+  }
+  if (args.quick) args.reps = 1;
+  std::error_code ec;
+  fs::create_directories(args.outDir, ec);
+  Output out;
+  out.models.open(args.outDir + "/models.csv");
+  out.faces.open(args.outDir + "/faces.csv");
+  out.sweep.open(args.outDir + "/sweep.csv");
+  if (!out.models || !out.faces || !out.sweep) {
+    std::cerr << "cannot write into " << args.outDir << "\n";
+    return 1;
+  }
+  out.models << "model,light,method,faces,faces_failed,faces_unfinished,time_ms,patches_visited,patches_pruned,"
+                "curves_or_lines,poles_or_points,max_residual,median_residual,max_distance_rel,max_gap_rel,"
+                "max_point_residual,restriction_lines,restriction_max_residual,type_mismatches\n";
+  out.faces << "model,light,face,type,sv_status,sv_ms,patches_visited,patches_pruned,curves,poles,sv_max_residual,"
+               "sv_max_distance_rel,sv_unfinished,sv_edge_on,sv_message,ct_status,ct_ms,ct_lines,ct_walking,ct_analytic,"
+               "ct_restriction,ct_points,ct_point_residual,ct_mid_residual_max,ct_mid_residual_median,"
+               "ct_analytic_residual,ct_restriction_residual,ct_max_gap_rel\n";
+  out.sweep << "tol,time_ms,curves,poles,max_distance,max_distance_rel,max_residual,patches_visited,finished\n";
+
+  std::vector<std::string> files;
+  for (const std::string& f : stepFiles(SV_SAMPLES_DIR))
+    if (!args.quick || shortName(f) == "torus_sphere.step") files.push_back(f);
+  if (!args.quick)
+    for (const std::string& f : stepFiles(SV_SHARED_STEP_DIR)) files.push_back(f);
+
+  const NamedLight fixed{"dir:-0.3,-0.5,-0.8", sv::Light::directional(glm::normalize(glm::dvec3(-0.3, -0.5, -0.8)))};
+  const NamedLight preset{"dir:-1,-0.3,-0.5", sv::Light::directional(glm::normalize(glm::dvec3(-1, -0.3, -0.5)))};
+  for (const std::string& file : files) {
+    const sv::occ::ReadResult r = sv::occ::readStep(file);
+    if (!sv::occ::hasModel(r.status)) {
+      std::cerr << "skipping " << r.message << "\n";
+      continue;
+    }
+    const std::vector<TopoDS_Face> occt = occtFaces(file);
+    const bool torusSphere = shortName(file) == "torus_sphere.step";
+    std::cerr << shortName(file) << ": " << r.model.faces.size() << " faces (" << r.model.problems.size()
+              << " not converted), OCCT " << occt.size() << " faces\n";
+    std::vector<NamedLight> lights = {fixed};
+    if (torusSphere) lights.push_back(preset);
+    for (const NamedLight& l : lights) benchModelLight(file, r.model, occt, l, args, out);
+    if (torusSphere) sweep(r.model, preset, args, out);
+  }
+  printTable(out.table);
+  std::printf("CSV: %s/models.csv, faces.csv, sweep.csv\n", args.outDir.c_str());
+  return out.table.empty() ? 1 : 0;
+}
