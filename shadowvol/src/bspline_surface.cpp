@@ -46,6 +46,11 @@ bool BSplineSurface::isValid() const {
 }
 
 glm::dvec3 BSplineSurface::eval(double u, double v) const {
+  const glm::dvec4 Sw = evalHomogeneous(u, v);
+  return glm::dvec3(Sw) / Sw.w;
+}
+
+glm::dvec4 BSplineSurface::evalHomogeneous(double u, double v) const {
   // Homogeneous point by A3.5, then the projection.
   u = std::clamp(u, u0(), u1());
   v = std::clamp(v, v0(), v1());
@@ -59,7 +64,7 @@ glm::dvec3 BSplineSurface::eval(double u, double v) const {
     for (int b = 0; b <= degreeV; ++b) row += Nv[b] * hpole(ku - degreeU + a, kv - degreeV + b);
     Sw += Nu[a] * row;
   }
-  return glm::dvec3(Sw) / Sw.w;
+  return Sw;
 }
 
 SurfaceDerivs BSplineSurface::derivs(double u, double v) const {

@@ -72,10 +72,9 @@ void solveBand(std::vector<std::vector<double>>& M, int w, std::vector<V>& b) {
 
 }  // namespace
 
-template <int Dim>
-BSplineCurve<Dim> fitLeastSquares(const std::vector<glm::vec<Dim, double>>& pts, const std::vector<double>& t, int p,
-                                  const std::vector<double>& U) {
-  using Pt = glm::vec<Dim, double>;
+template <class Pt>
+std::vector<Pt> fitLeastSquaresPoles(const std::vector<Pt>& pts, const std::vector<double>& t, int p,
+                                     const std::vector<double>& U, const std::vector<double>& rowWeight) {
   const int n = static_cast<int>(U.size()) - p - 1;  // poles
   const int m = static_cast<int>(pts.size()) - 1;
   if (n < 2 || n > m + 1) throw std::invalid_argument("fitLeastSquares: bad pole count");
@@ -83,14 +82,16 @@ BSplineCurve<Dim> fitLeastSquares(const std::vector<glm::vec<Dim, double>>& pts,
   P[0] = pts.front();
   P[n - 1] = pts.back();
   if (n > 2) {
-    // Normal equations for the inner poles 1..n−2 (NURBS Book Eq. 9.63–9.67).
+    // Normal equations for the inner poles 1..n−2 (NURBS Book Eq. 9.63–9.67), each data row
+    // weighted by rowWeight[k]².
     const int ni = n - 2;
     std::vector<std::vector<double>> M(ni, std::vector<double>(p + 1, 0.0));
-    std::vector<Pt> rhs(ni, Pt(0.0));
+    std::vector<Pt> rhs(ni, pts[0] * 0.0);
     std::vector<double> N;
     for (int k = 1; k < m; ++k) {
       const int span = findSpan(n - 1, p, t[k], U);
       basisDerivs(span, t[k], p, 0, U, N);
+      const double w2 = rowWeight.empty() ? 1.0 : rowWeight[k] * rowWeight[k];
       // Residual of the data after the fixed end poles.
       Pt r = pts[k];
       for (int j = 0; j <= p; ++j) {
@@ -101,18 +102,24 @@ BSplineCurve<Dim> fitLeastSquares(const std::vector<glm::vec<Dim, double>>& pts,
       for (int a = 0; a <= p; ++a) {
         const int ia = span - p + a - 1;  // inner index
         if (ia < 0 || ia >= ni) continue;
-        rhs[ia] += N[a] * r;
+        rhs[ia] += (w2 * N[a]) * r;
         for (int b = 0; b <= a; ++b) {
           const int ib = span - p + b - 1;
           if (ib < 0 || ib >= ni) continue;
-          M[ia][ia - ib] += N[a] * N[b];
+          M[ia][ia - ib] += w2 * N[a] * N[b];
         }
       }
     }
     solveBand(M, p, rhs);
     for (int i = 0; i < ni; ++i) P[i + 1] = rhs[i];
   }
-  return BSplineCurve<Dim>::fromPoles(p, U, P);
+  return P;
+}
+
+template <int Dim>
+BSplineCurve<Dim> fitLeastSquares(const std::vector<glm::vec<Dim, double>>& pts, const std::vector<double>& t, int p,
+                                  const std::vector<double>& U) {
+  return BSplineCurve<Dim>::fromPoles(p, U, fitLeastSquaresPoles(pts, t, p, U));
 }
 
 template <int Dim>
@@ -127,6 +134,7 @@ std::vector<double> chordParams(const std::vector<glm::vec<Dim, double>>& pts) {
 
 template BSplineCurve<2> fitLeastSquares<2>(const std::vector<glm::dvec2>&, const std::vector<double>&, int, const std::vector<double>&);
 template BSplineCurve<3> fitLeastSquares<3>(const std::vector<glm::dvec3>&, const std::vector<double>&, int, const std::vector<double>&);
+template std::vector<glm::dvec4> fitLeastSquaresPoles<glm::dvec4>(const std::vector<glm::dvec4>&, const std::vector<double>&, int, const std::vector<double>&, const std::vector<double>&);
 template std::vector<double> chordParams<2>(const std::vector<glm::dvec2>&);
 template std::vector<double> chordParams<3>(const std::vector<glm::dvec3>&);
 

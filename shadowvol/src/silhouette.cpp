@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <tuple>
 #include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +35,8 @@ constexpr double kFitSafety = 0.5;
 constexpr int kFitMaxRounds = 40;
 /// Check points per data interval when measuring a fitted curve.
 constexpr int kChecksPerInterval = 1;
+/// Smallest kink (sine of the angle between pole legs) that makes a C0 knot line a crease.
+constexpr double kCreaseMinSin = 1e-9;
 /// Upper bound on knot spans of one fitted curve (a work bound).
 constexpr int kMaxFitSpans = 1 << 12;
 /// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
@@ -89,6 +92,34 @@ glm::dvec2 project(const Ctx& c, glm::dvec2 uv, long* steps = nullptr) {
   if (!c.closedU) uv.x = std::clamp(uv.x, c.s.u0(), c.s.u1());
   if (!c.closedV) uv.y = std::clamp(uv.y, c.s.v0(), c.s.v1());
   return uv;
+}
+
+/// Newton onto F = 0 along a fixed uv direction d (across a reference curve whose tangent is
+/// ⟂ d): keeps data points where the reference put them along the curve, so their
+/// parameterisation stays as smooth as the reference. Falls back to `project` when F hardly
+/// changes along d.
+glm::dvec2 projectAcross(const Ctx& c, glm::dvec2 uv, glm::dvec2 d, long* steps) {
+  const double Ld = glm::length(d);
+  if (!(Ld > 0)) return project(c, uv, steps);
+  d /= Ld;
+  const double stop = kProjectStepRel * std::max(c.du, c.dv), cap = 0.05 * std::max(c.du, c.dv);
+  glm::dvec2 q = uv;
+  double prev = INFINITY;
+  for (int it = 0; it < kProjectMaxIter; ++it) {
+    const glm::dvec3 f = fieldAndGradient(c, q);
+    const double g = f.y * d.x + f.z * d.y, gn = std::sqrt(f.y * f.y + f.z * f.z);
+    if (!(std::abs(g) > 0.2 * gn)) return project(c, uv, steps);  // d nearly tangent to the zero set
+    double step = f.x / g;
+    if (std::abs(step) > cap) return project(c, uv, steps);
+    q -= step * d;
+    if (steps) ++*steps;
+    step = std::abs(step);
+    if (step <= stop || (it >= 3 && step >= 0.5 * prev)) break;
+    prev = step;
+  }
+  if (!c.closedU) q.x = std::clamp(q.x, c.s.u0(), c.s.u1());
+  if (!c.closedV) q.y = std::clamp(q.y, c.s.v0(), c.s.v1());
+  return q;
 }
 
 glm::dvec3 evalAt(const Ctx& c, glm::dvec2 uv) {
@@ -354,12 +385,16 @@ bool finiteCurve(const Curve2& a, const Curve3& b) {
 /// within kFitSafety·tol of the zero set at every check point between the data.
 bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vector<glm::dvec3>& X, int p, double tolAbs,
                 Curve2& cuv, Curve3& c3, double& worst, long& steps) {
-  const std::vector<double> tau = chordParams<3>(X);
+  // Parameters: the mean of the normalised chord lengths in 3D and in uv. Either alone fails
+  // somewhere: 3D chords vanish where the surface's parameterisation crowds (extreme weights,
+  // near poles), uv chords where it stretches.
+  const std::vector<double> t3 = chordParams<3>(X), t2 = chordParams<2>(P);
+  std::vector<double> tau(t3.size());
+  for (size_t k = 0; k < tau.size(); ++k) tau[k] = 0.5 * (t3[k] + t2[k]);
   auto polylineAt = [&](double x) {
-    const size_t k = std::min<size_t>(std::upper_bound(tau.begin(), tau.end(), x) - tau.begin(), tau.size() - 1);
-    if (k == 0) return P.front();
+    const size_t k = std::max<size_t>(1, std::min<size_t>(std::upper_bound(tau.begin(), tau.end(), x) - tau.begin(), tau.size() - 1));
     const double a = (x - tau[k - 1]) / std::max(tau[k] - tau[k - 1], 1e-300);
-    return (1 - a) * P[k - 1] + a * P[k];
+    return std::make_pair((1 - a) * P[k - 1] + a * P[k], P[k] - P[k - 1]);
   };
   int spans = 1;
   for (int round = 0; round < kFitMaxRounds; ++round) {
@@ -372,14 +407,48 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
     std::vector<glm::dvec2> duv;
     std::vector<glm::dvec3> dxyz;
     for (double x : t) {
-      const glm::dvec2 ref = round == 0 ? polylineAt(x) : cuv.eval(x);
-      const glm::dvec2 q = (x == 0.0) ? P.front() : (x == 1.0 ? P.back() : project(c, ref, &steps));
+      glm::dvec2 ref, tangent;
+      if (round == 0 || !std::isfinite(worst)) {
+        std::tie(ref, tangent) = polylineAt(x);
+      } else {
+        const auto d = cuv.derivs(x, 1);
+        ref = d[0];
+        tangent = d[1];
+      }
+      const glm::dvec2 q = (x == 0.0) ? P.front() : (x == 1.0 ? P.back() : projectAcross(c, ref, glm::dvec2(-tangent.y, tangent.x), &steps));
       duv.push_back(q);
       dxyz.push_back(evalAt(c, q));
     }
     cuv = fitLeastSquares<2>(duv, t, p, U);
-    c3 = fitLeastSquares<3>(dxyz, t, p, U);
-    if (!finiteCurve(cuv, c3)) return false;
+    if (c.s.rational) {
+      // The 3D image of a uv curve under a rational surface is rational: fit its homogeneous
+      // coordinates Sw(uv(t)) (a polynomial map of a smooth curve, smooth however the
+      // weights vary), each row weighted by 1/w so the fit is even in model space.
+      std::vector<glm::dvec4> dh(duv.size());
+      std::vector<double> rw(duv.size());
+      for (size_t k = 0; k < duv.size(); ++k) {
+        const glm::dvec2 q = wrapUV(c, duv[k]);
+        dh[k] = c.s.evalHomogeneous(q.x, q.y);
+        rw[k] = 1.0 / dh[k].w;
+      }
+      c3 = Curve3{};
+      c3.degree = p;
+      c3.knots = U;
+      c3.poles = fitLeastSquaresPoles(dh, t, p, U, rw);
+      c3.rational = true;
+    } else {
+      c3 = fitLeastSquares<3>(dxyz, t, p, U);
+    }
+    // A fit with a non-positive weight (too few spans for weights varying by decades) is no
+    // curve yet: refine.
+    bool usable = finiteCurve(cuv, c3);
+    for (const auto& Q : c3.poles) usable = usable && Q.w > 0;
+    if (!usable) {
+      worst = INFINITY;
+      spans *= 2;
+      if (spans > kMaxFitSpans) return false;
+      continue;
+    }
     worst = 0;
     for (size_t k = 0; k + 1 < t.size(); ++k)
       for (int sI = 0; sI <= kChecksPerInterval; ++sI) {
@@ -457,7 +526,11 @@ void isoSegment(const Ctx& c, glm::dvec2 a, glm::dvec2 b, int iso, int p, Curve2
   if (cu.degree > cx.degree) cx = elevateDegree(cx, cu.degree - cx.degree);
 }
 
-bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, SilhouetteCurve& out, long& steps) {
+enum class FitStatus { Ok, ZeroLength, Failed };
+
+/// Fit a chain; ZeroLength when its 3D image is a point within the tolerance (e.g. a run along
+/// a nearly collapsed side, where F ≈ 0 because n ≈ 0): no curve, nothing lost.
+FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, SilhouetteCurve& out, long& steps) {
   // Step 1: the chain's points without repeats, with the kind of each edge.
   std::vector<glm::dvec2> P;
   std::vector<glm::dvec3> X;
@@ -472,7 +545,7 @@ bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, Sil
     P.push_back(chIn.pts[k]);
     X.push_back(x);
   }
-  if (P.size() < 2) return false;
+  if (P.size() < 2) return FitStatus::ZeroLength;
   // Step 2: cut where the edge kind changes and, on traced runs, at knot-line crossings.
   const auto ku = distinctKnots(c.s.knotsU), kv = distinctKnots(c.s.knotsV);
   std::vector<size_t> cut{0};
@@ -502,7 +575,17 @@ bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, Sil
       isoSegment(c, sp.front(), sp.back(), kind, p, cu, cx);
     } else {
       double worst = 0;
-      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) return false;
+      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) {
+        if (std::getenv("SV_DEBUG")) {
+          fprintf(stderr, "fitSegment failed: %zu points, worst %g tolAbs %g\n", sp.size(), worst, tolAbs);
+          for (size_t i = 0; i < sp.size(); ++i) {
+            const glm::dvec3 f = fieldAndGradient(c, sp[i]);
+            fprintf(stderr, "   uv %.9f %.9f  F %.3g grad %.3g %.3g  resid %.3g\n", sp[i].x, sp[i].y, f.x, f.y, f.z,
+                    silhouetteResidual(c.s, c.light, wrapUV(c, sp[i]).x, wrapUV(c, sp[i]).y));
+          }
+        }
+        return FitStatus::Failed;
+      }
       worstAll = std::max(worstAll, worst);
     }
     double L = 0;
@@ -512,7 +595,7 @@ bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, Sil
     puv.push_back(std::move(cu));
     pxyz.push_back(std::move(cx));
   }
-  if (puv.empty()) return false;
+  if (puv.empty()) return FitStatus::ZeroLength;
   // All parts at one degree (iso parts may have come out higher).
   int pmax = 0;
   for (const auto& cu : puv) pmax = std::max(pmax, cu.degree);
@@ -543,7 +626,7 @@ bool fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, Sil
   out.maxResidual = resid;
   out.maxDistance = worstAll;
   out.length = len;
-  return true;
+  return FitStatus::Ok;
 }
 
 FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Light& light, const SilhouetteOptions& opt) {
@@ -598,7 +681,9 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
         const glm::dvec3 d0 = P(k) - P(k - 1), d1 = P(k + 1) - P(k);
         const double l0 = glm::length(d0), l1 = glm::length(d1);
         if (l0 <= 1e-9 * diag || l1 <= 1e-9 * diag) continue;  // a collapsed row decides nothing
-        out[i] = glm::length(glm::cross(d0, d1)) > 1e-9 * l0 * l1 || glm::dot(d0, d1) <= 0;
+        // A kink of angle θ moves the silhouette by about θ·(curvature radius) along the
+        // line: below the tolerance it is no crease (the ends on both sides link up).
+        out[i] = glm::length(glm::cross(d0, d1)) > std::max(kCreaseMinSin, opt.tol) * l0 * l1 || glm::dot(d0, d1) <= 0;
       }
     }
     return out;
@@ -685,7 +770,9 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
       break;
     }
     SilhouetteCurve sc;
-    if (!fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps)) {
+    const FitStatus st = fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps);
+    if (st == FitStatus::ZeroLength) continue;
+    if (st == FitStatus::Failed) {
       // Never dropped silently: the face is reported as not finished.
       res.finished = false;
       res.message += (res.message.empty() ? "" : "; ") + std::string("a curve of ") + std::to_string(ch.pts.size()) +

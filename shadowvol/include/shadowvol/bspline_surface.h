@@ -44,6 +44,8 @@ struct BSplineSurface {
 
   /// Point at (u, v), clamped to the domain.
   glm::dvec3 eval(double u, double v) const;
+  /// The homogeneous point (w·S, w) at (u, v): a polynomial in (u, v).
+  glm::dvec4 evalHomogeneous(double u, double v) const;
   /// Position and derivatives to second order (NURBS Book A3.6, rational by A4.4).
   SurfaceDerivs derivs(double u, double v) const;
   /// Unnormalised normal Su × Sv (Eq. 1).

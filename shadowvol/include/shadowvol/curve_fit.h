@@ -18,6 +18,13 @@ template <int Dim>
 BSplineCurve<Dim> fitLeastSquares(const std::vector<glm::vec<Dim, double>>& pts, const std::vector<double>& t, int p,
                                   const std::vector<double>& knots);
 
+/// The same fit for any point type (e.g. homogeneous dvec4 data of a rational curve), with
+/// optional per-point weights rowWeight (empty = all 1) on the squared residuals. Returns the
+/// poles; the first and last interpolate the data's ends.
+template <class P>
+std::vector<P> fitLeastSquaresPoles(const std::vector<P>& pts, const std::vector<double>& t, int p,
+                                    const std::vector<double>& knots, const std::vector<double>& rowWeight = {});
+
 /// Cumulative chord-length parameters of pts, scaled to [0, 1].
 template <int Dim>
 std::vector<double> chordParams(const std::vector<glm::vec<Dim, double>>& pts);

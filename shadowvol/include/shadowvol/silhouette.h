@@ -30,7 +30,7 @@ struct SilhouetteOptions {
   double minPatchRel = 1e-7;
   /// Upper bound on subdivided patches per face (work bound); beyond it the face is reported
   /// as not finished.
-  long maxPatches = 200'000;
+  long maxPatches = 50'000;
   /// Time budget per face in milliseconds (0 = none); beyond it the face is reported as not
   /// finished and whatever else was asked still completes.
   double timeBudgetMs = 0;
