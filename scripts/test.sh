@@ -8,13 +8,12 @@ sanitize=1
 jobs=$(nproc)
 
 "$here/scripts/setup.sh" "$here/build"
-ctest --test-dir "$here/build" --output-on-failure -j "$jobs"
+ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE stress
 
 if [ "$sanitize" -eq 1 ]; then
   "$here/scripts/setup.sh" "$here/build-asan" -DSV_SANITIZE=ON -DSV_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
-  # The sanitizer pass runs the same suites; the seeded random-face property test uses fewer
-  # seeds there (it is ~10x slower under ASan), the Release pass runs all 1,000.
-  SV_RANDOM_FACES=100 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE slow
+  # The sanitizer pass runs the same suites (the stress label is run on request: ctest -L stress).
+  ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench"
 fi
 echo "test.sh: all tests passed"

@@ -37,6 +37,10 @@ constexpr int kFitMaxRounds = 40;
 constexpr int kChecksPerInterval = 1;
 /// Smallest kink (sine of the angle between pole legs) that makes a C0 knot line a crease.
 constexpr double kCreaseMinSin = 1e-9;
+/// Patches whose weights differ by more than this factor are split before the field is built.
+constexpr double kMaxPatchWeightRatio = 16.0;
+/// ... but not below this size relative to the domain.
+constexpr double kMinWeightSplitRel = 1.0 / 1024;
 /// Upper bound on knot spans of one fitted curve (a work bound).
 constexpr int kMaxFitSpans = 1 << 12;
 /// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
@@ -691,31 +695,87 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
   const std::vector<bool> creaseU = creases(true), creaseV = creases(false);
   std::vector<FieldPatch> fps;
   const double poleTol = 1e-12 * std::max(diag, 1e-300);
+  // A patch whose weights span decades is split first (its halves' weights vary less): the
+  // symbolic field sums products of poles of very different weights, and the small terms
+  // would drown in the rounding of the large ones. Each piece keeps which of its sides lie on
+  // the original patch's sides.
+  struct Piece {
+    BezierPatch<glm::dvec4> Sw;
+    bool side[4];
+  };
+  auto weightRatio = [](const BezierPatch<glm::dvec4>& P) {
+    double lo = INFINITY, hi = 0;
+    for (const auto& c : P.c) {
+      lo = std::min(lo, c.w);
+      hi = std::max(hi, c.w);
+    }
+    return hi / lo;
+  };
+  auto makeField = [&](const Piece& pc, int a, int b) {
+    const auto& Sw = pc.Sw;
+    FieldPatch fp{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
+    auto same = [&](int i0, int j0, int di, int dj, int n) {
+      const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
+      for (int k = 1; k < n; ++k) {
+        const auto& Q = Sw.at(i0 + k * di, j0 + k * dj);
+        if (glm::length(glm::dvec3(Q) / Q.w - P0) > poleTol) return false;
+      }
+      return true;
+    };
+    fp.collapsed[0] = same(0, 0, 0, 1, Sw.dv + 1);
+    fp.collapsed[1] = same(Sw.du, 0, 0, 1, Sw.dv + 1);
+    fp.collapsed[2] = same(0, 0, 1, 0, Sw.du + 1);
+    fp.collapsed[3] = same(0, Sw.dv, 1, 0, Sw.du + 1);
+    fp.gridU = a;
+    fp.gridV = b;
+    // Crease handling pairs whole neighbouring patches; split patches take no part in it.
+    fp.crease[1] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && a + 1 < grid.spansU() && creaseU[a + 1];
+    fp.crease[3] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && b + 1 < grid.spansV() && creaseV[b + 1];
+    fp.onDomainBoundary[0] = pc.side[0] && a == 0;
+    fp.onDomainBoundary[1] = pc.side[1] && a == grid.spansU() - 1;
+    fp.onDomainBoundary[2] = pc.side[2] && b == 0;
+    fp.onDomainBoundary[3] = pc.side[3] && b == grid.spansV() - 1;
+    // Sides inside the original patch are not knot lines: a zero there is no knot-line
+    // silhouette of its own (the neighbour piece sees it too); mark them so the side rule
+    // emits such a side once, from the upper/right piece, like a knot line.
+    return fp;
+  };
   for (int a = 0; a < grid.spansU(); ++a)
     for (int b = 0; b < grid.spansV(); ++b) {
-      const auto& Sw = grid.at(a, b);
-      FieldPatch fp{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
-      auto same = [&](int i0, int j0, int di, int dj, int n) {
-        const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
-        for (int k = 1; k < n; ++k) {
-          const auto& Q = Sw.at(i0 + k * di, j0 + k * dj);
-          if (glm::length(glm::dvec3(Q) / Q.w - P0) > poleTol) return false;
+      std::vector<Piece> todo{{grid.at(a, b), {true, true, true, true}}};
+      while (!todo.empty()) {
+        Piece pc = std::move(todo.back());
+        todo.pop_back();
+        const double extent = std::max((pc.Sw.u1 - pc.Sw.u0) / c.du, (pc.Sw.v1 - pc.Sw.v0) / c.dv);
+        if (weightRatio(pc.Sw) > kMaxPatchWeightRatio && extent > kMinWeightSplitRel) {
+          // Split along the direction in which the weights change most.
+          double du = 0, dv = 0;
+          for (int i = 0; i <= pc.Sw.du; ++i)
+            du = std::max(du, std::abs(std::log(pc.Sw.at(i, 0).w / pc.Sw.at(0, 0).w)));
+          for (int j = 0; j <= pc.Sw.dv; ++j)
+            dv = std::max(dv, std::abs(std::log(pc.Sw.at(0, j).w / pc.Sw.at(0, 0).w)));
+          for (int i = 0; i <= pc.Sw.du; ++i)
+            for (int j = 0; j <= pc.Sw.dv; ++j) {
+              du = std::max(du, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(0, j).w)));
+              dv = std::max(dv, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(i, 0).w)));
+            }
+          const bool alongU = du >= dv;
+          auto halves = alongU ? splitU(pc.Sw, 0.5) : splitV(pc.Sw, 0.5);
+          Piece lo{halves.first, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
+          Piece hi{halves.second, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
+          if (alongU) {
+            lo.side[1] = false;
+            hi.side[0] = false;
+          } else {
+            lo.side[3] = false;
+            hi.side[2] = false;
+          }
+          todo.push_back(std::move(hi));
+          todo.push_back(std::move(lo));
+          continue;
         }
-        return true;
-      };
-      fp.collapsed[0] = same(0, 0, 0, 1, Sw.dv + 1);
-      fp.collapsed[1] = same(Sw.du, 0, 0, 1, Sw.dv + 1);
-      fp.collapsed[2] = same(0, 0, 1, 0, Sw.du + 1);
-      fp.collapsed[3] = same(0, Sw.dv, 1, 0, Sw.du + 1);
-      fp.gridU = a;
-      fp.gridV = b;
-      fp.crease[1] = a + 1 < grid.spansU() && creaseU[a + 1];
-      fp.crease[3] = b + 1 < grid.spansV() && creaseV[b + 1];
-      fp.onDomainBoundary[0] = a == 0;
-      fp.onDomainBoundary[1] = a == grid.spansU() - 1;
-      fp.onDomainBoundary[2] = b == 0;
-      fp.onDomainBoundary[3] = b == grid.spansV() - 1;
-      fps.push_back(std::move(fp));
+        fps.push_back(makeField(pc, a, b));
+      }
     }
 
   // Step 2: the zero set by subdivision.
