@@ -50,9 +50,11 @@ TEST_P(SampleFile, ReadsBackWithItsTopology) {
   if (GetParam() == "teapot_mug.step") {
     EXPECT_GT(countKind(m, EdgeKind::Free), 0) << "the teapot is an open surface";
     // Every free edge belongs to the teapot (the mug and the slab are closed).
-    for (const auto& e : m.edges)
-      if (e.kind == EdgeKind::Free) EXPECT_EQ(m.faces[m.coedges[e.coedges[0]].face].name.rfind("teapot", 0), 0u)
-          << "free edge on " << m.faces[m.coedges[e.coedges[0]].face].name;
+    for (const auto& e : m.edges) {
+      if (e.kind != EdgeKind::Free) continue;
+      const std::string& name = m.faces[m.coedges[e.coedges[0]].face].name;
+      EXPECT_EQ(name.rfind("teapot", 0), 0u) << "free edge on " << name;
+    }
   } else {
     EXPECT_EQ(countKind(m, EdgeKind::Free), 0) << GetParam() << " is closed";
   }

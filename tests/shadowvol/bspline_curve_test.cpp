@@ -56,7 +56,9 @@ void checkCurves(uint64_t seed) {
   ASSERT_TRUE(L.isValid() && R.isValid() && e.isValid() && ins.isValid()) << "seed " << seed;
   EXPECT_EQ(static_cast<int>(segs.size()), static_cast<int>(distinctKnots(c.knots).size()) - 1);
   for (double x : distinctKnots(c.knots))
-    if (x > c.firstParam() && x < c.lastParam()) EXPECT_EQ(knotMultiplicity(e.knots, x), knotMultiplicity(c.knots, x) + 2);
+    if (x > c.firstParam() && x < c.lastParam()) {
+      EXPECT_EQ(knotMultiplicity(e.knots, x), knotMultiplicity(c.knots, x) + 2);
+    }
   for (int k = 0; k < 40; ++k) {
     const double s = T(rng);
     const auto P = c.eval(s);

@@ -132,7 +132,9 @@ TEST(BSplineSurface, KnotInsertionSplitAndElevationPreserveTheSurface) {
     EXPECT_EQ(e.degreeV, c.s.degreeV + 2);
     // Continuity is kept: each interior knot's multiplicity grows exactly by the elevation.
     for (double k : distinctKnots(c.s.knotsU))
-      if (k > c.s.u0() && k < c.s.u1()) EXPECT_EQ(knotMultiplicity(e.knotsU, k), knotMultiplicity(c.s.knotsU, k) + 1) << "seed " << seed;
+      if (k > c.s.u0() && k < c.s.u1()) {
+        EXPECT_EQ(knotMultiplicity(e.knotsU, k), knotMultiplicity(c.s.knotsU, k) + 1) << "seed " << seed;
+      }
     ASSERT_LE(maxDeviation(c.s, e), 1e3 * kExactRel * c.scale) << "seed " << seed;  // knot removal rounds a little
   }
 }
