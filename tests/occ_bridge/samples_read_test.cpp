@@ -79,8 +79,8 @@ TEST(SampleFile, MugBodyAndHandleShareEdges) {
 INSTANTIATE_TEST_SUITE_P(Samples, SampleFile,
                          ::testing::Values("pawn.step", "torus_sphere.step", "teapot_mug.step", "part_undercut.step",
                                            "part_draft.step"),
-                         [](const auto& info) {
-                           std::string n = info.param;
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           std::string n = p.param;
                            for (char& ch : n)
                              if (ch == '.') ch = '_';
                            return n;
