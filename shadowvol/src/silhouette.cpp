@@ -41,6 +41,9 @@ constexpr double kCreaseMinSin = 1e-9;
 constexpr double kMaxPatchWeightRatio = 16.0;
 /// ... but not below this size relative to the domain.
 constexpr double kMinWeightSplitRel = 1.0 / 1024;
+/// A previous fit serves as the reference for new data once its error is below this fraction
+/// of the segment's length.
+constexpr double kTrustFitRel = 1e-3;
 /// Upper bound on knot spans of one fitted curve (a work bound).
 constexpr int kMaxFitSpans = 1 << 12;
 /// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
@@ -400,6 +403,8 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
     const double a = (x - tau[k - 1]) / std::max(tau[k] - tau[k - 1], 1e-300);
     return std::make_pair((1 - a) * P[k - 1] + a * P[k], P[k] - P[k - 1]);
   };
+  double segLength = 0;
+  for (size_t k = 1; k < X.size(); ++k) segLength += glm::length(X[k] - X[k - 1]);
   int spans = 1;
   for (int round = 0; round < kFitMaxRounds; ++round) {
     std::vector<double> U(p + 1, 0.0), t;
@@ -412,7 +417,9 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
     std::vector<glm::dvec3> dxyz;
     for (double x : t) {
       glm::dvec2 ref, tangent;
-      if (round == 0 || !std::isfinite(worst)) {
+      // The previous fit is the better reference only once it is close to the zero set;
+      // before that, projecting across a poor fit can land on another part of a curling curve.
+      if (round == 0 || !(worst <= kTrustFitRel * segLength)) {
         std::tie(ref, tangent) = polylineAt(x);
       } else {
         const auto d = cuv.derivs(x, 1);
@@ -462,6 +469,7 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
         const double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
         worst = std::max(worst, std::isfinite(d) ? d : INFINITY);
       }
+    if (std::getenv("SV_DEBUG_FIT")) fprintf(stderr, "    fit round %d spans %d worst %g\n", round, spans, worst);
     if (worst <= kFitSafety * tolAbs) return true;
     // The error of a degree-p fit falls like h^(p+1): jump to the span count that should
     // meet the target, with a margin, but at least double (the estimate is rough early on).
