@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -182,6 +183,8 @@ CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options) {
                   "Distance tolerance relative to the model's bounding-box diagonal, in [1e-10, 1e-3] (default 1e-7)");
   cmd->add_option("--report", options.report, "Write a JSON report of every curve, face problems, stats and timing");
   cmd->add_option("--threads", options.threads, "Worker threads (default: all hardware threads)");
+  cmd->add_option("--face-timeout", options.faceTimeout,
+                  "Seconds one face may take before it is reported as not finished (default 60; 0 = no limit)");
   cmd->add_option("--scene", options.scene, "Scene preset (*.scene) whose light lines are used when no --light is given");
   return cmd;
 }
@@ -194,6 +197,10 @@ int runSilhouettes(const SilhouettesOptions& options) {
   }
   if (options.threads < 0) {
     reportError("--threads " + std::to_string(options.threads) + ": must be 1 or more (0 = all hardware threads)");
+    return kExitUsage;
+  }
+  if (!(options.faceTimeout >= 0) || !std::isfinite(options.faceTimeout)) {
+    reportError("--face-timeout " + std::to_string(options.faceTimeout) + ": must be a number of seconds >= 0");
     return kExitUsage;
   }
   std::vector<LightSpec> lights;
@@ -252,6 +259,7 @@ int runSilhouettes(const SilhouettesOptions& options) {
     ModelSilhouetteOptions opt;
     opt.face.tol = options.tol;
     opt.face.diagonal = diagonal;
+    opt.face.timeBudgetMs = options.faceTimeout * 1000;
     opt.threads = options.threads;
     opt.cancel = &gInterrupted;
     const int lightNo = static_cast<int>(li) + 1, lightCount = static_cast<int>(lights.size());

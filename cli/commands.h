@@ -42,6 +42,7 @@ struct SilhouettesOptions {
   std::string report;               ///< R.json; empty = none
   int threads = 0;                  ///< 0 = all hardware threads
   std::string scene;                ///< scene preset; its lights are used when no --light is given
+  double faceTimeout = 60;          ///< seconds per face before it is reported unfinished (0 = none)
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);

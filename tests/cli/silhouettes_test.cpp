@@ -172,6 +172,25 @@ TEST(CliSilhouettes, ToleranceOutOfRange) {
   }
 }
 
+TEST(CliSilhouettes, FaceTimeout) {
+  for (const std::string t : {"-1", "nan"}) {
+    const std::string out = path("badtimeout.step");
+    const Outcome r = run("silhouettes " + q(kTorusSphere) + " --light dir:0,0,-1 --face-timeout " + t + " -o " + q(out));
+    EXPECT_EQ(r.code, 2) << t;
+    expectOneLine(r, "--face-timeout ");
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // A budget no face can meet: every curved face is reported as not finished, the rest of
+  // the run completes, the outputs are written and the exit code says "partial".
+  const std::string out = path("timeout.step"), rep = path("timeout.json");
+  const Outcome r = run("silhouettes " + q(kTorusSphere) + " --scene " + q(kTorusScene) +
+                        " --face-timeout 1e-9 -o " + q(out) + " --report " + q(rep));
+  EXPECT_EQ(r.code, 4) << r.err;
+  ASSERT_TRUE(fs::exists(rep));
+  const auto j = nlohmann::json::parse(slurp(rep));
+  EXPECT_FALSE(j["lights"][0]["faces_unfinished"].empty());
+}
+
 TEST(CliSilhouettes, OutputIntoAMissingFolder) {
   const std::string out = path("no_such_folder/curves.step");
   const Outcome r = run("silhouettes " + q(kTorusSphere) + " --light dir:0,0,-1 -o " + q(out));
