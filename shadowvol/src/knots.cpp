@@ -125,6 +125,17 @@ int knotMultiplicity(const std::vector<double>& U, double t) {
 
 double binomial(int n, int k) {
   if (k < 0 || k > n) return 0.0;
+  // Pascal's triangle up to n = 63, built once (the evaluators call this in inner loops).
+  constexpr int kTable = 64;
+  static const std::vector<double> table = [] {
+    std::vector<double> t(kTable * kTable, 0.0);
+    for (int a = 0; a < kTable; ++a) {
+      t[a * kTable] = 1.0;
+      for (int b = 1; b <= a; ++b) t[a * kTable + b] = t[(a - 1) * kTable + b - 1] + (b <= a - 1 ? t[(a - 1) * kTable + b] : 0.0);
+    }
+    return t;
+  }();
+  if (n < kTable) return table[n * kTable + k];
   double r = 1.0;
   for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
   return std::round(r);

@@ -60,8 +60,8 @@ struct Ctx {
 };
 
 glm::dvec2 wrapUV(const Ctx& c, glm::dvec2 uv) {
-  if (c.closedU) uv.x = c.s.u0() + std::fmod(std::fmod(uv.x - c.s.u0(), c.du) + c.du, c.du);
-  if (c.closedV) uv.y = c.s.v0() + std::fmod(std::fmod(uv.y - c.s.v0(), c.dv) + c.dv, c.dv);
+  if (c.closedU && (uv.x < c.s.u0() || uv.x > c.s.u1())) uv.x = c.s.u0() + std::fmod(std::fmod(uv.x - c.s.u0(), c.du) + c.du, c.du);
+  if (c.closedV && (uv.y < c.s.v0() || uv.y > c.s.v1())) uv.y = c.s.v0() + std::fmod(std::fmod(uv.y - c.s.v0(), c.dv) + c.dv, c.dv);
   return uv;
 }
 
