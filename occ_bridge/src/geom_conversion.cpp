@@ -133,8 +133,12 @@ BSplineSurface toSv(const Handle(Geom_BSplineSurface)& s) {
   return out;
 }
 
-Curve2 toSv(const Handle(Geom2d_BSplineCurve)& c) {
-  Curve2 out;
+namespace {
+
+/// OCCT 2D or 3D B-spline curve → the project's homogeneous curve (0-based, flat knots).
+template <int Dim, class OcctCurve>
+BSplineCurve<Dim> curveToSv(const OcctCurve& c) {
+  BSplineCurve<Dim> out;
   out.degree = c->Degree();
   const int n = c->NbPoles();
   TColStd_Array1OfReal k(1, n + out.degree + 1);
@@ -144,26 +148,16 @@ Curve2 toSv(const Handle(Geom2d_BSplineCurve)& c) {
   out.poles.resize(n);
   for (int i = 0; i < n; ++i) {
     const double w = out.rational ? c->Weight(i + 1) : 1.0;
-    out.poles[i] = glm::dvec3(w * toGlm(c->Pole(i + 1)), w);
+    out.poles[i] = typename BSplineCurve<Dim>::HPoint(w * toGlm(c->Pole(i + 1)), w);
   }
   return out;
 }
 
-Curve3 toSv(const Handle(Geom_BSplineCurve)& c) {
-  Curve3 out;
-  out.degree = c->Degree();
-  const int n = c->NbPoles();
-  TColStd_Array1OfReal k(1, n + out.degree + 1);
-  c->KnotSequence(k);
-  out.knots = flatKnots(k);
-  out.rational = c->IsRational();
-  out.poles.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const double w = out.rational ? c->Weight(i + 1) : 1.0;
-    out.poles[i] = glm::dvec4(w * toGlm(c->Pole(i + 1)), w);
-  }
-  return out;
-}
+}  // namespace
+
+Curve2 toSv(const Handle(Geom2d_BSplineCurve)& c) { return curveToSv<2>(c); }
+
+Curve3 toSv(const Handle(Geom_BSplineCurve)& c) { return curveToSv<3>(c); }
 
 Handle(Geom_BSplineSurface) toOcct(const BSplineSurface& s) {
   TColgp_Array2OfPnt poles(1, s.nu, 1, s.nv);
