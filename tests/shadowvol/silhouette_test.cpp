@@ -242,20 +242,27 @@ TEST(Silhouette, FarFromTheOriginTolerancesAreRelative) {
   EXPECT_EQ(p.curves, 1);
 }
 
-// Stress (ctest label "stress", not in the default run): known failures are listed on issue 4.
-TEST(SilhouetteStress, ExtremeWeightsAndHighDegree) {
+/// Degree 7–9 rational faces whose weights span `decades` either side of 1, checked against the
+/// oracles for 12 seeds.
+void highDegreeCase(double decades, const std::string& what) {
   for (uint64_t seed = 1; seed <= 12; ++seed) {
     std::mt19937_64 rng(seed);
     BSplineSurface s = test::randomSurface(rng, 7 + static_cast<int>(seed % 3), 7, true);
-    std::uniform_real_distribution<double> E(-3.0, 3.0);
+    std::uniform_real_distribution<double> E(-decades, decades);
     for (auto& P : s.poles) {
-      const double w = std::pow(10.0, E(rng));  // weights from 1e-3 to 1e3
+      const double w = std::pow(10.0, E(rng));
       P = glm::dvec4(glm::dvec3(P) / P.w * w, w);
     }
-    const glm::dvec3 V = glm::normalize(glm::dvec3(E(rng), E(rng), E(rng)));
-    checkFace(s, Light::directional(V), 1e-7, 256, "weights seed " + std::to_string(seed));
+    std::uniform_real_distribution<double> D(-3.0, 3.0);
+    const glm::dvec3 V = glm::normalize(glm::dvec3(D(rng), D(rng), D(rng)));
+    checkFace(s, Light::directional(V), 1e-7, 256, what + " seed " + std::to_string(seed));
   }
 }
+
+TEST(Silhouette, HighDegreeSevenToNine) { highDegreeCase(0.5, "degree 7-9, weights 0.3..3"); }
+
+// Stress (ctest label "stress", not in the default run): known failures are listed on issue 4.
+TEST(SilhouetteStress, ExtremeWeightsAndHighDegree) { highDegreeCase(3.0, "weights 1e-3..1e3"); }
 
 /// Random faces: the acceptance's 1,000+ seeded cases (degrees 1–7, rational and polynomial,
 /// both light kinds), 256×256 oracle each. Failures name the seed.
