@@ -786,6 +786,16 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
       }
     }
 
+  if (std::getenv("SV_DEBUG_FIELD"))
+    for (const auto& fp : fps) {
+      double mn = INFINITY, mx = -INFINITY, em = 0;
+      for (size_t k = 0; k < fp.F.c.size(); ++k) {
+        mn = std::min(mn, fp.F.c[k]);
+        mx = std::max(mx, fp.F.c[k]);
+        em = std::max(em, fp.E.c[k]);
+      }
+      fprintf(stderr, "field patch [%g,%g]x[%g,%g] deg %dx%d min %g max %g Emax %g\n", fp.F.u0, fp.F.u1, fp.F.v0, fp.F.v1, fp.F.du, fp.F.dv, mn, mx, em);
+    }
   // Step 2: the zero set by subdivision.
   ZeroSetOptions zo;
   zo.prune = opt.prune;

@@ -17,6 +17,9 @@ namespace {
 /// parameters never land exactly on a split line.
 constexpr double kSplit = 0.5123456789;
 /// Relative rounding added per de Casteljau level to the error bound of the halves.
+/// Split across the other direction when the coefficients vary less than this fraction along
+/// the one the size rule picked.
+constexpr double kVariationSwitch = 0.01;
 constexpr double kSplitRound = 4 * 1.1102230246251565e-16;
 
 struct Work {
@@ -203,7 +206,21 @@ void subdivide(const BezierPatch<double>& F, const BezierPatch<double>& E, Work&
     return;
   }
   // Subdivide along the direction that is larger relative to its resolution limit.
-  const bool alongU = !smallU && (smallV || (F.u1 - F.u0) / w.opt.minPatchU >= (F.v1 - F.v0) / w.opt.minPatchV);
+  // Split across the direction in which the coefficients vary far more (the field's
+  // structure lies there): a patch thin in one direction would otherwise be split along its
+  // long side over and over without resolving anything.
+  double varU = 0, varV = 0;
+  for (int i = 0; i <= F.du; ++i)
+    for (int j = 0; j <= F.dv; ++j) {
+      if (i < F.du) varU = std::max(varU, std::abs(F.at(i + 1, j) - F.at(i, j)));
+      if (j < F.dv) varV = std::max(varV, std::abs(F.at(i, j + 1) - F.at(i, j)));
+    }
+  varU *= F.du;
+  varV *= F.dv;
+  // Otherwise split the side that is longer relative to its resolution limit.
+  bool alongU = !smallU && (smallV || (F.u1 - F.u0) / w.opt.minPatchU >= (F.v1 - F.v0) / w.opt.minPatchV);
+  if (alongU && !smallV && varU < kVariationSwitch * varV) alongU = false;
+  if (!alongU && !smallU && varV < kVariationSwitch * varU) alongU = true;
   auto [F0, F1] = splitDir(F, alongU);
   auto [E0, E1] = splitDir(E, alongU);
   // The halves' coefficients carry the parent's bound plus the rounding of de Casteljau.
