@@ -7,8 +7,6 @@
 #include <numeric>
 #include <tuple>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "shadowvol/bezier_extraction.h"
 #include "shadowvol/curve_fit.h"
@@ -212,14 +210,14 @@ std::vector<Chain> linkPieces(const Ctx& c, const std::vector<ZeroPiece>& pieces
   // Graph: nodes = classes of ends; pieces = edges.
   std::map<int, std::vector<int>> incident;  // node -> ends
   for (int e = 0; e < 2 * np; ++e) incident[uf.find(e)].push_back(e);
-  for (const auto& [node, ends] : incident)
-    if (ends.size() > 2) crossings.push_back(evalAt(c, {0, 0}).x * 0 + pieces[ends[0] / 2].pts[ends[0] % 2 ? pieces[ends[0] / 2].pts.size() - 1 : 0]);
-
-  std::vector<bool> used(np, false);
   auto endPoint = [&](int e) -> glm::dvec2 {
     const auto& P = pieces[e / 2].pts;
     return e % 2 ? P.back() : P.front();
   };
+  for (const auto& [node, ends] : incident)
+    if (ends.size() > 2) crossings.push_back(endPoint(ends[0]));  // three or more branches meet
+
+  std::vector<bool> used(np, false);
   // Append piece (entered at end e) to the chain, shifted by whole periods to continue it.
   auto append = [&](Chain& ch, int e) {
     const auto& P = pieces[e / 2].pts;
@@ -469,7 +467,6 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
         const double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
         worst = std::max(worst, std::isfinite(d) ? d : INFINITY);
       }
-    if (std::getenv("SV_DEBUG_FIT")) fprintf(stderr, "    fit round %d spans %d worst %g\n", round, spans, worst);
     if (worst <= kFitSafety * tolAbs) return true;
     // The error of a degree-p fit falls like h^(p+1): jump to the span count that should
     // meet the target, with a margin, but at least double (the estimate is rough early on).
@@ -587,17 +584,7 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
       isoSegment(c, sp.front(), sp.back(), kind, p, cu, cx);
     } else {
       double worst = 0;
-      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) {
-        if (std::getenv("SV_DEBUG")) {
-          fprintf(stderr, "fitSegment failed: %zu points, worst %g tolAbs %g\n", sp.size(), worst, tolAbs);
-          for (size_t i = 0; i < sp.size(); ++i) {
-            const glm::dvec3 f = fieldAndGradient(c, sp[i]);
-            fprintf(stderr, "   uv %.9f %.9f  F %.3g grad %.3g %.3g  resid %.3g\n", sp[i].x, sp[i].y, f.x, f.y, f.z,
-                    silhouetteResidual(c.s, c.light, wrapUV(c, sp[i]).x, wrapUV(c, sp[i]).y));
-          }
-        }
-        return FitStatus::Failed;
-      }
+      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) return FitStatus::Failed;
       worstAll = std::max(worstAll, worst);
     }
     double L = 0;
@@ -713,9 +700,9 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
   };
   auto weightRatio = [](const BezierPatch<glm::dvec4>& P) {
     double lo = INFINITY, hi = 0;
-    for (const auto& c : P.c) {
-      lo = std::min(lo, c.w);
-      hi = std::max(hi, c.w);
+    for (const auto& q : P.c) {
+      lo = std::min(lo, q.w);
+      hi = std::max(hi, q.w);
     }
     return hi / lo;
   };
@@ -786,16 +773,6 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
       }
     }
 
-  if (std::getenv("SV_DEBUG_FIELD"))
-    for (const auto& fp : fps) {
-      double mn = INFINITY, mx = -INFINITY, em = 0;
-      for (size_t k = 0; k < fp.F.c.size(); ++k) {
-        mn = std::min(mn, fp.F.c[k]);
-        mx = std::max(mx, fp.F.c[k]);
-        em = std::max(em, fp.E.c[k]);
-      }
-      fprintf(stderr, "field patch [%g,%g]x[%g,%g] deg %dx%d min %g max %g Emax %g\n", fp.F.u0, fp.F.u1, fp.F.v0, fp.F.v1, fp.F.du, fp.F.dv, mn, mx, em);
-    }
   // Step 2: the zero set by subdivision.
   ZeroSetOptions zo;
   zo.prune = opt.prune;

@@ -4,8 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <cstdio>
-#include <cstdlib>
 
 #include "shadowvol/bernstein_roots.h"
 
@@ -337,8 +335,6 @@ ZeroSetResult zeroSet(const std::vector<FieldPatch>& patches, const ZeroSetOptio
         ++mult;
       }
       out.deflated += mult;
-      if (mult > 0 && std::getenv("SV_DEBUG"))
-        fprintf(stderr, "side %d of patch [%g,%g]x[%g,%g] zero x%d collapsed %d\n", side, F.u0, F.u1, F.v0, F.v1, mult, fp.collapsed[side]);
       if (mult % 2 == 1 && !fp.collapsed[side] && (side == 1 || side == 3 || fp.onDomainBoundary[side])) {
         ZeroPiece piece;
         const int m = opt.samplesPerPiece + 1;
