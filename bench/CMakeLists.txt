@@ -9,6 +9,7 @@ endif()
 
 add_executable(silhouette_bench silhouette_bench.cpp)
 target_include_directories(silhouette_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(silhouette_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
 target_link_libraries(silhouette_bench PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_LIBS} sv_warnings)
 target_compile_definitions(silhouette_bench PRIVATE
   SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"

@@ -75,6 +75,7 @@
 #include <gp_Lin.hxx>
 
 #include "occ_bridge/step_reader.h"
+#include "step_loading.h"  // the bridge's private loader (bench, like the bridge tests, may use it)
 #include "shadowvol/model.h"
 #include "shadowvol/silhouette.h"
 
@@ -154,51 +155,13 @@ Probe probe(const std::function<void()>& work, double seconds, double& ms) {
 // ---------------------------------------------------------------------------------------------
 // The OCCT faces of a file, in the order the bridge numbers them.
 
-/// Read with XCAF as the bridge does (free shapes, one compound if several, ShapeFix_Shape),
-/// so that TopExp_Explorer order matches Face::sourceIndex.
+/// The bridge's own loader (the same XCAF read, compound of free shapes and healing), so that
+/// TopExp_Explorer order matches Face::sourceIndex by construction.
 std::vector<TopoDS_Face> occtFaces(const std::string& path) {
   std::vector<TopoDS_Face> faces;
-  try {
-    OCC_CATCH_SIGNALS
-    Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
-    Handle(TDocStd_Document) doc;
-    app->NewDocument(TCollection_ExtendedString("MDTV-XCAF"), doc);
-    STEPCAFControl_Reader reader;
-    reader.SetColorMode(true);
-    reader.SetNameMode(true);
-    reader.SetLayerMode(false);
-    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone || !reader.Transfer(doc)) {
-      app->Close(doc);
-      return faces;
-    }
-    Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-    TDF_LabelSequence roots;
-    shapes->GetFreeShapes(roots);
-    std::vector<TopoDS_Shape> parts;
-    for (int i = 1; i <= roots.Length(); ++i) {
-      const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(roots.Value(i));
-      if (!s.IsNull()) parts.push_back(s);
-    }
-    app->Close(doc);
-    TopoDS_Shape shape;
-    if (parts.size() == 1) {
-      shape = parts.front();
-    } else if (parts.size() > 1) {
-      TopoDS_Compound c;
-      BRep_Builder b;
-      b.MakeCompound(c);
-      for (const TopoDS_Shape& s : parts) b.Add(c, s);
-      shape = c;
-    }
-    if (shape.IsNull()) return faces;
-    Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
-    fix->Perform();
-    if (!fix->Shape().IsNull()) shape = fix->Shape();
-    for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
-  } catch (const Standard_Failure& e) {
-    std::cerr << path << ": OCCT read failed: " << e.GetMessageString() << "\n";
-    faces.clear();
-  }
+  const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, sv::occ::ReadOptions{});
+  if (loaded.status != sv::occ::ReadStatus::Ok || loaded.shape.IsNull()) return faces;
+  for (TopExp_Explorer ex(loaded.shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
   return faces;
 }
 

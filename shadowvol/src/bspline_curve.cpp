@@ -11,22 +11,6 @@
 
 namespace sv {
 
-namespace {
-
-template <int Dim>
-using HP = typename BSplineCurve<Dim>::HPoint;
-
-/// Snap t onto an existing knot within the knot tolerance, so insertion never creates
-/// near-duplicate knots.
-double snapToKnot(const std::vector<double>& U, double t) {
-  const double eps = tol::kKnotEqual * std::max(1.0, std::abs(U.back() - U.front()));
-  for (double x : U)
-    if (std::abs(x - t) <= eps) return x;
-  return t;
-}
-
-}  // namespace
-
 template <int Dim>
 BSplineCurve<Dim> BSplineCurve<Dim>::fromPoles(int deg, std::vector<double> U, const std::vector<Point>& points,
                                                const std::vector<double>& weights) {
@@ -143,10 +127,9 @@ std::vector<BSplineCurve<Dim>> bezierSegments(const BSplineCurve<Dim>& c) {
 template <int Dim>
 BSplineCurve<Dim> elevateDegree(const BSplineCurve<Dim>& c, int t) {
   if (t <= 0) return c;
-  // Elevate every Bézier segment (NURBS Book Eq. 5.36) and join them with interior knots of
-  // multiplicity m + t, where m is the original multiplicity: the curve has the same
-  // continuity, so the joined poles of neighbouring segments are recovered exactly by
-  // inserting that knot into the elevated curve... we build the C0 form first, then remove.
+  // Elevate every Bézier segment (NURBS Book Eq. 5.36) and join them in C0 form (interior
+  // knots of multiplicity p + t); the curve keeps its continuity, so each interior knot can
+  // then be removed down to multiplicity m + t, m its original multiplicity (A5.8).
   const auto segs = bezierSegments(c);
   const int p = c.degree + t;
   BSplineCurve<Dim> r;

@@ -142,12 +142,6 @@ BSplineSurface mapAlongU(const BSplineSurface& s, Op op) {
   return r;
 }
 
-double snap(const std::vector<double>& U, double t) {
-  const double eps = tol::kKnotEqual * std::max(1.0, std::abs(U.back() - U.front()));
-  for (double x : U)
-    if (std::abs(x - t) <= eps) return x;
-  return t;
-}
 
 }  // namespace
 
@@ -167,7 +161,7 @@ BSplineSurface transposeSurface(const BSplineSurface& s) {
 }
 
 BSplineSurface insertKnotU(const BSplineSurface& s, double u, int r) {
-  u = snap(s.knotsU, u);
+  u = snapToKnot(s.knotsU, u);
   if (!(u > s.u0() && u < s.u1())) throw std::invalid_argument("insertKnotU: parameter outside the open range");
   r = std::min(r, s.degreeU - knotMultiplicity(s.knotsU, u));
   if (r <= 0) return s;
@@ -182,7 +176,7 @@ BSplineSurface insertKnotV(const BSplineSurface& s, double v, int r) {
 
 std::pair<BSplineSurface, BSplineSurface> splitSurfaceU(const BSplineSurface& s, double u) {
   // Split each column as a curve (the column curves share the knot vector and split alike).
-  u = snap(s.knotsU, u);
+  u = snapToKnot(s.knotsU, u);
   if (!(u > s.u0() && u < s.u1())) throw std::invalid_argument("splitSurfaceU: parameter outside the open range");
   auto half = [&](bool left) {
     return mapAlongU(s, [&](int& p, std::vector<double>& U, std::vector<glm::dvec4>& seq) {
@@ -205,7 +199,7 @@ std::pair<BSplineSurface, BSplineSurface> splitSurfaceV(const BSplineSurface& s,
 }
 
 BSplineCurve<3> isoCurveAtU(const BSplineSurface& s, double u) {
-  u = std::clamp(snap(s.knotsU, u), s.u0(), s.u1());
+  u = std::clamp(snapToKnot(s.knotsU, u), s.u0(), s.u1());
   BSplineSurface r = s;
   if (u > s.u0() && u < s.u1()) r = insertKnotU(s, u, s.degreeU - knotMultiplicity(s.knotsU, u));
   // The column whose basis function is the only one non-zero at u.

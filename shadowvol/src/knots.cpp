@@ -100,10 +100,8 @@ bool isClampedKnotVector(const std::vector<double>& U, int p, int nPoles) {
   for (int i = 1; i <= p; ++i)
     if (U[i] != U[0] || U[U.size() - 1 - i] != U.back()) return false;
   // No interior knot may have multiplicity above p (the basis would break apart).
-  for (size_t i = p + 1; i + p < U.size(); ++i)
-    if (U[i] == U[i + p] && i + p < U.size() - 1 && U[i] > U.front() && U[i] < U.back() &&
-        static_cast<int>(std::count(U.begin(), U.end(), U[i])) > p)
-      return false;
+  for (size_t i = p + 1; i + p + 1 < U.size(); ++i)
+    if (U[i] > U.front() && U[i + p] == U[i] && U[i] < U.back()) return false;
   return true;
 }
 
@@ -121,6 +119,13 @@ int knotMultiplicity(const std::vector<double>& U, double t) {
   for (double x : U)
     if (std::abs(x - t) <= eps) ++m;
   return m;
+}
+
+double snapToKnot(const std::vector<double>& U, double t) {
+  const double eps = tol::kKnotEqual * std::max(1.0, std::abs(U.back() - U.front()));
+  for (double x : U)
+    if (std::abs(x - t) <= eps) return x;
+  return t;
 }
 
 double binomial(int n, int k) {

@@ -730,9 +730,6 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
     fp.onDomainBoundary[1] = pc.side[1] && a == grid.spansU() - 1;
     fp.onDomainBoundary[2] = pc.side[2] && b == 0;
     fp.onDomainBoundary[3] = pc.side[3] && b == grid.spansV() - 1;
-    // Sides inside the original patch are not knot lines: a zero there is no knot-line
-    // silhouette of its own (the neighbour piece sees it too); mark them so the side rule
-    // emits such a side once, from the upper/right piece, like a knot line.
     return fp;
   };
   for (int a = 0; a < grid.spansU(); ++a)
@@ -851,7 +848,6 @@ const char* toString(CurveEnd e) {
     case CurveEnd::DomainBoundary: return "domain_boundary";
     case CurveEnd::TrimBoundary: return "trim_boundary";
     case CurveEnd::Singular: return "singular_point";
-    case CurveEnd::Pole: return "pole";
     case CurveEnd::Unresolved: return "unresolved";
   }
   return "unresolved";

@@ -82,6 +82,8 @@ Check checkFace(const BSplineSurface& s, const Light& L, double T, int grid, con
     for (const auto& P : polys) best = std::min(best, test::distanceToPolyline(X, P));
     c.worstCover = std::max(c.worstCover, best / diag);
   }
+  // A curve within T·diag of the zero set covers the oracle points to T·diag at best: for
+  // T above kCoverRel the coverage bound is T itself.
   EXPECT_LE(c.worstCover, std::max(kCoverRel, T)) << what << ": an oracle point is far from every curve";
   EXPECT_LE(c.worstDist, T) << what << ": a curve point is far from the zero set";
   if (keep) *keep = r;

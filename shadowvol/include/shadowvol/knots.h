@@ -24,6 +24,10 @@ std::vector<double> distinctKnots(const std::vector<double>& U);
 /// Multiplicity of the knot value t in U (0 if absent), comparing with a relative tolerance.
 int knotMultiplicity(const std::vector<double>& U, double t);
 
+/// t moved onto an existing knot of U when within the knot tolerance (so insertion never makes
+/// near-duplicate knots); otherwise t itself.
+double snapToKnot(const std::vector<double>& U, double t);
+
 /// Binomial coefficient C(n, k) as a double (exact for the degrees used here).
 double binomial(int n, int k);
 

@@ -39,7 +39,7 @@ struct SilhouetteOptions {
 };
 
 /// Where an open curve ends.
-enum class CurveEnd { DomainBoundary, TrimBoundary, Singular, Pole, Unresolved };
+enum class CurveEnd { DomainBoundary, TrimBoundary, Singular, Unresolved };
 const char* toString(CurveEnd e);
 
 struct SilhouetteCurve {

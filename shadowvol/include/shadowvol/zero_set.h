@@ -47,7 +47,7 @@ struct ZeroPiece {
   int iso = -1;
 };
 
-/// A zero-set segment lying exactly along a patch side (a silhouette on a knot line).
+/// Pieces found, unresolved singular patches, and the counts of the work done.
 struct ZeroSetResult {
   std::vector<ZeroPiece> pieces;
   std::vector<glm::dvec4> singularBoxes;  ///< (u0, v0, u1, v1) of unresolved tiny patches
