@@ -4,6 +4,8 @@ add_executable(shadowvol
   light_spec.cpp
   scene_file.cpp
   cmd_info.cpp
+  cli_common.cpp
   cmd_silhouettes.cpp
+  cmd_volume.cpp
 )
 target_link_libraries(shadowvol PRIVATE sv::occ sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sv_warnings)

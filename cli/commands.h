@@ -46,5 +46,18 @@ struct SilhouettesOptions {
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);
+/// The options both contour commands take (model, --light, -o, --tol, --report, --threads,
+/// --face-timeout, --scene).
+void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::string& outputHelp);
+
+/// `shadowvol volume MODEL.step --light SPEC [--light SPEC ...] -o OUT.step [--tol T]
+/// [--report R.json] [--with-model] ...`: the shadow surfaces of every light (ruled B-spline
+/// faces of degree 1 in V, oriented out of the shadow), one compound per light.
+struct VolumeOptions {
+  SilhouettesOptions contour;  ///< the options shared with `silhouettes`
+  bool withModel = false;      ///< also write the model's own faces (last, after the lights)
+};
+CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options);
+int runVolume(const VolumeOptions& options);
 
 }  // namespace sv::cli

@@ -7,8 +7,8 @@
 ///   3  input file error: missing, unreadable, not a STEP file, truncated STEP, the transfer
 ///      yields no shape, or the shape has no faces
 ///   4  partial: the model was read but some faces could not be converted (the summary is
-///      still printed; the first problem goes to stderr); `silhouettes` also when the solver
-///      could not finish a face (outputs are written, the faces are listed in the report)
+///      still printed; the first problem goes to stderr); `silhouettes` and `volume` also when
+///      the solver could not finish a face or a contour could not be cast (outputs are written, the faces are listed in the report)
 ///   5  an output file could not be written (missing folder, write or rename failure); nothing
 ///      is left at the output path
 /// 130  interrupted (SIGINT) before the outputs were written
@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   CLI::App* infoCommand = addInfoCommand(app, info);
   SilhouettesOptions silhouettes;
   CLI::App* silhouettesCommand = addSilhouettesCommand(app, silhouettes);
+  VolumeOptions volume;
+  CLI::App* volumeCommand = addVolumeCommand(app, volume);
 
   try {
     app.parse(argc, argv);
@@ -48,6 +50,7 @@ int main(int argc, char** argv) {
   }
   if (*infoCommand) return runInfo(info);
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
+  if (*volumeCommand) return runVolume(volume);
   reportError("no subcommand (see shadowvol --help)");
   return kExitUsage;
 }

@@ -5,12 +5,16 @@ add_library(sv_core
   src/model.cpp
   src/bezier_extraction.cpp
   src/normal_field.cpp
+  src/local_frame.cpp
   src/bernstein_roots.cpp
   src/zero_set.cpp
   src/curve_fit.cpp
   src/trim.cpp
+  src/edge_contours.cpp
   src/silhouette.cpp
   src/model_silhouettes.cpp
+  src/contours.cpp
+  src/casting.cpp
 )
 add_library(sv::core ALIAS sv_core)
 target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -17,6 +17,7 @@
 #include <TDF_Label.hxx>
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
 #include <TopLoc_Location.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
@@ -32,6 +33,7 @@
 #include <system_error>
 
 #include "geom_conversion.h"
+#include "step_loading.h"
 #include "occt_guard.h"
 
 namespace sv::occ {
@@ -189,8 +191,15 @@ WriteResult writeCurvesStep(const std::string& path, const std::vector<CurveGrou
   });
 }
 
-WriteResult writeSurfacesStep(const std::string& path, const std::vector<SurfaceGroup>& groups) {
+WriteResult writeSurfacesStep(const std::string& path, const std::vector<SurfaceGroup>& groups,
+                              const std::string& appendModelFrom, const std::string& appendModelName) {
   if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
+  detail::LoadedStep model;
+  if (!appendModelFrom.empty()) {
+    model = detail::loadStep(appendModelFrom, ReadOptions{});
+    if (model.status != ReadStatus::Ok && model.status != ReadStatus::Partial)
+      return failure(WriteStatus::InvalidInput, path, "cannot add the model: " + model.message);
+  }
   return writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
                                  std::string& error) {
     for (size_t g = 0; g < groups.size(); ++g) {
@@ -224,6 +233,21 @@ WriteResult writeSurfacesStep(const std::string& path, const std::vector<Surface
         setName(sub, item.name);
         if (item.color) {
           const auto& c = *item.color;
+          colors->SetColor(sub, Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB), XCAFDoc_ColorSurf);
+        }
+      }
+    }
+    if (!model.shape.IsNull()) {
+      const TDF_Label label = shapes->AddShape(model.shape, /*makeAssembly=*/false);
+      setName(label, appendModelName);
+      for (TopExp_Explorer ex(model.shape, TopAbs_FACE); ex.More(); ex.Next()) {
+        const detail::FaceAttributes* a = model.attributes.Seek(ex.Current());
+        if (!a || (a->name.empty() && !a->color)) continue;
+        const TDF_Label sub = shapes->AddSubShape(label, ex.Current());
+        if (sub.IsNull()) continue;
+        if (!a->name.empty()) setName(sub, a->name);
+        if (a->color) {
+          const auto& c = *a->color;
           colors->SetColor(sub, Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB), XCAFDoc_ColorSurf);
         }
       }

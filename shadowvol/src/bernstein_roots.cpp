@@ -1,6 +1,8 @@
 #include "shadowvol/bernstein_roots.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace sv {
 
@@ -10,6 +12,10 @@ namespace {
 /// exactly on a split point and vanish from both halves.
 constexpr double kSplitRatio = 0.5123456789;
 constexpr int kMaxNewton = 80;
+/// Subdivision depth and total steps of one isolation (work bounds; the undecided rest is
+/// resolved by the signs around it).
+constexpr int kMaxDepth = 200;
+constexpr long kMaxIsolationSteps = 20000;
 
 double deCasteljau(const std::vector<double>& c, double s) {
   std::vector<double> t = c;
@@ -60,15 +66,28 @@ double bracketedRoot(const std::vector<double>& c, double stol) {
   return 0.5 * (lo + hi);
 }
 
-void isolate(const std::vector<double>& c, const std::vector<double>& e, double lo, double hi, double ptol,
-             std::vector<double>& out, int depth) {
+struct Isolation {
+  double ptol = 0;
+  std::vector<double> roots;
+  std::vector<std::pair<double, double>> undecided;  ///< intervals where f is within its error of 0
+  long budget = 0;
+};
+
+void isolate(const std::vector<double>& c, const std::vector<double>& e, double lo, double hi, int depth, Isolation& iso) {
   // All coefficients certainly of one sign: no root (convex hull property).
-  bool pos = true, neg = true;
+  bool pos = true, neg = true, zero = true;
   for (size_t i = 0; i < c.size(); ++i) {
     pos = pos && c[i] > e[i];
     neg = neg && c[i] < -e[i];
+    zero = zero && std::abs(c[i]) <= e[i];
   }
   if (pos || neg) return;
+  // Every coefficient within its error of zero: f is indistinguishable from 0 here. Subdividing
+  // would not tell more (and would never end on a flat stretch); the signs beyond decide.
+  if (zero || --iso.budget <= 0) {
+    iso.undecided.emplace_back(lo, hi);
+    return;
+  }
   const double f0 = c.front(), f1 = c.back();
   // Count sign variations of the coefficients (Descartes' rule in Bernstein form).
   int var = 0;
@@ -80,19 +99,19 @@ void isolate(const std::vector<double>& c, const std::vector<double>& e, double 
   }
   const bool opposite = (f0 < 0 && f1 > 0) || (f0 > 0 && f1 < 0);
   if (var == 1 && opposite) {
-    out.push_back(lo + (hi - lo) * bracketedRoot(c, ptol / (hi - lo)));
+    iso.roots.push_back(lo + (hi - lo) * bracketedRoot(c, iso.ptol / (hi - lo)));
     return;
   }
-  if (hi - lo <= ptol || depth > 200) {
-    if (opposite) out.push_back(0.5 * (lo + hi));
+  if (hi - lo <= iso.ptol || depth > kMaxDepth) {
+    if (opposite) iso.roots.push_back(0.5 * (lo + hi));
     return;
   }
   std::vector<double> L, R, EL, ER;
   split(c, kSplitRatio, L, R);
   split(e, kSplitRatio, EL, ER);
   const double mid = lo + kSplitRatio * (hi - lo);
-  isolate(L, EL, lo, mid, ptol, out, depth + 1);
-  isolate(R, ER, mid, hi, ptol, out, depth + 1);
+  isolate(L, EL, lo, mid, depth + 1, iso);
+  isolate(R, ER, mid, hi, depth + 1, iso);
 }
 
 }  // namespace
@@ -101,12 +120,36 @@ double Bernstein1::evalLocal(double s) const { return deCasteljau(c, s); }
 double Bernstein1::derivLocal(double s) const { return deCasteljauDeriv(c, s); }
 
 std::vector<double> signChangeRoots(const Bernstein1& f, double paramTol) {
-  std::vector<double> out;
-  if (f.c.empty()) return out;
+  if (f.c.empty()) return {};
   std::vector<double> e = f.err;
   e.resize(f.c.size(), 0.0);
-  isolate(f.c, e, 0.0, 1.0, paramTol, out, 0);
-  for (double& t : out) t = f.a + t * (f.b - f.a);
+  Isolation iso;
+  iso.ptol = paramTol;
+  iso.budget = kMaxIsolationSteps;
+  isolate(f.c, e, 0.0, 1.0, 0, iso);
+  // Undecided stretches, merged where they touch: a sign change across one (the signs of f
+  // just beyond it differ) is one root, at its middle.
+  std::sort(iso.undecided.begin(), iso.undecided.end());
+  const double emax = *std::max_element(e.begin(), e.end());
+  auto signAt = [&](double s) {
+    const double v = deCasteljau(f.c, s);
+    return v > emax ? 1 : v < -emax ? -1 : 0;
+  };
+  for (size_t k = 0; k < iso.undecided.size();) {
+    double a = iso.undecided[k].first, b = iso.undecided[k].second;
+    size_t m = k + 1;
+    while (m < iso.undecided.size() && iso.undecided[m].first <= b + paramTol) b = std::max(b, iso.undecided[m++].second);
+    k = m;
+    if (a <= 0 || b >= 1) continue;  // a stretch at an end changes no interior sign
+    // The nearest decided signs on either side, looking outward in growing steps.
+    int sl = 0, sr = 0;
+    for (double d = std::max(b - a, paramTol); sl == 0 && a - d > -d; d *= 2) sl = signAt(std::max(a - d, 0.0));
+    for (double d = std::max(b - a, paramTol); sr == 0 && b + d < 1 + d; d *= 2) sr = signAt(std::min(b + d, 1.0));
+    if (sl != 0 && sr != 0 && sl != sr) iso.roots.push_back(0.5 * (a + b));
+  }
+  std::sort(iso.roots.begin(), iso.roots.end());
+  std::vector<double> out;
+  for (double t : iso.roots) out.push_back(f.a + t * (f.b - f.a));
   return out;
 }
 

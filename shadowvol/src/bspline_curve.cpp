@@ -153,6 +153,25 @@ BSplineCurve<Dim> elevateDegree(const BSplineCurve<Dim>& c, int t) {
 }
 
 template <int Dim>
+BSplineCurve<Dim> joinCurves(const std::vector<BSplineCurve<Dim>>& parts, const std::vector<double>& b) {
+  BSplineCurve<Dim> r;
+  r.degree = parts[0].degree;
+  const int p = r.degree;
+  r.knots.assign(p + 1, b.front());
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const auto& c = parts[k];
+    const double c0 = c.firstParam(), c1 = c.lastParam();
+    for (size_t i = p + 1; i + p + 1 < c.knots.size(); ++i)
+      r.knots.push_back(b[k] + (b[k + 1] - b[k]) * (c.knots[i] - c0) / (c1 - c0));
+    r.knots.insert(r.knots.end(), k + 1 < parts.size() ? p : p + 1, b[k + 1]);
+    const double scale = k == 0 ? 1.0 : r.poles.back()[Dim] / c.poles.front()[Dim];
+    for (size_t i = (k == 0 ? 0 : 1); i < c.poles.size(); ++i) r.poles.push_back(c.poles[i] * scale);
+    r.rational = r.rational || c.rational;
+  }
+  return r;
+}
+
+template <int Dim>
 BSplineCurve<Dim> reparameterize(const BSplineCurve<Dim>& c, double a, double b) {
   BSplineCurve<Dim> r = c;
   const double t0 = c.firstParam(), t1 = c.lastParam();
@@ -183,7 +202,8 @@ BSplineCurve<Dim> reverseCurve(const BSplineCurve<Dim>& c) {
   template BSplineCurve<D> elevateDegree(const BSplineCurve<D>&, int);                                   \
   template BSplineCurve<D> restrictCurve(const BSplineCurve<D>&, double, double);                        \
   template BSplineCurve<D> reparameterize(const BSplineCurve<D>&, double, double);                       \
-  template BSplineCurve<D> reverseCurve(const BSplineCurve<D>&);
+  template BSplineCurve<D> reverseCurve(const BSplineCurve<D>&);                                         \
+  template BSplineCurve<D> joinCurves(const std::vector<BSplineCurve<D>>&, const std::vector<double>&);
 SV_INSTANTIATE_CURVE(1)
 SV_INSTANTIATE_CURVE(2)
 SV_INSTANTIATE_CURVE(3)

@@ -11,6 +11,7 @@
 #include "shadowvol/bezier_extraction.h"
 #include "shadowvol/curve_fit.h"
 #include "shadowvol/knots.h"
+#include "shadowvol/local_frame.h"
 #include "shadowvol/trim.h"
 #include "shadowvol/zero_set.h"
 
@@ -478,30 +479,6 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
   return false;
 }
 
-/// Join curves end to end into one curve over [0, 1], segment k on [b_k, b_(k+1)] with
-/// b proportional to the cumulative 3D length; junctions get full multiplicity p (C0 in the
-/// parameter, G1 in shape as the zero set is).
-template <int Dim>
-BSplineCurve<Dim> joinCurves(const std::vector<BSplineCurve<Dim>>& parts, const std::vector<double>& b) {
-  BSplineCurve<Dim> r;
-  r.degree = parts[0].degree;
-  const int p = r.degree;
-  r.knots.assign(p + 1, 0.0);
-  for (size_t k = 0; k < parts.size(); ++k) {
-    const auto& c = parts[k];
-    for (size_t i = p + 1; i + p + 1 < c.knots.size(); ++i) r.knots.push_back(b[k] + (b[k + 1] - b[k]) * c.knots[i]);
-    r.knots.insert(r.knots.end(), k + 1 < parts.size() ? p : p + 1, b[k + 1]);
-    // Homogeneous poles: scale this part's weights so that its first pole is the previous
-    // part's last one (a rational curve is unchanged by scaling all its weights).
-    const double scale = k == 0 ? 1.0 : r.poles.back()[Dim] / c.poles.front()[Dim];
-    for (size_t i = (k == 0 ? 0 : 1); i < c.poles.size(); ++i) r.poles.push_back(c.poles[i] * scale);
-    r.rational = r.rational || c.rational;
-  }
-  r.knots.back() = 1.0;
-  for (int i = 0; i <= p; ++i) r.knots[r.knots.size() - 1 - i] = 1.0;
-  return r;
-}
-
 /// The exact 3D curve and straight uv curve of a run along a knot line, from uv a to b,
 /// both of degree p on [0, 1].
 void isoSegment(const Ctx& c, glm::dvec2 a, glm::dvec2 b, int iso, int p, Curve2& cu, Curve3& cx) {
@@ -636,31 +613,11 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
   Ctx c{s, light, closedInU(s), closedInV(s), periodU(s), periodV(s)};
 
   // Step 1: the field F per Bézier patch (Eq. 2 / Eq. 4), with rounding bounds.
-  // The field is invariant under translating the surface and the light together, so build it
-  // about the pole box's centre: far from the origin (1e5 offsets) the products would
-  // otherwise cancel catastrophically and no sign could be trusted.
-  const glm::dvec3 centre = s.poleBox().center();
-  BSplineSurface local = s;
-  for (auto& P : local.poles) P = glm::dvec4((glm::dvec3(P) / P.w - centre) * P.w, P.w);
-  // Sides of the domain that collapse to a point (poles) are made exactly one point, so F
-  // vanishes there exactly and is divided out rather than left as rounding noise.
-  const double snapTol = 1e-12 * std::max(diag, 1e-300) + 64 * tol::kMachineEpsilon * glm::length(centre);
-  auto snapRow = [&](bool alongV, int idx) {
-    const int n = alongV ? local.nv : local.nu;
-    auto at = [&](int k) -> glm::dvec4& { return alongV ? local.hpole(idx, k) : local.hpole(k, idx); };
-    const glm::dvec3 P0 = glm::dvec3(at(0)) / at(0).w;
-    for (int k = 1; k < n; ++k)
-      if (glm::length(glm::dvec3(at(k)) / at(k).w - P0) > snapTol) return;
-    for (int k = 1; k < n; ++k) at(k) = glm::dvec4(P0 * at(k).w, at(k).w);
-  };
-  snapRow(true, 0);
-  snapRow(true, local.nu - 1);
-  snapRow(false, 0);
-  snapRow(false, local.nv - 1);
-  // What the translation itself rounds: a few ulps of the original coordinates.
-  const double inputAbs = 4 * tol::kMachineEpsilon * (glm::length(centre) + diag);
-  Light localLight = light;
-  if (light.kind == Light::Kind::Point) localLight.v = light.v - centre;
+  // Built about the pole box's centre (local_frame.h).
+  const LocalFrame frame = localFrame(s, light, diag);
+  const BSplineSurface& local = frame.surface;
+  const double inputAbs = frame.inputAbs;
+  const Light& localLight = frame.light;
   const PatchGrid<glm::dvec4> grid = bezierPatches(local);
   // C0 knot lines whose neighbouring pole rows are not collinear with the knot-line row: the
   // tangent plane jumps there (a crease). Full multiplicity with collinear rows (the NURBS

@@ -33,6 +33,18 @@ bool columnsMatch(const BSplineSurface& s, bool alongU) {
 bool closedInU(const BSplineSurface& s) { return columnsMatch(s, true); }
 bool closedInV(const BSplineSurface& s) { return columnsMatch(s, false); }
 
+glm::dvec2 wrapIntoDomain(const BSplineSurface& s, bool closedU, bool closedV, glm::dvec2 uv) {
+  if (closedU) {
+    const double P = s.u1() - s.u0();
+    uv.x = s.u0() + std::fmod(std::fmod(uv.x - s.u0(), P) + P, P);
+  }
+  if (closedV) {
+    const double P = s.v1() - s.v0();
+    uv.y = s.v0() + std::fmod(std::fmod(uv.y - s.v0(), P) + P, P);
+  }
+  return uv;
+}
+
 TrimRegion::TrimRegion(const BSplineSurface& s)
     : u0_(s.u0()), u1_(s.u1()), v0_(s.v0()), v1_(s.v1()), periodicU_(closedInU(s)), periodicV_(closedInV(s)) {}
 

@@ -67,11 +67,19 @@ Solved solve(const std::string& args, const std::string& stem) {
   return s;
 }
 
-// Every curve of the report is within the tolerance; returns the curves on torus faces.
-std::vector<nlohmann::json> checkCurves(const nlohmann::json& light, double tol) {
+// Every curve of the report is within the tolerance; returns the silhouettes on torus faces.
+// Edge contours carry their edge and occlusion count (2 shared edge, 1 boundary).
+std::vector<nlohmann::json> checkCurves(const nlohmann::json& light, double tol, int* sharedEdges = nullptr) {
   std::vector<nlohmann::json> torus;
   for (const auto& c : light["curves"]) {
-    EXPECT_EQ(c["kind"], "silhouette");
+    if (c["kind"] != "silhouette") {
+      EXPECT_EQ(c["kind"], "shared_edge") << c.dump();  // the sample is closed: no boundary
+      EXPECT_EQ(c["occlusion_count"].get<int>(), 2) << c.dump();
+      EXPECT_GT(c["source_edge"].get<int>(), 0) << c.dump();
+      EXPECT_GT(c["length"].get<double>(), 0.0) << c.dump();
+      if (sharedEdges) ++*sharedEdges;
+      continue;
+    }
     EXPECT_LE(c["max_distance_rel"].get<double>(), tol) << c.dump();
     EXPECT_GT(c["poles"].get<int>(), c["degree"].get<int>()) << c.dump();
     EXPECT_GT(c["length"].get<double>(), 0.0) << c.dump();
@@ -91,8 +99,12 @@ TEST(CliSilhouettes, TorusSphereSceneLight) {
   const nlohmann::json& light = j["lights"][0];
   EXPECT_EQ(light["spec"], "dir:-1,-0.3,-0.5");
   EXPECT_TRUE(light["faces_unfinished"].empty());
-  // The torus (one toroidal face) has the outer and the inner silhouette loop.
-  const auto torus = checkCurves(light, kTol);
+  // The torus (one toroidal face) has the outer and the inner silhouette loop; the ground
+  // slab (a box: faces +x, +y, +z lit by dir:-1,-0.3,-0.5, the others not) the six edges
+  // between lit and unlit faces.
+  int shared = 0;
+  const auto torus = checkCurves(light, kTol, &shared);
+  EXPECT_EQ(shared, 6) << light.dump(1);
   ASSERT_EQ(torus.size(), 2u) << light.dump(1);
   EXPECT_EQ(torus[0]["source_face"], torus[1]["source_face"]);
   for (const auto& c : torus) EXPECT_TRUE(c["closed"].get<bool>()) << c.dump();

@@ -61,6 +61,9 @@ WriteResult writeCurvesStep(const std::string& path, const std::vector<CurveGrou
 
 /// Write every group as a compound of faces, each with its name, optional colour and
 /// orientation. Same temporary-file-and-rename behaviour as writeCurvesStep.
-WriteResult writeSurfacesStep(const std::string& path, const std::vector<SurfaceGroup>& groups);
+/// When `appendModelFrom` names a STEP file, its (healed) shape is written after the groups as
+/// one more top-level shape named `appendModelName`, faces keeping their XCAF names and colours.
+WriteResult writeSurfacesStep(const std::string& path, const std::vector<SurfaceGroup>& groups,
+                              const std::string& appendModelFrom = {}, const std::string& appendModelName = "model");
 
 }  // namespace sv::occ

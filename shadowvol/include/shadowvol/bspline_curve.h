@@ -74,4 +74,11 @@ BSplineCurve<Dim> reparameterize(const BSplineCurve<Dim>& c, double a, double b)
 template <int Dim>
 BSplineCurve<Dim> reverseCurve(const BSplineCurve<Dim>& c);
 
+/// Join curves of one degree end to end (each part's end is the next one's start) into one
+/// curve on which part k runs over [b[k], b[k+1]] (linearly reparameterised); junctions get
+/// full multiplicity (C0 in the parameter). Rational parts are scaled so that the poles at a
+/// junction coincide homogeneously (scaling all weights leaves a rational curve unchanged).
+template <int Dim>
+BSplineCurve<Dim> joinCurves(const std::vector<BSplineCurve<Dim>>& parts, const std::vector<double>& b);
+
 }  // namespace sv

@@ -35,5 +35,8 @@ class TrimRegion {
 /// Whether a surface closes on itself along u (first and last pole columns coincide in 3D) or v.
 bool closedInU(const BSplineSurface& s);
 bool closedInV(const BSplineSurface& s);
+/// (u, v) moved by whole periods into the domain along the directions that close (unwrapped
+/// parameters of curves that run past a seam).
+glm::dvec2 wrapIntoDomain(const BSplineSurface& s, bool closedU, bool closedV, glm::dvec2 uv);
 
 }  // namespace sv

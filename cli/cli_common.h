@@ -1,0 +1,58 @@
+#pragma once
+/// \file cli_common.h
+/// What the contour commands (`silhouettes`, `volume`) share: output checks, atomic writes,
+/// progress on a terminal, Ctrl-C, and the run of sv::modelContours over every light.
+#include <atomic>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "light_spec.h"
+#include "occ_bridge/step_reader.h"
+#include "shadowvol/contours.h"
+
+namespace sv::cli {
+
+/// Milliseconds since t0.
+double msSince(std::chrono::steady_clock::time_point t0);
+
+/// Empty when `path` can be written (its folder exists and it is not a folder), else the reason.
+std::string outputProblem(const std::string& path);
+
+/// Write text to a temporary file beside `path` and rename it onto `path`; on failure nothing
+/// is left behind and the reason is returned.
+std::string writeFileAtomically(const std::string& path, const std::string& text);
+
+/// "%g" formatting for messages.
+std::string formatNumber(double v);
+
+/// One light's contours.
+struct LightRun {
+  LightSpec spec;
+  LightContours result;
+  double solveMs = 0;
+};
+
+/// A contour command's input, checked and read.
+struct ContourJob {
+  std::vector<LightSpec> lights;
+  occ::ReadResult read;
+  double readMs = 0;
+  std::vector<LightRun> runs;
+  double solveMs = 0;
+};
+
+/// Check the common arguments (tolerance, threads, timeout, lights or scene, output paths),
+/// read the model and compute every light's contours. Returns kExitOk to go on, or the exit
+/// code after having reported the error (nothing written).
+int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job);
+
+/// The report's common part for one light: faces edge-on / unfinished, solver and edge stats.
+nlohmann::json contourStatsJson(const LightRun& run, const Model& model);
+
+/// Report faces not converted and faces not finished on stderr; kExitPartial if any, else kExitOk.
+int reportPartial(const ContourJob& job, const SilhouettesOptions& options);
+
+}  // namespace sv::cli

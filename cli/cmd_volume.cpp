@@ -1,0 +1,157 @@
+/// \file cmd_volume.cpp
+/// `shadowvol volume MODEL.step --light SPEC [--light SPEC ...] -o OUT.step [--tol T]
+/// [--report R.json] [--with-model] [--threads N] [--scene FILE]`: the shadow surfaces of
+/// every light (sections 3 and 4 of the paper). Each contour of sv::modelContours, oriented out
+/// of the shadow, is cast by sv::castContour into one face on a ruled B-spline surface of
+/// degree 1 in V (V = 0 the contour, V growing away from the light); one compound per light in
+/// the order given, XCAF names telling light, kind, occlusion count and source.
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "occ_bridge/step_writer.h"
+#include "shadowvol/casting.h"
+
+namespace sv::cli {
+namespace {
+
+/// Colours of the shadow surfaces by kind (RGB in [0, 1]), for viewers.
+constexpr std::array<double, 3> kSilhouetteColour{0.20, 0.45, 0.90};
+constexpr std::array<double, 3> kSharedEdgeColour{0.95, 0.55, 0.10};
+constexpr std::array<double, 3> kBoundaryColour{0.20, 0.75, 0.30};
+
+std::string surfaceName(int light, const Contour& c, const Model& model) {
+  std::string s = "light " + std::to_string(light) + " " + toString(c.kind) + " count " + std::to_string(c.occlusion);
+  s += " face " + std::to_string(model.faces[c.sourceFace].sourceIndex + 1);
+  if (c.sourceEdge >= 0) s += " edge " + std::to_string(c.sourceEdge + 1);
+  return s;
+}
+
+}  // namespace
+
+CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
+  CLI::App* cmd = app.add_subcommand("volume", "Shadow volumes: every contour of every light cast into an oriented ruled surface");
+  addContourOptions(*cmd, options.contour, "Output STEP file: one compound of shadow surfaces per light");
+  cmd->add_flag("--with-model", options.withModel, "Also write the model itself, after the lights' compounds");
+  return cmd;
+}
+
+int runVolume(const VolumeOptions& vo) {
+  const SilhouettesOptions& options = vo.contour;
+  ContourJob job;
+  if (const int code = runContourJob(options, {options.output, options.report}, job); code != kExitOk) return code;
+  const Model& model = job.read.model;
+  const double length = castLength(model.box);
+
+  // Cast every contour; the surfaces are numbered in the order they are written, which is the
+  // order TopExp_Explorer meets them in OUT.step (compound by compound).
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<occ::SurfaceGroup> groups;
+  nlohmann::json lightsJson = nlohmann::json::array();
+  std::vector<std::string> castProblems;
+  int faceIndex = 0;
+  for (size_t li = 0; li < job.runs.size(); ++li) {
+    const LightRun& run = job.runs[li];
+    occ::SurfaceGroup g;
+    g.name = "light " + std::to_string(li + 1) + " " + run.spec.text;
+    nlohmann::json surfaces = nlohmann::json::array();
+    std::vector<int> indexOfContour(run.result.contours.size(), -1);
+    for (size_t k = 0; k < run.result.contours.size(); ++k) {
+      const Contour& c = run.result.contours[k];
+      const CastResult cast = castContour(c.xyz, run.spec.light, length);
+      const std::string name = surfaceName(static_cast<int>(li) + 1, c, model);
+      if (!cast.ok) {
+        castProblems.push_back(options.model + ": light " + std::to_string(li + 1) + ": " + name + ": " + cast.message);
+        continue;
+      }
+      const auto colour = c.kind == ContourKind::Silhouette   ? kSilhouetteColour
+                          : c.kind == ContourKind::SharedEdge ? kSharedEdgeColour
+                                                              : kBoundaryColour;
+      g.items.push_back({name, cast.surface, colour, false});
+      indexOfContour[k] = ++faceIndex;
+      nlohmann::json j = {{"face_index", faceIndex},
+                          {"name", name},
+                          {"kind", toString(c.kind)},
+                          {"occlusion_count", c.occlusion},
+                          {"source_face", model.faces[c.sourceFace].sourceIndex + 1},
+                          {"against_face_normal", c.againstFaceNormal},
+                          {"contour_degree", c.xyz.degree},
+                          {"contour_poles", c.xyz.poleCount()},
+                          {"contour_length", c.length}};
+      const glm::dvec3 p0 = c.xyz.eval(c.xyz.firstParam()), p1 = c.xyz.eval(c.xyz.lastParam());
+      j["contour_start"] = {p0.x, p0.y, p0.z};
+      j["contour_end"] = {p1.x, p1.y, p1.z};
+      if (c.sourceEdge >= 0) {
+        j["source_edge"] = c.sourceEdge + 1;
+        j["edge_interval"] = {c.ta, c.tb};
+      }
+      if (c.otherFace >= 0) j["other_face"] = model.faces[c.otherFace].sourceIndex + 1;
+      if (c.kind == ContourKind::Silhouette) {
+        j["max_residual"] = c.maxResidual;
+        j["max_distance"] = c.maxDistance;
+      }
+      surfaces.push_back(j);
+    }
+    nlohmann::json loops = nlohmann::json::array();
+    int open = 0;
+    for (const ContourLoop& L : run.result.loops) {
+      nlohmann::json members = nlohmann::json::array(), ends = nlohmann::json::array();
+      for (int k : L.contours)
+        if (indexOfContour[k] > 0) members.push_back(indexOfContour[k]);
+      for (const auto& p : L.openEnds) ends.push_back({p.x, p.y, p.z});
+      if (!L.closed) ++open;
+      loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}});
+    }
+    nlohmann::json lj = contourStatsJson(run, model);
+    lj["spec"] = run.spec.text;
+    lj["surfaces"] = surfaces;
+    lj["loops"] = loops;
+    lj["open_loops"] = open;
+    lightsJson.push_back(lj);
+    groups.push_back(std::move(g));
+  }
+  const double castMs = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const occ::WriteResult written =
+      occ::writeSurfacesStep(options.output, groups, vo.withModel ? options.model : std::string());
+  if (!written.ok()) {
+    reportError(written.message);
+    return kExitOutput;
+  }
+  const double writeMs = msSince(t0);
+  if (!options.report.empty()) {
+    nlohmann::json notConverted = nlohmann::json::array();
+    for (const FaceProblem& p : model.problems) notConverted.push_back({{"face", p.face + 1}, {"reason", p.reason}});
+    const nlohmann::json report = {
+        {"model", options.model},
+        {"status", occ::toString(job.read.status)},
+        {"faces", model.faces.size() + model.problems.size()},
+        {"faces_not_converted", notConverted},
+        {"tolerance", options.tol},
+        {"diagonal", model.box.diagonal()},
+        {"ruling_length", length},
+        {"with_model", vo.withModel},
+        {"cast_problems", castProblems},
+        {"lights", lightsJson},
+        {"timing_ms", {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", castMs}, {"write", writeMs}}}};
+    const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
+    if (!problem.empty()) {
+      std::remove(options.output.c_str());  // both outputs or neither
+      reportError(options.report + ": " + problem);
+      return kExitOutput;
+    }
+  }
+  int code = reportPartial(job, options);
+  for (const std::string& p : castProblems) {
+    reportError(p);
+    code = kExitPartial;
+  }
+  return code;
+}
+
+}  // namespace sv::cli

@@ -1,0 +1,365 @@
+#include "shadowvol/contours.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numeric>
+
+#include "shadowvol/trim.h"
+
+namespace sv {
+
+namespace {
+
+/// Samples per knot span of a silhouette when looking for sign changes of c''·n (cusps).
+constexpr int kCuspSamplesPerSpan = 16;
+constexpr int kCuspMinSamples = 64;
+constexpr int kCuspBisections = 60;
+/// |c''·n̂| (relative to |Suu| + |Suv| + |Svv| scaled by a², ab, b²) below this decides no
+/// orientation: another point of the piece is used.
+constexpr double kFlatRel = 1e-12;
+/// Samples along a contour piece when choosing the point that decides its orientation.
+constexpr int kOrientSamples = 9;
+/// A silhouette lies along a pcurve when each of kAlongCurveSamples + 1 points is within
+/// kAlongRel of the domain extent of the pcurve's polygon of kAlongPcurveSamples chords.
+constexpr int kAlongCurveSamples = 16;
+constexpr int kAlongPcurveSamples = 4096;
+constexpr double kAlongRel = 1e-6;
+
+double curveLength(const Curve3& c, int n = 256) {
+  double len = 0;
+  glm::dvec3 prev = c.eval(c.firstParam());
+  for (int k = 1; k <= n; ++k) {
+    const glm::dvec3 p = c.eval(c.firstParam() + (c.lastParam() - c.firstParam()) * k / n);
+    len += glm::length(p - prev);
+    prev = p;
+  }
+  return len;
+}
+
+struct Curvature {
+  double h = 0;      ///< c''·n̂
+  double scale = 0;  ///< magnitude of the terms, for a relative zero test
+  glm::dvec3 n{0.0};  ///< unit geometric normal
+};
+
+Curvature curvatureAlongLight(const BSplineSurface& s, const Light& light, double u, double v) {
+  const SurfaceDerivs D = s.derivs(u, v);
+  Curvature c;
+  const glm::dvec3 N = glm::cross(D.Su, D.Sv);
+  const double ln = glm::length(N);
+  if (ln == 0) return c;
+  c.n = N / ln;
+  glm::dvec3 V = lightDirectionAt(light, D.S);
+  const double lv = glm::length(V);
+  if (lv == 0) return c;
+  V /= lv;
+  // Eq. 6 in the least-squares sense (V lies in the tangent plane at a silhouette point).
+  const double g11 = glm::dot(D.Su, D.Su), g12 = glm::dot(D.Su, D.Sv), g22 = glm::dot(D.Sv, D.Sv);
+  const double r1 = glm::dot(D.Su, V), r2 = glm::dot(D.Sv, V);
+  const double det = g11 * g22 - g12 * g12;
+  if (det <= 0) return c;
+  const double a = (r1 * g22 - r2 * g12) / det, b = (g11 * r2 - g12 * r1) / det;
+  // Eq. 10.
+  const glm::dvec3 second = D.Suu * (a * a) + D.Suv * (2 * a * b) + D.Svv * (b * b);
+  c.h = glm::dot(second, c.n);
+  c.scale = glm::length(D.Suu) * a * a + 2 * glm::length(D.Suv) * std::abs(a * b) + glm::length(D.Svv) * b * b;
+  return c;
+}
+
+/// Points out of the shadow for curve c at t, given the shadowed side `shadowSide`: true iff
+/// C'(t) × V(t) points away from it.
+double orientationMeasure(const Curve3& c, const Light& light, double t, const glm::dvec3& shadowSide) {
+  const auto d = c.derivs(t, 1);
+  return glm::dot(glm::cross(d[1], lightDirectionAt(light, d[0])), shadowSide);
+}
+
+/// True iff the uv curve runs along the co-edge's pcurve (every sample within a tiny distance).
+bool liesAlong(const Curve2& uv, const CoEdge& ce, const Edge& ed, const BSplineSurface& s) {
+  const bool cu = closedInU(s), cv = closedInV(s);
+  const double ext = std::max(s.u1() - s.u0(), s.v1() - s.v0());
+  std::vector<glm::dvec2> pc(kAlongPcurveSamples + 1);
+  for (int k = 0; k <= kAlongPcurveSamples; ++k)
+    pc[k] = wrapIntoDomain(s, cu, cv, ce.pcurve.eval(ed.t0 + (ed.t1 - ed.t0) * k / kAlongPcurveSamples));
+  double chord = 0;
+  for (int k = 0; k < kAlongPcurveSamples; ++k) chord = std::max(chord, glm::length(pc[k + 1] - pc[k]));
+  for (int j = 0; j <= kAlongCurveSamples; ++j) {
+    const glm::dvec2 q = wrapIntoDomain(s, cu, cv, uv.eval(uv.firstParam() + (uv.lastParam() - uv.firstParam()) * j / kAlongCurveSamples));
+    double d = INFINITY;
+    for (int k = 0; k < kAlongPcurveSamples; ++k) {
+      const glm::dvec2 a = pc[k], ab = pc[k + 1] - a;
+      const double l2 = glm::dot(ab, ab);
+      const double t = l2 > 0 ? std::clamp(glm::dot(q - a, ab) / l2, 0.0, 1.0) : 0.0;
+      d = std::min(d, glm::length(q - (a + t * ab)));
+    }
+    // Chords of the dense polygon sag by at most ~chord²·curvature; allow a fraction of a chord.
+    if (d > kAlongRel * ext + 0.01 * chord) return false;
+  }
+  return true;
+}
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(int n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) { return p[x] == x ? x : p[x] = find(p[x]); }
+  void unite(int a, int b) { p[find(a)] = find(b); }
+};
+
+/// Chain contours at their ends: ends within tolAbs are one node (in a deterministic order).
+std::vector<ContourLoop> chainLoops(const std::vector<Contour>& cs, double tolAbs) {
+  const int n = static_cast<int>(cs.size());
+  std::vector<glm::dvec3> ends;  // 2k: start of contour k, 2k+1: its end
+  for (const auto& c : cs) {
+    ends.push_back(c.xyz.eval(c.xyz.firstParam()));
+    ends.push_back(c.xyz.eval(c.xyz.lastParam()));
+  }
+  UnionFind nodes(2 * n);
+  // Sort along x so that near ends are found without comparing all pairs.
+  std::vector<int> order(2 * n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ends[a].x < ends[b].x; });
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size() && ends[order[j]].x - ends[order[i]].x <= tolAbs; ++j)
+      if (glm::length(ends[order[i]] - ends[order[j]]) <= tolAbs) nodes.unite(order[i], order[j]);
+  for (int k = 0; k < n; ++k)
+    if (glm::length(ends[2 * k] - ends[2 * k + 1]) <= tolAbs) nodes.unite(2 * k, 2 * k + 1);
+  // Contours sharing a node are one component.
+  UnionFind comp(n);
+  std::map<int, int> firstAtNode;
+  for (int e = 0; e < 2 * n; ++e) {
+    const int node = nodes.find(e);
+    auto it = firstAtNode.find(node);
+    if (it == firstAtNode.end()) firstAtNode[node] = e / 2;
+    else comp.unite(e / 2, it->second);
+  }
+  std::map<int, int> loopOf;
+  std::vector<ContourLoop> loops;
+  for (int k = 0; k < n; ++k) {
+    const int r = comp.find(k);
+    if (!loopOf.count(r)) {
+      loopOf[r] = static_cast<int>(loops.size());
+      loops.emplace_back();
+    }
+    loops[loopOf[r]].contours.push_back(k);
+  }
+  std::map<int, std::vector<int>> endsAtNode;
+  for (int e = 0; e < 2 * n; ++e) endsAtNode[nodes.find(e)].push_back(e);
+  // A node closes when the contour generator passes through it: an even number of boundary
+  // ends (the open surface's boundary loops), and an even number of count-2 ends (silhouettes
+  // and shared-edge pieces are closed curves on the surface) unless boundary ends meet there
+  // too (a silhouette may end on an open boundary, which is split there).
+  std::map<int, bool> nodeOk;
+  for (const auto& [node, at] : endsAtNode) {
+    int ones = 0, twos = 0;
+    for (int e : at) (cs[e / 2].occlusion == 1 ? ones : twos) += 1;
+    nodeOk[node] = ones % 2 == 0 && (ones > 0 || twos % 2 == 0);
+  }
+  for (auto& L : loops) {
+    L.closed = true;
+    for (int k : L.contours)
+      for (int e : {2 * k, 2 * k + 1}) {
+        const int node = nodes.find(e);
+        for (int o : endsAtNode[node]) L.maxGap = std::max(L.maxGap, glm::length(ends[e] - ends[o]));
+        if (!nodeOk[node]) {
+          L.closed = false;
+          L.openEnds.push_back(ends[e]);
+        }
+      }
+  }
+  return loops;
+}
+
+}  // namespace
+
+const char* toString(ContourKind k) {
+  switch (k) {
+    case ContourKind::Silhouette: return "silhouette";
+    case ContourKind::SharedEdge: return "shared_edge";
+    case ContourKind::Boundary: return "boundary";
+  }
+  return "silhouette";
+}
+
+glm::dvec3 lightDirectionAt(const Light& light, const glm::dvec3& p) {
+  return light.kind == Light::Kind::Directional ? light.v : p - light.v;
+}
+
+double normalCurvatureAlongLight(const BSplineSurface& s, const Light& light, double u, double v) {
+  return curvatureAlongLight(s, light, u, v).h;
+}
+
+double normalCurvatureAlongLightFD(const BSplineSurface& s, const Light& light, double u, double v, double h) {
+  const SurfaceDerivs D = s.derivs(u, v);
+  const glm::dvec3 N = glm::cross(D.Su, D.Sv);
+  glm::dvec3 V = lightDirectionAt(light, D.S);
+  V /= glm::length(V);
+  const double g11 = glm::dot(D.Su, D.Su), g12 = glm::dot(D.Su, D.Sv), g22 = glm::dot(D.Sv, D.Sv);
+  const double r1 = glm::dot(D.Su, V), r2 = glm::dot(D.Sv, V);
+  const double det = g11 * g22 - g12 * g12;
+  const double a = (r1 * g22 - r2 * g12) / det, b = (g11 * r2 - g12 * r1) / det;
+  // c(t) = S(u + a t, v + b t): c'' ≈ (c(h) − 2 c(0) + c(−h)) / h².
+  const glm::dvec3 cpp = (s.eval(u + a * h, v + b * h) - 2.0 * D.S + s.eval(u - a * h, v - b * h)) / (h * h);
+  return glm::dot(cpp, N / glm::length(N));
+}
+
+LightContours modelContours(const Model& model, const Light& light, const ContourOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LightContours out;
+  const double diag = model.box.diagonal() > 0 ? model.box.diagonal() : 1.0;
+  ModelSilhouetteOptions mo = opt.interior;
+  if (mo.face.diagonal <= 0) mo.face.diagonal = diag;
+  out.interior = modelSilhouettes(model, light, mo);
+
+  // Edge contours: shared-edge silhouettes (Eq. 5) and free boundaries.
+  std::vector<FaceField> fields;
+  fields.reserve(model.faces.size());
+  for (const Face& face : model.faces) fields.push_back(faceField(face.surface, light, diag));
+  const EdgeContours ec = edgeContours(model, fields, light);
+  out.edges = ec.stats;
+  out.problems = ec.problems;
+  // A silhouette lying along an edge of its face (F vanishes along the co-edge) is the edge's
+  // contour, decided there by the sides of both faces: not repeated as an interior curve.
+  std::vector<std::vector<int>> zeroOnFace(model.faces.size());
+  for (int c : ec.zeroCoedges) zeroOnFace[model.coedges[c].face].push_back(c);
+
+  // Interior silhouettes: split at sign changes of c''·n (cusps), orient each piece.
+  for (size_t f = 0; f < model.faces.size(); ++f) {
+    const Face& face = model.faces[f];
+    const bool closedU = closedInU(face.surface), closedV = closedInV(face.surface);
+    for (const SilhouetteCurve& sc : out.interior.faces[f].curves) {
+      if (std::any_of(zeroOnFace[f].begin(), zeroOnFace[f].end(),
+                      [&](int c) { return liesAlong(sc.uv, model.coedges[c], model.edges[model.coedges[c].edge], face.surface); })) {
+        ++out.onEdgeDropped;
+        continue;
+      }
+      const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
+      const int spans = static_cast<int>(distinctKnots(sc.uv.knots).size()) - 1;
+      const int n = std::max(kCuspMinSamples, kCuspSamplesPerSpan * spans);
+      auto hAt = [&](double t) {
+        const glm::dvec2 uv = wrapIntoDomain(face.surface, closedU, closedV, sc.uv.eval(t));
+        return curvatureAlongLight(face.surface, light, uv.x, uv.y);
+      };
+      std::vector<double> cuts{ta};
+      int prevSign = 0;
+      double prevT = ta;
+      for (int k = 0; k <= n; ++k) {
+        const double t = ta + (tb - ta) * k / n;
+        const Curvature c = hAt(t);
+        const int sgn = std::abs(c.h) <= kFlatRel * c.scale ? 0 : (c.h > 0 ? 1 : -1);
+        if (sgn == 0) continue;
+        if (prevSign != 0 && sgn != prevSign) {
+          double lo = prevT, hi = t;
+          for (int it = 0; it < kCuspBisections; ++it) {
+            const double m = 0.5 * (lo + hi);
+            ((hAt(m).h > 0 ? 1 : -1) == prevSign ? lo : hi) = m;
+          }
+          cuts.push_back(0.5 * (lo + hi));
+        }
+        prevSign = sgn;
+        prevT = t;
+      }
+      cuts.push_back(tb);
+      out.cuspSplits += static_cast<int>(cuts.size()) - 2;
+      // Pieces between cuts; on a closed curve the piece across its start joins the last one
+      // (the start is no cusp), so that every piece runs from cusp to cusp.
+      struct Piece {
+        Curve3 xyz;
+        Curve2 uv;
+        double a, b;  // parameter range
+      };
+      std::vector<Piece> pieces;
+      for (size_t k = 0; k + 1 < cuts.size(); ++k)
+        pieces.push_back({restrictCurve(sc.xyz, cuts[k], cuts[k + 1]), restrictCurve(sc.uv, cuts[k], cuts[k + 1]),
+                          cuts[k], cuts[k + 1]});
+      if (sc.closed && pieces.size() > 2) {
+        Piece& last = pieces.back();
+        Piece first = pieces.front();
+        // An unwrapped uv loop ends a period away from its start: move the first piece there.
+        const glm::dvec2 shift = sc.uv.eval(tb) - sc.uv.eval(ta);
+        for (auto& P : first.uv.poles) P += glm::dvec3(shift * P.z, 0.0);
+        const std::vector<double> b{last.a, last.b, last.b + (first.b - first.a)};
+        last.xyz = joinCurves<3>({last.xyz, first.xyz}, b);
+        last.uv = joinCurves<2>({last.uv, first.uv}, b);
+        last.b = b[2];
+        pieces.erase(pieces.begin());
+      }
+      for (Piece& pc : pieces) {
+        Contour c;
+        c.kind = ContourKind::Silhouette;
+        c.sourceFace = static_cast<int>(f);
+        c.occlusion = 2;
+        c.maxResidual = sc.maxResidual;
+        c.maxDistance = sc.maxDistance;
+        c.xyz = std::move(pc.xyz);
+        c.uv = std::move(pc.uv);
+        // Orientation from the point of the piece where c''·n is largest (relative to scale).
+        double best = -1, bestT = 0.5 * (pc.a + pc.b);
+        Curvature bestC;
+        for (int j = 1; j <= kOrientSamples; ++j) {
+          const double t = pc.a + (pc.b - pc.a) * j / (kOrientSamples + 1);
+          const glm::dvec2 uvt = wrapIntoDomain(face.surface, closedU, closedV, c.uv->eval(t));
+          const Curvature cv = curvatureAlongLight(face.surface, light, uvt.x, uvt.y);
+          const double rel = cv.scale > 0 ? std::abs(cv.h) / cv.scale : 0;
+          if (rel > best) best = rel, bestT = t, bestC = cv;
+        }
+        const glm::dvec3 shadowSide = (bestC.h > 0 ? 1.0 : -1.0) * bestC.n;
+        if (orientationMeasure(c.xyz, light, bestT, shadowSide) > 0) {
+          c.xyz = reverseCurve(c.xyz);
+          *c.uv = reverseCurve(*c.uv);
+        }
+        // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
+        const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;
+        c.againstFaceNormal = glm::dot(shadowSide, outward) > 0;
+        c.length = curveLength(c.xyz);
+        out.contours.push_back(std::move(c));
+      }
+    }
+  }
+
+  std::map<int, std::unique_ptr<TrimRegion>> trims;
+  for (const EdgeContourPiece& p : ec.pieces) {
+    const Edge& ed = model.edges[p.edge];
+    Contour c;
+    c.kind = p.shared ? ContourKind::SharedEdge : ContourKind::Boundary;
+    c.occlusion = p.shared ? 2 : 1;
+    c.sourceEdge = p.edge;
+    c.sourceFace = model.coedges[p.coedge].face;
+    c.otherFace = p.otherCoedge >= 0 ? model.coedges[p.otherCoedge].face : -1;
+    c.ta = p.ta;
+    c.tb = p.tb;
+    c.xyz = restrictCurve(*ed.curve, p.ta, p.tb);
+    auto& trim = trims[c.sourceFace];
+    if (!trim) trim = std::make_unique<TrimRegion>(model.faces[c.sourceFace], model);
+    // The face lies on the side of its inward direction: that side is shadowed. Decide where
+    // the measure is largest among a few points (it vanishes where V runs along the edge).
+    double best = 0;
+    glm::dvec3 nrm(0.0);
+    for (int j = 1; j <= kOrientSamples; ++j) {
+      const double t = p.ta + (p.tb - p.ta) * j / (kOrientSamples + 1);
+      const glm::dvec3 d = inwardDirection(model, p.coedge, t, *trim);
+      const double m = orientationMeasure(c.xyz, light, t, d);
+      if (std::abs(m) > std::abs(best)) {
+        best = m;
+        const glm::dvec2 uv = model.coedges[p.coedge].pcurve.eval(t);
+        nrm = model.faces[c.sourceFace].surface.normal(uv.x, uv.y);
+      }
+    }
+    if (best > 0) c.xyz = reverseCurve(c.xyz);
+    // The shadow normal is ±(C' × V); compare it with the source face's outward normal.
+    const double tm = 0.5 * (c.xyz.firstParam() + c.xyz.lastParam());
+    const auto d = c.xyz.derivs(tm, 1);
+    const glm::dvec3 m = glm::cross(d[1], lightDirectionAt(light, d[0]));
+    const glm::dvec3 outward = (model.faces[c.sourceFace].reversed ? -1.0 : 1.0) * nrm;
+    c.againstFaceNormal = glm::dot(m, outward) < 0;
+    c.length = curveLength(c.xyz);
+    out.contours.push_back(std::move(c));
+  }
+
+  out.loops = chainLoops(out.contours, opt.loopTolRel * diag);
+  out.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace sv
