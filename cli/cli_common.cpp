@@ -199,7 +199,7 @@ nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
   return {{"faces_edge_on", edgeOn},
           {"faces_unfinished", unfinished},
           {"singular_points", singular},
-          {"edge_problems", run.result.problems},
+          {"contour_problems", run.result.problems},
           {"stats",
            {{"patches_visited", t.patchesVisited},
             {"patches_pruned", t.patchesPruned},
@@ -223,6 +223,13 @@ int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
     code = kExitPartial;
   }
   for (size_t li = 0; li < job.runs.size(); ++li) {
+    const auto& problems = job.runs[li].result.problems;
+    if (!problems.empty()) {
+      reportError(options.model + ": light " + std::to_string(li + 1) + " " + job.runs[li].spec.text + ": " +
+                  std::to_string(problems.size()) + " contour problem(s), first: " + problems.front() +
+                  (options.report.empty() ? "" : " (listed in the report)"));
+      code = kExitPartial;
+    }
     const int n = job.runs[li].result.interior.unfinishedFaces;
     if (n == 0) continue;
     int first = -1;

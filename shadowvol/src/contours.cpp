@@ -17,6 +17,8 @@ namespace {
 constexpr int kCuspSamplesPerSpan = 16;
 constexpr int kCuspMinSamples = 64;
 constexpr int kCuspBisections = 60;
+/// Pieces shorter than this (relative to the curve's parameter range) are not cut off.
+constexpr double kMinPieceRel = 1e-9;
 /// |c''·n̂| (relative to |Suu| + |Suv| + |Svv| scaled by a², ab, b²) below this decides no
 /// orientation: another point of the piece is used.
 constexpr double kFlatRel = 1e-12;
@@ -229,132 +231,143 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
     const Face& face = model.faces[f];
     const bool closedU = closedInU(face.surface), closedV = closedInV(face.surface);
     for (const SilhouetteCurve& sc : out.interior.faces[f].curves) {
-      if (std::any_of(zeroOnFace[f].begin(), zeroOnFace[f].end(),
-                      [&](int c) { return liesAlong(sc.uv, model.coedges[c], model.edges[model.coedges[c].edge], face.surface); })) {
-        ++out.onEdgeDropped;
-        continue;
-      }
-      const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
-      const int spans = static_cast<int>(distinctKnots(sc.uv.knots).size()) - 1;
-      const int n = std::max(kCuspMinSamples, kCuspSamplesPerSpan * spans);
-      auto hAt = [&](double t) {
-        const glm::dvec2 uv = wrapIntoDomain(face.surface, closedU, closedV, sc.uv.eval(t));
-        return curvatureAlongLight(face.surface, light, uv.x, uv.y);
-      };
-      std::vector<double> cuts{ta};
-      int prevSign = 0;
-      double prevT = ta;
-      for (int k = 0; k <= n; ++k) {
-        const double t = ta + (tb - ta) * k / n;
-        const Curvature c = hAt(t);
-        const int sgn = std::abs(c.h) <= kFlatRel * c.scale ? 0 : (c.h > 0 ? 1 : -1);
-        if (sgn == 0) continue;
-        if (prevSign != 0 && sgn != prevSign) {
-          double lo = prevT, hi = t;
-          for (int it = 0; it < kCuspBisections; ++it) {
-            const double m = 0.5 * (lo + hi);
-            ((hAt(m).h > 0 ? 1 : -1) == prevSign ? lo : hi) = m;
+      try {
+        if (std::any_of(zeroOnFace[f].begin(), zeroOnFace[f].end(),
+                        [&](int c) { return liesAlong(sc.uv, model.coedges[c], model.edges[model.coedges[c].edge], face.surface); })) {
+          ++out.onEdgeDropped;
+          continue;
+        }
+        const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
+        const int spans = static_cast<int>(distinctKnots(sc.uv.knots).size()) - 1;
+        const int n = std::max(kCuspMinSamples, kCuspSamplesPerSpan * spans);
+        auto hAt = [&](double t) {
+          const glm::dvec2 uv = wrapIntoDomain(face.surface, closedU, closedV, sc.uv.eval(t));
+          return curvatureAlongLight(face.surface, light, uv.x, uv.y);
+        };
+        std::vector<double> cuts{ta};
+        int prevSign = 0;
+        double prevT = ta;
+        for (int k = 0; k <= n; ++k) {
+          const double t = ta + (tb - ta) * k / n;
+          const Curvature c = hAt(t);
+          const int sgn = std::abs(c.h) <= kFlatRel * c.scale ? 0 : (c.h > 0 ? 1 : -1);
+          if (sgn == 0) continue;
+          if (prevSign != 0 && sgn != prevSign) {
+            double lo = prevT, hi = t;
+            for (int it = 0; it < kCuspBisections; ++it) {
+              const double m = 0.5 * (lo + hi);
+              ((hAt(m).h > 0 ? 1 : -1) == prevSign ? lo : hi) = m;
+            }
+            const double cut = 0.5 * (lo + hi);
+          // A cusp at an end of the curve (or two met in one sample step) cuts nothing.
+          if (cut - cuts.back() > kMinPieceRel * (tb - ta) && tb - cut > kMinPieceRel * (tb - ta)) cuts.push_back(cut);
           }
-          cuts.push_back(0.5 * (lo + hi));
+          prevSign = sgn;
+          prevT = t;
         }
-        prevSign = sgn;
-        prevT = t;
-      }
-      cuts.push_back(tb);
-      out.cuspSplits += static_cast<int>(cuts.size()) - 2;
-      // Pieces between cuts; on a closed curve the piece across its start joins the last one
-      // (the start is no cusp), so that every piece runs from cusp to cusp.
-      struct Piece {
-        Curve3 xyz;
-        Curve2 uv;
-        double a, b;  // parameter range
-      };
-      std::vector<Piece> pieces;
-      for (size_t k = 0; k + 1 < cuts.size(); ++k)
-        pieces.push_back({restrictCurve(sc.xyz, cuts[k], cuts[k + 1]), restrictCurve(sc.uv, cuts[k], cuts[k + 1]),
-                          cuts[k], cuts[k + 1]});
-      if (sc.closed && pieces.size() > 2) {
-        Piece& last = pieces.back();
-        Piece first = pieces.front();
-        // An unwrapped uv loop ends a period away from its start: move the first piece there.
-        const glm::dvec2 shift = sc.uv.eval(tb) - sc.uv.eval(ta);
-        for (auto& P : first.uv.poles) P += glm::dvec3(shift * P.z, 0.0);
-        const std::vector<double> b{last.a, last.b, last.b + (first.b - first.a)};
-        last.xyz = joinCurves<3>({last.xyz, first.xyz}, b);
-        last.uv = joinCurves<2>({last.uv, first.uv}, b);
-        last.b = b[2];
-        pieces.erase(pieces.begin());
-      }
-      for (Piece& pc : pieces) {
-        Contour c;
-        c.kind = ContourKind::Silhouette;
-        c.sourceFace = static_cast<int>(f);
-        c.occlusion = 2;
-        c.maxResidual = sc.maxResidual;
-        c.maxDistance = sc.maxDistance;
-        c.xyz = std::move(pc.xyz);
-        c.uv = std::move(pc.uv);
-        // Orientation from the point of the piece where c''·n is largest (relative to scale).
-        double best = -1, bestT = 0.5 * (pc.a + pc.b);
-        Curvature bestC;
-        for (int j = 1; j <= kOrientSamples; ++j) {
-          const double t = pc.a + (pc.b - pc.a) * j / (kOrientSamples + 1);
-          const glm::dvec2 uvt = wrapIntoDomain(face.surface, closedU, closedV, c.uv->eval(t));
-          const Curvature cv = curvatureAlongLight(face.surface, light, uvt.x, uvt.y);
-          const double rel = cv.scale > 0 ? std::abs(cv.h) / cv.scale : 0;
-          if (rel > best) best = rel, bestT = t, bestC = cv;
+        cuts.push_back(tb);
+        out.cuspSplits += static_cast<int>(cuts.size()) - 2;
+        // Pieces between cuts; on a closed curve the piece across its start joins the last one
+        // (the start is no cusp), so that every piece runs from cusp to cusp.
+        struct Piece {
+          Curve3 xyz;
+          Curve2 uv;
+          double a, b;  // parameter range
+        };
+        std::vector<Piece> pieces;
+        for (size_t k = 0; k + 1 < cuts.size(); ++k)
+          pieces.push_back({restrictCurve(sc.xyz, cuts[k], cuts[k + 1]), restrictCurve(sc.uv, cuts[k], cuts[k + 1]),
+                            cuts[k], cuts[k + 1]});
+        if (sc.closed && pieces.size() > 2) {
+          Piece& last = pieces.back();
+          Piece first = pieces.front();
+          // An unwrapped uv loop ends a period away from its start: move the first piece there.
+          const glm::dvec2 shift = sc.uv.eval(tb) - sc.uv.eval(ta);
+          for (auto& P : first.uv.poles) P += glm::dvec3(shift * P.z, 0.0);
+          const std::vector<double> b{last.a, last.b, last.b + (first.b - first.a)};
+          last.xyz = joinCurves<3>({last.xyz, first.xyz}, b);
+          last.uv = joinCurves<2>({last.uv, first.uv}, b);
+          last.b = b[2];
+          pieces.erase(pieces.begin());
         }
-        const glm::dvec3 shadowSide = (bestC.h > 0 ? 1.0 : -1.0) * bestC.n;
-        if (orientationMeasure(c.xyz, light, bestT, shadowSide) > 0) {
-          c.xyz = reverseCurve(c.xyz);
-          *c.uv = reverseCurve(*c.uv);
+        for (Piece& pc : pieces) {
+          Contour c;
+          c.kind = ContourKind::Silhouette;
+          c.sourceFace = static_cast<int>(f);
+          c.occlusion = 2;
+          c.maxResidual = sc.maxResidual;
+          c.maxDistance = sc.maxDistance;
+          c.xyz = std::move(pc.xyz);
+          c.uv = std::move(pc.uv);
+          // Orientation from the point of the piece where c''·n is largest (relative to scale).
+          double best = -1, bestT = 0.5 * (pc.a + pc.b);
+          Curvature bestC;
+          for (int j = 1; j <= kOrientSamples; ++j) {
+            const double t = pc.a + (pc.b - pc.a) * j / (kOrientSamples + 1);
+            const glm::dvec2 uvt = wrapIntoDomain(face.surface, closedU, closedV, c.uv->eval(t));
+            const Curvature cv = curvatureAlongLight(face.surface, light, uvt.x, uvt.y);
+            const double rel = cv.scale > 0 ? std::abs(cv.h) / cv.scale : 0;
+            if (rel > best) best = rel, bestT = t, bestC = cv;
+          }
+          const glm::dvec3 shadowSide = (bestC.h > 0 ? 1.0 : -1.0) * bestC.n;
+          if (orientationMeasure(c.xyz, light, bestT, shadowSide) > 0) {
+            c.xyz = reverseCurve(c.xyz);
+            *c.uv = reverseCurve(*c.uv);
+          }
+          // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
+          const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;
+          c.againstFaceNormal = glm::dot(shadowSide, outward) > 0;
+          c.length = curveLength(c.xyz);
+          out.contours.push_back(std::move(c));
         }
-        // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
-        const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;
-        c.againstFaceNormal = glm::dot(shadowSide, outward) > 0;
-        c.length = curveLength(c.xyz);
-        out.contours.push_back(std::move(c));
+      } catch (const std::exception& e) {
+        // Never lost silently: reported, the rest goes on.
+        out.problems.push_back("face " + std::to_string(face.sourceIndex + 1) + ": a silhouette could not be oriented: " + e.what());
       }
     }
   }
 
   std::map<int, std::unique_ptr<TrimRegion>> trims;
   for (const EdgeContourPiece& p : ec.pieces) {
-    const Edge& ed = model.edges[p.edge];
-    Contour c;
-    c.kind = p.shared ? ContourKind::SharedEdge : ContourKind::Boundary;
-    c.occlusion = p.shared ? 2 : 1;
-    c.sourceEdge = p.edge;
-    c.sourceFace = model.coedges[p.coedge].face;
-    c.otherFace = p.otherCoedge >= 0 ? model.coedges[p.otherCoedge].face : -1;
-    c.ta = p.ta;
-    c.tb = p.tb;
-    c.xyz = restrictCurve(*ed.curve, p.ta, p.tb);
-    auto& trim = trims[c.sourceFace];
-    if (!trim) trim = std::make_unique<TrimRegion>(model.faces[c.sourceFace], model);
-    // The face lies on the side of its inward direction: that side is shadowed. Decide where
-    // the measure is largest among a few points (it vanishes where V runs along the edge).
-    double best = 0;
-    glm::dvec3 nrm(0.0);
-    for (int j = 1; j <= kOrientSamples; ++j) {
-      const double t = p.ta + (p.tb - p.ta) * j / (kOrientSamples + 1);
-      const glm::dvec3 d = inwardDirection(model, p.coedge, t, *trim);
-      const double m = orientationMeasure(c.xyz, light, t, d);
-      if (std::abs(m) > std::abs(best)) {
-        best = m;
-        const glm::dvec2 uv = model.coedges[p.coedge].pcurve.eval(t);
-        nrm = model.faces[c.sourceFace].surface.normal(uv.x, uv.y);
+    try {
+      const Edge& ed = model.edges[p.edge];
+      Contour c;
+      c.kind = p.shared ? ContourKind::SharedEdge : ContourKind::Boundary;
+      c.occlusion = p.shared ? 2 : 1;
+      c.sourceEdge = p.edge;
+      c.sourceFace = model.coedges[p.coedge].face;
+      c.otherFace = p.otherCoedge >= 0 ? model.coedges[p.otherCoedge].face : -1;
+      c.ta = p.ta;
+      c.tb = p.tb;
+      c.xyz = restrictCurve(*ed.curve, p.ta, p.tb);
+      auto& trim = trims[c.sourceFace];
+      if (!trim) trim = std::make_unique<TrimRegion>(model.faces[c.sourceFace], model);
+      // The face lies on the side of its inward direction: that side is shadowed. Decide where
+      // the measure is largest among a few points (it vanishes where V runs along the edge).
+      double best = 0;
+      glm::dvec3 nrm(0.0);
+      for (int j = 1; j <= kOrientSamples; ++j) {
+        const double t = p.ta + (p.tb - p.ta) * j / (kOrientSamples + 1);
+        const glm::dvec3 d = inwardDirection(model, p.coedge, t, *trim);
+        const double m = orientationMeasure(c.xyz, light, t, d);
+        if (std::abs(m) > std::abs(best)) {
+          best = m;
+          const glm::dvec2 uv = model.coedges[p.coedge].pcurve.eval(t);
+          nrm = model.faces[c.sourceFace].surface.normal(uv.x, uv.y);
+        }
       }
+      if (best > 0) c.xyz = reverseCurve(c.xyz);
+      // The shadow normal is ±(C' × V); compare it with the source face's outward normal.
+      const double tm = 0.5 * (c.xyz.firstParam() + c.xyz.lastParam());
+      const auto d = c.xyz.derivs(tm, 1);
+      const glm::dvec3 m = glm::cross(d[1], lightDirectionAt(light, d[0]));
+      const glm::dvec3 outward = (model.faces[c.sourceFace].reversed ? -1.0 : 1.0) * nrm;
+      c.againstFaceNormal = glm::dot(m, outward) < 0;
+      c.length = curveLength(c.xyz);
+      out.contours.push_back(std::move(c));
+    } catch (const std::exception& e) {
+      out.problems.push_back("edge " + std::to_string(p.edge + 1) + ": its contour could not be built: " + e.what());
     }
-    if (best > 0) c.xyz = reverseCurve(c.xyz);
-    // The shadow normal is ±(C' × V); compare it with the source face's outward normal.
-    const double tm = 0.5 * (c.xyz.firstParam() + c.xyz.lastParam());
-    const auto d = c.xyz.derivs(tm, 1);
-    const glm::dvec3 m = glm::cross(d[1], lightDirectionAt(light, d[0]));
-    const glm::dvec3 outward = (model.faces[c.sourceFace].reversed ? -1.0 : 1.0) * nrm;
-    c.againstFaceNormal = glm::dot(m, outward) < 0;
-    c.length = curveLength(c.xyz);
-    out.contours.push_back(std::move(c));
   }
 
   out.loops = chainLoops(out.contours, opt.loopTolRel * diag);

@@ -419,11 +419,18 @@ EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fiel
     if (shared && ed.coedges.size() != 2) continue;
     shared ? ++out.stats.edgesShared : ++out.stats.edgesFree;
     std::vector<CoEdgeField> cfs;
-    for (int c : ed.coedges) {
-      const int f = model.coedges[c].face;
-      cfs.push_back(coedgeField(fields[f], model, c, kRootParamTolRel));
-      cfs.back().certainSign != 0 ? ++out.stats.coedgesCertain : ++out.stats.coedgesComposed;
-      if (cfs.back().identicallyZero) out.zeroCoedges.push_back(c);
+    try {
+      for (int c : ed.coedges) cfs.push_back(coedgeField(fields[model.coedges[c].face], model, c, kRootParamTolRel));
+    } catch (const std::exception& ex) {
+      out.problems.push_back("edge " + std::to_string(e + 1) + ": " + ex.what());
+      continue;
+    }
+    for (const CoEdgeField& cf : cfs) {
+      const int c = cf.coedge;
+      {
+        cf.certainSign != 0 ? ++out.stats.coedgesCertain : ++out.stats.coedgesComposed;
+        if (cf.identicallyZero) out.zeroCoedges.push_back(c);
+      }
     }
     // Both faces certain and facing the same way: g > 0 all along; nothing to do.
     if (shared) {
