@@ -1,0 +1,354 @@
+/// Shadow volumes of shapes built with OpenCASCADE, checked against independent oracles:
+///  - contour kinds, counts and lengths against the analytic answer (box, cylinder, cone,
+///    sphere, torus) in both light kinds;
+///  - orientation (Definition 2): at points of every shadow surface, a point just outside it
+///    (along its normal) is lit and a point just inside is shadowed, wherever the surface bounds
+///    the shadow — "shadowed" decided by a ray toward the light against the OCCT shape
+///    (IntCurvesFace_ShapeIntersector), which knows nothing of the contours;
+///  - the torus anomaly (Sec. 4.1): two of the four arcs of the star are reversed.
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCone.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRepPrimAPI_MakeTorus.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <IntCurvesFace_ShapeIntersector.hxx>
+#include <Precision.hxx>
+#include <STEPControl_Reader.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <gp_Ax2.hxx>
+#include <gp_Lin.hxx>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numeric>
+#include <string>
+
+#include "occ_bridge/step_reader.h"
+#include "shadowvol/casting.h"
+#include "shadowvol/contours.h"
+#include "sv_samples/sample_shapes.h"
+#include "test_support.h"
+
+namespace sv::test {
+namespace {
+
+/// The oracle's points sit this far off a shadow surface (relative to the model's diagonal):
+/// 100 times the contours' tolerance (1e-7), and small beside the distance to neighbouring
+/// contours' shadow surfaces (a lid's fold runs 3e-4 beside its rim on the teapot), which
+/// would otherwise lie between the two points.
+constexpr double kOffsetRel = 1e-5;
+/// Distances from the contour along the rulings at which the surfaces are probed (relative
+/// to the diagonal) and the contour parameters (fractions of its range).
+constexpr double kProbeDistances[] = {0.03, 0.15, 0.5};
+constexpr double kProbeParams[] = {0.13, 0.31, 0.5, 0.69, 0.87};
+/// At least this fraction of the probes must find the surface bounding the shadow (so that
+/// the orientation test cannot pass by never deciding anything).
+constexpr double kMinBoundingFraction = 0.2;
+/// Analytic lengths: relative agreement expected of contour lengths (the solver works at 1e-7
+/// of the diagonal; the length is measured on a 256-chord polyline, sag ~1e-5 on a circle).
+constexpr double kLengthRel = 1e-4;
+/// The OCCT intersector's tolerance (model units, shapes of size ~1..10).
+constexpr double kRayTol = 1e-9;
+
+struct Scene {
+  TopoDS_Shape shape;
+  Model model;
+};
+
+Scene sceneOf(const TopoDS_Shape& shape, const std::string& name) {
+  Scene s;
+  s.shape = shape;
+  const occ::ReadResult r = occ::readStep(writeStepFile(shape, name + ".step"));
+  EXPECT_EQ(r.status, occ::ReadStatus::Ok) << r.message;
+  s.model = r.model;
+  return s;
+}
+
+/// Whether q is in shadow: the ray from q toward the light meets the shape.
+class ShadowOracle {
+ public:
+  ShadowOracle(const TopoDS_Shape& shape, const Light& light) : light_(light) { x_.Load(shape, kRayTol); }
+  bool shadowed(const glm::dvec3& q) {
+    glm::dvec3 d;
+    double far;
+    if (light_.kind == Light::Kind::Directional) {
+      d = -glm::normalize(light_.v);
+      far = Precision::Infinite();
+    } else {
+      d = light_.v - q;
+      far = glm::length(d);
+      d /= far;
+    }
+    x_.Perform(gp_Lin(gp_Pnt(q.x, q.y, q.z), gp_Dir(d.x, d.y, d.z)), 0.0, far);
+    return x_.IsDone() && x_.NbPnt() > 0;
+  }
+  int hits() const { return x_.NbPnt(); }
+
+ private:
+  Light light_;
+  IntCurvesFace_ShapeIntersector x_;
+};
+
+struct OrientationCheck {
+  int probes = 0, bounding = 0, wrong = 0, unclear = 0;
+  std::string firstWrong;
+};
+
+OrientationCheck checkOrientation(const Scene& sc, const LightContours& lc, const Light& light) {
+  OrientationCheck r;
+  ShadowOracle oracle(sc.shape, light);
+  const double diag = sc.model.box.diagonal(), L = castLength(sc.model.box), eps = kOffsetRel * diag;
+  for (size_t k = 0; k < lc.contours.size(); ++k) {
+    const Contour& c = lc.contours[k];
+    const CastResult cast = castContour(c.xyz, light, L);
+    EXPECT_TRUE(cast.ok) << cast.message;
+    if (!cast.ok) continue;
+    const BSplineSurface& S = cast.surface;
+    for (double ft : kProbeParams) {
+      const double t = S.u0() + ft * (S.u1() - S.u0());
+      const double ruling = glm::length(S.eval(t, 1.0) - S.eval(t, 0.0));
+      for (double fd : kProbeDistances) {
+        const double s = fd * diag / ruling;
+        const SurfaceDerivs D = S.derivs(t, s);
+        const glm::dvec3 n = glm::cross(D.Su, D.Sv);
+        if (glm::length(n) == 0) continue;
+        const glm::dvec3 N = glm::normalize(n);
+        ++r.probes;
+        const bool in = oracle.shadowed(D.S - eps * N);
+        const int hitsIn = oracle.hits();
+        const bool out = oracle.shadowed(D.S + eps * N);
+        const int hitsOut = oracle.hits();
+        // The surface bounds the shadow here when crossing it changes the number of sheets the
+        // ray to the light crosses by the surface's occlusion count (section 3.1, Fig. 3); where
+        // other surfaces interfere (junctions, cusps, another shadow) it decides nothing.
+        if (in == out && hitsIn == hitsOut) continue;
+        if (std::abs(hitsIn - hitsOut) != c.occlusion) {
+          ++r.unclear;
+          continue;
+        }
+        ++r.bounding;
+        if (hitsOut > hitsIn) {
+          if (r.wrong++ == 0)
+            r.firstWrong = std::string(toString(c.kind)) + " contour " + std::to_string(k) + " of face " +
+                           std::to_string(c.sourceFace + 1) + " at t " + std::to_string(ft) + ", distance " +
+                           std::to_string(fd) + " (hits inside " + std::to_string(hitsIn) + ", outside " +
+                           std::to_string(hitsOut) + ", contour length " + std::to_string(c.length) + ", against " +
+                           std::to_string(c.againstFaceNormal) + ")";
+        }
+      }
+    }
+  }
+  return r;
+}
+
+void expectOriented(const Scene& sc, const LightContours& lc, const Light& light) {
+  const OrientationCheck o = checkOrientation(sc, lc, light);
+  EXPECT_EQ(o.wrong, 0) << o.firstWrong << " (" << o.wrong << " of " << o.bounding << " bounding probes wrong)";
+  EXPECT_GE(o.bounding, kMinBoundingFraction * o.probes) << o.bounding << " of " << o.probes << " probes bound the shadow";
+}
+
+void expectClosedLoops(const LightContours& lc) {
+  EXPECT_FALSE(lc.loops.empty());
+  for (const ContourLoop& L : lc.loops) EXPECT_TRUE(L.closed) << "a loop of " << L.contours.size() << " contours is open";
+  EXPECT_TRUE(lc.problems.empty()) << lc.problems.front();
+  EXPECT_EQ(lc.interior.unfinishedFaces, 0);
+}
+
+double totalLength(const LightContours& lc, ContourKind k) {
+  double s = 0;
+  for (const Contour& c : lc.contours)
+    if (c.kind == k) s += c.length;
+  return s;
+}
+
+int countKind(const LightContours& lc, ContourKind k) {
+  int n = 0;
+  for (const Contour& c : lc.contours) n += c.kind == k;
+  return n;
+}
+
+const Light kOblique = Light::directional(glm::dvec3(-0.3, -0.5, -0.8));
+
+TEST(ShadowVolume, BoxHasOnlySharedEdgeSilhouettes) {
+  const Scene sc = sceneOf(BRepPrimAPI_MakeBox(2.0, 3.0, 1.0).Shape(), "box");
+  // Directional: faces +x, +y, +z lit; the six edges between them and the others. A point
+  // light beyond the corner (2, 3, 1) sees the same three faces.
+  for (const Light& light : {kOblique, Light::point(glm::dvec3(4, 5, 6))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    EXPECT_EQ(countKind(lc, ContourKind::SharedEdge), 6);
+    EXPECT_EQ(countKind(lc, ContourKind::Silhouette), 0);
+    EXPECT_EQ(countKind(lc, ContourKind::Boundary), 0);
+    // The silhouette hexagon: 2 + 3 + 1 on each side of the lit corner, twice.
+    EXPECT_NEAR(totalLength(lc, ContourKind::SharedEdge), 12.0, kLengthRel * 12.0);
+    EXPECT_EQ(lc.edges.edgesShared, 12);
+    EXPECT_EQ(lc.edges.edgesSkipped, 6);  // planar faces: every edge decided by the patch signs
+    expectClosedLoops(lc);
+    EXPECT_EQ(lc.loops.size(), 1u);
+    expectOriented(sc, lc, light);
+  }
+}
+
+TEST(ShadowVolume, CylinderRulingsAndCapArcs) {
+  const Scene sc = sceneOf(BRepPrimAPI_MakeCylinder(1.0, 2.0).Shape(), "cylinder");
+  // Axis z, radius 1, height 2. For any light direction with a horizontal component the
+  // silhouettes are the two rulings (length 2 each) where the horizontal normal is ⟂ V; the
+  // top cap is lit and the bottom is not, so the shared-edge silhouettes are the unlit half
+  // of the top circle and the lit half of the bottom one (π each).
+  const LightContours lc = modelContours(sc.model, kOblique);
+  EXPECT_NEAR(totalLength(lc, ContourKind::Silhouette), 4.0, kLengthRel * 4.0);
+  EXPECT_NEAR(totalLength(lc, ContourKind::SharedEdge), 2 * M_PI, kLengthRel * 2 * M_PI);
+  expectClosedLoops(lc);
+  expectOriented(sc, lc, kOblique);
+  // A point light above and beside: rulings again (the cone of tangents from l), caps' arcs.
+  const Light point = Light::point(glm::dvec3(3, 2, 5));
+  const LightContours lp = modelContours(sc.model, point);
+  EXPECT_NEAR(totalLength(lp, ContourKind::Silhouette), 4.0, kLengthRel * 4.0);
+  EXPECT_GT(countKind(lp, ContourKind::SharedEdge), 1);
+  expectClosedLoops(lp);
+  expectOriented(sc, lp, point);
+}
+
+TEST(ShadowVolume, ConeRulingsAndCapArcs) {
+  const double r1 = 1.0, r2 = 0.3, h = 2.0;
+  const Scene sc = sceneOf(BRepPrimAPI_MakeCone(r1, r2, h).Shape(), "cone");
+  const double slant = std::hypot(h, r1 - r2);
+  for (const Light& light : {kOblique, Light::point(glm::dvec3(4, 3, 6))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    // Two whole rulings (the light is outside the cone's double cone of tangents).
+    EXPECT_NEAR(totalLength(lc, ContourKind::Silhouette), 2 * slant, kLengthRel * 2 * slant);
+    EXPECT_GE(countKind(lc, ContourKind::SharedEdge), 2);
+    expectClosedLoops(lc);
+    expectOriented(sc, lc, light);
+  }
+}
+
+TEST(ShadowVolume, SphereOneLoopOfTheRightLength) {
+  const double r = 1.5;
+  const Scene sc = sceneOf(BRepPrimAPI_MakeSphere(gp_Pnt(0.5, -0.2, 1.0), r).Shape(), "sphere");
+  // Directional: a great circle. Point light at distance D: the circle of tangency has radius
+  // r·sqrt(1 − r²/D²).
+  const LightContours ld = modelContours(sc.model, kOblique);
+  EXPECT_EQ(countKind(ld, ContourKind::Silhouette), 1);
+  EXPECT_EQ(ld.contours.size(), 1u);  // seams and poles are no contour
+  EXPECT_NEAR(totalLength(ld, ContourKind::Silhouette), 2 * M_PI * r, kLengthRel * 2 * M_PI * r);
+  EXPECT_FALSE(ld.contours[0].againstFaceNormal);  // convex: the normal already points out
+  expectClosedLoops(ld);
+  expectOriented(sc, ld, kOblique);
+  const glm::dvec3 l(4.0, 3.0, 5.0);
+  const double D = glm::length(l - glm::dvec3(0.5, -0.2, 1.0));
+  const LightContours lp = modelContours(sc.model, Light::point(l));
+  EXPECT_EQ(lp.contours.size(), 1u);
+  const double expected = 2 * M_PI * r * std::sqrt(1 - r * r / (D * D));
+  EXPECT_NEAR(totalLength(lp, ContourKind::Silhouette), expected, kLengthRel * expected);
+  expectClosedLoops(lp);
+  expectOriented(sc, lp, Light::point(l));
+}
+
+TEST(ShadowVolume, TorusAnomalyTwoOfFourArcsReversed) {
+  // The sample's torus (R = 2, r = 0.5, axis z) and light, 25.6° below its plane: the inner
+  // silhouette seen from the light is a star with four cusps.
+  const Scene sc = sceneOf(samples::makeTorus(), "torus");
+  for (const Light& light : {Light::directional(glm::dvec3(-1, -0.3, -0.5)), Light::point(glm::dvec3(6.9, 2.1, 5.0))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    EXPECT_EQ(lc.cuspSplits, 4);
+    // The outer loop (one curve, convex side) and the star's four arcs.
+    ASSERT_EQ(countKind(lc, ContourKind::Silhouette), 5);
+    int against = 0;
+    for (const Contour& c : lc.contours) against += c.againstFaceNormal;
+    EXPECT_EQ(against, 2);
+    expectClosedLoops(lc);
+    EXPECT_EQ(lc.loops.size(), 2u);
+    expectOriented(sc, lc, light);
+  }
+}
+
+TopoDS_Shape makeWavyFace() {
+  TColgp_Array2OfPnt poles(1, 5, 1, 5);
+  for (int i = 1; i <= 5; ++i)
+    for (int j = 1; j <= 5; ++j) poles.SetValue(i, j, gp_Pnt(i, j, 0.6 * std::sin(1.3 * i) * std::cos(0.9 * j)));
+  TColStd_Array1OfReal knots(1, 3);
+  TColStd_Array1OfInteger mults(1, 3);
+  knots.SetValue(1, 0.0), knots.SetValue(2, 0.4), knots.SetValue(3, 1.0);
+  mults.SetValue(1, 4), mults.SetValue(2, 1), mults.SetValue(3, 4);
+  Handle(Geom_BSplineSurface) s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
+  return BRepBuilderAPI_MakeFace(s, 1e-9).Face();
+}
+
+TEST(ShadowVolume, OpenWavyPatchBoundaryCountsOne) {
+  const Scene sc = sceneOf(makeWavyFace(), "wavy");
+  for (const Light& light : {Light::directional(glm::dvec3(1.0, 0.3, -0.25)), Light::point(glm::dvec3(-2, 3, 2))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    ASSERT_GE(countKind(lc, ContourKind::Boundary), 4);  // the four free edges (split where F changes sign)
+    EXPECT_GT(countKind(lc, ContourKind::Silhouette), 0) << "the light grazes the waves: folds expected";
+    for (const Contour& c : lc.contours) EXPECT_EQ(c.occlusion, c.kind == ContourKind::Boundary ? 1 : 2);
+    expectClosedLoops(lc);
+    expectOriented(sc, lc, light);
+  }
+}
+
+TEST(ShadowVolume, TeapotBoundariesCountOne) {
+  const Scene sc = sceneOf(samples::makeTeapot(), "teapot");
+  const Light light = Light::directional(glm::dvec3(0.7, 0.35, -0.62));
+  const LightContours lc = modelContours(sc.model, light);
+  EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
+  EXPECT_GT(countKind(lc, ContourKind::Silhouette), 0);
+  for (const Contour& c : lc.contours)
+    if (c.kind == ContourKind::Boundary) EXPECT_EQ(c.occlusion, 1);
+  expectClosedLoops(lc);
+  expectOriented(sc, lc, light);
+}
+
+TEST(ShadowVolume, MugSilhouettesAlongTheBooleanEdge) {
+  const samples::Mug mug = samples::makeMug();
+  const Scene sc = sceneOf(mug.solid, "mug");
+  // Faces from the handle, by their index in TopExp order (which the STEP round trip keeps).
+  std::vector<bool> handle(sc.model.faces.size(), false);
+  int index = 0, found = 0;
+  for (TopExp_Explorer ex(mug.solid, TopAbs_FACE); ex.More(); ex.Next(), ++index)
+    for (const TopoDS_Face& f : mug.handleFaces)
+      if (ex.Current().IsSame(f)) {
+        for (size_t k = 0; k < sc.model.faces.size(); ++k)
+          if (sc.model.faces[k].sourceIndex == index) handle[k] = true, ++found;
+      }
+  ASSERT_EQ(found, static_cast<int>(mug.handleFaces.size()));
+  for (const Light& light : {Light::directional(glm::dvec3(0.7, 0.35, -0.62)), Light::point(glm::dvec3(9, 6, 7))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    int alongIntersection = 0;
+    for (const Contour& c : lc.contours)
+      if (c.kind == ContourKind::SharedEdge && handle[c.sourceFace] != handle[c.otherFace]) ++alongIntersection;
+    EXPECT_GT(alongIntersection, 0) << "no shared-edge silhouette on the handle/cup intersection";
+    expectClosedLoops(lc);
+    expectOriented(sc, lc, light);
+  }
+}
+
+TEST(ShadowVolume, OrientationAgreesWithFiniteDifferences) {
+  // Eq. 10 analytic vs the finite-difference form of section 4.2 on the torus's silhouettes.
+  const Scene sc = sceneOf(samples::makeTorus(), "torus_fd");
+  const Light light = Light::directional(glm::dvec3(-1, -0.3, -0.5));
+  const LightContours lc = modelContours(sc.model, light);
+  const BSplineSurface& s = sc.model.faces[0].surface;
+  int compared = 0;
+  for (const Contour& c : lc.contours) {
+    ASSERT_TRUE(c.uv.has_value());
+    for (double f : kProbeParams) {
+      const glm::dvec2 uv = c.uv->eval(c.uv->firstParam() + f * (c.uv->lastParam() - c.uv->firstParam()));
+      const glm::dvec2 w = wrapIntoDomain(s, closedInU(s), closedInV(s), uv);
+      const double a = normalCurvatureAlongLight(s, light, w.x, w.y);
+      const double fd = normalCurvatureAlongLightFD(s, light, w.x, w.y, 1e-4);
+      EXPECT_NEAR(a, fd, 1e-5 * (1 + std::abs(a)));
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 5 * static_cast<int>(std::size(kProbeParams)));
+}
+
+}  // namespace
+}  // namespace sv::test
