@@ -370,6 +370,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
             for (const TopoDS_Shape& f : distinct) seen = seen || f.IsSame(it.Value());
             if (!seen) distinct.push_back(it.Value());
           }
+          edge.tolerance = BRep_Tool::Tolerance(e);
           if (BRep_Tool::Degenerated(e))
             edge.kind = EdgeKind::Degenerate;
           else if (distinct.size() == 1)

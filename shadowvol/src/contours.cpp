@@ -29,6 +29,8 @@ constexpr int kOrientSamples = 9;
 constexpr int kAlongCurveSamples = 16;
 constexpr int kAlongPcurveSamples = 4096;
 constexpr double kAlongRel = 1e-6;
+/// Ends on an edge join within this multiple of the edge's own tolerance.
+constexpr double kEdgeTolFactor = 2.0;
 
 double curveLength(const Curve3& c, int n = 256) {
   double len = 0;
@@ -109,24 +111,33 @@ struct UnionFind {
   void unite(int a, int b) { p[find(a)] = find(b); }
 };
 
-/// Chain contours at their ends: ends within tolAbs are one node (in a deterministic order).
-std::vector<ContourLoop> chainLoops(const std::vector<Contour>& cs, double tolAbs) {
+/// Chain contours at their ends: two ends are one node when closer than the larger of their
+/// tolerances — tolAbs, or the tolerance of the edge an end lies on (the file's own gap between
+/// that edge's 3D curve and its pcurves, which separates an edge's contour from the silhouettes
+/// that meet it on the faces).
+std::vector<ContourLoop> chainLoops(const std::vector<Contour>& cs, const Model& model, double tolAbs) {
   const int n = static_cast<int>(cs.size());
   std::vector<glm::dvec3> ends;  // 2k: start of contour k, 2k+1: its end
+  std::vector<double> endTol;
+  auto edgeTol = [&](int e) { return e >= 0 ? std::max(tolAbs, kEdgeTolFactor * model.edges[e].tolerance) : tolAbs; };
   for (const auto& c : cs) {
     ends.push_back(c.xyz.eval(c.xyz.firstParam()));
     ends.push_back(c.xyz.eval(c.xyz.lastParam()));
+    endTol.push_back(edgeTol(c.sourceEdge >= 0 ? c.sourceEdge : c.startEdge));
+    endTol.push_back(edgeTol(c.sourceEdge >= 0 ? c.sourceEdge : c.endEdge));
   }
+  const double maxTol = *std::max_element(endTol.begin(), endTol.end());
   UnionFind nodes(2 * n);
   // Sort along x so that near ends are found without comparing all pairs.
   std::vector<int> order(2 * n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ends[a].x < ends[b].x; });
   for (size_t i = 0; i < order.size(); ++i)
-    for (size_t j = i + 1; j < order.size() && ends[order[j]].x - ends[order[i]].x <= tolAbs; ++j)
-      if (glm::length(ends[order[i]] - ends[order[j]]) <= tolAbs) nodes.unite(order[i], order[j]);
+    for (size_t j = i + 1; j < order.size() && ends[order[j]].x - ends[order[i]].x <= maxTol; ++j)
+      if (glm::length(ends[order[i]] - ends[order[j]]) <= std::max(endTol[order[i]], endTol[order[j]]))
+        nodes.unite(order[i], order[j]);
   for (int k = 0; k < n; ++k)
-    if (glm::length(ends[2 * k] - ends[2 * k + 1]) <= tolAbs) nodes.unite(2 * k, 2 * k + 1);
+    if (glm::length(ends[2 * k] - ends[2 * k + 1]) <= std::min(endTol[2 * k], endTol[2 * k + 1])) nodes.unite(2 * k, 2 * k + 1);
   // Contours sharing a node are one component.
   UnionFind comp(n);
   std::map<int, int> firstAtNode;
@@ -299,6 +310,9 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
           c.maxDistance = sc.maxDistance;
           c.xyz = std::move(pc.xyz);
           c.uv = std::move(pc.uv);
+          // Only the curve's own ends lie on trim edges (cusp cuts are interior points).
+          c.startEdge = !sc.closed && pc.a == ta ? sc.startEdge : -1;
+          c.endEdge = !sc.closed && pc.b == tb ? sc.endEdge : -1;
           // Orientation from the point of the piece where c''·n is largest (relative to scale).
           double best = -1, bestT = 0.5 * (pc.a + pc.b);
           Curvature bestC;
@@ -313,6 +327,7 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
           if (orientationMeasure(c.xyz, light, bestT, shadowSide) > 0) {
             c.xyz = reverseCurve(c.xyz);
             *c.uv = reverseCurve(*c.uv);
+            std::swap(c.startEdge, c.endEdge);
           }
           // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
           const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;
@@ -370,7 +385,7 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
     }
   }
 
-  out.loops = chainLoops(out.contours, opt.loopTolRel * diag);
+  out.loops = out.contours.empty() ? std::vector<ContourLoop>{} : chainLoops(out.contours, model, opt.loopTolRel * diag);
   out.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

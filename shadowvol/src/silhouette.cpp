@@ -28,6 +28,10 @@ constexpr double kProjectStepRel = 1e-15;
 constexpr int kProjectMaxIter = 30;
 /// Bisections locating a trim crossing along a chain.
 constexpr int kTrimBisections = 60;
+/// Newton steps placing a trim crossing exactly on its pcurve, and how far (relative to the
+/// domain extent) it may move from the polygon's estimate.
+constexpr int kCrossingNewton = 30;
+constexpr double kCrossingMaxMoveRel = 1e-3;
 /// The fitter aims at this fraction of the tolerance, leaving room for what dense checking
 /// between samples might find.
 constexpr double kFitSafety = 0.5;
@@ -141,6 +145,7 @@ struct Chain {
   std::vector<int> iso;  ///< per edge (pts[k], pts[k+1]): −1 traced, 0 along u = const, 1 along v = const
   bool closed = false;
   CurveEnd startEnd = CurveEnd::DomainBoundary, endEnd = CurveEnd::DomainBoundary;
+  int startEdge = -1, endEdge = -1;  ///< the model edge a trim-boundary end lies on
 };
 
 struct UnionFind {
@@ -290,7 +295,40 @@ void orientChain(const Ctx& c, Chain& ch) {
 // ---------------------------------------------------------------------------------------------
 // Trimming.
 
-std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& trim) {
+/// The exact crossing of the zero set with the trimming loop near `approx` (a point of the
+/// loop's polygon): F(u(t), v(t)) = 0 by Newton in the pcurve's parameter t, started where the
+/// polygon puts it. The curve then ends on the pcurve itself, where the edge's own contours
+/// (edge_contours.h: the roots of the same F along the same pcurve) begin. False when Newton
+/// does not settle near the estimate; the estimate is then kept.
+bool crossingOnPcurve(const Ctx& c, const TrimRegion& trim, const Model& model, glm::dvec2 approx, glm::dvec2& out, int& edge) {
+  const TrimRegion::Nearest nb = trim.nearestBoundary(approx);
+  if (nb.coedge < 0) return false;
+  const CoEdge& ce = model.coedges[nb.coedge];
+  const Edge& ed = model.edges[ce.edge];
+  const double lo = std::max(ed.t0, ce.pcurve.firstParam()), hi = std::min(ed.t1, ce.pcurve.lastParam());
+  double t = nb.t;
+  bool settled = false;
+  for (int it = 0; it < kCrossingNewton && !settled; ++it) {
+    const auto d = ce.pcurve.derivs(t, 1);
+    const glm::dvec3 f = fieldAndGradient(c, d[0]);
+    const double fp = f.y * d[1].x + f.z * d[1].y;
+    if (fp == 0 || !std::isfinite(fp)) return false;
+    const double next = std::clamp(t - f.x / fp, lo, hi);
+    settled = std::abs(next - t) <= kProjectStepRel * (hi - lo);
+    t = next;
+  }
+  if (!settled) return false;
+  glm::dvec2 p = ce.pcurve.eval(t);
+  // Back to the chain's unwrapped parameters (whole periods away on a closed surface).
+  const glm::dvec2 shift = approx - wrapUV(c, approx);
+  p += shift;
+  if (glm::length(p - approx) > kCrossingMaxMoveRel * std::max(c.du, c.dv)) return false;
+  out = p;
+  edge = ce.edge;
+  return true;
+}
+
+std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& trim, const Model* model) {
   if (trim.wholeDomain()) return {ch};
   std::vector<Chain> out;
   Chain cur;
@@ -318,14 +356,19 @@ std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& tr
         else b = m;
         if (glm::length(b - a) <= kProjectStepRel * std::max(c.du, c.dv)) break;
       }
+      glm::dvec2 x = prevIn ? a : b;
+      int edge = -1;
+      if (model && iso < 0) crossingOnPcurve(c, trim, *model, x, x, edge);
       if (prevIn) {
-        push(a, iso);
+        push(x, iso);
         cur.endEnd = CurveEnd::TrimBoundary;
+        cur.endEdge = edge;
         out.push_back(std::move(cur));
         cur = Chain{};
       } else {
-        push(b, -1);
+        push(x, -1);
         cur.startEnd = CurveEnd::TrimBoundary;
+        cur.startEdge = edge;
       }
     }
     if (in) push(ch.pts[k], iso);
@@ -340,6 +383,7 @@ std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& tr
       merged.pts.insert(merged.pts.end(), out.front().pts.begin() + 1, out.front().pts.end());
       merged.iso.insert(merged.iso.end(), out.front().iso.begin(), out.front().iso.end());
       merged.endEnd = out.front().endEnd;
+      merged.endEdge = out.front().endEdge;
       out.front() = merged;
     } else {
       out.push_back(std::move(cur));
@@ -605,7 +649,8 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
   return FitStatus::Ok;
 }
 
-FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Light& light, const SilhouetteOptions& opt) {
+FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Model* model, const Light& light,
+                      const SilhouetteOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   FaceSilhouettes res;
   const double diag = opt.diagonal > 0 ? opt.diagonal : s.poleBox().diagonal();
@@ -765,7 +810,7 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
     if (ch.pts.size() < 2) continue;
     orientChain(c, ch);
     if (trim && opt.clipToTrim) {
-      for (auto& piece : clipChain(c, ch, *trim)) clipped.push_back(std::move(piece));
+      for (auto& piece : clipChain(c, ch, *trim, model)) clipped.push_back(std::move(piece));
     } else {
       clipped.push_back(std::move(ch));
     }
@@ -791,6 +836,8 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Lig
     sc.closed = ch.closed;
     sc.startEnd = ch.startEnd;
     sc.endEnd = ch.endEnd;
+    sc.startEdge = ch.startEdge;
+    sc.endEdge = ch.endEdge;
     if (sc.length <= 10 * tolAbs && !sc.closed) continue;  // a zero-length stub is no curve
     res.curves.push_back(std::move(sc));
   }
@@ -831,7 +878,8 @@ namespace {
 
 /// The solver's failures (a programmer error surfacing as an exception, or memory) end the
 /// face, reported, never the program.
-FaceSilhouettes guarded(const BSplineSurface& s, const TrimRegion* trim, const Light& light, const SilhouetteOptions& opt) {
+FaceSilhouettes guarded(const BSplineSurface& s, const TrimRegion* trim, const Model* model, const Light& light,
+                        const SilhouetteOptions& opt) {
   try {
     if (!s.isValid()) {
       FaceSilhouettes r;
@@ -839,7 +887,7 @@ FaceSilhouettes guarded(const BSplineSurface& s, const TrimRegion* trim, const L
       r.message = "invalid surface (non-finite poles, weights <= 0 or a bad knot vector)";
       return r;
     }
-    return solve(s, trim, light, opt);
+    return solve(s, trim, model, light, opt);
   } catch (const std::exception& e) {
     FaceSilhouettes r;
     r.finished = false;
@@ -851,13 +899,13 @@ FaceSilhouettes guarded(const BSplineSurface& s, const TrimRegion* trim, const L
 }  // namespace
 
 FaceSilhouettes surfaceSilhouettes(const BSplineSurface& s, const Light& light, const SilhouetteOptions& opt) {
-  return guarded(s, nullptr, light, opt);
+  return guarded(s, nullptr, nullptr, light, opt);
 }
 
 FaceSilhouettes faceSilhouettes(const Face& face, const Model* model, const Light& light, const SilhouetteOptions& opt) {
-  if (!model) return guarded(face.surface, nullptr, light, opt);
+  if (!model) return guarded(face.surface, nullptr, nullptr, light, opt);
   const TrimRegion trim(face, *model);
-  return guarded(face.surface, &trim, light, opt);
+  return guarded(face.surface, &trim, model, light, opt);
 }
 
 }  // namespace sv

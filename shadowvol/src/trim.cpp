@@ -54,23 +54,36 @@ TrimRegion::TrimRegion(const Face& face, const Model& model, int samplesPerSpan)
   bool allOnBorder = true;
   for (const Loop& loop : face.loops) {
     std::vector<glm::dvec2> poly;
+    std::vector<std::pair<int, double>> origin;
     for (int ci : loop.coedges) {
       const CoEdge& ce = model.coedges[ci];
+      const Edge& ed = model.edges[ce.edge];
       const Curve2& c = ce.pcurve;
+      // The part of the pcurve the edge uses ([t0, t1]), sampled per Bézier span.
+      const double a = std::max(ed.t0, c.firstParam()), b = std::min(ed.t1, c.lastParam());
+      std::vector<double> ts;
       const auto ks = distinctKnots(c.knots);
-      std::vector<glm::dvec2> pts;
       for (size_t k = 0; k + 1 < ks.size(); ++k)
-        for (int s = 0; s < samplesPerSpan; ++s) pts.push_back(c.eval(ks[k] + (ks[k + 1] - ks[k]) * s / samplesPerSpan));
-      pts.push_back(c.eval(c.lastParam()));
-      if (ce.reversed) std::reverse(pts.begin(), pts.end());
-      for (const auto& p : pts) {
+        for (int s = 0; s < samplesPerSpan; ++s) {
+          const double t = ks[k] + (ks[k + 1] - ks[k]) * s / samplesPerSpan;
+          if (t > a && t < b) ts.push_back(t);
+        }
+      ts.insert(ts.begin(), a);
+      ts.push_back(b);
+      if (ce.reversed) std::reverse(ts.begin(), ts.end());
+      for (double t : ts) {
+        const glm::dvec2 p = c.eval(t);
         const bool border = std::abs(p.x - u0_) <= kOnBorderRel * du || std::abs(p.x - u1_) <= kOnBorderRel * du ||
                             std::abs(p.y - v0_) <= kOnBorderRel * dv || std::abs(p.y - v1_) <= kOnBorderRel * dv;
         allOnBorder = allOnBorder && border;
+        poly.push_back(p);
+        origin.emplace_back(ci, t);
       }
-      poly.insert(poly.end(), pts.begin(), pts.end());
     }
-    if (poly.size() >= 3) polys_.push_back(std::move(poly));
+    if (poly.size() >= 3) {
+      polys_.push_back(std::move(poly));
+      origin_.push_back(std::move(origin));
+    }
   }
   whole_ = allOnBorder || polys_.empty();
 }
@@ -85,6 +98,33 @@ glm::dvec2 TrimRegion::wrap(glm::dvec2 uv) const {
     uv.y = v0_ + std::fmod(std::fmod(uv.y - v0_, P) + P, P);
   }
   return uv;
+}
+
+TrimRegion::Nearest TrimRegion::nearestBoundary(glm::dvec2 uv) const {
+  Nearest best;
+  uv = wrap(uv);
+  for (size_t p = 0; p < polys_.size(); ++p) {
+    const auto& poly = polys_[p];
+    for (size_t i = 0; i + 1 < poly.size(); ++i) {
+      const glm::dvec2 a = poly[i], ab = poly[i + 1] - a;
+      const double L2 = glm::dot(ab, ab);
+      const double f = L2 > 0 ? std::clamp(glm::dot(uv - a, ab) / L2, 0.0, 1.0) : 0.0;
+      const double d = glm::length(uv - (a + f * ab));
+      if (d < best.distance) {
+        const auto& o0 = origin_[p][i];
+        const auto& o1 = origin_[p][i + 1];
+        best.distance = d;
+        if (o0.first == o1.first) {
+          best.coedge = o0.first;
+          best.t = o0.second + f * (o1.second - o0.second);
+        } else {  // a chord across a vertex: the nearer end's co-edge
+          best.coedge = f < 0.5 ? o0.first : o1.first;
+          best.t = f < 0.5 ? o0.second : o1.second;
+        }
+      }
+    }
+  }
+  return best;
 }
 
 bool TrimRegion::inside(glm::dvec2 uv) const {

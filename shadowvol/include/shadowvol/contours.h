@@ -39,6 +39,7 @@ struct Contour {
   int otherFace = -1;        ///< shared edge: the face turned away from the light
   int sourceEdge = -1;       ///< shared edge, boundary: the edge
   double ta = 0, tb = 0;     ///< shared edge, boundary: the interval of the edge's parameter
+  int startEdge = -1, endEdge = -1;  ///< silhouettes: the edge a trim-boundary end lies on
   int occlusion = 2;         ///< 2 for silhouettes (interior and shared edge), 1 for boundaries
   /// The shadow surface's normal is opposite to the source face's outward normal there
   /// (Algorithm 2's "reverse"; for a shared edge, compared with the lit face's normal).

@@ -57,6 +57,9 @@ struct Edge {
   EdgeKind kind = EdgeKind::Free;
   std::optional<Curve3> curve;  ///< 3D curve (absent for degenerate edges)
   double t0 = 0, t1 = 0;        ///< parameter range shared with the pcurves
+  /// How far the 3D curve and the faces' pcurves may stray from each other (model units; the
+  /// file's own edge tolerance, OpenCASCADE's BRep_Tool::Tolerance). 0 when exact.
+  double tolerance = 0;
   std::vector<int> coedges;     ///< its uses (2 for shared and seam edges)
 };
 

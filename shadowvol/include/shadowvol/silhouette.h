@@ -47,6 +47,8 @@ struct SilhouetteCurve {
   Curve3 xyz;       ///< in model space
   bool closed = false;
   CurveEnd startEnd = CurveEnd::DomainBoundary, endEnd = CurveEnd::DomainBoundary;
+  /// The model edge (index into Model::edges) a TrimBoundary end lies on, or −1.
+  int startEdge = -1, endEdge = -1;
   double maxResidual = 0;   ///< max |V̂·n̂| sampled densely along the uv curve
   double maxDistance = 0;   ///< max distance (model units) of the 3D curve to the zero set
   double length = 0;        ///< 3D length (model units)

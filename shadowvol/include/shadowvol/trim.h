@@ -2,6 +2,8 @@
 /// \file trim.h
 /// The trimmed domain of a face in (u, v): its loops as dense polygons, point classification.
 #include <glm/vec2.hpp>
+#include <cmath>
+#include <utility>
 #include <vector>
 
 #include "shadowvol/model.h"
@@ -23,9 +25,21 @@ class TrimRegion {
   bool inside(glm::dvec2 uv) const;
   const std::vector<std::vector<glm::dvec2>>& polygons() const { return polys_; }
 
+  /// The point of the loops' polygons nearest to uv (wrapped), and where it came from: the
+  /// co-edge (index into Model::coedges) and its pcurve parameter, interpolated along the
+  /// polygon's chord. coedge < 0 when the region has no loops.
+  struct Nearest {
+    int coedge = -1;
+    double t = 0;
+    double distance = INFINITY;
+  };
+  Nearest nearestBoundary(glm::dvec2 uv) const;
+
  private:
   glm::dvec2 wrap(glm::dvec2 uv) const;
   std::vector<std::vector<glm::dvec2>> polys_;
+  /// Per polygon vertex: the co-edge and pcurve parameter it was sampled at.
+  std::vector<std::vector<std::pair<int, double>>> origin_;
   double u0_, u1_, v0_, v1_;
   bool periodicU_ = false, periodicV_ = false;
   bool whole_ = true;
