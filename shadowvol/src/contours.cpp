@@ -31,6 +31,8 @@ constexpr int kAlongPcurveSamples = 4096;
 constexpr double kAlongRel = 1e-6;
 /// Ends on an edge join within this multiple of the edge's own tolerance.
 constexpr double kEdgeTolFactor = 2.0;
+/// Chords measuring whether an edge piece is shorter than the tolerance.
+constexpr int kShortPieceSamples = 16;
 
 double curveLength(const Curve3& c, int n = 256) {
   double len = 0;
@@ -343,9 +345,17 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
   }
 
   std::map<int, std::unique_ptr<TrimRegion>> trims;
+  const double tolAbs = mo.face.tol * diag;
   for (const EdgeContourPiece& p : ec.pieces) {
     try {
       const Edge& ed = model.edges[p.edge];
+      // A piece shorter than the tolerance lies between two sign changes that are one point
+      // at the model's accuracy (a silhouette crossing a G1 edge, seen from both faces): no
+      // contour; the silhouettes on either side meet across it.
+      if (curveLength(restrictCurve(*ed.curve, p.ta, p.tb), kShortPieceSamples) <= tolAbs) {
+        ++out.tinyEdgePiecesDropped;
+        continue;
+      }
       Contour c;
       c.kind = p.shared ? ContourKind::SharedEdge : ContourKind::Boundary;
       c.occlusion = p.shared ? 2 : 1;

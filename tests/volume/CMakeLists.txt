@@ -9,3 +9,20 @@ target_include_directories(volume_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/occ_br
 target_include_directories(volume_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(volume_tests PRIVATE sv::occ sv::core sv::samples_gen ${SV_OCC_LIBRARIES} GTest::gtest_main sv_warnings)
 gtest_discover_tests(volume_tests TEST_PREFIX "volume." DISCOVERY_TIMEOUT 60)
+
+# `shadowvol volume` end to end: output read back by OCCT, bad input, determinism.
+add_executable(volume_cli_tests volume_cli_test.cpp)
+add_executable(volume_real_files_tests volume_real_files_test.cpp)
+foreach(t volume_cli_tests volume_real_files_tests)
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests/cli)
+  target_include_directories(${t} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_link_libraries(${t} PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} nlohmann_json::nlohmann_json GTest::gtest_main sv_warnings)
+  target_compile_definitions(${t} PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadowvol>"
+                                          SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
+                                          SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+  add_dependencies(${t} shadowvol)
+endforeach()
+gtest_discover_tests(volume_cli_tests TEST_PREFIX "volume." DISCOVERY_TIMEOUT 60)
+# The real parts take tens of seconds each under the sanitizers: label "real" (the sanitizer
+# pass of scripts/test.sh leaves it to the Release pass).
+gtest_discover_tests(volume_real_files_tests TEST_PREFIX "volume." PROPERTIES LABELS "real" TIMEOUT 900 DISCOVERY_TIMEOUT 60)

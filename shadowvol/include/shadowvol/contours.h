@@ -70,6 +70,7 @@ struct LightContours {
   std::vector<ContourLoop> loops;
   int cuspSplits = 0;               ///< silhouettes split where c''·n changes sign
   int onEdgeDropped = 0;            ///< interior silhouettes lying along an edge (the edge's contour)
+  int tinyEdgePiecesDropped = 0;    ///< edge pieces shorter than the tolerance (one point)
   double millis = 0;
 };
 

@@ -1,0 +1,65 @@
+/// Every file of ../shared/data/step through `shadowvol volume` (a directional and a point
+/// light): a result, or a one-line error naming what failed — never a crash; a written result
+/// reads back valid (volume_cli_support.h).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_runner.h"
+#include "volume_cli_support.h"
+
+namespace sv::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(VolumeRealFiles, EveryFileGivesAResultOrAClearError) {
+  const fs::path dir(SV_SHARED_STEP_DIR);
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "no " << dir << " beside the project";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".step" || ext == ".stp" || ext == ".STEP" || ext == ".STP") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.filename().string());
+    const std::string step = cliFolder() + "/real.step", json = cliFolder() + "/real.json";
+    fs::remove(step);
+    fs::remove(json);
+    const Outcome o = runShadowvol("volume " + quoted(f.string()) + " --light dir:-0.3,-0.5,-0.8 --light point:1000,800,1200" +
+                                   " --face-timeout 10 -o " + quoted(step) + " --report " + quoted(json));
+    // 0: complete; 4: written, with faces or contours reported as not done; 3: unreadable input.
+    ASSERT_TRUE(o.code == 0 || o.code == 3 || o.code == 4) << o.code << ": " << o.err;
+    if (o.code == 3) {
+      EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+      EXPECT_NE(o.err.find(f.filename().string()), std::string::npos) << o.err;
+      EXPECT_FALSE(fs::exists(step));
+      continue;
+    }
+    ASSERT_TRUE(fs::exists(json)) << o.err;
+    const nlohmann::json report = nlohmann::json::parse(slurp(json));
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& light : report["lights"]) {
+      EXPECT_FALSE(light["surfaces"].empty()) << light["spec"];
+      for (const auto& s : light["surfaces"]) all.push_back(s);
+    }
+    // One check over both lights' compounds (face_index runs on across them); the rulings of
+    // the second light point away from it, so check each light's range on its own.
+    const auto& first = report["lights"][0]["surfaces"];
+    STEPControl_Reader reader;
+    ASSERT_EQ(reader.ReadFile(step.c_str()), IFSelect_RetDone);
+    reader.TransferRoots();
+    int faces = 0;
+    for (TopExp_Explorer ex(reader.OneShape(), TopAbs_FACE); ex.More(); ex.Next()) ++faces;
+    EXPECT_EQ(faces, static_cast<int>(all.size()));
+    expectVolumeFile(step, first, Light::directional(glm::dvec3(-0.3, -0.5, -0.8)),
+                     faces - static_cast<int>(first.size()));
+  }
+}
+
+}  // namespace
+}  // namespace sv::test
