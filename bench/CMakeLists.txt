@@ -20,3 +20,7 @@ if(SV_BUILD_TESTS)
            COMMAND silhouette_bench ${CMAKE_CURRENT_BINARY_DIR}/bench-out-quick --quick)
   set_tests_properties(bench.silhouette_quick PROPERTIES LABELS "bench" TIMEOUT 300)
 endif()
+
+# POV-Ray scenes of a model and its shadow surfaces (pictures; the ray-traced reference).
+add_executable(sv_pov_scene pov_scene.cpp)
+target_link_libraries(sv_pov_scene PRIVATE sv::occ sv::core sv_warnings)

@@ -19,11 +19,6 @@
 namespace sv::cli {
 namespace {
 
-/// Colours of the shadow surfaces by kind (RGB in [0, 1]), for viewers.
-constexpr std::array<double, 3> kSilhouetteColour{0.20, 0.45, 0.90};
-constexpr std::array<double, 3> kSharedEdgeColour{0.95, 0.55, 0.10};
-constexpr std::array<double, 3> kBoundaryColour{0.20, 0.75, 0.30};
-
 std::string surfaceName(int light, const Contour& c, const Model& model) {
   std::string s = "light " + std::to_string(light) + " " + toString(c.kind) + " count " + std::to_string(c.occlusion);
   s += " face " + std::to_string(model.faces[c.sourceFace].sourceIndex + 1);
@@ -68,10 +63,9 @@ int runVolume(const VolumeOptions& vo) {
         castProblems.push_back(options.model + ": light " + std::to_string(li + 1) + ": " + name + ": " + cast.message);
         continue;
       }
-      const auto colour = c.kind == ContourKind::Silhouette   ? kSilhouetteColour
-                          : c.kind == ContourKind::SharedEdge ? kSharedEdgeColour
-                                                              : kBoundaryColour;
-      g.items.push_back({name, cast.surface, colour, false});
+      // No per-face colour: OCCT 7.6 writes XCAF colours in an order that follows shape
+      // addresses, which would make the file depend on the thread count; the kind is in the name.
+      g.items.push_back({name, cast.surface, std::nullopt, false});
       indexOfContour[k] = ++faceIndex;
       nlohmann::json j = {{"face_index", faceIndex},
                           {"name", name},
@@ -104,7 +98,7 @@ int runVolume(const VolumeOptions& vo) {
         if (indexOfContour[k] > 0) members.push_back(indexOfContour[k]);
       for (const auto& p : L.openEnds) ends.push_back({p.x, p.y, p.z});
       if (!L.closed) ++open;
-      loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}});
+      loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}, {"why", L.why}});
     }
     nlohmann::json lj = contourStatsJson(run, model);
     lj["spec"] = run.spec.text;

@@ -180,6 +180,13 @@ std::vector<ContourLoop> chainLoops(const std::vector<Contour>& cs, const Model&
         if (!nodeOk[node]) {
           L.closed = false;
           L.openEnds.push_back(ends[e]);
+          const Contour& c = cs[e / 2];
+          std::string w = std::string(toString(c.kind)) + " of face " + std::to_string(model.faces[c.sourceFace].sourceIndex + 1);
+          if (c.sourceEdge >= 0) w += " on edge " + std::to_string(c.sourceEdge + 1);
+          const int meet = static_cast<int>(endsAtNode[node].size()) - 1;
+          w += meet == 0 ? " meets no other contour" : " meets " + std::to_string(meet) + " contour end(s) of the wrong count";
+          if (c.kind == ContourKind::Silhouette) w += std::string(" (solver: ") + toString(e % 2 ? c.endEnd : c.startEnd) + ")";
+          L.why.push_back(std::move(w));
         }
       }
   }
@@ -315,6 +322,8 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
           // Only the curve's own ends lie on trim edges (cusp cuts are interior points).
           c.startEdge = !sc.closed && pc.a == ta ? sc.startEdge : -1;
           c.endEdge = !sc.closed && pc.b == tb ? sc.endEdge : -1;
+          if (!sc.closed && pc.a == ta) c.startEnd = sc.startEnd;
+          if (!sc.closed && pc.b == tb) c.endEnd = sc.endEnd;
           // Orientation from the point of the piece where c''·n is largest (relative to scale).
           double best = -1, bestT = 0.5 * (pc.a + pc.b);
           Curvature bestC;
@@ -330,6 +339,7 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
             c.xyz = reverseCurve(c.xyz);
             *c.uv = reverseCurve(*c.uv);
             std::swap(c.startEdge, c.endEdge);
+            std::swap(c.startEnd, c.endEnd);
           }
           // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
           const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;

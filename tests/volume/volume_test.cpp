@@ -156,7 +156,8 @@ void expectOriented(const Scene& sc, const LightContours& lc, const Light& light
 
 void expectClosedLoops(const LightContours& lc) {
   EXPECT_FALSE(lc.loops.empty());
-  for (const ContourLoop& L : lc.loops) EXPECT_TRUE(L.closed) << "a loop of " << L.contours.size() << " contours is open";
+  for (const ContourLoop& L : lc.loops)
+    EXPECT_TRUE(L.closed) << "a loop of " << L.contours.size() << " contours is open: " << (L.why.empty() ? "" : L.why.front());
   EXPECT_TRUE(lc.problems.empty()) << lc.problems.front();
   EXPECT_EQ(lc.interior.unfinishedFaces, 0);
 }
@@ -295,14 +296,15 @@ TEST(ShadowVolume, OpenWavyPatchBoundaryCountsOne) {
 
 TEST(ShadowVolume, TeapotBoundariesCountOne) {
   const Scene sc = sceneOf(samples::makeTeapot(), "teapot");
-  const Light light = Light::directional(glm::dvec3(0.7, 0.35, -0.62));
-  const LightContours lc = modelContours(sc.model, light);
-  EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
-  EXPECT_GT(countKind(lc, ContourKind::Silhouette), 0);
-  for (const Contour& c : lc.contours)
-    if (c.kind == ContourKind::Boundary) EXPECT_EQ(c.occlusion, 1);
-  expectClosedLoops(lc);
-  expectOriented(sc, lc, light);
+  for (const Light& light : {Light::directional(glm::dvec3(0.7, 0.35, -0.62)), Light::point(glm::dvec3(6, 4, 8))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
+    EXPECT_GT(countKind(lc, ContourKind::Silhouette), 0);
+    for (const Contour& c : lc.contours)
+      if (c.kind == ContourKind::Boundary) EXPECT_EQ(c.occlusion, 1);
+    expectClosedLoops(lc);
+    expectOriented(sc, lc, light);
+  }
 }
 
 TEST(ShadowVolume, MugSilhouettesAlongTheBooleanEdge) {

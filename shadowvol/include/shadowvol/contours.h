@@ -40,6 +40,8 @@ struct Contour {
   int sourceEdge = -1;       ///< shared edge, boundary: the edge
   double ta = 0, tb = 0;     ///< shared edge, boundary: the interval of the edge's parameter
   int startEdge = -1, endEdge = -1;  ///< silhouettes: the edge a trim-boundary end lies on
+  /// Silhouettes: what the solver found at each end (CurveEnd::DomainBoundary for cusp cuts).
+  CurveEnd startEnd = CurveEnd::DomainBoundary, endEnd = CurveEnd::DomainBoundary;
   int occlusion = 2;         ///< 2 for silhouettes (interior and shared edge), 1 for boundaries
   /// The shadow surface's normal is opposite to the source face's outward normal there
   /// (Algorithm 2's "reverse"; for a shared edge, compared with the lit face's normal).
@@ -54,6 +56,7 @@ struct ContourLoop {
   bool closed = false;
   double maxGap = 0;          ///< largest distance between ends joined at one node
   std::vector<glm::dvec3> openEnds;  ///< ends at nodes where the contours do not close (see chainLoops)
+  std::vector<std::string> why;      ///< per open end: which contour ends there, and how
 };
 
 struct ContourOptions {
