@@ -215,6 +215,26 @@ nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
           {"timing_ms", {{"solve", run.solveMs}, {"faces_sum", facesMs}, {"edges", e.millis}}}};
 }
 
+nlohmann::json reportHead(const ContourJob& job, const SilhouettesOptions& options) {
+  const Model& model = job.read.model;
+  nlohmann::json notConverted = nlohmann::json::array();
+  for (const FaceProblem& p : model.problems) notConverted.push_back({{"face", p.face + 1}, {"reason", p.reason}});
+  return {{"model", options.model},
+          {"status", occ::toString(job.read.status)},
+          {"faces", model.faces.size() + model.problems.size()},
+          {"faces_not_converted", notConverted},
+          {"tolerance", options.tol},
+          {"diagonal", model.box.diagonal()}};
+}
+
+int writeReport(const SilhouettesOptions& options, const nlohmann::json& report) {
+  const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
+  if (problem.empty()) return kExitOk;
+  std::remove(options.output.c_str());  // both outputs or neither
+  reportError(options.report + ": " + problem);
+  return kExitOutput;
+}
+
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
   const Model& model = job.read.model;
   int code = kExitOk;

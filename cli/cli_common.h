@@ -52,6 +52,14 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
 /// The report's common part for one light: faces edge-on / unfinished, solver and edge stats.
 nlohmann::json contourStatsJson(const LightRun& run, const Model& model);
 
+/// The report's common head: model, read status, face counts, faces not converted (1-based),
+/// tolerance, diagonal.
+nlohmann::json reportHead(const ContourJob& job, const SilhouettesOptions& options);
+
+/// Write the report (atomically); on failure remove the already written output too (both
+/// outputs or neither) and return kExitOutput after reporting; else kExitOk.
+int writeReport(const SilhouettesOptions& options, const nlohmann::json& report);
+
 /// Report faces not converted and faces not finished on stderr; kExitPartial if any, else kExitOk.
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options);
 

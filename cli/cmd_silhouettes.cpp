@@ -122,22 +122,10 @@ int runSilhouettes(const SilhouettesOptions& options) {
   if (!options.report.empty()) {
     nlohmann::json lightsJson = nlohmann::json::array();
     for (const LightRun& run : job.runs) lightsJson.push_back(lightReport(run, model, diagonal));
-    nlohmann::json notConverted = nlohmann::json::array();
-    for (const FaceProblem& p : model.problems) notConverted.push_back({{"face", p.face + 1}, {"reason", p.reason}});
-    const nlohmann::json report = {{"model", options.model},
-                                   {"status", occ::toString(job.read.status)},
-                                   {"faces", model.faces.size() + model.problems.size()},
-                                   {"faces_not_converted", notConverted},
-                                   {"tolerance", options.tol},
-                                   {"diagonal", diagonal},
-                                   {"lights", lightsJson},
-                                   {"timing_ms", {{"read", job.readMs}, {"solve", job.solveMs}, {"write", writeMs}}}};
-    const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
-    if (!problem.empty()) {
-      std::remove(options.output.c_str());  // both outputs or neither
-      reportError(options.report + ": " + problem);
-      return kExitOutput;
-    }
+    nlohmann::json report = reportHead(job, options);
+    report["lights"] = lightsJson;
+    report["timing_ms"] = {{"read", job.readMs}, {"solve", job.solveMs}, {"write", writeMs}};
+    if (const int code = writeReport(options, report); code != kExitOk) return code;
   }
   return reportPartial(job, options);
 }

@@ -119,26 +119,13 @@ int runVolume(const VolumeOptions& vo) {
   }
   const double writeMs = msSince(t0);
   if (!options.report.empty()) {
-    nlohmann::json notConverted = nlohmann::json::array();
-    for (const FaceProblem& p : model.problems) notConverted.push_back({{"face", p.face + 1}, {"reason", p.reason}});
-    const nlohmann::json report = {
-        {"model", options.model},
-        {"status", occ::toString(job.read.status)},
-        {"faces", model.faces.size() + model.problems.size()},
-        {"faces_not_converted", notConverted},
-        {"tolerance", options.tol},
-        {"diagonal", model.box.diagonal()},
-        {"ruling_length", length},
-        {"with_model", vo.withModel},
-        {"cast_problems", castProblems},
-        {"lights", lightsJson},
-        {"timing_ms", {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", castMs}, {"write", writeMs}}}};
-    const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
-    if (!problem.empty()) {
-      std::remove(options.output.c_str());  // both outputs or neither
-      reportError(options.report + ": " + problem);
-      return kExitOutput;
-    }
+    nlohmann::json report = reportHead(job, options);
+    report["ruling_length"] = length;
+    report["with_model"] = vo.withModel;
+    report["cast_problems"] = castProblems;
+    report["lights"] = lightsJson;
+    report["timing_ms"] = {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", castMs}, {"write", writeMs}};
+    if (const int code = writeReport(options, report); code != kExitOk) return code;
   }
   int code = reportPartial(job, options);
   for (const std::string& p : castProblems) {
