@@ -90,7 +90,8 @@ std::string formatNumber(double v) {
   return buf;
 }
 
-int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job) {
+int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
+                  const std::function<int(const Model&)>& afterRead) {
   // Check the arguments before reading anything.
   if (!(options.tol >= kMinCliTol && options.tol <= kMaxCliTol)) {
     reportError("--tol " + formatNumber(options.tol) + ": out of range [1e-10, 1e-3] (relative to the bounding-box diagonal)");
@@ -149,6 +150,9 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     return kExitInput;
   }
   const Model& model = job.read.model;
+  if (afterRead)
+    if (const int code = afterRead(model); code != kExitOk) return code;
+
   // Every light; Ctrl-C stops at the next face and writes nothing.
   gInterrupted.store(false);
   auto previous = std::signal(SIGINT, onSigint);

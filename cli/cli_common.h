@@ -4,6 +4,7 @@
 /// progress on a terminal, Ctrl-C, and the run of sv::modelContours over every light.
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -47,7 +48,10 @@ struct ContourJob {
 /// Check the common arguments (tolerance, threads, timeout, lights or scene, output paths),
 /// read the model and compute every light's contours. Returns kExitOk to go on, or the exit
 /// code after having reported the error (nothing written).
-int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job);
+/// `afterRead`, if given, checks what needs the model (e.g. a clip box) before any solving:
+/// it reports and returns an exit code to stop, or kExitOk to go on.
+int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
+                  const std::function<int(const Model&)>& afterRead = {});
 
 /// The report's common part for one light: faces edge-on / unfinished, solver and edge stats.
 nlohmann::json contourStatsJson(const LightRun& run, const Model& model);

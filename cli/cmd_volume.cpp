@@ -5,7 +5,7 @@
 /// of the shadow, is cast by sv::castContour into one face on a ruled B-spline surface of
 /// degree 1 in V (V = 0 the contour, V growing away from the light); one compound per light in
 /// the order given, XCAF names telling light, kind, occlusion count and source.
-#include <array>
+#include <optional>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -18,6 +18,9 @@
 
 namespace sv::cli {
 namespace {
+
+/// The clip box must contain the model's box up to this fraction of its diagonal.
+constexpr double kClipContainsRel = 1e-9;
 
 std::string surfaceName(int light, const Contour& c, const Model& model) {
   std::string s = "light " + std::to_string(light) + " " + toString(c.kind) + " count " + std::to_string(c.occlusion);
@@ -32,13 +35,42 @@ CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
   CLI::App* cmd = app.add_subcommand("volume", "Shadow volumes: every contour of every light cast into an oriented ruled surface");
   addContourOptions(*cmd, options.contour, "Output STEP file: one compound of shadow surfaces per light");
   cmd->add_flag("--with-model", options.withModel, "Also write the model itself, after the lights' compounds");
+  cmd->add_option("--clip-box", options.clipBox,
+                  "X0,Y0,Z0,X1,Y1,Z1: end every ruling exactly where it leaves this box (which must contain the model)");
   return cmd;
 }
 
 int runVolume(const VolumeOptions& vo) {
   const SilhouettesOptions& options = vo.contour;
+  // --clip-box: six numbers, lo < hi, checked before reading; containing the model, after.
+  std::optional<Box> clip;
+  if (!vo.clipBox.empty()) {
+    const auto comma = vo.clipBox.find(',', vo.clipBox.find(',', vo.clipBox.find(',') + 1) + 1);
+    glm::dvec3 lo, hi;
+    std::string error;
+    if (comma == std::string::npos || !parseVector3(vo.clipBox.substr(0, comma), lo, error) ||
+        !parseVector3(vo.clipBox.substr(comma + 1), hi, error)) {
+      reportError("--clip-box '" + vo.clipBox + "': " + (error.empty() ? "expected six numbers X0,Y0,Z0,X1,Y1,Z1" : error));
+      return kExitUsage;
+    }
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) {
+      reportError("--clip-box '" + vo.clipBox + "': each minimum must be below its maximum");
+      return kExitUsage;
+    }
+    clip = Box{lo, hi};
+  }
+  auto checkClip = [&](const Model& m) {
+    if (clip && !(clip->contains(m.box.lo, kClipContainsRel * m.box.diagonal()) &&
+                  clip->contains(m.box.hi, kClipContainsRel * m.box.diagonal()))) {
+      reportError("--clip-box '" + vo.clipBox + "': must contain the model's bounding box [" + formatNumber(m.box.lo.x) + ", " +
+                  formatNumber(m.box.lo.y) + ", " + formatNumber(m.box.lo.z) + "] .. [" + formatNumber(m.box.hi.x) + ", " +
+                  formatNumber(m.box.hi.y) + ", " + formatNumber(m.box.hi.z) + "]");
+      return static_cast<int>(kExitUsage);
+    }
+    return static_cast<int>(kExitOk);
+  };
   ContourJob job;
-  if (const int code = runContourJob(options, {options.output, options.report}, job); code != kExitOk) return code;
+  if (const int code = runContourJob(options, {options.output, options.report}, job, checkClip); code != kExitOk) return code;
   const Model& model = job.read.model;
   const double length = castLength(model.box);
 
@@ -54,48 +86,55 @@ int runVolume(const VolumeOptions& vo) {
     occ::SurfaceGroup g;
     g.name = "light " + std::to_string(li + 1) + " " + run.spec.text;
     nlohmann::json surfaces = nlohmann::json::array();
-    std::vector<int> indexOfContour(run.result.contours.size(), -1);
+    std::vector<std::vector<int>> facesOfContour(run.result.contours.size());
     for (size_t k = 0; k < run.result.contours.size(); ++k) {
       const Contour& c = run.result.contours[k];
-      const CastResult cast = castContour(c.xyz, run.spec.light, length);
-      const std::string name = surfaceName(static_cast<int>(li) + 1, c, model);
-      if (!cast.ok) {
-        castProblems.push_back(options.model + ": light " + std::to_string(li + 1) + ": " + name + ": " + cast.message);
-        continue;
+      const std::vector<CastResult> casts =
+          clip ? castContourClipped(c.xyz, run.spec.light, *clip) : std::vector<CastResult>{castContour(c.xyz, run.spec.light, length)};
+      for (size_t part = 0; part < casts.size(); ++part) {
+        const CastResult& cast = casts[part];
+        std::string name = surfaceName(static_cast<int>(li) + 1, c, model);
+        if (casts.size() > 1) name += " part " + std::to_string(part + 1);
+        if (!cast.ok) {
+          castProblems.push_back(options.model + ": light " + std::to_string(li + 1) + ": " + name + ": " + cast.message);
+          continue;
+        }
+        // No per-face colour: OCCT 7.6 writes XCAF colours in an order that follows shape
+        // addresses, which would make the file depend on the thread count; the kind is in the name.
+        g.items.push_back({name, cast.surface, std::nullopt, false});
+        facesOfContour[k].push_back(++faceIndex);
+        nlohmann::json j = {{"face_index", faceIndex},
+                            {"name", name},
+                            {"kind", toString(c.kind)},
+                            {"occlusion_count", c.occlusion},
+                            {"source_face", model.faces[c.sourceFace].sourceIndex + 1},
+                            {"against_face_normal", c.againstFaceNormal},
+                            {"contour_degree", c.xyz.degree},
+                            {"contour_poles", c.xyz.poleCount()},
+                            {"contour_length", c.length}};
+        if (casts.size() > 1) j["clip_part"] = static_cast<int>(part) + 1;
+        const glm::dvec3 p0 = cast.surface.eval(cast.surface.u0(), cast.surface.v0());
+        const glm::dvec3 p1 = cast.surface.eval(cast.surface.u1(), cast.surface.v0());
+        j["contour_start"] = {p0.x, p0.y, p0.z};
+        j["contour_end"] = {p1.x, p1.y, p1.z};
+        if (c.sourceEdge >= 0) {
+          j["source_edge"] = c.sourceEdge + 1;
+          j["edge_interval"] = {c.ta, c.tb};
+        }
+        if (c.otherFace >= 0) j["other_face"] = model.faces[c.otherFace].sourceIndex + 1;
+        if (c.kind == ContourKind::Silhouette) {
+          j["max_residual"] = c.maxResidual;
+          j["max_distance"] = c.maxDistance;
+        }
+        surfaces.push_back(j);
       }
-      // No per-face colour: OCCT 7.6 writes XCAF colours in an order that follows shape
-      // addresses, which would make the file depend on the thread count; the kind is in the name.
-      g.items.push_back({name, cast.surface, std::nullopt, false});
-      indexOfContour[k] = ++faceIndex;
-      nlohmann::json j = {{"face_index", faceIndex},
-                          {"name", name},
-                          {"kind", toString(c.kind)},
-                          {"occlusion_count", c.occlusion},
-                          {"source_face", model.faces[c.sourceFace].sourceIndex + 1},
-                          {"against_face_normal", c.againstFaceNormal},
-                          {"contour_degree", c.xyz.degree},
-                          {"contour_poles", c.xyz.poleCount()},
-                          {"contour_length", c.length}};
-      const glm::dvec3 p0 = c.xyz.eval(c.xyz.firstParam()), p1 = c.xyz.eval(c.xyz.lastParam());
-      j["contour_start"] = {p0.x, p0.y, p0.z};
-      j["contour_end"] = {p1.x, p1.y, p1.z};
-      if (c.sourceEdge >= 0) {
-        j["source_edge"] = c.sourceEdge + 1;
-        j["edge_interval"] = {c.ta, c.tb};
-      }
-      if (c.otherFace >= 0) j["other_face"] = model.faces[c.otherFace].sourceIndex + 1;
-      if (c.kind == ContourKind::Silhouette) {
-        j["max_residual"] = c.maxResidual;
-        j["max_distance"] = c.maxDistance;
-      }
-      surfaces.push_back(j);
     }
     nlohmann::json loops = nlohmann::json::array();
     int open = 0;
     for (const ContourLoop& L : run.result.loops) {
       nlohmann::json members = nlohmann::json::array(), ends = nlohmann::json::array();
       for (int k : L.contours)
-        if (indexOfContour[k] > 0) members.push_back(indexOfContour[k]);
+        for (int f : facesOfContour[k]) members.push_back(f);
       for (const auto& p : L.openEnds) ends.push_back({p.x, p.y, p.z});
       if (!L.closed) ++open;
       loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}, {"why", L.why}});
@@ -120,7 +159,8 @@ int runVolume(const VolumeOptions& vo) {
   const double writeMs = msSince(t0);
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
-    report["ruling_length"] = length;
+    if (clip) report["clip_box"] = {clip->lo.x, clip->lo.y, clip->lo.z, clip->hi.x, clip->hi.y, clip->hi.z};
+    else report["ruling_length"] = length;
     report["with_model"] = vo.withModel;
     report["cast_problems"] = castProblems;
     report["lights"] = lightsJson;

@@ -56,6 +56,7 @@ void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::st
 struct VolumeOptions {
   SilhouettesOptions contour;  ///< the options shared with `silhouettes`
   bool withModel = false;      ///< also write the model's own faces (last, after the lights)
+  std::string clipBox;         ///< "X0,Y0,Z0,X1,Y1,Z1": rulings end exactly on this box (empty = none)
 };
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options);
 int runVolume(const VolumeOptions& options);

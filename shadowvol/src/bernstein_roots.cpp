@@ -153,4 +153,21 @@ std::vector<double> signChangeRoots(const Bernstein1& f, double paramTol) {
   return out;
 }
 
+std::vector<double> bernsteinProduct(const std::vector<double>& a, const std::vector<double>& b) {
+  // C(n, 0..n) by the multiplicative recurrence (exact to rounding; finite up to n ≈ 1000).
+  auto row = [](int n) {
+    std::vector<double> r(static_cast<size_t>(n) + 1, 1.0);
+    for (int k = 0; k < n; ++k) r[k + 1] = r[k] * (n - k) / (k + 1);
+    return r;
+  };
+  const int m = static_cast<int>(a.size()) - 1, n = static_cast<int>(b.size()) - 1;
+  const std::vector<double> Cm = row(m), Cn = row(n), Cmn = row(m + n);
+  std::vector<double> ai(a.size()), c(static_cast<size_t>(m + n + 1), 0.0);
+  for (int i = 0; i <= m; ++i) ai[i] = Cm[i] * a[i];
+  for (int i = 0; i <= m; ++i)
+    for (int j = 0; j <= n; ++j) c[i + j] += ai[i] * (Cn[j] * b[j]);
+  for (int k = 0; k <= m + n; ++k) c[k] /= Cmn[k];
+  return c;
+}
+
 }  // namespace sv

@@ -31,24 +31,7 @@ constexpr int kMaxComposedDegree = 600;
 
 using Poly = std::vector<double>;  // Bernstein coefficients on [0, 1]
 
-/// C(n, 0..n) by the multiplicative recurrence (exact to rounding; finite up to n ≈ 1000).
-std::vector<double> binomialRow(int n) {
-  std::vector<double> r(static_cast<size_t>(n) + 1, 1.0);
-  for (int k = 0; k < n; ++k) r[k + 1] = r[k] * (n - k) / (k + 1);
-  return r;
-}
-
-/// Product of two Bernstein polynomials: c_k = Σ_(i+j=k) C(m,i) C(n,j) / C(m+n,k) a_i b_j.
-Poly mul(const Poly& a, const Poly& b) {
-  const int m = static_cast<int>(a.size()) - 1, n = static_cast<int>(b.size()) - 1;
-  const std::vector<double> Cm = binomialRow(m), Cn = binomialRow(n), Cmn = binomialRow(m + n);
-  Poly ai(a.size()), c(static_cast<size_t>(m + n + 1), 0.0);
-  for (int i = 0; i <= m; ++i) ai[i] = Cm[i] * a[i];
-  for (int i = 0; i <= m; ++i)
-    for (int j = 0; j <= n; ++j) c[i + j] += ai[i] * (Cn[j] * b[j]);
-  for (int k = 0; k <= m + n; ++k) c[k] /= Cmn[k];
-  return c;
-}
+Poly mul(const Poly& a, const Poly& b) { return bernsteinProduct(a, b); }
 
 Poly absPoly(const Poly& x) {
   Poly r(x.size());

@@ -99,6 +99,9 @@ TEST(CliVolume, BadInputWritesNothing) {
       {kTorusSphere, "", 2, "no light"},
       {kTorusSphere, "--light dir:0,0,-1 --tol 0", 2, "--tol"},
       {kTorusSphere, "--light dir:0,0,-1 --threads -1", 2, "--threads"},
+      {kTorusSphere, "--light dir:0,0,-1 --clip-box 0,0,0,1,1,1", 2, "must contain the model"},
+      {kTorusSphere, "--light dir:0,0,-1 --clip-box 1,2,3", 2, "--clip-box"},
+      {kTorusSphere, "--light dir:0,0,-1 --clip-box -9,-9,-9,9,-10,9", 2, "minimum must be below"},
   };
   for (const Case& c : cases) {
     const std::string step = out("bad.step"), json = out("bad.json");
@@ -120,6 +123,32 @@ TEST(CliVolume, BadInputWritesNothing) {
                                     " --report " + quoted(out("s.step")));
   EXPECT_EQ(same.code, 2) << same.err;
   EXPECT_FALSE(fs::exists(out("s.step")));
+}
+
+TEST(CliVolume, ClipBoxEndsEveryRulingOnTheBox) {
+  const glm::dvec3 lo(-8, -7, -1), hi(7, 8, 6);
+  const Volume v = volume(kTorusSphere, "--light point:6.9,2.1,5 --clip-box -8,-7,-1,7,8,6", "clip");
+  ASSERT_EQ(v.outcome.code, 0) << v.outcome.err;
+  const auto& surfaces = v.report["lights"][0]["surfaces"];
+  expectVolumeFile(out("clip.step"), surfaces, Light::point(glm::dvec3(6.9, 2.1, 5)), 0);
+  EXPECT_FALSE(v.report.contains("ruling_length"));
+  // Every far corner on the box.
+  STEPControl_Reader reader;
+  ASSERT_EQ(reader.ReadFile(out("clip.step").c_str()), IFSelect_RetDone);
+  reader.TransferRoots();
+  int faces = 0;
+  for (TopExp_Explorer ex(reader.OneShape(), TopAbs_FACE); ex.More(); ex.Next(), ++faces) {
+    const Handle(Geom_BSplineSurface) b = Handle(Geom_BSplineSurface)::DownCast(BRep_Tool::Surface(TopoDS::Face(ex.Current())));
+    double u0, u1, v0, v1;
+    b->Bounds(u0, u1, v0, v1);
+    for (double f : {0.0, 0.5, 1.0}) {
+      const glm::dvec3 p = vec(b->Value(u0 + f * (u1 - u0), v1));
+      double d = INFINITY;
+      for (int i = 0; i < 3; ++i) d = std::min({d, std::abs(p[i] - lo[i]), std::abs(p[i] - hi[i])});
+      EXPECT_LE(d, kCornerRel * glm::length(hi - lo)) << "face " << faces + 1;
+    }
+  }
+  EXPECT_GT(faces, 0);
 }
 
 TEST(CliVolume, SameOutputForOneAndTwoThreads) {

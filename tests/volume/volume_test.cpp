@@ -300,8 +300,7 @@ TEST(ShadowVolume, TeapotBoundariesCountOne) {
     const LightContours lc = modelContours(sc.model, light);
     EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
     EXPECT_GT(countKind(lc, ContourKind::Silhouette), 0);
-    for (const Contour& c : lc.contours)
-      if (c.kind == ContourKind::Boundary) EXPECT_EQ(c.occlusion, 1);
+    for (const Contour& c : lc.contours) EXPECT_EQ(c.occlusion, c.kind == ContourKind::Boundary ? 1 : 2);
     expectClosedLoops(lc);
     expectOriented(sc, lc, light);
   }
@@ -328,6 +327,53 @@ TEST(ShadowVolume, MugSilhouettesAlongTheBooleanEdge) {
     EXPECT_GT(alongIntersection, 0) << "no shared-edge silhouette on the handle/cup intersection";
     expectClosedLoops(lc);
     expectOriented(sc, lc, light);
+  }
+}
+
+/// Largest |·| distance of a point from the box's boundary (0 on a face).
+double distanceToBoxSurface(const Box& b, const glm::dvec3& p) {
+  double d = INFINITY;
+  for (int i = 0; i < 3; ++i) d = std::min({d, std::abs(p[i] - b.lo[i]), std::abs(p[i] - b.hi[i])});
+  return d;
+}
+
+TEST(ShadowVolume, ClipBoxEndsRulingsExactlyOnTheBox) {
+  const Scene sc = sceneOf(samples::makeTorus(), "torus_clip");
+  Box clip;
+  clip.lo = sc.model.box.lo - glm::dvec3(1.0, 2.0, 0.5);
+  clip.hi = sc.model.box.hi + glm::dvec3(0.5, 1.0, 2.0);
+  const double diag = clip.diagonal();
+  // Directional, a point light outside the box, and one inside it above the torus (rulings in
+  // every direction: their axis components change sign along the contours).
+  for (const Light& light : {Light::directional(glm::dvec3(-1, -0.3, -0.5)), Light::point(glm::dvec3(6.9, 2.1, 5.0)),
+                             Light::point(glm::dvec3(0.2, -0.1, 3.6))}) {
+    const LightContours lc = modelContours(sc.model, light);
+    ASSERT_FALSE(lc.contours.empty());
+    int pieces = 0;
+    for (const Contour& c : lc.contours) {
+      const std::vector<CastResult> cast = castContourClipped(c.xyz, light, clip);
+      double covered = 0;
+      for (const CastResult& r : cast) {
+        ASSERT_TRUE(r.ok) << r.message;
+        ++pieces;
+        const BSplineSurface& S = r.surface;
+        covered += S.u1() - S.u0();
+        for (int k = 0; k <= 16; ++k) {
+          const double u = S.u0() + (S.u1() - S.u0()) * k / 16;
+          const glm::dvec3 nearEnd = S.eval(u, 0.0), farEnd = S.eval(u, 1.0);
+          EXPECT_LE(glm::length(nearEnd - c.xyz.eval(u)), 1e-12 * diag);
+          // The far end is on the box, the segment inside it (convex), so it is where the
+          // ruling leaves the box; and the ruling runs away from the light.
+          EXPECT_TRUE(clip.contains(farEnd, 1e-12 * diag));
+          EXPECT_LE(distanceToBoxSurface(clip, farEnd), 1e-12 * diag) << "u " << u;
+          const glm::dvec3 d = lightDirectionAt(light, nearEnd), r2 = farEnd - nearEnd;
+          EXPECT_GT(glm::dot(d, r2), 0);
+          EXPECT_LE(glm::length(glm::cross(glm::normalize(d), glm::normalize(r2))), 1e-9);
+        }
+      }
+      EXPECT_NEAR(covered, c.xyz.lastParam() - c.xyz.firstParam(), 1e-12 * (c.xyz.lastParam() - c.xyz.firstParam()));
+    }
+    EXPECT_GT(pieces, static_cast<int>(lc.contours.size()));  // some rulings leave through two faces
   }
 }
 

@@ -24,4 +24,8 @@ struct Bernstein1 {
 /// evaluation at the isolating interval's ends.
 std::vector<double> signChangeRoots(const Bernstein1& f, double paramTol);
 
+/// Product of two polynomials in Bernstein form on the same interval:
+/// c_k = Σ_(i+j=k) C(m,i) C(n,j) / C(m+n,k) a_i b_j (degree m + n).
+std::vector<double> bernsteinProduct(const std::vector<double>& a, const std::vector<double>& b);
+
 }  // namespace sv

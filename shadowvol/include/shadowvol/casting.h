@@ -30,4 +30,17 @@ struct CastResult {
 /// The shadow surface of contour c for the light, each ruling at least `length` long.
 CastResult castContour(const Curve3& c, const Light& light, double length);
 
+/// The shadow surface of contour c with every ruling ending exactly where it leaves `clip`
+/// (which must contain the contour): one ruled surface per interval of t over which the
+/// rulings leave through the same face of the box. On such an interval the far row is the
+/// contour's image on that face's plane x_i = b, exact and of the contour's degree and knots:
+///   directional: D = C + (b − C_i)/V_i·V, homogeneous (P + (b·w − P_i)/V_i·V, w);
+///   point light: D = C + s(C − l) with s = (b − C_i)/(C_i − l_i), homogeneous
+///                ((b − l_i)·P + (P_i − b·w)·l,  P_i − l_i·w)  (a projective image).
+/// The intervals end where two faces' exit distances are equal — roots of
+/// (b_i w − P_i)V_j − (b_j w − P_j)V_i (degree p), resp. of
+/// (b_i w − P_i)(P_j − l_j w) − (b_j w − P_j)(P_i − l_i w) (degree 2p), and for a point light
+/// where C_i − l_i changes sign — found per Bézier segment by the Bernstein isolator.
+std::vector<CastResult> castContourClipped(const Curve3& c, const Light& light, const Box& clip);
+
 }  // namespace sv
