@@ -7,5 +7,6 @@ add_executable(shadowvol
   cli_common.cpp
   cmd_silhouettes.cpp
   cmd_volume.cpp
+  cmd_render.cpp
 )
-target_link_libraries(shadowvol PRIVATE sv::occ sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sv_warnings)
+target_link_libraries(shadowvol PRIVATE sv::occ sv::render sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sv_warnings)

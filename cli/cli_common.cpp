@@ -91,7 +91,7 @@ std::string formatNumber(double v) {
 }
 
 int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
-                  const std::function<int(const Model&)>& afterRead) {
+                  const std::function<int(const Model&)>& afterRead, bool solve) {
   // Check the arguments before reading anything.
   if (!(options.tol >= kMinCliTol && options.tol <= kMaxCliTol)) {
     reportError("--tol " + formatNumber(options.tol) + ": out of range [1e-10, 1e-3] (relative to the bounding-box diagonal)");
@@ -152,6 +152,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   const Model& model = job.read.model;
   if (afterRead)
     if (const int code = afterRead(model); code != kExitOk) return code;
+  if (!solve) return kExitOk;
 
   // Every light; Ctrl-C stops at the next face and writes nothing.
   gInterrupted.store(false);

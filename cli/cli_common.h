@@ -50,8 +50,9 @@ struct ContourJob {
 /// code after having reported the error (nothing written).
 /// `afterRead`, if given, checks what needs the model (e.g. a clip box) before any solving:
 /// it reports and returns an exit code to stop, or kExitOk to go on.
+/// With solve = false the model is read and nothing computed (job.runs stays empty).
 int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
-                  const std::function<int(const Model&)>& afterRead = {});
+                  const std::function<int(const Model&)>& afterRead = {}, bool solve = true);
 
 /// The report's common part for one light: faces edge-on / unfinished, solver and edge stats.
 nlohmann::json contourStatsJson(const LightRun& run, const Model& model);

@@ -5,6 +5,7 @@
 /// work, returns the exit code). The cli holds no algorithm: it calls the modules and prints.
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,21 @@ struct VolumeOptions {
 };
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options);
 int runVolume(const VolumeOptions& options);
+
+/// `shadowvol render SCENE.step -o IMAGE.png --light SPEC [...] [--eye X,Y,Z --target X,Y,Z]
+/// [--up X,Y,Z] [--fov DEG] [--size WxH] [--shadow-mask MASK.png] [--volumes VOL.step]
+/// [--scene FILE] [--no-shadows] [--pixel-tol P] [--report R.json]`.
+struct RenderCommandOptions {
+  SilhouettesOptions contour;  ///< model, lights, -o (the PNG), tolerance, report, threads, scene
+  std::string eye, target, up;  ///< "X,Y,Z"; empty = the scene's, else framed automatically
+  std::optional<double> fov;    ///< degrees; empty = the scene's (default 40)
+  std::string size;             ///< "WxH"; empty = the scene's (default 500x350)
+  std::string shadowMask;       ///< MASK.png; empty = none
+  std::string volumes;          ///< VOL.step from `shadowvol volume`; empty = compute
+  bool noShadows = false;
+  double pixelTol = 0.5;        ///< screen-space tessellation tolerance (pixels)
+};
+CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
+int runRender(const RenderCommandOptions& options);
 
 }  // namespace sv::cli

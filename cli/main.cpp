@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   CLI::App* silhouettesCommand = addSilhouettesCommand(app, silhouettes);
   VolumeOptions volume;
   CLI::App* volumeCommand = addVolumeCommand(app, volume);
+  RenderCommandOptions render;
+  CLI::App* renderCommand = addRenderCommand(app, render);
 
   try {
     app.parse(argc, argv);
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
   if (*infoCommand) return runInfo(info);
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
   if (*volumeCommand) return runVolume(volume);
+  if (*renderCommand) return runRender(render);
   reportError("no subcommand (see shadowvol --help)");
   return kExitUsage;
 }

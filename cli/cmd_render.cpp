@@ -1,0 +1,232 @@
+/// \file cmd_render.cpp
+/// `shadowvol render SCENE.step -o IMAGE.png [--light SPEC ...] [--eye X,Y,Z --target X,Y,Z]
+/// [--up X,Y,Z] [--fov DEG] [--size WxH] [--shadow-mask MASK.png] [--volumes VOL.step]
+/// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--report R.json]`: the model drawn by
+/// render::renderScene with hard shadows from its shadow volumes — computed here
+/// (sv::modelContours + sv::castContour) or read from a `shadowvol volume` file.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "render/renderer.h"
+#include "scene_file.h"
+#include "shadowvol/casting.h"
+
+namespace sv::cli {
+namespace {
+
+/// Largest image side accepted (pixels), and the field of view's range (degrees, exclusive).
+constexpr int kMaxImageSide = 16384;
+constexpr double kMinFov = 0.0, kMaxFov = 180.0;
+/// Screen-space tessellation tolerance range (pixels).
+constexpr double kMinPixelTol = 0.05, kMaxPixelTol = 8.0;
+
+bool parseSize(const std::string& s, int& w, int& h) {
+  const std::regex re(R"(\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*)");
+  std::smatch m;
+  if (!std::regex_match(s, m, re)) return false;
+  w = std::stoi(m[1]);
+  h = std::stoi(m[2]);
+  return true;
+}
+
+}  // namespace
+
+CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
+  CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
+  addContourOptions(*cmd, o.contour, "Output PNG image");
+  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z (with --target; default: the scene's, else framed automatically)");
+  cmd->add_option("--target", o.target, "Point the camera looks at X,Y,Z");
+  cmd->add_option("--up", o.up, "Up direction X,Y,Z (default 0,0,1)");
+  cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
+  cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
+  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: white where some light is occluded");
+  cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
+  cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
+  cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
+  return cmd;
+}
+
+int runRender(const RenderCommandOptions& o) {
+  const SilhouettesOptions& options = o.contour;
+  // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
+  Scene scene;
+  if (!options.scene.empty()) {
+    const SceneResult s = readSceneFile(options.scene);
+    if (!s.ok) {
+      reportError("--scene " + s.error);
+      return kExitUsage;
+    }
+    scene = s.scene;
+  }
+  render::Camera cam;
+  cam.up = scene.up;
+  cam.fovDeg = scene.fovDegrees;
+  cam.width = scene.width;
+  cam.height = scene.height;
+  std::optional<glm::dvec3> eye = scene.eye, target = scene.target;
+  auto vector = [&](const std::string& flag, const std::string& text, glm::dvec3& v) {
+    std::string error;
+    if (parseVector3(text, v, error)) return true;
+    reportError(flag + " '" + text + "': " + error);
+    return false;
+  };
+  glm::dvec3 v;
+  if (!o.eye.empty()) {
+    if (!vector("--eye", o.eye, v)) return kExitUsage;
+    eye = v;
+  }
+  if (!o.target.empty()) {
+    if (!vector("--target", o.target, v)) return kExitUsage;
+    target = v;
+  }
+  if (!o.up.empty()) {
+    if (!vector("--up", o.up, v)) return kExitUsage;
+    cam.up = v;
+  }
+  if (o.fov) cam.fovDeg = *o.fov;
+  if (!(cam.fovDeg > kMinFov && cam.fovDeg < kMaxFov)) {
+    reportError("--fov " + formatNumber(cam.fovDeg) + ": must be in (0, 180) degrees");
+    return kExitUsage;
+  }
+  if (!o.size.empty() && !parseSize(o.size, cam.width, cam.height)) {
+    reportError("--size '" + o.size + "': expected WxH, e.g. 500x350");
+    return kExitUsage;
+  }
+  if (cam.width < 1 || cam.height < 1 || cam.width > kMaxImageSide || cam.height > kMaxImageSide) {
+    reportError("--size " + std::to_string(cam.width) + "x" + std::to_string(cam.height) + ": each side must be in [1, 16384]");
+    return kExitUsage;
+  }
+  if (eye.has_value() != target.has_value()) {
+    reportError(std::string(eye ? "--eye" : "--target") + " given without " + (eye ? "--target" : "--eye"));
+    return kExitUsage;
+  }
+  if (eye) {
+    const glm::dvec3 d = *target - *eye;
+    if (!(glm::length(d) > 0)) {
+      reportError("--eye and --target: the same point");
+      return kExitUsage;
+    }
+    if (!(glm::length(glm::cross(glm::normalize(d), cam.up)) > 1e-9)) {
+      reportError("--up: zero or parallel to the viewing direction");
+      return kExitUsage;
+    }
+  }
+  if (!(o.pixelTol >= kMinPixelTol && o.pixelTol <= kMaxPixelTol)) {
+    reportError("--pixel-tol " + formatNumber(o.pixelTol) + ": must be in [0.05, 8] pixels");
+    return kExitUsage;
+  }
+  // Contours only when they are needed (shadows, not read from --volumes).
+  SilhouettesOptions jobOptions = options;
+  const bool computeVolumes = !o.noShadows && o.volumes.empty();
+  ContourJob job;
+  std::vector<std::string> outputs{options.output, o.shadowMask, options.report};
+  // Lights and outputs are checked, the model read, and its contours computed when needed.
+  if (const int code = runContourJob(jobOptions, outputs, job, {}, computeVolumes); code != kExitOk) return code;
+  const Model& model = job.read.model;
+  if (eye) {
+    cam.eye = *eye;
+    cam.target = *target;
+  } else {
+    cam = render::frameBox(model.box, cam.width, cam.height, cam.fovDeg);
+  }
+
+  // Shadow surfaces per light: cast here, or read from --volumes (names tell light and count).
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<render::SceneLight> lights;
+  // Equal white lights whose sum stays about as bright as one.
+  for (const LightSpec& l : job.lights)
+    lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
+  std::vector<std::string> problems;
+  if (computeVolumes) {
+    const double length = castLength(model.box);
+    for (size_t li = 0; li < job.runs.size(); ++li)
+      for (const Contour& c : job.runs[li].result.contours) {
+        const CastResult r = castContour(c.xyz, job.lights[li].light, length);
+        if (r.ok) lights[li].shadows.push_back({r.surface, c.occlusion});
+        else problems.push_back("light " + std::to_string(li + 1) + ": " + r.message);
+      }
+  } else if (!o.noShadows) {
+    const occ::ReadResult vol = occ::readStep(o.volumes);
+    if (!occ::hasModel(vol.status)) {
+      reportError(vol.message);
+      return kExitInput;
+    }
+    const std::regex re(R"(^light (\d+) (silhouette|shared_edge|boundary) count (\d+))");
+    for (const Face& f : vol.model.faces) {
+      std::smatch m;
+      if (!std::regex_search(f.name, m, re)) {
+        reportError(o.volumes + ": face '" + f.name + "' is not a shadow surface of `shadowvol volume`");
+        return kExitInput;
+      }
+      const size_t li = std::stoul(m[1]) - 1;
+      if (li >= lights.size()) {
+        reportError(o.volumes + ": shadow surfaces of light " + m[1].str() + " but only " + std::to_string(lights.size()) +
+                    " light(s) given");
+        return kExitUsage;
+      }
+      BSplineSurface s = f.surface;
+      lights[li].shadows.push_back({s, std::stoi(m[3])});
+    }
+  }
+  const double castMs = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  render::RenderOptions ro;
+  ro.tolPixels = o.pixelTol;
+  ro.shadows = !o.noShadows;
+  render::RenderStats stats;
+  const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
+  const double renderMs = msSince(t0);
+  std::string problem = render::writePng(options.output, img.width, img.height, img.rgb);
+  if (!problem.empty()) {
+    reportError(options.output + ": " + problem);
+    return kExitOutput;
+  }
+  if (!o.shadowMask.empty()) {
+    std::vector<std::uint8_t> mask(img.rgb.size());
+    for (size_t k = 0; k < img.shadowMask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.shadowMask[k] ? 255 : 0;
+    problem = render::writePng(o.shadowMask, img.width, img.height, mask);
+    if (!problem.empty()) {
+      std::remove(options.output.c_str());
+      reportError(o.shadowMask + ": " + problem);
+      return kExitOutput;
+    }
+  }
+  if (!options.report.empty()) {
+    nlohmann::json report = reportHead(job, options);
+    report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                        {"target", {cam.target.x, cam.target.y, cam.target.z}},
+                        {"up", {cam.up.x, cam.up.y, cam.up.z}},
+                        {"fov", cam.fovDeg},
+                        {"size", {cam.width, cam.height}}};
+    report["stats"] = {{"faces_drawn", stats.facesDrawn},
+                       {"model_triangles", stats.modelTriangles},
+                       {"shadow_surfaces", stats.shadowSurfaces},
+                       {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
+                       {"shadow_triangles", stats.shadowTriangles},
+                       {"lights_skipped", stats.lightsSkipped},
+                       {"eye_counts", stats.eyeCounts}};
+    report["problems"] = problems;
+    report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
+                           {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
+                           {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
+    if (const int code = writeReport(options, report); code != kExitOk) {
+      std::remove(o.shadowMask.c_str());
+      return code;
+    }
+  }
+  int code = computeVolumes ? reportPartial(job, options) : kExitOk;
+  for (const std::string& p : problems) {
+    reportError(options.model + ": " + p);
+    code = kExitPartial;
+  }
+  return code;
+}
+
+}  // namespace sv::cli

@@ -1,0 +1,121 @@
+#pragma once
+/// \file renderer.h
+/// A Z-buffer renderer for trimmed B-spline faces with hard shadows from shadow volumes
+/// (section 5 of the paper, first approach). No OpenCASCADE here.
+///
+/// Surfaces are tessellated per view to a screen-space tolerance (no global polygonal
+/// approximation: the grid of each face is refined until the projected chords stray less than
+/// the tolerance from the projected surface) and rasterised by scan lines into a Z-buffer that
+/// keeps, per pixel, the visible point and its normal. Shadow surfaces are rasterised the same
+/// way, per light: every fragment in front of the visible point adds its occlusion count when it
+/// faces the eye (entering the shadow) and subtracts it when it faces away (leaving); a positive
+/// total means the light is occluded there. Each pixel starts from the count of the eye itself
+/// (the number of sheets the segment from the eye to the light crosses, computed on the
+/// tessellated model), so an eye inside a shadow volume is right.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "shadowvol/box.h"
+#include "shadowvol/bspline_surface.h"
+#include "shadowvol/model.h"
+#include "shadowvol/normal_field.h"
+#include "shadowvol/trim.h"
+
+namespace sv::render {
+
+/// Pinhole camera from eye toward target; right = (target − eye) × up, up made orthogonal to
+/// the viewing direction; fovDeg the vertical field of view; square pixels; pixel (i, j) is
+/// column i from the left, row j from the top, sampled through its centre.
+struct Camera {
+  glm::dvec3 eye{0, -10, 5}, target{0, 0, 0}, up{0, 0, 1};
+  double fovDeg = 40;
+  int width = 500, height = 350;
+};
+
+/// A camera that frames the box: looking at its centre from an oblique direction, far enough
+/// for the box's bounding sphere to fit the vertical and horizontal fields of view.
+Camera frameBox(const Box& box, int width, int height, double fovDeg = 40);
+
+/// The camera's frame: unit right, up and forward vectors, and the focal length in pixels.
+struct View {
+  glm::dvec3 eye, right, up, forward;
+  double focal = 1;  ///< pixels per unit of tan(angle)
+  int width = 0, height = 0;
+  double nearDist = 0;  ///< near plane distance along forward (model units)
+  /// Screen position (x right, y down, pixels; pixel centres at +0.5) and depth along forward.
+  glm::dvec3 project(const glm::dvec3& p) const;
+  /// Unit direction of the ray through pixel (i, j)'s centre.
+  glm::dvec3 ray(int i, int j) const;
+};
+View makeView(const Camera& c, double nearDist);
+
+struct Mesh {
+  std::vector<glm::dvec3> pos, nrm;
+  std::vector<glm::dvec2> uv;  ///< the surface parameters of each vertex
+  std::vector<std::array<int, 3>> tri;
+};
+
+/// Tessellate s on [u0, u1] × [v0, v0 + vFraction·(v1 − v0)] for the view: a grid refined
+/// until every projected chord stays within tolPixels of the projected surface (checked at
+/// cell midpoints), at most maxCells per direction; triangles kept when their centroid is in
+/// the trimmed domain (trim may be null: the whole domain). Normals are Su × Sv, negated when
+/// `reversed`.
+Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels,
+                int maxCells = 512, double vFraction = 1.0);
+
+/// A shadow surface of one light: the ruled surface, oriented out of the shadow, and its
+/// occlusion count (2 silhouettes and shared edges, 1 boundaries).
+struct ShadowSurface {
+  BSplineSurface surface;
+  int occlusion = 2;
+};
+
+struct SceneLight {
+  Light light;
+  glm::dvec3 colour{1.0};
+  std::vector<ShadowSurface> shadows;  ///< this light's shadow surfaces
+};
+
+struct RenderOptions {
+  double tolPixels = 0.5;     ///< screen-space tessellation tolerance
+  bool shadows = true;
+  glm::dvec3 ambient{0.12};
+  double diffuse = 0.75, specular = 0.25, shininess = 40;
+  glm::dvec3 defaultColour{0.8, 0.8, 0.78};
+  glm::dvec3 background{1.0};
+  /// Visible points and shadow-surface crossings near them are refined onto the true surfaces
+  /// (Newton on S(u, v) = eye + w·d from the tessellation's (u, v)): the shadow test compares
+  /// exact depths. A crossing counts when it is this far (relative to the diagonal) in front.
+  double depthBiasRel = 1e-9;
+  /// Shadow fragments within this of the visible depth (relative to the diagonal; covers the
+  /// tessellations' sag) are refined before the comparison.
+  double refineBandRel = 2e-2;
+};
+
+struct RenderStats {
+  long facesDrawn = 0, modelTriangles = 0;
+  long cracksFilled = 0;  ///< pixels between two adjacent faces' tessellations, filled
+  long pixelsRefined = 0, fragmentsRefined = 0;  ///< Newton refinements that converged
+  long shadowSurfaces = 0, shadowSurfacesCulled = 0, shadowTriangles = 0;
+  int lightsSkipped = 0;  ///< lights whose shadow surfaces touch no visible pixel
+  std::vector<int> eyeCounts;  ///< per light: the count the eye starts from
+  double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
+};
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;          ///< row-major from the top, 3 bytes per pixel
+  std::vector<std::uint8_t> shadowMask;   ///< per pixel: bit k set when light k is occluded there
+  std::vector<std::uint8_t> covered;      ///< per pixel: 1 when a model face is visible
+};
+
+/// Render the model's faces (colours from Face::color or the default) lit by the lights.
+Image renderScene(const Model& model, const std::vector<SceneLight>& lights, const Camera& camera, const RenderOptions& opt,
+                  RenderStats* stats = nullptr);
+
+/// Write an 8-bit RGB PNG (libpng) through a temporary file renamed onto path; "" or the reason.
+std::string writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
+
+}  // namespace sv::render

@@ -1,0 +1,180 @@
+/// The renderer's shadows against an independent ray-traced oracle: per pixel, the visible
+/// point found by a ray from the eye against the OpenCASCADE shape, then a ray from it toward
+/// the light (IntCurvesFace_ShapeIntersector). Pixels may disagree only next to an edge of the
+/// oracle's own shadow or coverage (a pixel whose neighbour differs), and few of them.
+#include <IntCurvesFace_ShapeIntersector.hxx>
+#include <Precision.hxx>
+#include <STEPControl_Reader.hxx>
+#include <gp_Lin.hxx>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "occ_bridge/step_reader.h"
+#include "render/renderer.h"
+#include "shadowvol/casting.h"
+#include "shadowvol/contours.h"
+
+namespace sv::test {
+namespace {
+
+/// At most this fraction of the commonly covered pixels may disagree on shadow, and only
+/// next to a boundary of the oracle's shadow or coverage.
+constexpr double kMaxMismatchFraction = 0.01;
+/// Mismatches are allowed within this many pixels of an edge of the oracle's shadow or coverage:
+/// the tessellation's tolerance (half a pixel) plus trims decided per grid cell (1.5 pixels).
+constexpr int kEdgeRadius = 2;
+/// The oracle's shadow rays start this far (relative to the diagonal) back toward the eye.
+constexpr double kOracleLiftRel = 1e-6;
+
+struct Oracle {
+  std::vector<int> covered, shadowed;  // per pixel
+};
+
+Oracle rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const Light& light, double diag) {
+  const render::View view = render::makeView(cam, 0.0);
+  IntCurvesFace_ShapeIntersector X;
+  X.Load(shape, 1e-9);
+  Oracle o;
+  o.covered.assign(static_cast<size_t>(cam.width) * cam.height, 0);
+  o.shadowed = o.covered;
+  for (int j = 0; j < cam.height; ++j)
+    for (int i = 0; i < cam.width; ++i) {
+      const glm::dvec3 d = view.ray(i, j);
+      X.Perform(gp_Lin(gp_Pnt(cam.eye.x, cam.eye.y, cam.eye.z), gp_Dir(d.x, d.y, d.z)), 0.0, Precision::Infinite());
+      if (!X.IsDone() || X.NbPnt() == 0) continue;
+      double w = INFINITY;
+      for (int k = 1; k <= X.NbPnt(); ++k) w = std::min(w, X.WParameter(k));
+      const glm::dvec3 p = cam.eye + (w - kOracleLiftRel * diag) * d;
+      const size_t at = static_cast<size_t>(j) * cam.width + i;
+      o.covered[at] = 1;
+      glm::dvec3 l;
+      double far;
+      if (light.kind == Light::Kind::Directional) {
+        l = -glm::normalize(light.v);
+        far = Precision::Infinite();
+      } else {
+        l = light.v - p;
+        far = glm::length(l);
+        l /= far;
+      }
+      X.Perform(gp_Lin(gp_Pnt(p.x, p.y, p.z), gp_Dir(l.x, l.y, l.z)), 0.0, far);
+      o.shadowed[at] = X.IsDone() && X.NbPnt() > 0;
+    }
+  return o;
+}
+
+struct Comparison {
+  int common = 0, mismatched = 0, awayFromEdges = 0;
+  std::string where;  ///< the first mismatches away from edges
+};
+
+Comparison compare(const render::Image& img, const Oracle& o) {
+  Comparison c;
+  const int W = img.width, H = img.height;
+  auto edge = [&](int i, int j) {
+    const size_t k = static_cast<size_t>(j) * W + i;
+    for (int dj = -kEdgeRadius; dj <= kEdgeRadius; ++dj)
+      for (int di = -kEdgeRadius; di <= kEdgeRadius; ++di) {
+        const int a = i + di, b = j + dj;
+        if (a < 0 || b < 0 || a >= W || b >= H) continue;
+        const size_t m = static_cast<size_t>(b) * W + a;
+        if (o.covered[m] != o.covered[k] || o.shadowed[m] != o.shadowed[k]) return true;
+      }
+    return false;
+  };
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const size_t k = static_cast<size_t>(j) * W + i;
+      if (!o.covered[k] || !img.covered[k]) continue;
+      ++c.common;
+      if ((img.shadowMask[k] != 0) == (o.shadowed[k] != 0)) continue;
+      ++c.mismatched;
+      if (!edge(i, j) && c.awayFromEdges++ < 5)
+        c.where += " (" + std::to_string(i) + "," + std::to_string(j) + ": drawn " + (img.shadowMask[k] ? "shadowed" : "lit") + ")";
+    }
+  return c;
+}
+
+struct Sample {
+  TopoDS_Shape shape;
+  Model model;
+};
+
+Sample loadSample(const std::string& name) {
+  Sample s;
+  const std::string path = std::string(SV_SAMPLES_DIR) + "/" + name;
+  STEPControl_Reader r;
+  EXPECT_EQ(r.ReadFile(path.c_str()), IFSelect_RetDone);
+  r.TransferRoots();
+  s.shape = r.OneShape();
+  const occ::ReadResult m = occ::readStep(path);
+  EXPECT_EQ(m.status, occ::ReadStatus::Ok) << m.message;
+  s.model = m.model;
+  return s;
+}
+
+render::SceneLight sceneLight(const Model& model, const Light& light) {
+  render::SceneLight sl{light, glm::dvec3(1.0), {}};
+  const LightContours lc = modelContours(model, light);
+  const double L = castLength(model.box);
+  for (const Contour& c : lc.contours) {
+    const CastResult r = castContour(c.xyz, light, L);
+    EXPECT_TRUE(r.ok) << r.message;
+    sl.shadows.push_back({r.surface, c.occlusion});
+  }
+  return sl;
+}
+
+void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light& light, int expectedEyeCount) {
+  render::RenderStats stats;
+  const render::Image img = render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &stats);
+  ASSERT_EQ(stats.eyeCounts.size(), 1u);
+  EXPECT_EQ(stats.eyeCounts[0], expectedEyeCount);
+  const Oracle o = rayTrace(s.shape, cam, light, s.model.box.diagonal());
+  const Comparison c = compare(img, o);
+  int shadowedPixels = 0;
+  for (int v : o.shadowed) shadowedPixels += v;
+  EXPECT_GT(c.common, cam.width * cam.height / 10);
+  EXPECT_GT(shadowedPixels, c.common / 20) << "the view should show shadows";
+  EXPECT_EQ(c.awayFromEdges, 0) << c.mismatched << " mismatches of " << c.common << "; away from edges:" << c.where;
+  EXPECT_LE(c.mismatched, kMaxMismatchFraction * c.common) << c.mismatched << " of " << c.common;
+}
+
+TEST(Render, TorusSphereShadowsMatchRayTracing) {
+  const Sample s = loadSample("torus_sphere.step");
+  render::Camera cam;
+  cam.eye = {5, -9, 6};
+  cam.target = {-0.8, -0.5, 1};
+  cam.width = 200;
+  cam.height = 140;
+  expectShadowsMatch(s, cam, Light::directional(glm::dvec3(-1, -0.3, -0.5)), 0);
+  expectShadowsMatch(s, cam, Light::point(glm::dvec3(6.9, 2.1, 5)), 0);
+}
+
+TEST(Render, EyeInsideAShadowVolume) {
+  // The eye in the torus's shadow (the ray from it toward the light crosses the torus twice),
+  // looking at the sphere and the torus: every pixel starts from count 2, not 0.
+  const Sample s = loadSample("torus_sphere.step");
+  const Light light = Light::directional(glm::dvec3(-1, -0.3, -0.5));
+  render::Camera cam;
+  cam.eye = glm::dvec3(0, 1.9, 1.5) + 2.5 * glm::normalize(light.v);  // behind the torus's tube, seen from the light
+  cam.target = {3.4, 0.6, 2.2};
+  cam.width = 160;
+  cam.height = 112;
+  expectShadowsMatch(s, cam, light, 2);
+}
+
+TEST(Render, TeapotMugOpenAndClosedShadows) {
+  const Sample s = loadSample("teapot_mug.step");
+  render::Camera cam;
+  cam.eye = {6, -9, 7};
+  cam.target = {0.5, 0.5, 1.2};
+  cam.width = 200;
+  cam.height = 140;
+  expectShadowsMatch(s, cam, Light::directional(glm::dvec3(0.7, 0.35, -0.62)), 0);
+}
+
+}  // namespace
+}  // namespace sv::test
