@@ -3,8 +3,8 @@
 # sphere scene and its preset light (samples/torus_sphere.scene) write into out/:
 #   torus_sphere_silhouettes.step/.json  every contour as curves, with the report;
 #   torus_sphere_volume.step/.json       the shadow surfaces (one compound per light), report;
-#   torus_sphere_volume.png              the scene and its shadow surfaces, ray-traced by
-#                                        POV-Ray (until shadowvol's own renderer, issue 6).
+#   torus_sphere.png                     the scene rendered with its shadows (shadowvol render,
+#                                        reusing the volume file), and its shadow mask.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 "$here/scripts/setup.sh" "$here/build"
@@ -16,5 +16,6 @@ scene="$here/samples/torus_sphere.scene"
 "$sv" info "$model"
 "$sv" silhouettes "$model" --scene "$scene" -o "$out/torus_sphere_silhouettes.step" --report "$out/torus_sphere_silhouettes.json"
 "$sv" volume "$model" --scene "$scene" -o "$out/torus_sphere_volume.step" --report "$out/torus_sphere_volume.json"
-"$here/scripts/volume_picture.sh" "$here/build" "$out/torus_sphere_volume.png"
-echo "demo: wrote $out/torus_sphere_volume.step, $out/torus_sphere_volume.json and $out/torus_sphere_volume.png"
+"$sv" render "$model" --scene "$scene" --volumes "$out/torus_sphere_volume.step" -o "$out/torus_sphere.png" \
+  --shadow-mask "$out/torus_sphere_mask.png" --report "$out/torus_sphere_render.json"
+echo "demo: wrote $out/torus_sphere_volume.step (.json), $out/torus_sphere.png and $out/torus_sphere_mask.png"
