@@ -1,7 +1,7 @@
 /// The renderer's shadows against an independent ray-traced oracle: per pixel, the visible
 /// point found by a ray from the eye against the OpenCASCADE shape, then a ray from it toward
-/// the light (IntCurvesFace_ShapeIntersector). Pixels may disagree only next to an edge of the
-/// oracle's own shadow or coverage (a pixel whose neighbour differs), and few of them.
+/// the light (IntCurvesFace_ShapeIntersector). Outside a one-pixel band around the oracle's own
+/// shadow and coverage edges, at most 0.1 % of the surface pixels may disagree (issue 6's bar).
 #include <IntCurvesFace_ShapeIntersector.hxx>
 #include <Precision.hxx>
 #include <STEPControl_Reader.hxx>
@@ -19,12 +19,12 @@
 namespace sv::test {
 namespace {
 
-/// At most this fraction of the commonly covered pixels may disagree on shadow, and only
-/// next to a boundary of the oracle's shadow or coverage.
+/// At most this fraction of the commonly covered pixels may disagree on shadow outside the band,
+/// and this fraction in all (the band included).
+constexpr double kMaxOutsideBandFraction = 0.001;
 constexpr double kMaxMismatchFraction = 0.01;
-/// Mismatches are allowed within this many pixels of an edge of the oracle's shadow or coverage:
-/// the tessellation's tolerance (half a pixel) plus trims decided per grid cell (1.5 pixels).
-constexpr int kEdgeRadius = 2;
+/// The band: pixels within this many pixels of an edge of the oracle's shadow or coverage.
+constexpr int kEdgeRadius = 1;
 /// The oracle's shadow rays start this far (relative to the diagonal) back toward the eye.
 constexpr double kOracleLiftRel = 1e-6;
 
@@ -138,7 +138,8 @@ void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light&
   for (int v : o.shadowed) shadowedPixels += v;
   EXPECT_GT(c.common, cam.width * cam.height / 10);
   EXPECT_GT(shadowedPixels, c.common / 20) << "the view should show shadows";
-  EXPECT_EQ(c.awayFromEdges, 0) << c.mismatched << " mismatches of " << c.common << "; away from edges:" << c.where;
+  EXPECT_LE(c.awayFromEdges, kMaxOutsideBandFraction * c.common)
+      << c.mismatched << " mismatches of " << c.common << "; outside the band:" << c.where;
   EXPECT_LE(c.mismatched, kMaxMismatchFraction * c.common) << c.mismatched << " of " << c.common;
 }
 
@@ -147,8 +148,8 @@ TEST(Render, TorusSphereShadowsMatchRayTracing) {
   render::Camera cam;
   cam.eye = {5, -9, 6};
   cam.target = {-0.8, -0.5, 1};
-  cam.width = 200;
-  cam.height = 140;
+  cam.width = 320;
+  cam.height = 224;
   expectShadowsMatch(s, cam, Light::directional(glm::dvec3(-1, -0.3, -0.5)), 0);
   expectShadowsMatch(s, cam, Light::point(glm::dvec3(6.9, 2.1, 5)), 0);
 }
@@ -166,14 +167,25 @@ TEST(Render, EyeInsideAShadowVolume) {
   expectShadowsMatch(s, cam, light, 2);
 }
 
+TEST(Render, PawnSelfShadow) {
+  const Sample s = loadSample("pawn.step");
+  render::Camera cam;
+  cam.eye = {3, -5, 3};
+  cam.target = {0, 0, 1};
+  cam.width = 160;  // OpenCASCADE's rays on the pawn's rational faces are slow: a small view
+  cam.height = 112;
+  expectShadowsMatch(s, cam, Light::directional(glm::dvec3(-0.5, -0.35, -0.8)), 0);
+}
+
 TEST(Render, TeapotMugOpenAndClosedShadows) {
   const Sample s = loadSample("teapot_mug.step");
   render::Camera cam;
   cam.eye = {6, -9, 7};
   cam.target = {0.5, 0.5, 1.2};
-  cam.width = 200;
-  cam.height = 140;
+  cam.width = 240;
+  cam.height = 168;
   expectShadowsMatch(s, cam, Light::directional(glm::dvec3(0.7, 0.35, -0.62)), 0);
+  expectShadowsMatch(s, cam, Light::point(glm::dvec3(6, 4, 8)), 0);
 }
 
 }  // namespace
