@@ -33,6 +33,9 @@ constexpr double kRayNewtonResidualRel = 1e-9;
 /// of its largest term) and the root tolerance (relative to a segment's parameter range).
 constexpr double kCrossingRoundingUlps = 64;
 constexpr double kCrossingRootTolRel = 1e-12;
+/// Surfaces whose pole box comes this close to the eye (in units of the near distance along
+/// the widest pixel ray) are checked for crossings between the eye and the near plane.
+constexpr double kNearSlack = 1.01;
 /// A pixel behind both its neighbours by more than this (relative to depth) is a crack.
 constexpr double kCrackDepthRel = 1e-3;
 /// Display gamma of the PNG output.
@@ -170,12 +173,13 @@ RuledRows ruledRows(const BSplineSurface& s) {
   return {bezierSegments(A), bezierSegments(B)};
 }
 
-/// Σ (facing) over the exact crossings, in front of depth zmax, of the ray eye + w·d with the
+/// Σ (facing) over the exact crossings, at depths in (zmin, zmax), of the ray eye + w·d with the
 /// ruled surface: the ray meets the ruling through a(t) and b(t) iff
 /// (A − o·A_w)·((B − o·B_w) × d) = 0, a polynomial of degree 2p per Bézier segment whose roots
 /// the Bernstein isolator finds; the crossing must lie within the ruling (s ∈ [0, 1]).
 /// Facing +1 where the surface's normal (pointing out of the shadow) faces the eye.
-int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View& view, const glm::dvec3& d, double zmax) {
+int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View& view, const glm::dvec3& d, double zmax,
+                   double zmin) {
   const glm::dvec3 o = view.eye;
   int sum = 0;
   double last = -INFINITY;
@@ -218,7 +222,7 @@ int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View
       const double r1 = glm::dot(d, a - o), r2 = -glm::dot(e, a - o);
       const double w = (r1 * ee + r2 * de) / det, sl = (dd * r2 + de * r1) / det;
       if (sl < 0 || sl > 1 || w <= 0) continue;
-      if (w * glm::dot(d, view.forward) >= zmax || w * glm::dot(d, view.forward) <= view.nearDist) continue;
+      if (w * glm::dot(d, view.forward) >= zmax || w * glm::dot(d, view.forward) <= zmin) continue;
       // The surface parameter v of the affine fraction sl along the ruling (weights α, β).
       const double alpha = homogeneousWeight(A, t), beta = homogeneousWeight(B, t);
       const double v = sl * alpha / (sl * alpha + (1 - sl) * beta);
@@ -273,6 +277,8 @@ View makeView(const Camera& c, double nearDist) {
   v.height = c.height;
   v.focal = 0.5 * c.height / std::tan(0.5 * c.fovDeg * M_PI / 180);
   v.nearDist = nearDist;
+  // The widest pixel ray (a corner) makes this cosine with the viewing direction.
+  v.minCos = glm::dot(v.ray(0, 0), v.forward);
   return v;
 }
 
@@ -484,6 +490,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
       ++stats.shadowSurfaces;
       // Culling: a surface whose pole box lies behind the eye or wholly beside the view.
       const Box pb = ss.surface.poleBox();
+      const bool nearEye = glm::length(glm::clamp(view.eye, pb.lo, pb.hi) - view.eye) <= kNearSlack * view.nearDist / view.minCos;
       bool allBehind = true, allLeft = true, allRight = true, allAbove = true, allBelow = true;
       for (int c = 0; c < 8; ++c) {
         const glm::dvec3 q((c & 1) ? pb.hi.x : pb.lo.x, (c & 2) ? pb.hi.y : pb.lo.y, (c & 4) ? pb.hi.z : pb.lo.z);
@@ -498,7 +505,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
           allLeft = allRight = allAbove = allBelow = false;
         }
       }
-      if (allBehind || allLeft || allRight || allAbove || allBelow) {
+      if (!nearEye && (allBehind || allLeft || allRight || allAbove || allBelow)) {
         ++stats.shadowSurfacesCulled;
         continue;
       }
@@ -509,6 +516,20 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
       // in the view, or it passes near the visible point) its exact crossings with the pixel's
       // ray decide (exactCrossings).
       const RuledRows rows = ruledRows(ss.surface);
+      // The near plane cuts the surface: the part between the eye and the near plane is no
+      // fragment, so its exact crossings there start the pixels' counts (the count of each
+      // pixel's near-plane point, not the eye's).
+      if (nearEye) {
+        ++stats.nearPlaneCuts;
+        for (size_t k = 0; k < npix; ++k) {
+          if (faceAt[k] < 0) continue;
+          const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
+          const int add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j),
+                                                        std::min(view.nearDist, zbuf[k] - bias), 0.0);
+          count[k] += add;
+          touched = touched || add != 0;
+        }
+      }
       for (const auto& t : m.tri)
         for (const auto& st : clipNear(view, m, t)) {
           // Facing of the triangle (its normal points out of the shadow): towards the eye means
@@ -528,7 +549,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
         int add = fragSum[k];
         if (fragCount[k] > 1 || nearVisible[k]) {
           const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
-          add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j), zbuf[k] - bias);
+          add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j), zbuf[k] - bias, view.nearDist);
           ++stats.fragmentsRefined;
         }
         count[k] += add;

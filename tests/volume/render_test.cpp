@@ -167,6 +167,33 @@ TEST(Render, EyeInsideAShadowVolume) {
   expectShadowsMatch(s, cam, light, 2);
 }
 
+TEST(Render, NearPlaneCuttingAShadowVolume) {
+  // The eye half the near distance (1e-4 of the diagonal) outside the sphere's shadow surface,
+  // looking into the shadow: the rays cross the surface before the near plane, so the pixels
+  // must start from the count of their near-plane points (2), not the eye's (0).
+  const Sample s = loadSample("torus_sphere.step");
+  const Light light = Light::directional(glm::dvec3(-1, -0.3, -0.5));
+  const LightContours lc = modelContours(s.model, light);
+  const Contour* sphere = nullptr;
+  for (const Contour& c : lc.contours)
+    if (s.model.faces[c.sourceFace].originalType == SurfaceType::Sphere) sphere = &c;
+  ASSERT_NE(sphere, nullptr);
+  const CastResult cast = castContour(sphere->xyz, light, castLength(s.model.box));
+  ASSERT_TRUE(cast.ok);
+  const BSplineSurface& S = cast.surface;
+  const double t = S.u0() + 0.3 * (S.u1() - S.u0());
+  const double v = 1.0 / glm::length(S.eval(t, 1) - S.eval(t, 0));  // 1 unit down the ruling
+  const glm::dvec3 q = S.eval(t, v), N = glm::normalize(S.normal(t, v));
+  const double nearDist = 1e-4 * s.model.box.diagonal();  // the renderer's near plane
+  render::Camera cam;
+  cam.eye = q + 0.5 * nearDist * N;
+  cam.target = q - N - glm::dvec3(0, 0, 0.6);
+  cam.fovDeg = 60;
+  cam.width = 160;
+  cam.height = 112;
+  expectShadowsMatch(s, cam, light, 0);
+}
+
 TEST(Render, PawnSelfShadow) {
   const Sample s = loadSample("pawn.step");
   render::Camera cam;

@@ -11,7 +11,8 @@
 /// faces the eye (entering the shadow) and subtracts it when it faces away (leaving); a positive
 /// total means the light is occluded there. Each pixel starts from the count of the eye itself
 /// (the number of sheets the segment from the eye to the light crosses, computed on the
-/// tessellated model), so an eye inside a shadow volume is right.
+/// tessellated model), plus the exact crossings of shadow surfaces between the eye and the near
+/// plane along its ray, so an eye inside a shadow volume, or a near plane cutting one, is right.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -44,6 +45,7 @@ struct View {
   double focal = 1;  ///< pixels per unit of tan(angle)
   int width = 0, height = 0;
   double nearDist = 0;  ///< near plane distance along forward (model units)
+  double minCos = 1;    ///< cosine between the widest pixel ray and forward
   /// Screen position (x right, y down, pixels; pixel centres at +0.5) and depth along forward.
   glm::dvec3 project(const glm::dvec3& p) const;
   /// Unit direction of the ray through pixel (i, j)'s centre.
@@ -98,6 +100,7 @@ struct RenderStats {
   long facesDrawn = 0, modelTriangles = 0;
   long cracksFilled = 0;  ///< pixels between two adjacent faces' tessellations, filled
   long pixelsRefined = 0, fragmentsRefined = 0;  ///< Newton refinements that converged
+  long nearPlaneCuts = 0;  ///< shadow surfaces passing between the eye and the near plane
   long shadowSurfaces = 0, shadowSurfacesCulled = 0, shadowTriangles = 0;
   int lightsSkipped = 0;  ///< lights whose shadow surfaces touch no visible pixel
   std::vector<int> eyeCounts;  ///< per light: the count the eye starts from
