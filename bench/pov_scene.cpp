@@ -1,6 +1,7 @@
 /// \file pov_scene.cpp
-/// `sv_pov_scene MODEL.step [VOLUME.step] -o SCENE.pov --light dir:X,Y,Z --eye X,Y,Z
-/// --target X,Y,Z [--up X,Y,Z] [--fov DEG] [--ruling FRACTION]`: a POV-Ray scene of a model
+/// `sv_pov_scene MODEL.step [VOLUME.step] -o SCENE.pov --light dir:X,Y,Z|point:X,Y,Z --eye X,Y,Z
+/// --target X,Y,Z [--up X,Y,Z] [--fov DEG] [--size WxH] [--ruling FRACTION]
+/// [--main-light normal|shadowless|none]`: a POV-Ray scene of a model
 /// (and of the shadow surfaces `shadowvol volume` wrote), for pictures and as the external
 /// ray-traced reference of shadows. Faces are tessellated on a fine parameter grid, trimmed
 /// triangles dropped; shadow surfaces are drawn translucent, coloured by kind, their rulings cut
@@ -72,7 +73,8 @@ void writeFace(std::ostream& out, const Face& face, const TrimRegion& trim, doub
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model, volume, output, light;
+  std::string model, volume, output, light, mainLight = "normal";
+  int width = 500, height = 350;
   glm::dvec3 eye(0), target(0), up(0, 0, 1);
   double fov = 40, ruling = 0.35;
   for (int i = 1; i < argc; ++i) {
@@ -92,6 +94,8 @@ int main(int argc, char** argv) {
     else if (a == "--up") ok = parse3(next(), up);
     else if (a == "--fov") fov = std::atof(next().c_str());
     else if (a == "--ruling") ruling = std::atof(next().c_str());
+    else if (a == "--main-light") mainLight = next();
+    else if (a == "--size") ok = std::sscanf(next().c_str(), "%dx%d", &width, &height) == 2;
     else if (model.empty()) model = a;
     else if (volume.empty()) volume = a;
     else ok = false;
@@ -101,8 +105,10 @@ int main(int argc, char** argv) {
     }
   }
   glm::dvec3 dir;
-  if (model.empty() || output.empty() || light.rfind("dir:", 0) != 0 || !parse3(light.substr(4), dir) ||
-      glm::length(dir) == 0) {
+  const bool point = light.rfind("point:", 0) == 0;
+  const bool parsed = point ? parse3(light.substr(6), dir) : light.rfind("dir:", 0) == 0 && parse3(light.substr(4), dir);
+  if (model.empty() || output.empty() || !parsed || (!point && glm::length(dir) == 0) ||
+      (mainLight != "normal" && mainLight != "shadowless" && mainLight != "none")) {
     std::cerr << "usage: sv_pov_scene MODEL.step [VOLUME.step] -o SCENE.pov --light dir:X,Y,Z --eye X,Y,Z --target X,Y,Z "
                  "[--up X,Y,Z] [--fov DEG] [--ruling FRACTION]\n";
     return 2;
@@ -114,14 +120,18 @@ int main(int argc, char** argv) {
   }
   std::ofstream out(output);
   const double diag = m.model.box.diagonal();
-  dir = glm::normalize(dir);
   // Camera: vertical field of view fov; POV's angle is the horizontal one.
-  const double aspect = 500.0 / 350.0;
+  const double aspect = static_cast<double>(width) / height;
   const double hfov = 2 * std::atan(std::tan(fov * M_PI / 360) * aspect) * 180 / M_PI;
   out << "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\nbackground { rgb <1,1,1> }\n";
   out << "camera { perspective location " << pov(eye) << " sky " << pov(up) << " look_at " << pov(target)
       << " right -x*" << aspect << " angle " << hfov << " }\n";
-  out << "light_source { " << pov(-dir * (1e3 * diag)) << " rgb <1,1,1> parallel point_at <0,0,0> }\n";
+  // The main light; "shadowless" and "none" variants give the references of a shadow mask.
+  const std::string flags = mainLight == "shadowless" ? " shadowless" : "";
+  if (mainLight != "none") {
+    if (point) out << "light_source { " << pov(dir) << " rgb <1,1,1>" << flags << " }\n";
+    else out << "light_source { " << pov(-glm::normalize(dir) * (1e3 * diag)) << " rgb <1,1,1>" << flags << " parallel point_at <0,0,0> }\n";
+  }
   out << "light_source { " << pov(eye) << " rgb <0.25,0.25,0.25> shadowless }\n";
   out << "union {\n";
   for (const Face& f : m.model.faces) {

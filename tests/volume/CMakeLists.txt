@@ -39,3 +39,14 @@ target_link_libraries(render_cli_tests PRIVATE nlohmann_json::nlohmann_json GTes
 target_compile_definitions(render_cli_tests PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadowvol>" SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples")
 add_dependencies(render_cli_tests shadowvol)
 gtest_discover_tests(render_cli_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)
+
+# Shadow masks against POV-Ray (an external ray tracer): needs `povray` and the bench's scene
+# writer, so only where the bench is built (the Release pass of scripts/test.sh).
+find_program(SV_POVRAY povray)
+if(SV_BUILD_BENCH AND SV_POVRAY)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME render.PovRayShadowMasks
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/povray_compare.py $<TARGET_FILE:shadowvol>
+                   $<TARGET_FILE:sv_pov_scene> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/povray-compare)
+  set_tests_properties(render.PovRayShadowMasks PROPERTIES LABELS "povray" TIMEOUT 600)
+endif()
