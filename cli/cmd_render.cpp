@@ -25,6 +25,8 @@ constexpr int kMaxImageSide = 16384;
 constexpr double kMinFov = 0.0, kMaxFov = 180.0;
 /// Screen-space tessellation tolerance range (pixels).
 constexpr double kMinPixelTol = 0.05, kMaxPixelTol = 8.0;
+/// Smallest shadow map accepted (texels per side).
+constexpr int kMinShadowMap = 16;
 
 bool parseSize(const std::string& s, int& w, int& h) {
   const std::regex re(R"(\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*)");
@@ -49,6 +51,8 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
   cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
   cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
   cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
+  cmd->add_option("--shadow-map", o.shadowMap,
+                  "Baseline for comparisons: shadows from an N x N shadow map per light instead of the shadow volumes (16..16384)");
   return cmd;
 }
 
@@ -121,9 +125,13 @@ int runRender(const RenderCommandOptions& o) {
     reportError("--pixel-tol " + formatNumber(o.pixelTol) + ": must be in [0.05, 8] pixels");
     return kExitUsage;
   }
-  // Contours only when they are needed (shadows, not read from --volumes).
+  if (o.shadowMap != 0 && (o.shadowMap < kMinShadowMap || o.shadowMap > kMaxImageSide)) {
+    reportError("--shadow-map " + std::to_string(o.shadowMap) + ": must be in [16, 16384] texels");
+    return kExitUsage;
+  }
+  // Contours only when they are needed (shadow volumes, not read from --volumes).
   SilhouettesOptions jobOptions = options;
-  const bool computeVolumes = !o.noShadows && o.volumes.empty();
+  const bool computeVolumes = !o.noShadows && o.volumes.empty() && o.shadowMap == 0;
   ContourJob job;
   std::vector<std::string> outputs{options.output, o.shadowMask, options.report};
   // Lights and outputs are checked, the model read, and its contours computed when needed.
@@ -151,7 +159,7 @@ int runRender(const RenderCommandOptions& o) {
         if (r.ok) lights[li].shadows.push_back({r.surface, c.occlusion});
         else problems.push_back("light " + std::to_string(li + 1) + ": " + r.message);
       }
-  } else if (!o.noShadows) {
+  } else if (!o.noShadows && o.shadowMap == 0) {
     const occ::ReadResult vol = occ::readStep(o.volumes);
     if (!occ::hasModel(vol.status)) {
       reportError(vol.message);
@@ -180,6 +188,7 @@ int runRender(const RenderCommandOptions& o) {
   render::RenderOptions ro;
   ro.tolPixels = o.pixelTol;
   ro.shadows = !o.noShadows;
+  ro.shadowMapSize = o.shadowMap;
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
   const double renderMs = msSince(t0);

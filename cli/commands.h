@@ -74,6 +74,7 @@ struct RenderCommandOptions {
   std::string volumes;          ///< VOL.step from `shadowvol volume`; empty = compute
   bool noShadows = false;
   double pixelTol = 0.5;        ///< screen-space tessellation tolerance (pixels)
+  int shadowMap = 0;            ///< > 0: shadow-map baseline of this size instead of the volumes
 };
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
 int runRender(const RenderCommandOptions& options);

@@ -36,6 +36,8 @@ constexpr double kCrossingRootTolRel = 1e-12;
 /// Surfaces whose pole box comes this close to the eye (in units of the near distance along
 /// the widest pixel ray) are checked for crossings between the eye and the near plane.
 constexpr double kNearSlack = 1.01;
+/// Shadow-map depth bias, in texels of the map (the usual constant bias).
+constexpr double kMapBiasTexels = 1.5;
 /// A pixel behind both its neighbours by more than this (relative to depth) is a crack.
 constexpr double kCrackDepthRel = 1e-3;
 /// Display gamma of the PNG output.
@@ -231,6 +233,72 @@ int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View
     }
   }
   return sum;
+}
+
+/// The shadow-map baseline: the model's triangles rasterised from the light into a depth map
+/// (orthographic along V for a directional light; a perspective view from l toward the model for
+/// a point light), each visible point shadowed when it lies behind the map's depth by more than
+/// a bias of kMapBiasTexels texels, or when it faces away from the light (the mask convention of
+/// the shadow volumes).
+void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light& light, int n, const std::vector<int>& faceAt,
+                   const std::vector<glm::dvec3>& posAt, const std::vector<glm::dvec3>& nrmAt, int li,
+                   const glm::dvec3& eye, std::vector<std::uint8_t>& mask) {
+  const double diag = std::max(box.diagonal(), 1e-300);
+  const bool point = light.kind == Light::Kind::Point;
+  View lv;
+  glm::dvec3 fwd, right, up, origin;
+  double scale = 1, texel = 1;
+  if (point) {
+    Camera c;
+    c.eye = light.v;
+    c.target = box.center();
+    c.up = std::abs(glm::normalize(c.target - c.eye).z) > 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1);
+    const double dist = glm::length(c.target - c.eye);
+    c.fovDeg = std::min(170.0, 2 * std::atan(0.5 * diag / std::max(dist - 0.5 * diag, 1e-9 * diag)) * 180 / M_PI);
+    c.width = c.height = n;
+    lv = makeView(c, 1e-6 * diag);
+    texel = 2 * std::tan(c.fovDeg * M_PI / 360) * dist / n;
+  } else {
+    fwd = glm::normalize(light.v);
+    right = glm::normalize(glm::cross(fwd, std::abs(fwd.z) > 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1)));
+    up = glm::cross(right, fwd);
+    origin = box.center();
+    scale = n / diag;  // the box's bounding sphere fills the map
+    texel = diag / n;
+  }
+  auto toMap = [&](const glm::dvec3& p) {
+    if (point) return lv.project(p);
+    const glm::dvec3 d = p - origin;
+    return glm::dvec3(0.5 * n + scale * glm::dot(d, right), 0.5 * n - scale * glm::dot(d, up), glm::dot(d, fwd) + diag);
+  };
+  std::vector<double> depth(static_cast<size_t>(n) * n, std::numeric_limits<double>::infinity());
+  for (const Mesh& m : meshes)
+    for (const auto& t : m.tri) {
+      std::array<SV, 3> st;
+      bool ok = true;
+      for (int k = 0; k < 3; ++k) {
+        st[k].s = toMap(m.pos[t[k]]);
+        ok = ok && st[k].s.z > 0;
+      }
+      if (!ok) continue;
+      scanTriangle(st, n, n, [&](int i, int j, double z, const glm::dvec3&) {
+        double& d = depth[static_cast<size_t>(j) * n + i];
+        d = std::min(d, z);
+      });
+    }
+  const double bias = kMapBiasTexels * texel;
+  for (size_t k = 0; k < faceAt.size(); ++k) {
+    if (faceAt[k] < 0) continue;
+    const glm::dvec3 p = posAt[k];
+    const glm::dvec3 toLight = point ? glm::normalize(light.v - p) : -glm::normalize(light.v);
+    // Two-sided, as shaded: the side of the face the eye sees.
+    const glm::dvec3 nv = glm::dot(nrmAt[k], eye - p) < 0 ? -nrmAt[k] : nrmAt[k];
+    bool shadowed = glm::dot(nv, toLight) <= 0;
+    const glm::dvec3 q = toMap(p);
+    const int i = static_cast<int>(std::floor(q.x)), j = static_cast<int>(std::floor(q.y));
+    if (!shadowed && i >= 0 && j >= 0 && i < n && j < n) shadowed = q.z > depth[static_cast<size_t>(j) * n + i] + bias;
+    if (shadowed) mask[k] |= static_cast<std::uint8_t>(1u << std::min(li, 7));
+  }
 }
 
 /// Number of triangles of the mesh the segment from o along d (length len) crosses.
@@ -466,7 +534,10 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   img.covered.assign(npix, 0);
   for (size_t k = 0; k < npix; ++k) img.covered[k] = faceAt[k] >= 0;
   const double bias = opt.depthBiasRel * diag, band = opt.refineBandRel * diag;
-  for (size_t li = 0; li < lights.size() && opt.shadows; ++li) {
+  for (size_t li = 0; li < lights.size() && opt.shadows && opt.shadowMapSize > 0; ++li)
+    shadowMapPass(meshes, model.box, lights[li].light, opt.shadowMapSize, faceAt, posAt, nrmAt, static_cast<int>(li), view.eye,
+                  img.shadowMask);
+  for (size_t li = 0; li < lights.size() && opt.shadows && opt.shadowMapSize <= 0; ++li) {
     const Light& L = lights[li].light;
     // The eye's own count: sheets between it and the light.
     glm::dvec3 toLight;

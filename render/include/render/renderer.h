@@ -83,6 +83,9 @@ struct SceneLight {
 struct RenderOptions {
   double tolPixels = 0.5;     ///< screen-space tessellation tolerance
   bool shadows = true;
+  /// > 0: shadows from a shadow map of this many texels square per light instead of the
+  /// shadow volumes (the baseline users pick today; for comparisons only).
+  int shadowMapSize = 0;
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
