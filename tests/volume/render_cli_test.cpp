@@ -75,6 +75,7 @@ TEST(CliRender, BadInputWritesNothing) {
       {m + " --light dir:0,0,-1 --eye 1,2,3 --target 1,2,3", 2, "same point"},
       {m + " --light dir:0,0,-1 --eye 0,0,5 --target 0,0,0 --up 0,0,1", 2, "--up"},
       {m + " --light dir:0,0,-1 --pixel-tol 0", 2, "--pixel-tol"},
+      {m + " --light dir:0,0,-1 --shadow-map 3", 2, "--shadow-map"},
       {m + " --light dir:0,0,-1 --volumes " + m, 3, "not a shadow surface"},
   };
   for (const Case& c : cases) {
