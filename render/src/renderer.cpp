@@ -36,6 +36,8 @@ constexpr double kCrossingRootTolRel = 1e-12;
 /// Surfaces whose pole box comes this close to the eye (in units of the near distance along
 /// the widest pixel ray) are checked for crossings between the eye and the near plane.
 constexpr double kNearSlack = 1.01;
+/// Stretches of a shadow surface's rulings culled one by one.
+constexpr int kCullChunks = 16;
 /// Shadow-map depth bias, in texels of the map (the usual constant bias).
 constexpr double kMapBiasTexels = 1.5;
 /// A pixel behind both its neighbours by more than this (relative to depth) is a crack.
@@ -367,14 +369,14 @@ Camera frameBox(const Box& box, int width, int height, double fovDeg) {
 }
 
 Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels, int maxCells,
-                double vFraction) {
-  const double v1 = s.v0() + vFraction * (s.v1() - s.v0());
+                double vFraction, double vStart) {
+  const double v1 = s.v0() + vFraction * (s.v1() - s.v0()), vBegin = s.v0() + vStart * (s.v1() - s.v0());
   int nu = std::max(2, kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsU).size() - 1));
   int nv = std::max(2, kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsV).size() - 1));
   const bool trimmed = trim && !trim->wholeDomain();
   std::vector<glm::dvec3> P, S;
   auto uAt = [&](int i) { return s.u0() + (s.u1() - s.u0()) * i / nu; };
-  auto vAt = [&](int j) { return s.v0() + (v1 - s.v0()) * j / nv; };
+  auto vAt = [&](int j) { return vBegin + (v1 - vBegin) * j / nv; };
   for (;;) {
     P.assign(static_cast<size_t>(nu + 1) * (nv + 1), glm::dvec3(0));
     S.assign(P.size(), glm::dvec3(0));
@@ -534,6 +536,17 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   img.covered.assign(npix, 0);
   for (size_t k = 0; k < npix; ++k) img.covered[k] = faceAt[k] >= 0;
   const double bias = opt.depthBiasRel * diag, band = opt.refineBandRel * diag;
+  // The rectangle of the visible pixels (pixel edges), and the farthest visible depth.
+  glm::dvec2 coveredLo(W, H), coveredHi(0, 0);
+  double zVisibleMax = 0;
+  for (size_t k = 0; k < npix; ++k)
+    if (faceAt[k] >= 0) zVisibleMax = std::max(zVisibleMax, zbuf[k] + band);
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i)
+      if (faceAt[static_cast<size_t>(j) * W + i] >= 0) {
+        coveredLo = glm::min(coveredLo, glm::dvec2(i, j));
+        coveredHi = glm::max(coveredHi, glm::dvec2(i + 1, j + 1));
+      }
   for (size_t li = 0; li < lights.size() && opt.shadows && opt.shadowMapSize > 0; ++li)
     shadowMapPass(meshes, model.box, lights[li].light, opt.shadowMapSize, faceAt, posAt, nrmAt, static_cast<int>(li), view.eye,
                   img.shadowMask);
@@ -556,31 +569,50 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
     std::vector<int> fragCount(npix, 0), fragSum(npix, 0);
     std::vector<std::uint8_t> nearVisible(npix, 0);
     std::vector<size_t> touchedPixels;
-    bool touched = false;
+    int drawn = 0;
     for (const ShadowSurface& ss : lights[li].shadows) {
       ++stats.shadowSurfaces;
-      // Culling: a surface whose pole box lies behind the eye or wholly beside the view.
+      // Culling: a surface whose pole box lies behind the eye, or wholly beside the rectangle of
+      // the visible pixels (it can change no visible point's count).
       const Box pb = ss.surface.poleBox();
       const bool nearEye = glm::length(glm::clamp(view.eye, pb.lo, pb.hi) - view.eye) <= kNearSlack * view.nearDist / view.minCos;
-      bool allBehind = true, allLeft = true, allRight = true, allAbove = true, allBelow = true;
-      for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 q((c & 1) ? pb.hi.x : pb.lo.x, (c & 2) ? pb.hi.y : pb.lo.y, (c & 4) ? pb.hi.z : pb.lo.z);
-        const glm::dvec3 sp = view.project(q);
-        if (sp.z > view.nearDist) {
-          allBehind = false;
-          allLeft = allLeft && sp.x < 0;
-          allRight = allRight && sp.x > W;
-          allAbove = allAbove && sp.y < 0;
-          allBelow = allBelow && sp.y > H;
-        } else {
-          allLeft = allRight = allAbove = allBelow = false;
+      // Culling, per stretch of the rulings (chunks in v, whose pole boxes are the rows lerped):
+      // a stretch behind the eye, beyond every visible point, or wholly beside the rectangle of
+      // the visible pixels can change no visible point's count. The kept stretches' hull in v
+      // is drawn (one piece, so its tessellation has no seam of its own).
+      double keepLo = 1, keepHi = 0;
+      for (int c = 0; c < kCullChunks; ++c) {
+        const double va = static_cast<double>(c) / kCullChunks, vb = static_cast<double>(c + 1) / kCullChunks;
+        Box cb;
+        for (int i = 0; i < ss.surface.nu; ++i)
+          for (double a : {va, vb}) {
+            const glm::dvec4 P = (1 - a) * ss.surface.hpole(i, 0) + a * ss.surface.hpole(i, ss.surface.nv - 1);
+            cb.add(glm::dvec3(P) / P.w);
+          }
+        bool allBehind = true, allBeyond = true, allLeft = true, allRight = true, allAbove = true, allBelow = true;
+        for (int k = 0; k < 8; ++k) {
+          const glm::dvec3 q((k & 1) ? cb.hi.x : cb.lo.x, (k & 2) ? cb.hi.y : cb.lo.y, (k & 4) ? cb.hi.z : cb.lo.z);
+          const glm::dvec3 sp = view.project(q);
+          allBeyond = allBeyond && sp.z > zVisibleMax;
+          if (sp.z > view.nearDist) {
+            allBehind = false;
+            allLeft = allLeft && sp.x < coveredLo.x;
+            allRight = allRight && sp.x > coveredHi.x;
+            allAbove = allAbove && sp.y < coveredLo.y;
+            allBelow = allBelow && sp.y > coveredHi.y;
+          } else {
+            allLeft = allRight = allAbove = allBelow = false;
+          }
         }
+        if (allBehind || allBeyond || allLeft || allRight || allAbove || allBelow) continue;
+        keepLo = std::min(keepLo, va);
+        keepHi = std::max(keepHi, vb);
       }
-      if (!nearEye && (allBehind || allLeft || allRight || allAbove || allBelow)) {
+      if (!nearEye && !(keepHi > keepLo)) {
         ++stats.shadowSurfacesCulled;
         continue;
       }
-      const Mesh m = tessellate(ss.surface, nullptr, false, view, opt.tolPixels);
+      const Mesh m = keepHi > keepLo ? tessellate(ss.surface, nullptr, false, view, opt.tolPixels, 512, keepHi, keepLo) : Mesh{};
       stats.shadowTriangles += static_cast<long>(m.tri.size());
       // Rasterised fragments decide the count where they are unambiguous: one fragment of this
       // surface at the pixel, well in front of the visible point. Elsewhere (the surface folds
@@ -598,7 +630,6 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
           const int add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j),
                                                         std::min(view.nearDist, zbuf[k] - bias), 0.0);
           count[k] += add;
-          touched = touched || add != 0;
         }
       }
       for (const auto& t : m.tri)
@@ -624,14 +655,13 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
           ++stats.fragmentsRefined;
         }
         count[k] += add;
-        touched = touched || add != 0;
         fragCount[k] = 0;
         fragSum[k] = 0;
         nearVisible[k] = 0;
       }
       touchedPixels.clear();
     }
-    if (!touched) ++stats.lightsSkipped;
+    if (drawn == 0) ++stats.lightsSkipped;  // every visible point keeps the eye's count
     for (size_t k = 0; k < npix; ++k)
       if (faceAt[k] >= 0 && count[k] > 0) img.shadowMask[k] |= static_cast<std::uint8_t>(1u << std::min<size_t>(li, 7));
   }

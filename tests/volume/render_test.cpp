@@ -127,7 +127,8 @@ render::SceneLight sceneLight(const Model& model, const Light& light) {
   return sl;
 }
 
-void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light& light, int expectedEyeCount) {
+void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light& light, int expectedEyeCount,
+                        double minShadowedFraction = 0.05) {
   render::RenderStats stats;
   const render::Image img = render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &stats);
   ASSERT_EQ(stats.eyeCounts.size(), 1u);
@@ -137,7 +138,7 @@ void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light&
   int shadowedPixels = 0;
   for (int v : o.shadowed) shadowedPixels += v;
   EXPECT_GT(c.common, cam.width * cam.height / 10);
-  EXPECT_GT(shadowedPixels, c.common / 20) << "the view should show shadows";
+  EXPECT_GT(shadowedPixels, minShadowedFraction * c.common) << "the view should show shadows";
   EXPECT_LE(c.awayFromEdges, kMaxOutsideBandFraction * c.common)
       << c.mismatched << " mismatches of " << c.common << "; outside the band:" << c.where;
   EXPECT_LE(c.mismatched, kMaxMismatchFraction * c.common) << c.mismatched << " of " << c.common;
@@ -192,6 +193,33 @@ TEST(Render, NearPlaneCuttingAShadowVolume) {
   cam.width = 160;
   cam.height = 112;
   expectShadowsMatch(s, cam, light, 0);
+}
+
+TEST(Render, SkipsWhatTheViewDoesNotNeed) {
+  // Looking at the sphere from close by: the torus's and the slab's shadow surfaces are
+  // behind the eye or beside every visible pixel, culled and counted; the image is unchanged.
+  const Sample s = loadSample("torus_sphere.step");
+  const Light light = Light::directional(glm::dvec3(-1, -0.3, -0.5));
+  render::Camera cam;
+  cam.eye = {3.4 + 2.5, 0.6 - 0.2, 2.2 + 0.4};
+  cam.target = {3.4, 0.6, 2.2};
+  cam.fovDeg = 25;
+  cam.width = 120;
+  cam.height = 84;
+  render::RenderStats stats;
+  const render::Image img = render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &stats);
+  EXPECT_GT(stats.shadowSurfacesCulled, 0);
+  EXPECT_LT(stats.shadowSurfacesCulled, stats.shadowSurfaces);
+  expectShadowsMatch(s, cam, light, 0, 0.01);
+  // Looking up into the empty sky: nothing visible, every surface culled, the light skipped.
+  cam.eye = {0, 0, 20};
+  cam.target = {0, 0, 30};
+  cam.up = {0, 1, 0};
+  render::RenderStats sky;
+  render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &sky);
+  EXPECT_EQ(sky.shadowSurfacesCulled, sky.shadowSurfaces);
+  EXPECT_EQ(sky.lightsSkipped, 1);
+  (void)img;
 }
 
 TEST(Render, PawnSelfShadow) {

@@ -59,13 +59,13 @@ struct Mesh {
   std::vector<std::array<int, 3>> tri;
 };
 
-/// Tessellate s on [u0, u1] × [v0, v0 + vFraction·(v1 − v0)] for the view: a grid refined
+/// Tessellate s on [u0, u1] × [v0 + vStart·(v1 − v0), v0 + vFraction·(v1 − v0)] for the view: a grid refined
 /// until every projected chord stays within tolPixels of the projected surface (checked at
 /// cell midpoints), at most maxCells per direction; triangles kept when their centroid is in
 /// the trimmed domain (trim may be null: the whole domain). Normals are Su × Sv, negated when
 /// `reversed`.
 Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels,
-                int maxCells = 512, double vFraction = 1.0);
+                int maxCells = 512, double vFraction = 1.0, double vStart = 0.0);
 
 /// A shadow surface of one light: the ruled surface, oriented out of the shadow, and its
 /// occlusion count (2 silhouettes and shared edges, 1 boundaries).
@@ -104,8 +104,11 @@ struct RenderStats {
   long cracksFilled = 0;  ///< pixels between two adjacent faces' tessellations, filled
   long pixelsRefined = 0, fragmentsRefined = 0;  ///< Newton refinements that converged
   long nearPlaneCuts = 0;  ///< shadow surfaces passing between the eye and the near plane
-  long shadowSurfaces = 0, shadowSurfacesCulled = 0, shadowTriangles = 0;
-  int lightsSkipped = 0;  ///< lights whose shadow surfaces touch no visible pixel
+  long shadowSurfaces = 0, shadowTriangles = 0;
+  /// Shadow surfaces not drawn: behind the eye, or wholly beside the rectangle of the visible
+  /// pixels (outside the view frustum, or where no model face is seen).
+  long shadowSurfacesCulled = 0;
+  int lightsSkipped = 0;  ///< lights none of whose shadow surfaces was drawn (all culled)
   std::vector<int> eyeCounts;  ///< per light: the count the eye starts from
   double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
 };
