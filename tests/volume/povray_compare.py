@@ -27,6 +27,7 @@ CASES = [
     # The eye inside the torus's shadow (the ray from it to the light crosses the torus twice).
     ("torus_eye_in_shadow", "torus_sphere.step", "dir:-1,-0.3,-0.5", "-2.14,1.26,0.36", "3.4,0.6,2.2", "240x168"),
     ("pawn_dir", "pawn.step", "dir:-0.5,-0.35,-0.8", "3,-5,3", "0,0,1", "240x168"),
+    ("pawn_point", "pawn.step", "point:3,2,5", "3,-5,3", "0,0,1", "240x168"),
     ("teapot_dir", "teapot_mug.step", "dir:0.7,0.35,-0.62", "6,-9,7", "0.5,0.5,1.2", "320x224"),
     ("teapot_point", "teapot_mug.step", "point:6,4,8", "6,-9,7", "0.5,0.5,1.2", "320x224"),
 ]
