@@ -26,6 +26,22 @@ glm::dvec3 rulingAt(const Light& light, const glm::dvec3& p) {
   return light.kind == Light::Kind::Directional ? light.v : p - light.v;
 }
 
+/// A surface of degree 1 in v over the contour's knots and weights, its row v = 0 the contour
+/// and its row v = 1 left for the caller (the rulings' far ends).
+BSplineSurface ruledOn(const Curve3& c) {
+  BSplineSurface s;
+  s.degreeU = c.degree;
+  s.degreeV = 1;
+  s.knotsU = c.knots;
+  s.knotsV = {0, 0, 1, 1};
+  s.nu = c.poleCount();
+  s.nv = 2;
+  s.rational = c.rational;
+  s.poles.resize(static_cast<size_t>(s.nu) * 2);
+  for (int i = 0; i < s.nu; ++i) s.hpole(i, 0) = c.poles[i];
+  return s;
+}
+
 /// The box face a ruling from p along d leaves through: axis and plane coordinate.
 void exitFace(const Box& b, const glm::dvec3& p, const glm::dvec3& d, int& axis, double& plane) {
   double best = INFINITY;
@@ -47,15 +63,8 @@ double castLength(const Box& b) {
 
 CastResult castContour(const Curve3& c, const Light& light, double length) {
   CastResult r;
+  r.surface = ruledOn(c);
   BSplineSurface& s = r.surface;
-  s.degreeU = c.degree;
-  s.degreeV = 1;
-  s.knotsU = c.knots;
-  s.knotsV = {0, 0, 1, 1};
-  s.nu = c.poleCount();
-  s.nv = 2;
-  s.rational = c.rational;
-  s.poles.resize(static_cast<size_t>(s.nu) * 2);
   if (light.kind == Light::Kind::Directional) {
     const double lv = glm::length(light.v);
     if (!(lv > 0) || !std::isfinite(lv)) {
@@ -65,7 +74,6 @@ CastResult castContour(const Curve3& c, const Light& light, double length) {
     const glm::dvec3 step = light.v / lv * length;
     for (int i = 0; i < s.nu; ++i) {
       const glm::dvec4 P = c.poles[i];
-      s.hpole(i, 0) = P;
       s.hpole(i, 1) = glm::dvec4(glm::dvec3(P) + P.w * step, P.w);
     }
   } else {
@@ -90,7 +98,6 @@ CastResult castContour(const Curve3& c, const Light& light, double length) {
     const double S = length / dmin;
     for (int i = 0; i < s.nu; ++i) {
       const glm::dvec4 P = c.poles[i];
-      s.hpole(i, 0) = P;
       s.hpole(i, 1) = glm::dvec4((1 + S) * glm::dvec3(P) - S * P.w * l, P.w);
     }
   }
@@ -198,14 +205,8 @@ std::vector<CastResult> castContourClipped(const Curve3& c, const Light& light, 
     exitFace(clip, pm, rulingAt(light, pm), i, b);
     if (i < 0) return fail("zero-length ruling direction");
     CastResult r;
+    r.surface = ruledOn(piece);
     BSplineSurface& s = r.surface;
-    s.degreeU = piece.degree;
-    s.degreeV = 1;
-    s.knotsU = piece.knots;
-    s.knotsV = {0, 0, 1, 1};
-    s.nu = piece.poleCount();
-    s.nv = 2;
-    s.poles.resize(static_cast<size_t>(s.nu) * 2);
     bool positive = true, negative = true;
     std::vector<glm::dvec4> far(s.nu);
     for (int n = 0; n < s.nu; ++n) {
@@ -221,7 +222,6 @@ std::vector<CastResult> castContourClipped(const Curve3& c, const Light& light, 
     }
     if (!positive && !negative) return fail("a ruling's far end changes sides of the light (clip box too close to it)");
     for (int n = 0; n < s.nu; ++n) {
-      s.hpole(n, 0) = piece.poles[n];
       s.hpole(n, 1) = negative ? -far[n] : far[n];
     }
     s.rational = piece.rational || point;
