@@ -43,8 +43,8 @@ gtest_discover_tests(render_cli_tests TEST_PREFIX "render." DISCOVERY_TIMEOUT 60
 # Shadow masks against POV-Ray (an external ray tracer): needs `povray` and the bench's scene
 # writer, so only where the bench is built (the Release pass of scripts/test.sh).
 find_program(SV_POVRAY povray)
-if(SV_BUILD_BENCH AND SV_POVRAY)
-  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+find_package(Python3 COMPONENTS Interpreter)
+if(SV_BUILD_BENCH AND SV_POVRAY AND Python3_FOUND)
   add_test(NAME render.PovRayShadowMasks
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/povray_compare.py $<TARGET_FILE:shadowvol>
                    $<TARGET_FILE:sv_pov_scene> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/povray-compare)
