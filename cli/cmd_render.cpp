@@ -189,6 +189,7 @@ int runRender(const RenderCommandOptions& o) {
   ro.tolPixels = o.pixelTol;
   ro.shadows = !o.noShadows;
   ro.shadowMapSize = o.shadowMap;
+  ro.threads = options.threads;
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
   const double renderMs = msSince(t0);

@@ -4,7 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <functional>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -565,15 +568,17 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
     }
     const int eyeCount = crossings(meshes, view.eye, toLight, len);
     stats.eyeCounts.push_back(eyeCount);
-    std::vector<int> count(npix, eyeCount);
-    std::vector<int> fragCount(npix, 0), fragSum(npix, 0);
-    std::vector<std::uint8_t> nearVisible(npix, 0);
-    std::vector<size_t> touchedPixels;
-    int drawn = 0;
-    for (const ShadowSurface& ss : lights[li].shadows) {
-      ++stats.shadowSurfaces;
-      // Culling: a surface whose pole box lies behind the eye, or wholly beside the rectangle of
-      // the visible pixels (it can change no visible point's count).
+    // Every shadow surface adds its counts into a worker's own buffer; the buffers are summed
+    // afterwards (integers: the result does not depend on the thread count or order).
+    struct Worker {
+      std::vector<int> count, fragCount, fragSum;
+      std::vector<std::uint8_t> nearVisible;
+      std::vector<size_t> touchedPixels;
+      RenderStats stats;
+      int drawn = 0;
+    };
+    auto processSurface = [&](const ShadowSurface& ss, Worker& w) {
+      ++w.stats.shadowSurfaces;
       const Box pb = ss.surface.poleBox();
       const bool nearEye = glm::length(glm::clamp(view.eye, pb.lo, pb.hi) - view.eye) <= kNearSlack * view.nearDist / view.minCos;
       // Culling, per stretch of the rulings (chunks in v, whose pole boxes are the rows lerped):
@@ -609,11 +614,11 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
         keepHi = std::max(keepHi, vb);
       }
       if (!nearEye && !(keepHi > keepLo)) {
-        ++stats.shadowSurfacesCulled;
-        continue;
+        ++w.stats.shadowSurfacesCulled;
+        return;
       }
       const Mesh m = keepHi > keepLo ? tessellate(ss.surface, nullptr, false, view, opt.tolPixels, 512, keepHi, keepLo) : Mesh{};
-      stats.shadowTriangles += static_cast<long>(m.tri.size());
+      w.stats.shadowTriangles += static_cast<long>(m.tri.size());
       // Rasterised fragments decide the count where they are unambiguous: one fragment of this
       // surface at the pixel, well in front of the visible point. Elsewhere (the surface folds
       // in the view, or it passes near the visible point) its exact crossings with the pixel's
@@ -623,13 +628,13 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
       // fragment, so its exact crossings there start the pixels' counts (the count of each
       // pixel's near-plane point, not the eye's).
       if (nearEye) {
-        ++stats.nearPlaneCuts;
+        ++w.stats.nearPlaneCuts;
         for (size_t k = 0; k < npix; ++k) {
           if (faceAt[k] < 0) continue;
           const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
           const int add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j),
                                                         std::min(view.nearDist, zbuf[k] - bias), 0.0);
-          count[k] += add;
+          w.count[k] += add;
         }
       }
       for (const auto& t : m.tri)
@@ -642,24 +647,52 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
           scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3&) {
             const size_t k = static_cast<size_t>(j) * W + i;
             if (faceAt[k] < 0 || z >= zbuf[k] + band) return;
-            if (fragCount[k]++ == 0) touchedPixels.push_back(k);
-            if (z > zbuf[k] - band) nearVisible[k] = 1;
-            fragSum[k] += sign * ss.occlusion;
+            if (w.fragCount[k]++ == 0) w.touchedPixels.push_back(k);
+            if (z > zbuf[k] - band) w.nearVisible[k] = 1;
+            w.fragSum[k] += sign * ss.occlusion;
           });
         }
-      for (size_t k : touchedPixels) {
-        int add = fragSum[k];
-        if (fragCount[k] > 1 || nearVisible[k]) {
+      for (size_t k : w.touchedPixels) {
+        int add = w.fragSum[k];
+        if (w.fragCount[k] > 1 || w.nearVisible[k]) {
           const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
           add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j), zbuf[k] - bias, view.nearDist);
-          ++stats.fragmentsRefined;
+          ++w.stats.fragmentsRefined;
         }
-        count[k] += add;
-        fragCount[k] = 0;
-        fragSum[k] = 0;
-        nearVisible[k] = 0;
+        w.count[k] += add;
+        w.fragCount[k] = 0;
+        w.fragSum[k] = 0;
+        w.nearVisible[k] = 0;
       }
-      touchedPixels.clear();
+      w.touchedPixels.clear();
+    };
+    const int nThreads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                                    static_cast<int>(lights[li].shadows.size())));
+    std::vector<Worker> workers(nThreads);
+    for (Worker& w : workers) {
+      w.count.assign(npix, 0);
+      w.fragCount.assign(npix, 0);
+      w.fragSum.assign(npix, 0);
+      w.nearVisible.assign(npix, 0);
+    }
+    std::atomic<size_t> next{0};
+    auto work = [&](Worker& w) {
+      for (size_t k; (k = next.fetch_add(1)) < lights[li].shadows.size();) processSurface(lights[li].shadows[k], w);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nThreads; ++t) pool.emplace_back(work, std::ref(workers[t]));
+    work(workers[0]);
+    for (auto& th : pool) th.join();
+    std::vector<int> count(npix, eyeCount);
+    int drawn = 0;
+    for (const Worker& w : workers) {
+      for (size_t k = 0; k < npix; ++k) count[k] += w.count[k];
+      drawn += w.drawn;
+      stats.shadowSurfaces += w.stats.shadowSurfaces;
+      stats.shadowSurfacesCulled += w.stats.shadowSurfacesCulled;
+      stats.shadowTriangles += w.stats.shadowTriangles;
+      stats.fragmentsRefined += w.stats.fragmentsRefined;
+      stats.nearPlaneCuts += w.stats.nearPlaneCuts;
     }
     if (drawn == 0) ++stats.lightsSkipped;  // every visible point keeps the eye's count
     for (size_t k = 0; k < npix; ++k)

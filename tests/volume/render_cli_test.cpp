@@ -57,6 +57,13 @@ TEST(CliRender, VolumesFromAFileGiveTheSameImage) {
   EXPECT_FALSE(slurp(out("a.png")) == slurp(out("c.png")));
 }
 
+TEST(CliRender, SameImageForOneAndTwoThreads) {
+  const std::string args = "render " + quoted(kTorusSphere) + " --scene " + quoted(kTorusScene) + " --size 200x140";
+  ASSERT_EQ(runShadowvol(args + " --threads 1 -o " + quoted(out("t1.png"))).code, 0);
+  ASSERT_EQ(runShadowvol(args + " --threads 2 -o " + quoted(out("t2.png"))).code, 0);
+  EXPECT_TRUE(slurp(out("t1.png")) == slurp(out("t2.png"))) << "images differ";
+}
+
 TEST(CliRender, BadInputWritesNothing) {
   struct Case {
     std::string args;

@@ -86,6 +86,7 @@ struct RenderOptions {
   /// > 0: shadows from a shadow map of this many texels square per light instead of the
   /// shadow volumes (the baseline users pick today; for comparisons only).
   int shadowMapSize = 0;
+  int threads = 0;  ///< worker threads of the shadow pass (0 = all hardware threads)
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
