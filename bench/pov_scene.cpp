@@ -109,8 +109,9 @@ int main(int argc, char** argv) {
   const bool parsed = point ? parse3(light.substr(6), dir) : light.rfind("dir:", 0) == 0 && parse3(light.substr(4), dir);
   if (model.empty() || output.empty() || !parsed || (!point && glm::length(dir) == 0) ||
       (mainLight != "normal" && mainLight != "shadowless" && mainLight != "none")) {
-    std::cerr << "usage: sv_pov_scene MODEL.step [VOLUME.step] -o SCENE.pov --light dir:X,Y,Z --eye X,Y,Z --target X,Y,Z "
-                 "[--up X,Y,Z] [--fov DEG] [--ruling FRACTION]\n";
+    std::cerr << "usage: sv_pov_scene MODEL.step [VOLUME.step] -o SCENE.pov --light dir:X,Y,Z|point:X,Y,Z --eye X,Y,Z "
+                 "--target X,Y,Z [--up X,Y,Z] [--fov DEG] [--size WxH] [--ruling FRACTION] "
+                 "[--main-light normal|shadowless|none]\n";
     return 2;
   }
   const occ::ReadResult m = occ::readStep(model);

@@ -130,12 +130,11 @@ int runRender(const RenderCommandOptions& o) {
     return kExitUsage;
   }
   // Contours only when they are needed (shadow volumes, not read from --volumes).
-  SilhouettesOptions jobOptions = options;
   const bool computeVolumes = !o.noShadows && o.volumes.empty() && o.shadowMap == 0;
   ContourJob job;
   std::vector<std::string> outputs{options.output, o.shadowMask, options.report};
   // Lights and outputs are checked, the model read, and its contours computed when needed.
-  if (const int code = runContourJob(jobOptions, outputs, job, {}, computeVolumes); code != kExitOk) return code;
+  if (const int code = runContourJob(options, outputs, job, {}, computeVolumes); code != kExitOk) return code;
   const Model& model = job.read.model;
   if (eye) {
     cam.eye = *eye;

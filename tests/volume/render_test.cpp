@@ -15,6 +15,7 @@
 #include "render/renderer.h"
 #include "shadowvol/casting.h"
 #include "shadowvol/contours.h"
+#include "shadow_oracle.h"
 
 namespace sv::test {
 namespace {
@@ -35,7 +36,8 @@ struct Oracle {
 Oracle rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const Light& light, double diag) {
   const render::View view = render::makeView(cam, 0.0);
   IntCurvesFace_ShapeIntersector X;
-  X.Load(shape, 1e-9);
+  X.Load(shape, kRayTol);
+  ShadowOracle toLight(shape, light);
   Oracle o;
   o.covered.assign(static_cast<size_t>(cam.width) * cam.height, 0);
   o.shadowed = o.covered;
@@ -49,18 +51,7 @@ Oracle rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const Ligh
       const glm::dvec3 p = cam.eye + (w - kOracleLiftRel * diag) * d;
       const size_t at = static_cast<size_t>(j) * cam.width + i;
       o.covered[at] = 1;
-      glm::dvec3 l;
-      double far;
-      if (light.kind == Light::Kind::Directional) {
-        l = -glm::normalize(light.v);
-        far = Precision::Infinite();
-      } else {
-        l = light.v - p;
-        far = glm::length(l);
-        l /= far;
-      }
-      X.Perform(gp_Lin(gp_Pnt(p.x, p.y, p.z), gp_Dir(l.x, l.y, l.z)), 0.0, far);
-      o.shadowed[at] = X.IsDone() && X.NbPnt() > 0;
+      o.shadowed[at] = toLight.shadowed(p);
     }
   return o;
 }
@@ -127,12 +118,15 @@ render::SceneLight sceneLight(const Model& model, const Light& light) {
   return sl;
 }
 
-void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light& light, int expectedEyeCount,
-                        double minShadowedFraction = 0.05) {
+/// Renders the view and compares its shadow mask with the oracle's; returns the render's stats.
+render::RenderStats expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light& light, int expectedEyeCount,
+                                       double minShadowedFraction = 0.05) {
   render::RenderStats stats;
   const render::Image img = render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &stats);
-  ASSERT_EQ(stats.eyeCounts.size(), 1u);
-  EXPECT_EQ(stats.eyeCounts[0], expectedEyeCount);
+  EXPECT_EQ(stats.eyeCounts.size(), 1u);
+  if (!stats.eyeCounts.empty()) {
+    EXPECT_EQ(stats.eyeCounts[0], expectedEyeCount);
+  }
   const Oracle o = rayTrace(s.shape, cam, light, s.model.box.diagonal());
   const Comparison c = compare(img, o);
   int shadowedPixels = 0;
@@ -142,6 +136,7 @@ void expectShadowsMatch(const Sample& s, const render::Camera& cam, const Light&
   EXPECT_LE(c.awayFromEdges, kMaxOutsideBandFraction * c.common)
       << c.mismatched << " mismatches of " << c.common << "; outside the band:" << c.where;
   EXPECT_LE(c.mismatched, kMaxMismatchFraction * c.common) << c.mismatched << " of " << c.common;
+  return stats;
 }
 
 TEST(Render, TorusSphereShadowsMatchRayTracing) {
@@ -206,11 +201,9 @@ TEST(Render, SkipsWhatTheViewDoesNotNeed) {
   cam.fovDeg = 25;
   cam.width = 120;
   cam.height = 84;
-  render::RenderStats stats;
-  const render::Image img = render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &stats);
+  const render::RenderStats stats = expectShadowsMatch(s, cam, light, 0, 0.01);
   EXPECT_GT(stats.shadowSurfacesCulled, 0);
   EXPECT_LT(stats.shadowSurfacesCulled, stats.shadowSurfaces);
-  expectShadowsMatch(s, cam, light, 0, 0.01);
   // Looking up into the empty sky: nothing visible, every surface culled, the light skipped.
   cam.eye = {0, 0, 20};
   cam.target = {0, 0, 30};
@@ -219,7 +212,6 @@ TEST(Render, SkipsWhatTheViewDoesNotNeed) {
   render::renderScene(s.model, {sceneLight(s.model, light)}, cam, render::RenderOptions{}, &sky);
   EXPECT_EQ(sky.shadowSurfacesCulled, sky.shadowSurfaces);
   EXPECT_EQ(sky.lightsSkipped, 1);
-  (void)img;
 }
 
 TEST(Render, PawnSelfShadow) {

@@ -13,8 +13,6 @@
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <Geom_BSplineSurface.hxx>
-#include <IntCurvesFace_ShapeIntersector.hxx>
-#include <Precision.hxx>
 #include <STEPControl_Reader.hxx>
 #include <TColStd_Array1OfInteger.hxx>
 #include <TColStd_Array1OfReal.hxx>
@@ -22,7 +20,6 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <gp_Ax2.hxx>
-#include <gp_Lin.hxx>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,6 +31,7 @@
 #include "shadowvol/casting.h"
 #include "shadowvol/contours.h"
 #include "sv_samples/sample_shapes.h"
+#include "shadow_oracle.h"
 #include "test_support.h"
 
 namespace sv::test {
@@ -54,8 +52,6 @@ constexpr double kMinBoundingFraction = 0.2;
 /// Analytic lengths: relative agreement expected of contour lengths (the solver works at 1e-7
 /// of the diagonal; the length is measured on a 256-chord polyline, sag ~1e-5 on a circle).
 constexpr double kLengthRel = 1e-4;
-/// The OCCT intersector's tolerance (model units, shapes of size ~1..10).
-constexpr double kRayTol = 1e-9;
 
 struct Scene {
   TopoDS_Shape shape;
@@ -71,30 +67,6 @@ Scene sceneOf(const TopoDS_Shape& shape, const std::string& name) {
   return s;
 }
 
-/// Whether q is in shadow: the ray from q toward the light meets the shape.
-class ShadowOracle {
- public:
-  ShadowOracle(const TopoDS_Shape& shape, const Light& light) : light_(light) { x_.Load(shape, kRayTol); }
-  bool shadowed(const glm::dvec3& q) {
-    glm::dvec3 d;
-    double far;
-    if (light_.kind == Light::Kind::Directional) {
-      d = -glm::normalize(light_.v);
-      far = Precision::Infinite();
-    } else {
-      d = light_.v - q;
-      far = glm::length(d);
-      d /= far;
-    }
-    x_.Perform(gp_Lin(gp_Pnt(q.x, q.y, q.z), gp_Dir(d.x, d.y, d.z)), 0.0, far);
-    return x_.IsDone() && x_.NbPnt() > 0;
-  }
-  int hits() const { return x_.NbPnt(); }
-
- private:
-  Light light_;
-  IntCurvesFace_ShapeIntersector x_;
-};
 
 struct OrientationCheck {
   int probes = 0, bounding = 0, wrong = 0, unclear = 0;
