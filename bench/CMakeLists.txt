@@ -2,12 +2,12 @@
 # The bench may use OCCT directly (it reads the STEP files a second time to get OCCT faces).
 set(SV_BENCH_OCCT_LIBS
   TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKHLR TKShHealing
-  TKXSBase TKSTEPBase TKSTEP TKSTEPAttr TKSTEP209 TKXCAF TKXDESTEP TKLCAF TKCAF TKCDF)
+  TKMesh TKXSBase TKSTEPBase TKSTEP TKSTEPAttr TKSTEP209 TKXCAF TKXDESTEP TKLCAF TKCAF TKCDF)
 if(NOT DEFINED SV_SHARED_STEP_DIR)
   set(SV_SHARED_STEP_DIR "${CMAKE_SOURCE_DIR}/../shared/data/step" CACHE PATH "Folder of real STEP parts")
 endif()
 
-add_executable(silhouette_bench silhouette_bench.cpp)
+add_executable(silhouette_bench silhouette_bench.cpp outline_oracle.cpp occt_outlines.cpp)
 target_include_directories(silhouette_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_include_directories(silhouette_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
 target_link_libraries(silhouette_bench PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_LIBS} sv_warnings)
@@ -16,11 +16,24 @@ target_compile_definitions(silhouette_bench PRIVATE
   SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
 
 if(SV_BUILD_TESTS)
-  add_test(NAME bench.silhouette_quick
-           COMMAND silhouette_bench ${CMAKE_CURRENT_BINARY_DIR}/bench-out-quick --quick)
-  set_tests_properties(bench.silhouette_quick PROPERTIES LABELS "bench" TIMEOUT 300)
+  # Smoke test: every benchmark once on small input (torus_sphere; the CLI-level part and the
+  # plots too where Python is found). No timing is checked.
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  set(_sv_bench_quick "$<TARGET_FILE:silhouette_bench> ${CMAKE_CURRENT_BINARY_DIR}/bench-out-quick --quick")
+  if(Python3_Interpreter_FOUND)
+    string(APPEND _sv_bench_quick " && ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.py"
+           " ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bench-out-quick --quick")
+  endif()
+  add_test(NAME bench.quick COMMAND sh -c "${_sv_bench_quick}")
+  set_tests_properties(bench.quick PROPERTIES LABELS "bench" TIMEOUT 300)
 endif()
 
 # POV-Ray scenes of a model and its shadow surfaces (pictures; the ray-traced reference).
 add_executable(sv_pov_scene pov_scene.cpp)
 target_link_libraries(sv_pov_scene PRIVATE sv::occ sv::core sv_warnings)
+
+# Instanced scenes for the scaling benchmarks (copies of a model on a grid or in a row).
+add_executable(sv_instance_step instance_step.cpp)
+target_include_directories(sv_instance_step SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(sv_instance_step PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
+target_link_libraries(sv_instance_step PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_LIBS} sv_warnings)

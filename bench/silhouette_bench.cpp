@@ -76,6 +76,9 @@
 
 #include "occ_bridge/step_reader.h"
 #include "step_loading.h"  // the bridge's private loader (bench, like the bridge tests, may use it)
+#include "occt_outlines.h"
+#include "outline_oracle.h"
+#include "shadowvol/contours.h"
 #include "shadowvol/model.h"
 #include "shadowvol/silhouette.h"
 
@@ -108,6 +111,7 @@ std::string g(double x, int digits = 4) {
 struct Args {
   std::string outDir = "bench-out";
   bool quick = false;
+  bool noTradeoff = false;  ///< skip the time-against-error runs (tradeoff.csv stays a header)
   int reps = 5;
   double faceTimeoutS = 20;
 };
@@ -157,10 +161,11 @@ Probe probe(const std::function<void()>& work, double seconds, double& ms) {
 
 /// The bridge's own loader (the same XCAF read, compound of free shapes and healing), so that
 /// TopExp_Explorer order matches Face::sourceIndex by construction.
-std::vector<TopoDS_Face> occtFaces(const std::string& path) {
+std::vector<TopoDS_Face> occtFaces(const std::string& path, TopoDS_Shape* shape = nullptr) {
   std::vector<TopoDS_Face> faces;
   const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, sv::occ::ReadOptions{});
   if (loaded.status != sv::occ::ReadStatus::Ok || loaded.shape.IsNull()) return faces;
+  if (shape) *shape = loaded.shape;
   for (TopExp_Explorer ex(loaded.shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
   return faces;
 }
@@ -200,6 +205,7 @@ struct ContapMeasure {
   double analyticResidual = 0;  ///< max over Lin/Circle samples
   double restrictionResidual = 0;
   double maxGap = 0;  ///< model units
+  std::vector<gp_Pnt> output;  ///< what a caller gets: walking points, chord midpoints, line and arc samples
 };
 
 /// |V̂·n̂| of the adaptor at (u, v); 0 where the normal vanishes.
@@ -264,8 +270,10 @@ ContapMeasure measureContap(ContapRun& run, const gp_Vec& V) {
             line.Point(j).ParametersOnS2(u, v);
             const gp_Pnt P = S->Value(u, v);
             m.pointResidual = std::max(m.pointResidual, residualAt(*S, Vhat, u, v));
+            m.output.push_back(P);
             if (j > 1) {
               m.maxGap = std::max(m.maxGap, P.Distance(prev));
+              m.output.push_back(gp_Pnt(0.5 * (P.XYZ() + prev.XYZ())));
               // A step across a periodic seam has no meaningful (u, v) midpoint.
               const bool wraps = (uPer && std::abs(u - pu) > 0.5 * uP) || (vPer && std::abs(v - pv) > 0.5 * vP);
               if (!wraps) {
@@ -298,6 +306,7 @@ ContapMeasure measureContap(ContapRun& run, const gp_Vec& V) {
           for (int k = 0; k < kLineSamples; ++k) {
             const double t = t0 + (t1 - t0) * k / (kLineSamples - 1);
             const gp_Pnt P = line.TypeContour() == Contap_Lin ? ElCLib::Value(t, line.Line()) : ElCLib::Value(t, line.Circle());
+            m.output.push_back(P);
             GeomAPI_ProjectPointOnSurf proj(P, geom);
             if (proj.NbPoints() == 0) continue;
             double u, v;
@@ -323,6 +332,7 @@ ContapMeasure measureContap(ContapRun& run, const gp_Vec& V) {
           if (!std::isfinite(t0) || !std::isfinite(t1)) break;
           for (int k = 0; k < kLineSamples; ++k) {
             const gp_Pnt2d p = arc->Value(t0 + (t1 - t0) * k / (kLineSamples - 1));
+            m.output.push_back(S->Value(p.X(), p.Y()));
             m.restrictionResidual = std::max(m.restrictionResidual, residualAt(*S, Vhat, p.X(), p.Y()));
           }
           break;
@@ -368,14 +378,22 @@ struct ModelRow {
 };
 
 struct Output {
-  std::ofstream models, faces, sweep;
+  std::ofstream models, faces, sweep, tradeoff, pruning;
   std::vector<ModelRow> table;
 };
 
 std::string shortName(const std::string& path) { return fs::path(path).filename().string(); }
 
+/// What the tolerance/method trade-off reuses from the per-face comparison.
+struct LightRun {
+  std::vector<bool> svOk;           ///< per model face: shadowvol passed the probe
+  std::vector<double> ctTotals;     ///< Contap's per-repetition totals over the faces (ms)
+  std::vector<gp_Pnt> contapOutput; ///< every point Contap's lines give (see ContapMeasure::output)
+  ModelRow row;
+};
+
 /// Both methods on every face of one model for one light.
-void benchModelLight(const std::string& path, const sv::Model& model, const std::vector<TopoDS_Face>& occt,
+LightRun benchModelLight(const std::string& path, const sv::Model& model, const std::vector<TopoDS_Face>& occt,
                      const NamedLight& light, const Args& args, Output& out) {
   const double diag = model.box.diagonal();
   sv::SilhouetteOptions opt;
@@ -523,6 +541,14 @@ void benchModelLight(const std::string& path, const sv::Model& model, const std:
   out.models.flush();
   out.faces.flush();
   out.table.push_back(mr);
+  LightRun run;
+  for (int i = 0; i < n; ++i) {
+    run.svOk.push_back(rows[i].svStatus == "ok");
+    if (rows[i].ctStatus == "ok") run.contapOutput.insert(run.contapOutput.end(), rows[i].ct.output.begin(), rows[i].ct.output.end());
+  }
+  run.ctTotals = ctTotals;
+  run.row = mr;
+  return run;
 }
 
 /// Tolerance sweep on the torus face of torus_sphere for its preset light.
@@ -561,6 +587,251 @@ void sweep(const sv::Model& model, const NamedLight& light, const Args& args, Ou
     std::printf("%10s %10s %6zu %7d %12s %12s %12ld %s%s\n", g(tol, 2).c_str(), g(median(times)).c_str(), s.curves.size(),
                 poles, g(dist / diag).c_str(), g(res).c_str(), s.stats.patchesVisited, s.finished ? "yes" : "NO",
                 dist / diag > tol ? "  (max distance above tol)" : "");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Time against error on a whole model: shadowvol's tolerance sweep, Contap, HLRBRep_Algo and
+// HLRBRep_PolyAlgo at two deflections, all scored against the same projected oracle.
+
+/// Running work in a child with a time limit and getting its one-line answer back.
+std::string probeAnswer(const std::function<std::string()>& work, double seconds, Probe& status) {
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    status = Probe::Ok;
+    return work();
+  }
+  std::string answer;
+  double ms = 0;
+  status = probe(
+      [&] {
+        ::close(fds[0]);
+        const std::string a = work();
+        const ssize_t w = ::write(fds[1], a.data(), a.size());
+        (void)w;
+        ::close(fds[1]);
+      },
+      seconds, ms);
+  ::close(fds[1]);
+  char buf[4096];
+  for (ssize_t r; (r = ::read(fds[0], buf, sizeof buf)) > 0;) answer.append(buf, static_cast<size_t>(r));
+  ::close(fds[0]);
+  return answer;
+}
+
+/// Polyline deflections of HLRBRep_PolyAlgo's meshes (relative to the diagonal).
+const std::vector<double> kPolyDeflections = {1e-3, 1e-4};
+/// Points sampled per output edge of the HLR drawings and per shadowvol curve.
+constexpr int kEdgeSamples = 33;
+/// A repeated OCCT outline run stops repeating once its repetitions took this long (ms).
+constexpr double kOutlineRepBudgetMs = 15000;
+
+struct TradeoffRow {
+  std::string method, param, status = "ok";
+  std::vector<double> times;
+  svbench::ErrorSummary err;  ///< the plotted error (relative to the diagonal)
+  double projErr = std::nan("");   ///< shadowvol: projected distance of its own samples to the oracle
+  double residual = std::nan("");  ///< max |V̂·n̂| where the method has it
+  long size = 0;                   ///< poles / points / triangles
+  int items = 0;                   ///< curves / lines / outline edges
+  int unfinished = 0;
+};
+
+void writeTradeoff(std::ofstream& os, const std::string& model, const std::string& light, const TradeoffRow& r) {
+  const auto mm = std::minmax_element(r.times.begin(), r.times.end());
+  const bool any = !r.times.empty();
+  os << model << ",\"" << light << "\"," << r.method << ',' << r.param << ',' << g(median(r.times)) << ','
+     << (any ? g(*mm.first) : "") << ',' << (any ? g(*mm.second) : "") << ',' << r.times.size() << ','
+     << g(r.err.max) << ',' << g(r.err.median) << ',' << r.err.count << ',' << g(r.projErr) << ',' << g(r.residual)
+     << ',' << r.size << ',' << r.items << ',' << r.unfinished << ',' << '"' << r.status << '"' << '\n';
+  os.flush();
+}
+
+/// Scores of 2D points against the oracle, relative to the diagonal.
+svbench::ErrorSummary score(const svbench::ProjectedOracle& oracle, const std::vector<glm::dvec2>& pts, double diag) {
+  std::vector<double> d;
+  d.reserve(pts.size());
+  for (const glm::dvec2& q : pts) d.push_back(oracle.distance(q) / diag);
+  return svbench::summarize(std::move(d));
+}
+
+/// An HLR run (exact or on a mesh) repeated in a child: "ms;ms;...|max|median|count|edges|triangles|meshms".
+TradeoffRow outlineRow(const std::string& method, const std::string& param, const std::function<svbench::OutlineRun()>& run,
+                       const svbench::ProjectedOracle& oracle, double diag, const Args& args) {
+  TradeoffRow row;
+  row.method = method;
+  row.param = param;
+  Probe st = Probe::Ok;
+  const double limitS = std::max(60.0, 4 * args.faceTimeoutS);
+  const std::string answer = probeAnswer(
+      [&] {
+        std::ostringstream os;
+        svbench::OutlineRun last;
+        double spent = 0;
+        std::vector<double> times;
+        for (int rep = 0; rep < args.reps && (rep == 0 || spent < kOutlineRepBudgetMs); ++rep) {
+          last = run();
+          if (!last.ok) return std::string("error|") + last.error;
+          times.push_back(last.ms);
+          spent += last.ms;
+        }
+        const svbench::ErrorSummary e = score(oracle, last.points, diag);
+        for (double t : times) os << t << ';';
+        os << '|' << e.max << '|' << e.median << '|' << e.count << '|' << last.edges << '|' << last.triangles << '|'
+           << last.meshMs;
+        return os.str();
+      },
+      limitS, st);
+  if (st != Probe::Ok) {
+    row.status = std::string(toString(st)) + (st == Probe::Timeout ? " >" + g(limitS) + "s" : "");
+    return row;
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(answer);
+  for (std::string p; std::getline(ss, p, '|');) parts.push_back(p);
+  if (parts.size() < 7) {
+    row.status = parts.size() == 2 ? "failed: " + parts[1] : "no answer";
+    return row;
+  }
+  std::stringstream ts(parts[0]);
+  for (std::string t; std::getline(ts, t, ';');)
+    if (!t.empty()) row.times.push_back(std::stod(t));
+  row.err.max = std::stod(parts[1]);
+  row.err.median = std::stod(parts[2]);
+  row.err.count = std::stoul(parts[3]);
+  row.items = std::stoi(parts[4]);
+  row.size = std::stol(parts[5]);
+  if (method == "polyalgo") row.status = "ok; meshing " + g(std::stod(parts[6]), 3) + " ms of the last run";
+  return row;
+}
+
+/// Time against error for one model and light (the light must be directional).
+void tradeoff(const std::string& path, const sv::Model& model, const TopoDS_Shape& shape, const NamedLight& light,
+              const LightRun& run, const Args& args, Output& out) {
+  const std::string name = shortName(path);
+  const double diag = model.box.diagonal();
+  const glm::dvec3 V = glm::normalize(light.light.v);
+  const gp_Ax2 frame = svbench::projectionFrame(V);
+  const glm::dvec3 e1(frame.XDirection().X(), frame.XDirection().Y(), frame.XDirection().Z());
+  const glm::dvec3 e2(frame.YDirection().X(), frame.YDirection().Y(), frame.YDirection().Z());
+  const double budgetMs = args.faceTimeoutS * 1000;
+
+  // The oracle: every silhouette (interior and shared-edge) at 1e-10 of the diagonal
+  sv::ContourOptions copt;
+  copt.interior.face.tol = 1e-10;
+  copt.interior.face.diagonal = diag;
+  copt.interior.face.timeBudgetMs = budgetMs;
+  const auto t0 = Clock::now();
+  const sv::LightContours oracleContours = sv::modelContours(model, light.light, copt);
+  std::vector<sv::Curve3> curves;
+  for (const sv::Contour& c : oracleContours.contours)
+    if (c.kind != sv::ContourKind::Boundary) curves.push_back(c.xyz);
+  const svbench::ProjectedOracle oracle(std::move(curves), e1, e2);
+  std::cerr << "  oracle: " << oracle.curveCount() << " curves (" << oracleContours.interior.unfinishedFaces
+            << " faces unfinished) in " << g(msSince(t0), 3) << " ms\n";
+
+  // shadowvol: the tolerance sweep over the faces that passed the probe
+  for (double tol : kSweepTols) {
+    TradeoffRow row;
+    row.method = "shadowvol";
+    row.param = g(tol, 2);
+    sv::SilhouetteOptions opt;
+    opt.diagonal = diag;
+    opt.tol = tol;
+    opt.timeBudgetMs = budgetMs;
+    std::vector<sv::FaceSilhouettes> last(model.faces.size());
+    for (int rep = 0; rep < args.reps; ++rep) {
+      double total = 0;
+      for (size_t i = 0; i < model.faces.size(); ++i) {
+        if (!run.svOk[i]) continue;
+        const auto ts = Clock::now();
+        last[i] = sv::faceSilhouettes(model.faces[i], &model, light.light, opt);
+        total += msSince(ts);
+      }
+      row.times.push_back(total);
+    }
+    double dist = 0, res = 0;
+    std::vector<glm::dvec2> samples;
+    for (const sv::FaceSilhouettes& f : last) {
+      row.unfinished += f.finished ? 0 : 1;
+      for (const sv::SilhouetteCurve& c : f.curves) {
+        dist = std::max(dist, c.maxDistance / diag);
+        res = std::max(res, c.maxResidual);
+        row.size += c.xyz.poleCount();
+        ++row.items;
+        for (int k = 0; k < kEdgeSamples; ++k)
+          samples.push_back(oracle.project(
+              c.xyz.eval(c.xyz.firstParam() + (c.xyz.lastParam() - c.xyz.firstParam()) * k / (kEdgeSamples - 1))));
+      }
+    }
+    row.err.max = dist;  // the solver's own measure: 3D distance to the true zero set
+    row.err.median = std::nan("");
+    row.err.count = static_cast<size_t>(row.items);
+    row.projErr = score(oracle, samples, diag).max;
+    row.residual = res;
+    writeTradeoff(out.tradeoff, name, light.name, row);
+  }
+
+  // Contap: its per-face Perform times from the comparison, its points scored here
+  {
+    TradeoffRow row;
+    row.method = "contap";
+    row.param = "-";
+    row.times = run.ctTotals;
+    std::vector<glm::dvec2> pts;
+    for (const gp_Pnt& p : run.contapOutput) pts.push_back(oracle.project(glm::dvec3(p.X(), p.Y(), p.Z())));
+    row.err = score(oracle, pts, diag);
+    row.residual = run.row.ctMid;
+    row.size = run.row.ctPoints;
+    row.items = run.row.ctLines;
+    if (run.row.ctFailed) row.status = "ok; " + std::to_string(run.row.ctFailed) + " faces failed";
+    writeTradeoff(out.tradeoff, name, light.name, row);
+  }
+
+  // HLRBRep_Algo and HLRBRep_PolyAlgo on the whole shape, each in a child with a time limit
+  writeTradeoff(out.tradeoff, name, light.name,
+                outlineRow("hlr_exact", "-", [&] { return svbench::hlrExactOutlines(shape, V, kEdgeSamples); }, oracle,
+                           diag, args));
+  for (double defl : kPolyDeflections)
+    writeTradeoff(out.tradeoff, name, light.name,
+                  outlineRow("polyalgo", g(defl, 2), [&] { return svbench::hlrPolyOutlines(shape, V, defl * diag, 5); },
+                             oracle, diag, args));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The first skip (patches on which F keeps one sign) turned off: same faces, same run.
+
+void pruningBench(const std::string& path, const sv::Model& model, const NamedLight& light, const LightRun& run,
+                  const Args& args, Output& out) {
+  const double diag = model.box.diagonal();
+  for (bool prune : {true, false}) {
+    sv::SilhouetteOptions opt;
+    opt.diagonal = diag;
+    opt.prune = prune;
+    opt.timeBudgetMs = args.faceTimeoutS * 1000;
+    std::vector<double> totals;
+    long visited = 0, pruned = 0;
+    int unfinished = 0;
+    for (int rep = 0; rep < args.reps; ++rep) {
+      double total = 0;
+      visited = pruned = 0;
+      unfinished = 0;
+      for (size_t i = 0; i < model.faces.size(); ++i) {
+        if (!run.svOk[i]) continue;
+        const auto t0 = Clock::now();
+        const sv::FaceSilhouettes s = sv::faceSilhouettes(model.faces[i], &model, light.light, opt);
+        total += msSince(t0);
+        visited += s.stats.patchesVisited;
+        pruned += s.stats.patchesPruned;
+        unfinished += s.finished ? 0 : 1;
+      }
+      totals.push_back(total);
+    }
+    const auto mm = std::minmax_element(totals.begin(), totals.end());
+    out.pruning << shortName(path) << ",\"" << light.name << "\"," << (prune ? "on" : "off") << ',' << g(median(totals))
+                << ',' << g(*mm.first) << ',' << g(*mm.second) << ',' << totals.size() << ',' << visited << ','
+                << pruned << ',' << unfinished << '\n';
+    out.pruning.flush();
   }
 }
 
@@ -608,6 +879,8 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--quick") {
       args.quick = true;
+    } else if (a == "--no-tradeoff") {
+      args.noTradeoff = true;
     } else if (a == "--reps" && i + 1 < argc) {
       args.reps = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--face-timeout" && i + 1 < argc) {
@@ -615,7 +888,7 @@ int main(int argc, char** argv) {
     } else if (!a.empty() && a[0] != '-') {
       args.outDir = a;
     } else {
-      std::cerr << "usage: silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS]\n";
+      std::cerr << "usage: silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS] [--no-tradeoff]\n";
       return 2;
     }
   }
@@ -626,7 +899,9 @@ int main(int argc, char** argv) {
   out.models.open(args.outDir + "/models.csv");
   out.faces.open(args.outDir + "/faces.csv");
   out.sweep.open(args.outDir + "/sweep.csv");
-  if (!out.models || !out.faces || !out.sweep) {
+  out.tradeoff.open(args.outDir + "/tradeoff.csv");
+  out.pruning.open(args.outDir + "/pruning.csv");
+  if (!out.models || !out.faces || !out.sweep || !out.tradeoff || !out.pruning) {
     std::cerr << "cannot write into " << args.outDir << "\n";
     return 1;
   }
@@ -638,6 +913,10 @@ int main(int argc, char** argv) {
                "ct_restriction,ct_points,ct_point_residual,ct_mid_residual_max,ct_mid_residual_median,"
                "ct_analytic_residual,ct_restriction_residual,ct_max_gap_rel\n";
   out.sweep << "tol,time_ms,curves,poles,max_distance,max_distance_rel,max_residual,patches_visited,finished\n";
+  out.tradeoff << "model,light,method,param,time_ms,time_min_ms,time_max_ms,reps,err_max_rel,err_median_rel,"
+                  "err_points,sv_projected_err_max_rel,residual_max,size,items,faces_unfinished,status\n";
+  out.pruning << "model,light,prune,time_ms,time_min_ms,time_max_ms,reps,patches_visited,patches_pruned,"
+                 "faces_unfinished\n";
 
   std::vector<std::string> files;
   for (const std::string& f : stepFiles(SV_SAMPLES_DIR))
@@ -653,16 +932,22 @@ int main(int argc, char** argv) {
       std::cerr << "skipping " << r.message << "\n";
       continue;
     }
-    const std::vector<TopoDS_Face> occt = occtFaces(file);
+    TopoDS_Shape shape;
+    const std::vector<TopoDS_Face> occt = occtFaces(file, &shape);
     const bool torusSphere = shortName(file) == "torus_sphere.step";
     std::cerr << shortName(file) << ": " << r.model.faces.size() << " faces (" << r.model.problems.size()
               << " not converted), OCCT " << occt.size() << " faces\n";
     std::vector<NamedLight> lights = {fixed};
     if (torusSphere) lights.push_back(preset);
-    for (const NamedLight& l : lights) benchModelLight(file, r.model, occt, l, args, out);
+    for (const NamedLight& l : lights) {
+      const LightRun run = benchModelLight(file, r.model, occt, l, args, out);
+      if (l.name != fixed.name) continue;
+      if (!args.noTradeoff) tradeoff(file, r.model, shape, l, run, args, out);
+      pruningBench(file, r.model, l, run, args, out);
+    }
     if (torusSphere) sweep(r.model, preset, args, out);
   }
   printTable(out.table);
-  std::printf("CSV: %s/models.csv, faces.csv, sweep.csv\n", args.outDir.c_str());
+  std::printf("CSV: %s/models.csv, faces.csv, sweep.csv, tradeoff.csv, pruning.csv\n", args.outDir.c_str());
   return out.table.empty() ? 1 : 0;
 }

@@ -10,7 +10,7 @@ packages=(build-essential cmake ninja-build pkg-config
   libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev
   libocct-data-exchange-dev libocct-ocaf-dev libocct-visualization-dev
   libglm-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libpng-dev
-  libcli11-dev nlohmann-json3-dev libfmt-dev povray python3)
+  libcli11-dev nlohmann-json3-dev libfmt-dev povray python3 gnuplot-nox)
 
 missing=()
 for p in "${packages[@]}"; do
