@@ -623,8 +623,9 @@ std::string probeAnswer(const std::function<std::string()>& work, double seconds
 const std::vector<double> kPolyDeflections = {1e-3, 1e-4};
 /// Points sampled per output edge of the HLR drawings and per shadowvol curve.
 constexpr int kEdgeSamples = 33;
-/// A repeated OCCT outline run stops repeating once its repetitions took this long (ms).
-constexpr double kOutlineRepBudgetMs = 15000;
+/// A repeated whole-model run (a sweep point, an OCCT outline run, pruning on or off) stops
+/// repeating once its repetitions took this long (ms); the rep count is in the CSV.
+constexpr double kRepBudgetMs = 2500;
 
 struct TradeoffRow {
   std::string method, param, status = "ok";
@@ -669,7 +670,7 @@ TradeoffRow outlineRow(const std::string& method, const std::string& param, cons
         svbench::OutlineRun last;
         double spent = 0;
         std::vector<double> times;
-        for (int rep = 0; rep < args.reps && (rep == 0 || spent < kOutlineRepBudgetMs); ++rep) {
+        for (int rep = 0; rep < args.reps && (rep == 0 || spent < kRepBudgetMs); ++rep) {
           last = run();
           if (!last.ok) return std::string("error|") + last.error;
           times.push_back(last.ms);
@@ -740,7 +741,8 @@ void tradeoff(const std::string& path, const sv::Model& model, const TopoDS_Shap
     opt.tol = tol;
     opt.timeBudgetMs = budgetMs;
     std::vector<sv::FaceSilhouettes> last(model.faces.size());
-    for (int rep = 0; rep < args.reps; ++rep) {
+    double spent = 0;
+    for (int rep = 0; rep < args.reps && (rep == 0 || spent < kRepBudgetMs); ++rep) {
       double total = 0;
       for (size_t i = 0; i < model.faces.size(); ++i) {
         if (!run.svOk[i]) continue;
@@ -749,6 +751,7 @@ void tradeoff(const std::string& path, const sv::Model& model, const TopoDS_Shap
         total += msSince(ts);
       }
       row.times.push_back(total);
+      spent += total;
     }
     double dist = 0, res = 0;
     std::vector<glm::dvec2> samples;
@@ -812,7 +815,7 @@ void pruningBench(const std::string& path, const sv::Model& model, const NamedLi
     std::vector<double> totals;
     long visited = 0, pruned = 0;
     int unfinished = 0;
-    for (int rep = 0; rep < args.reps; ++rep) {
+    for (int rep = 0; rep < args.reps && (rep == 0 || median(totals) * rep < kRepBudgetMs); ++rep) {
       double total = 0;
       visited = pruned = 0;
       unfinished = 0;
