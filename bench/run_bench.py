@@ -246,10 +246,10 @@ class Bench:
 
 
 # -- plots ------------------------------------------------------------------------------------
-METHOD_TITLES = {"shadowvol": "shadowvol (tol 1e-2..1e-10; solver's max distance to zero set)",
-                 "contap": "Contap\\_Contour (points + chord midpoints)",
-                 "hlr_exact": "HLRBRep\\_Algo outlines",
-                 "polyalgo": "HLRBRep\\_PolyAlgo (BRepMesh deflection 1e-3, 1e-4 diag)"}
+METHOD_TITLES = {"shadowvol": "shadowvol (tol 1e-2..1e-10; max distance to the zero set, measured by the solver)",
+                 "contap": "Contap_Contour (points + chord midpoints)",
+                 "hlr_exact": "HLRBRep_Algo outlines",
+                 "polyalgo": "HLRBRep_PolyAlgo (BRepMesh deflection 1e-3, 1e-4 diag)"}
 
 
 def gnuplot(script, out_dir):
@@ -270,7 +270,7 @@ def read_csv(path):
 def plots(out):
     tmp = os.path.join(out, "tmp")
     os.makedirs(tmp, exist_ok=True)
-    head = 'set terminal pngcairo size 900,600 font ",11"\nset grid\nset key outside bottom center vertical\n'
+    head = 'set terminal pngcairo noenhanced size 900,600 font ",11"\nset grid\nset key outside bottom center vertical\n'
     # Time against error, one plot per model
     rows = read_csv(os.path.join(out, "tradeoff.csv"))
     for model in sorted({r["model"] for r in rows}):
@@ -293,14 +293,14 @@ def plots(out):
         if not lines:
             continue
         png = os.path.join(out, "tradeoff_%s.png" % model.rsplit(".", 1)[0])
-        gnuplot(head + "set output '%s'\nset logscale xy\nset format y '10^{%%L}'\n"
+        gnuplot(head + "set output '%s'\nset logscale xy\nset format y '%%.0e'\n"
                 "set title '%s: silhouettes, light %s (time for all faces, median of reps; bars min..max)'\n"
                 "set xlabel 'time (ms)'\nset ylabel 'max error / bbox diagonal (distance to the true silhouette)'\n"
-                "plot %s\n" % (png, model.replace("_", "\\_"), FIXED_LIGHT, ", ".join(lines)), out)
+                "plot %s\n" % (png, model, FIXED_LIGHT, ", ".join(lines)), out)
         print("wrote", png, flush=True)
     # Scaling with faces and lights: time (left) and peak memory (right)
-    for name, x, xl in (("scaling_faces", "faces", "faces (torus\\_sphere instanced on a grid)"),
-                        ("scaling_lights", "lights", "lights (teapot\\_mug)")):
+    for name, x, xl in (("scaling_faces", "faces", "faces (torus_sphere instanced on a grid)"),
+                        ("scaling_lights", "lights", "lights (teapot_mug)")):
         rows = read_csv(os.path.join(out, name + ".csv"))
         if not rows:
             continue
@@ -330,7 +330,7 @@ def plots(out):
                                                          r["render_max"], r["shadow_pass_ms"], r["peak_mib"]))
         png = os.path.join(out, "render_size.png")
         gnuplot(head + "set output '%s'\nset logscale xy\nset y2tics\nset logscale y2\n"
-                "set title 'render time against image size (torus\\_sphere, preset camera and light): median, bars min..max'\n"
+                "set title 'render time against image size (torus_sphere, preset camera and light): median, bars min..max'\n"
                 "set xlabel 'pixels (256^2 .. 4096^2)'\nset ylabel 'time (ms)'\nset y2label 'peak memory (MiB)'\n"
                 "plot '%s' using 1:2:3:4 with yerrorlines pt 7 title 'with shadows', "
                 "'%s' using 1:5 with linespoints pt 9 title 'of which shadow pass', "
@@ -348,7 +348,7 @@ def plots(out):
                                                  r["peak_mib"]))
         png = os.path.join(out, "render_offview.png")
         gnuplot(head + "set output '%s'\nset y2tics\n"
-                "set title 'render time against shadow surfaces outside the view (torus\\_sphere + copies beside it, 500x350)'\n"
+                "set title 'render time against shadow surfaces outside the view (torus_sphere + copies beside it, 500x350)'\n"
                 "set xlabel 'shadow surfaces culled (outside the view)'\nset ylabel 'time (ms)'\nset y2label 'peak memory (MiB)'\n"
                 "set yrange [0:*]\nset y2range [0:*]\n"
                 "plot '%s' using 1:2:3:4 with yerrorlines pt 7 title 'render', "
@@ -356,6 +356,74 @@ def plots(out):
                 "'%s' using 1:6 axes x1y2 with linespoints dt 2 pt 4 title 'peak memory (right axis)'\n"
                 % (png, dat, dat, dat), out)
         print("wrote", png, flush=True)
+
+
+# -- markdown tables (summary.md, pasted into the README's Performance section) ------------------
+def g3(x, digits=3):
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return str(x) if x else "-"
+    return "%.*g" % (digits, v)
+
+
+def md_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def summary(out):
+    parts = []
+    rows = read_csv(os.path.join(out, "tradeoff.csv"))
+    if rows:
+        table = []
+        for model in sorted({r["model"] for r in rows}, key=lambda m: [r["model"] for r in rows].index(m)):
+            mr = [r for r in rows if r["model"] == model]
+            pick = lambda m, p: next((r for r in mr if r["method"] == m and r["param"] == p), None)
+
+            def cell(r):
+                if not r or not r["time_ms"]:
+                    return (r or {}).get("status", "-")
+                return "%s ms / %s" % (g3(r["time_ms"]), g3(r["err_max_rel"], 2))
+            table.append([model.rsplit(".", 1)[0], cell(pick("shadowvol", "0.0001")), cell(pick("shadowvol", "1e-07")),
+                          cell(pick("shadowvol", "1e-10")), cell(pick("contap", "-")), cell(pick("hlr_exact", "-")),
+                          cell(pick("polyalgo", "0.001")), cell(pick("polyalgo", "0.0001"))])
+        parts.append("Time (median) / max error relative to the diagonal, light %s:\n\n" % FIXED_LIGHT + md_table(
+            ["model", "shadowvol 1e-4", "shadowvol 1e-7", "shadowvol 1e-10", "Contap", "HLRBRep_Algo",
+             "PolyAlgo 1e-3", "PolyAlgo 1e-4"], table))
+    rows, prune = read_csv(os.path.join(out, "skipping.csv")), read_csv(os.path.join(out, "pruning.csv"))
+    if rows:
+        table = []
+        for r in rows:
+            p_on = next((p for p in prune if p["model"] == r["model"] and p["light"] == r["light"] and p["prune"] == "on"), None)
+            p_off = next((p for p in prune if p["model"] == r["model"] and p["light"] == r["light"] and p["prune"] == "off"), None)
+            speed = ("%s (%s → %s ms%s)" % (g3(float(p_off["time_ms"]) / float(p_on["time_ms"])), g3(p_on["time_ms"]),
+                                            g3(p_off["time_ms"]), ", bound hit on %s faces" % p_off["faces_unfinished"]
+                                            if p_off["faces_unfinished"] != "0" else "")) if p_on and p_off else "-"
+            table.append([r["model"].rsplit(".", 1)[0], r["light"], r["faces"], "%s / %s" % (r["patches_visited"], r["patches_pruned"]),
+                          "%s / %s" % (r["shared_edges"], r["shared_edges_skipped"]),
+                          "%s / %s" % (r["coedges_composed"], r["coedges_certain"]),
+                          "%s / %s" % (r["render_shadow_surfaces"], r["render_culled"]) if r["render_shadow_surfaces"] else "-",
+                          g3(r["read_ms"]), g3(r["contours_ms"]), g3(r["cast_ms"]), g3(r["render_ms_500x350"]), speed])
+        parts.append(md_table(["model", "light", "faces", "patches visited / pruned", "shared edges tested / skipped",
+                               "co-edges composed / decided by sign", "shadow surfaces / culled (render)", "read ms",
+                               "contours ms", "cast ms", "render ms (500x350)", "pruning off: slow-down"], table))
+    for name, cols in (("scaling_faces", ["instances", "faces", "step_mib", "reps", "generation_ms", "generation_min",
+                                           "generation_max", "contours_ms", "cast_ms", "read_ms", "write_ms",
+                                           "shadow_surfaces", "peak_mib"]),
+                       ("scaling_lights", ["lights", "reps", "generation_ms", "generation_min", "generation_max",
+                                           "contours_ms", "cast_ms", "shadow_surfaces", "peak_mib"]),
+                       ("render_size", ["side", "shadows", "reps", "render_ms", "render_min", "render_max",
+                                        "tessellate_ms", "raster_ms", "shadow_pass_ms", "peak_mib"]),
+                       ("render_offview", ["copies_outside", "shadow_surfaces", "culled", "reps", "render_ms",
+                                           "render_min", "render_max", "shadow_pass_ms", "tessellate_ms", "peak_mib"])):
+        rows = read_csv(os.path.join(out, name + ".csv"))
+        if rows:
+            parts.append("%s.csv:\n\n" % name + md_table(cols, [[g3(r[c]) for c in cols] for r in rows]))
+    path = os.path.join(out, "summary.md")
+    open(path, "w").write("\n".join(parts))
+    print("wrote", path, flush=True)
 
 
 def main():
@@ -374,6 +442,7 @@ def main():
             step()
             print("run_bench: %s took %.0f s" % (step.__name__, time.monotonic() - t0), flush=True)
     plots(out)
+    summary(out)
 
 
 if __name__ == "__main__":
