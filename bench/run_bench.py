@@ -152,7 +152,7 @@ class Bench:
     # -- scaling ------------------------------------------------------------------------------
     def scaling_faces(self):
         base = os.path.join(SAMPLES, "torus_sphere.step")
-        counts = [c for c in (1, 10, 100, 1000, 10000) if c <= self.max_instances]
+        counts = [c for c in (1, 2, 10, 100, 1000, 10000) if c <= self.max_instances and (c != 2 or self.quick)]
         rows = []
         for n in counts:
             model = os.path.join(self.tmp, "grid_%d.step" % n)
@@ -174,7 +174,7 @@ class Bench:
     def scaling_lights(self):
         model = os.path.join(SAMPLES, "teapot_mug.step")
         rows = []
-        for n in ((1, 2, 4) if self.quick else (1, 2, 4, 8, 16)):
+        for n in ((1, 2) if self.quick else (1, 2, 4, 8, 16)):
             # directions on a golden-angle spiral, 20..60 degrees from straight down
             lights = []
             for k in range(n):
@@ -198,7 +198,7 @@ class Bench:
         vol = os.path.join(self.tmp, "ts_vol.step")
         run([self.sv, "volume", model, "--scene", scene, "-o", vol])
         rows = []
-        for side in ((256, 512) if self.quick else (256, 512, 1024, 2048, 4096)):
+        for side in ((256,) if self.quick else (256, 512, 1024, 2048, 4096)):
             reps = self.reps if side <= 1024 else 1 if side >= 4096 else min(self.reps, 2)
             for shadows in (False, True):
                 extra = ["--scene", scene, "--volumes", vol, "--size", "%dx%d" % (side, side)]
@@ -228,7 +228,7 @@ class Bench:
         w = [x / n for x in w]
         at = lambda s: ",".join("%.6f" % (s * x) for x in w)
         rows = []
-        for k in ((0, 4) if self.quick else (0, 4, 16, 64)):
+        for k in ((0, 1) if self.quick else (0, 4, 16, 64)):
             model = os.path.join(self.tmp, "offview_%d.step" % k)
             run([self.inst, base, model, "--row", str(k), at(40), at(14)])
             vol = os.path.join(self.tmp, "offview_vol.step")
@@ -436,7 +436,7 @@ def main():
     quick = "--quick" in args
     os.makedirs(out, exist_ok=True)
     if "--plots-only" not in args:
-        b = Bench(build, out, 1 if quick else reps, 10 if quick else max_inst, quick)
+        b = Bench(build, out, 1 if quick else reps, 2 if quick else max_inst, quick)
         for step in (b.skipping, b.scaling_faces, b.scaling_lights, b.render_size, b.render_offview):
             t0 = time.monotonic()
             step()
