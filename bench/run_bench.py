@@ -393,6 +393,7 @@ def summary(out):
             ["model", "shadowvol 1e-4", "shadowvol 1e-7", "shadowvol 1e-10", "Contap", "HLRBRep_Algo",
              "PolyAlgo 1e-3", "PolyAlgo 1e-4"], table))
     rows, prune = read_csv(os.path.join(out, "skipping.csv")), read_csv(os.path.join(out, "pruning.csv"))
+    edges = read_csv(os.path.join(out, "edge_skip.csv"))
     if rows:
         table = []
         for r in rows:
@@ -401,14 +402,20 @@ def summary(out):
             speed = ("%s (%s → %s ms%s)" % (g3(float(p_off["time_ms"]) / float(p_on["time_ms"])), g3(p_on["time_ms"]),
                                             g3(p_off["time_ms"]), ", bound hit on %s faces" % p_off["faces_unfinished"]
                                             if p_off["faces_unfinished"] != "0" else "")) if p_on and p_off else "-"
+            e_on = next((e for e in edges if e["model"] == r["model"] and e["light"] == r["light"] and e["decide_by_sign"] == "on"), None)
+            e_off = next((e for e in edges if e["model"] == r["model"] and e["light"] == r["light"] and e["decide_by_sign"] == "off"), None)
+            espeed = ("%s (%s → %s ms%s)" % (g3(float(e_off["time_ms"]) / float(e_on["time_ms"])), g3(e_on["time_ms"]),
+                                             g3(e_off["time_ms"]), "" if e_off["same_pieces_as_on"] == "1" else ", PIECES DIFFER"))\
+                if e_on and e_off else "-"
             table.append([r["model"].rsplit(".", 1)[0], r["light"], r["faces"], "%s / %s" % (r["patches_visited"], r["patches_pruned"]),
                           "%s / %s" % (r["shared_edges"], r["shared_edges_skipped"]),
                           "%s / %s" % (r["coedges_composed"], r["coedges_certain"]),
                           "%s / %s" % (r["render_shadow_surfaces"], r["render_culled"]) if r["render_shadow_surfaces"] else "-",
-                          g3(r["read_ms"]), g3(r["contours_ms"]), g3(r["cast_ms"]), g3(r["render_ms_500x350"]), speed])
+                          g3(r["read_ms"]), g3(r["contours_ms"]), g3(r["cast_ms"]), g3(r["render_ms_500x350"]), speed, espeed])
         parts.append(md_table(["model", "light", "faces", "patches visited / pruned", "shared edges tested / skipped",
                                "co-edges composed / decided by sign", "shadow surfaces / culled (render)", "read ms",
-                               "contours ms", "cast ms", "render ms (500x350)", "pruning off: slow-down"], table))
+                               "contours ms", "cast ms", "render ms (500x350)", "patch pruning off: slow-down",
+                               "edge sign skips off: slow-down"], table))
     for name, cols in (("scaling_faces", ["instances", "faces", "step_mib", "reps", "generation_ms", "generation_min",
                                            "generation_max", "contours_ms", "cast_ms", "read_ms", "write_ms",
                                            "shadow_surfaces", "peak_mib"]),

@@ -79,6 +79,7 @@
 #include "occt_outlines.h"
 #include "outline_oracle.h"
 #include "shadowvol/contours.h"
+#include "shadowvol/edge_contours.h"
 #include "shadowvol/model.h"
 #include "shadowvol/silhouette.h"
 
@@ -378,7 +379,7 @@ struct ModelRow {
 };
 
 struct Output {
-  std::ofstream models, faces, sweep, tradeoff, pruning;
+  std::ofstream models, faces, sweep, tradeoff, pruning, edgeSkip;
   std::vector<ModelRow> table;
 };
 
@@ -802,7 +803,8 @@ void tradeoff(const std::string& path, const sv::Model& model, const TopoDS_Shap
 }
 
 // ---------------------------------------------------------------------------------------------
-// The first skip (patches on which F keeps one sign) turned off: same faces, same run.
+// The skips turned off, same faces, same run: patches on which F keeps one sign (interior
+// silhouettes), co-edges and shared edges decided by the patch signs (edge contours).
 
 void pruningBench(const std::string& path, const sv::Model& model, const NamedLight& light, const LightRun& run,
                   const Args& args, Output& out) {
@@ -835,6 +837,29 @@ void pruningBench(const std::string& path, const sv::Model& model, const NamedLi
                 << ',' << g(*mm.first) << ',' << g(*mm.second) << ',' << totals.size() << ',' << visited << ','
                 << pruned << ',' << unfinished << '\n';
     out.pruning.flush();
+  }
+
+  // The second skip: co-edges decided and shared edges skipped by the patch signs alone, on and
+  // off; the face fields (built once, shared by both) are not timed
+  std::vector<sv::FaceField> fields;
+  for (const sv::Face& f : model.faces) fields.push_back(sv::faceField(f.surface, light.light, diag));
+  size_t piecesOn = 0;
+  for (bool decide : {true, false}) {
+    std::vector<double> totals;
+    sv::EdgeContours ec;
+    for (int rep = 0; rep < args.reps && (rep == 0 || median(totals) * rep < kRepBudgetMs); ++rep) {
+      const auto t0 = Clock::now();
+      ec = sv::edgeContours(model, fields, light.light, decide);
+      totals.push_back(msSince(t0));
+    }
+    if (decide) piecesOn = ec.pieces.size();
+    const auto mm = std::minmax_element(totals.begin(), totals.end());
+    out.edgeSkip << shortName(path) << ",\"" << light.name << "\"," << (decide ? "on" : "off") << ','
+                 << g(median(totals)) << ',' << g(*mm.first) << ',' << g(*mm.second) << ',' << totals.size() << ','
+                 << ec.stats.edgesShared << ',' << ec.stats.edgesSkipped << ',' << ec.stats.coedgesComposed << ','
+                 << ec.stats.coedgesCertain << ',' << ec.pieces.size() << ',' << (ec.pieces.size() == piecesOn ? 1 : 0)
+                 << '\n';
+    out.edgeSkip.flush();
   }
 }
 
@@ -904,7 +929,8 @@ int main(int argc, char** argv) {
   out.sweep.open(args.outDir + "/sweep.csv");
   out.tradeoff.open(args.outDir + "/tradeoff.csv");
   out.pruning.open(args.outDir + "/pruning.csv");
-  if (!out.models || !out.faces || !out.sweep || !out.tradeoff || !out.pruning) {
+  out.edgeSkip.open(args.outDir + "/edge_skip.csv");
+  if (!out.models || !out.faces || !out.sweep || !out.tradeoff || !out.pruning || !out.edgeSkip) {
     std::cerr << "cannot write into " << args.outDir << "\n";
     return 1;
   }
@@ -920,6 +946,8 @@ int main(int argc, char** argv) {
                   "err_points,sv_projected_err_max_rel,residual_max,size,items,faces_unfinished,status\n";
   out.pruning << "model,light,prune,time_ms,time_min_ms,time_max_ms,reps,patches_visited,patches_pruned,"
                  "faces_unfinished\n";
+  out.edgeSkip << "model,light,decide_by_sign,time_ms,time_min_ms,time_max_ms,reps,shared_edges,shared_edges_skipped,"
+                  "coedges_composed,coedges_certain,pieces,same_pieces_as_on\n";
 
   std::vector<std::string> files;
   for (const std::string& f : stepFiles(SV_SAMPLES_DIR))
@@ -951,6 +979,6 @@ int main(int argc, char** argv) {
     if (torusSphere) sweep(r.model, preset, args, out);
   }
   printTable(out.table);
-  std::printf("CSV: %s/models.csv, faces.csv, sweep.csv, tradeoff.csv, pruning.csv\n", args.outDir.c_str());
+  std::printf("CSV: %s/models.csv, faces.csv, sweep.csv, tradeoff.csv, pruning.csv, edge_skip.csv\n", args.outDir.c_str());
   return out.table.empty() ? 1 : 0;
 }

@@ -161,7 +161,8 @@ int CoEdgeField::signAt(double t) const {
   return v > e ? 1 : v < -e ? -1 : 0;
 }
 
-CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, double paramTolRel) {
+CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, double paramTolRel,
+                        bool decideBySign) {
   CoEdgeField out;
   out.coedge = coedge;
   const CoEdge& ce = model.coedges[coedge];
@@ -175,7 +176,9 @@ CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, 
     lo = glm::min(lo, q);
     hi = glm::max(hi, q);
   }
-  if (field.certainSign != 0) {
+  if (!decideBySign) {
+    // compose whatever the signs say (measuring the skip)
+  } else if (field.certainSign != 0) {
     out.certainSign = field.certainSign;
   } else if (!(field.closedU || field.closedV)) {
     const int a0 = spanOf(field.F.ubreaks, lo.x), a1 = spanOf(field.F.ubreaks, hi.x);
@@ -374,7 +377,8 @@ int facingAt(const Model& model, const FaceField& field, const CoEdgeField& cf, 
   return s * outward;
 }
 
-EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light) {
+EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light,
+                          bool decideBySign) {
   const auto t0 = std::chrono::steady_clock::now();
   EdgeContours out;
   std::map<int, std::unique_ptr<TrimRegion>> trims;
@@ -403,7 +407,7 @@ EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fiel
     shared ? ++out.stats.edgesShared : ++out.stats.edgesFree;
     std::vector<CoEdgeField> cfs;
     try {
-      for (int c : ed.coedges) cfs.push_back(coedgeField(fields[model.coedges[c].face], model, c, kRootParamTolRel));
+      for (int c : ed.coedges) cfs.push_back(coedgeField(fields[model.coedges[c].face], model, c, kRootParamTolRel, decideBySign));
     } catch (const std::exception& ex) {
       out.problems.push_back("edge " + std::to_string(e + 1) + ": " + ex.what());
       continue;

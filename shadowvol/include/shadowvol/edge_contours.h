@@ -47,8 +47,10 @@ struct CoEdgeField {
 };
 
 /// Compose the field of `face` with the pcurve of co-edge `coedge` and find its sign changes
-/// (to `paramTolRel` of each piece's parameter interval).
-CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, double paramTolRel);
+/// (to `paramTolRel` of each piece's parameter interval). `decideBySign` = false composes even
+/// where the patch signs already decide (only to measure what that skip saves; same result).
+CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, double paramTolRel,
+                        bool decideBySign = true);
 
 /// One interval of an edge that is a contour.
 struct EdgeContourPiece {
@@ -87,7 +89,10 @@ int facingAt(const Model& model, const FaceField& field, const CoEdgeField& cf, 
 
 /// Shared-edge silhouettes (Eq. 5) and free boundaries of the whole model for one light.
 /// `fields` holds faceField(...) of every face (same order as model.faces).
-EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light);
+/// `decideBySign` = false turns off the skips by patch signs (co-edges decided and shared edges
+/// skipped without composing): only to measure them; same contours.
+EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light,
+                          bool decideBySign = true);
 
 /// The direction in (u, v) from the pcurve point at t into the face of `coedge` (unit, ⟂ the
 /// pcurve's tangent): the side of the pcurve on which the trimmed face lies (`trim` is the
