@@ -8,7 +8,7 @@ from BUILD_DIR, writes CSV files and PNG plots (gnuplot) into OUT_DIR:
   scaling_faces.csv   shadow-volume generation (contours + cast) against face count: torus_sphere
                       instanced 1..MAX times on a grid; read time and peak memory too
   scaling_lights.csv  the same against the number of lights (1..16) on teapot_mug
-  render_size.csv     render time against image size (256^2 .. 4096^2), torus_sphere, preset light,
+  render_size.csv     render time against image size (256^2 .. 4096^2), teapot_mug, preset light,
                       shadow surfaces read from a `volume` file
   render_offview.csv  render time against the number of shadow surfaces outside the view
                       (torus_sphere with K copies beside the view)
@@ -193,13 +193,13 @@ class Bench:
                    "shadow_surfaces", "peak_mib"], rows)
 
     def render_size(self):
-        model = os.path.join(SAMPLES, "torus_sphere.step")
-        scene = os.path.join(SAMPLES, "torus_sphere.scene")
-        vol = os.path.join(self.tmp, "ts_vol.step")
+        model = os.path.join(SAMPLES, "teapot_mug.step")
+        scene = os.path.join(SAMPLES, "teapot_mug.scene")
+        vol = os.path.join(self.tmp, "tm_vol.step")
         run([self.sv, "volume", model, "--scene", scene, "-o", vol])
         rows = []
         for side in ((256,) if self.quick else (256, 512, 1024, 2048, 4096)):
-            reps = self.reps if side <= 1024 else 1 if side >= 4096 else min(self.reps, 2)
+            reps = self.reps if side <= 1024 else 1
             for shadows in (False, True):
                 extra = ["--scene", scene, "--volumes", vol, "--size", "%dx%d" % (side, side)]
                 if not shadows:
@@ -228,14 +228,15 @@ class Bench:
         w = [x / n for x in w]
         at = lambda s: ",".join("%.6f" % (s * x) for x in w)
         rows = []
-        for k in ((0, 1) if self.quick else (0, 4, 16, 64)):
+        for k in ((0, 1) if self.quick else (0, 2, 4, 8, 16)):
             model = os.path.join(self.tmp, "offview_%d.step" % k)
             run([self.inst, base, model, "--row", str(k), at(40), at(14)])
             vol = os.path.join(self.tmp, "offview_vol.step")
             run([self.sv, "volume", model, "--scene", scene, "-o", vol])
-            rep, t, peak = self.render(model, self.reps, ["--scene", scene, "--volumes", vol])
+            reps = self.reps if k <= 4 else 1
+            rep, t, peak = self.render(model, reps, ["--scene", scene, "--volumes", vol])
             s = rep["stats"]
-            rows.append((k, s["shadow_surfaces"], s["shadow_surfaces_culled"], self.reps, *t["render"],
+            rows.append((k, s["shadow_surfaces"], s["shadow_surfaces_culled"], reps, *t["render"],
                          t["shadows"][0], t["tessellate"][0], s["faces_drawn"], peak))
             print("off-view copies", k, "surfaces", s["shadow_surfaces"], "culled", s["shadow_surfaces_culled"],
                   "render %.0f ms" % t["render"][0], flush=True)
@@ -330,7 +331,7 @@ def plots(out):
                                                          r["render_max"], r["shadow_pass_ms"], r["peak_mib"]))
         png = os.path.join(out, "render_size.png")
         gnuplot(head + "set output '%s'\nset logscale xy\nset y2tics\nset logscale y2\n"
-                "set title 'render time against image size (torus_sphere, preset camera and light): median, bars min..max'\n"
+                "set title 'render time against image size (teapot_mug, preset camera and light, 2 threads): median, bars min..max'\n"
                 "set xlabel 'pixels (256^2 .. 4096^2)'\nset ylabel 'time (ms)'\nset y2label 'peak memory (MiB)'\n"
                 "plot '%s' using 1:2:3:4 with yerrorlines pt 7 title 'with shadows', "
                 "'%s' using 1:5 with linespoints pt 9 title 'of which shadow pass', "
