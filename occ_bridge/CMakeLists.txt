@@ -22,6 +22,8 @@ target_include_directories(sv_occ
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(sv_occ SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+# OCC_CATCH_SIGNALS turns signals inside OpenCASCADE into exceptions (src/occt_signals.h).
+target_compile_definitions(sv_occ PRIVATE OCC_CONVERT_SIGNALS)
 target_link_libraries(sv_occ
   PUBLIC sv::core
   PRIVATE ${SV_OCC_LIBRARIES} sv_warnings)

@@ -11,6 +11,10 @@ packages=(build-essential cmake ninja-build pkg-config
   libocct-data-exchange-dev libocct-ocaf-dev libocct-visualization-dev
   libglm-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libpng-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev povray python3 gnuplot-nox)
+# -DSV_FUZZ=ON: the libFuzzer build needs clang and its runtime libraries (libclang_rt.fuzzer).
+fuzz=0
+for a in "$@"; do [ "$a" = "-DSV_FUZZ=ON" ] && fuzz=1; done
+[ "$fuzz" -eq 0 ] || packages+=(clang-14 libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,6 +29,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 if [ ! -f "$build/build.ninja" ]; then
-  cmake -S "$here" -B "$build" -G Ninja "$@"
+  if [ "$fuzz" -eq 1 ]; then
+    CC=clang-14 CXX=clang++-14 cmake -S "$here" -B "$build" -G Ninja "$@"
+  else
+    cmake -S "$here" -B "$build" -G Ninja "$@"
+  fi
 fi
 cmake --build "$build" -j "$(nproc)"

@@ -1,10 +1,22 @@
 #!/usr/bin/env bash
-# Every test: install, build (Release), run ctest; then the same suite under ASan+UBSan.
-# Usage: scripts/test.sh [--no-sanitize]
+# Every test: install, build (Release), run ctest; then the same suite under ASan+UBSan; then
+# the libFuzzer targets for a bounded time (clang); the stress label on request.
+# Usage: scripts/test.sh [--no-sanitize] [--no-fuzz] [--stress]
+#   SV_FUZZ_SECONDS=N   seconds per fuzz target (default 60)
+#   SV_STRESS_FACES=N   random faces of the stress pass (default 300; SV_STRESS=1 = --stress)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 sanitize=1
-[ "${1:-}" = "--no-sanitize" ] && sanitize=0
+fuzz=1
+stress=${SV_STRESS:-0}
+for a in "$@"; do
+  case "$a" in
+    --no-sanitize) sanitize=0 ;;
+    --no-fuzz) fuzz=0 ;;
+    --stress) stress=1 ;;
+    *) echo "test.sh: unknown option $a (see the usage at the top of the script)" >&2; exit 2 ;;
+  esac
+done
 jobs=$(nproc)
 
 "$here/scripts/setup.sh" "$here/build"
@@ -15,5 +27,31 @@ if [ "$sanitize" -eq 1 ]; then
   # The sanitizer pass runs the same suites (the stress label is run on request: ctest -L stress).
   LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench|real"
+fi
+
+if [ "$fuzz" -eq 1 ]; then
+  # Bounded fuzzing (tests/fuzz/README.md): new inputs collect in build-fuzz/corpus, the seeds
+  # are the repository's; a crash fails the run and leaves crash-* in build-fuzz.
+  "$here/scripts/setup.sh" "$here/build-fuzz" -DSV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  seconds=${SV_FUZZ_SECONDS:-60}
+  for t in solver:solver:20 step_read:step:60; do
+    IFS=: read -r target seeds limit <<<"$t"
+    mkdir -p "$here/build-fuzz/corpus/$seeds"
+    log="$here/build-fuzz/fuzz_$target.log"
+    if ! (cd "$here/build-fuzz" && LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 \
+      "$here/build-fuzz/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout="$limit" -rss_limit_mb=4096 \
+      -print_final_stats=1 "$here/build-fuzz/corpus/$seeds" "$here/tests/fuzz/corpus/$seeds" >"$log" 2>&1); then
+      tail -n 60 "$log"
+      echo "test.sh: fuzz_$target failed (log $log, input build-fuzz/crash-* or timeout-*)" >&2
+      exit 1
+    fi
+    grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|Done)" "$log" | sed "s/^/fuzz_$target: /"
+  done
+fi
+
+if [ "$stress" -eq 1 ]; then
+  # Seeded random faces against the dense oracle and the determinism check (Release build);
+  # SilhouetteStress.* fail on about 2-3% of seeds today (issue 4).
+  SV_RANDOM_FACES=${SV_STRESS_FACES:-300} ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -L stress
 fi
 echo "test.sh: all tests passed"

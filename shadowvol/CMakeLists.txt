@@ -15,6 +15,7 @@ add_library(sv_core
   src/model_silhouettes.cpp
   src/contours.cpp
   src/casting.cpp
+  src/validation.cpp
 )
 add_library(sv::core ALIAS sv_core)
 target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

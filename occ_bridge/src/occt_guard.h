@@ -6,6 +6,8 @@
 #include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 
+#include "occt_signals.h"
+
 #include <exception>
 #include <new>
 #include <string>
@@ -31,6 +33,7 @@ bool guarded(F&& f, std::string& error) {
     f();
     return true;
   } catch (const Standard_Failure& e) {
+    unblockCrashSignals();  // in case it was a signal (occt_signals.h)
     error = describe(e);
   } catch (const std::bad_alloc&) {
     error = "out of memory";

@@ -38,6 +38,7 @@
 #include "geom_conversion.h"
 #include "glm_occt.h"
 #include "occt_guard.h"
+#include "shadowvol/validation.h"
 
 namespace sv::occ::detail {
 namespace {
@@ -430,8 +431,9 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
         [&] {
           face.sourceIndex = index;
           face.surface = toSv(cf.surface);
-          if (!face.surface.isValid()) {
-            faceError = "the converted surface is not a valid clamped B-spline";
+          // The solver's own validation (shadowvol/validation.h): what it would reject is reported here.
+          if (const std::string bad = surfaceProblem(face.surface); !bad.empty()) {
+            faceError = "the converted surface is not usable: " + bad;
             return;
           }
           face.reversed = cf.reversed;
@@ -494,6 +496,11 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
                   rec.t0 = f;
                   rec.t1 = l;
                   t0 = f, t1 = l;
+                  if (rec.curve)
+                    if (const std::string bad = curveProblem(*rec.curve); !bad.empty()) {
+                      faceError = "an edge's 3D curve is not usable: " + bad;
+                      return;
+                    }
                   edgeCurves.emplace_back(edgeIndex, std::move(rec));
                   if (edgeCurves.back().second.curve) known = &*edgeCurves.back().second.curve;
                 }
@@ -562,8 +569,8 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
               ce.edge = edgeIndex;
               ce.face = faceIndex;
               ce.pcurve = toSv(pc);
-              if (!ce.pcurve.isValid()) {
-                faceError = "a converted pcurve is not a valid clamped B-spline";
+              if (const std::string bad = curveProblem(ce.pcurve); !bad.empty()) {
+                faceError = "a converted pcurve is not usable: " + bad;
                 return;
               }
               ce.reversed = e.Orientation() == TopAbs_REVERSED;

@@ -3,6 +3,12 @@
 
 #include <BRep_Builder.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Check.hxx>
+#include <Interface_InterfaceModel.hxx>
+#include <StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve.hxx>
+#include <StepGeom_BSplineSurfaceWithKnotsAndRationalBSplineSurface.hxx>
+#include <StepData_StepModel.hxx>
+#include <StepGeom_CartesianPoint.hxx>
 #include <Interface_Static.hxx>
 #include <Quantity_Color.hxx>
 #include <STEPCAFControl_Reader.hxx>
@@ -26,6 +32,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -33,9 +41,59 @@
 #include <vector>
 
 #include "occt_guard.h"
+#include "shadowvol/tolerances.h"
 
 namespace sv::occ::detail {
 namespace {
+
+/// A coordinate or weight of a point or rational B-spline entity that is not finite or beyond
+/// the solver's limit (sv::tol::kMaxCoordinate), or "": the healing after the transfer loops
+/// for minutes on them (found by fuzz_step_read), and the solver would refuse them anyway.
+std::string nonFiniteNumber(const Handle(Standard_Transient)& e, int id) {
+  auto bad = [id](const char* what, double x) {
+    if (std::isfinite(x) && std::abs(x) <= tol::kMaxCoordinate) return std::string();
+    char v[32];
+    std::snprintf(v, sizeof v, "%g", x);
+    return "entity #" + std::to_string(id) + ": " + what + " " + v + " is not finite or beyond 1e30";
+  };
+  if (const auto p = Handle(StepGeom_CartesianPoint)::DownCast(e); !p.IsNull()) {
+    for (int k = 1; k <= p->NbCoordinates(); ++k)
+      if (std::string b = bad("coordinate", p->CoordinatesValue(k)); !b.empty()) return b;
+  } else if (const auto s = Handle(StepGeom_BSplineSurfaceWithKnotsAndRationalBSplineSurface)::DownCast(e); !s.IsNull()) {
+    for (int i = 1; i <= s->NbWeightsDataI(); ++i)
+      for (int j = 1; j <= s->NbWeightsDataJ(); ++j)
+        if (std::string b = bad("weight", s->WeightsDataValue(i, j)); !b.empty()) return b;
+  } else if (const auto c = Handle(StepGeom_BSplineCurveWithKnotsAndRationalBSplineCurve)::DownCast(e); !c.IsNull()) {
+    for (int i = 1; i <= c->NbWeightsData(); ++i)
+      if (std::string b = bad("weight", c->WeightsDataValue(i)); !b.empty()) return b;
+  }
+  return {};
+}
+
+/// The first syntax error or unresolved reference the STEP parser recorded, or a non-finite
+/// number, or "": the transfer dereferences the missing entities (a null handle in StepToGeom,
+/// found by fuzz_step_read), so such a file is refused before it. Other read checks (e.g. a
+/// name that is not a quoted string, common in real files) are tolerated as OpenCASCADE
+/// tolerates them.
+std::string brokenStructure(const Handle(Interface_InterfaceModel)& model) {
+  if (model.IsNull()) return {};
+  auto fatal = [](const Handle(Interface_Check)& c) -> std::string {
+    if (c.IsNull()) return {};
+    for (int k = 1; k <= c->NbFails(); ++k) {
+      const std::string f = c->CFail(k);
+      if (f.rfind("Undefined Parsing", 0) == 0 || f.rfind("Unresolved Reference", 0) == 0) return f;
+    }
+    return {};
+  };
+  if (std::string f = fatal(model->GlobalCheck(true)); !f.empty()) return f;
+  const Handle(StepData_StepModel) step = Handle(StepData_StepModel)::DownCast(model);
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    if (std::string f = fatal(model->Check(i, true)); !f.empty()) return f;
+    const int id = step.IsNull() ? i : step->IdentLabel(model->Value(i));
+    if (std::string f = nonFiniteNumber(model->Value(i), id); !f.empty()) return f;
+  }
+  return {};
+}
 
 namespace fs = std::filesystem;
 
@@ -202,6 +260,7 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   // Parse the file into an XCAF document.
   IFSelect_ReturnStatus readStatus = IFSelect_RetVoid;
   bool transferred = false;
+  std::string broken;
   STEPCAFControl_Reader reader;
   const bool parsed = guarded(
       [&] {
@@ -212,7 +271,8 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
         reader.SetNameMode(true);
         reader.SetLayerMode(false);
         readStatus = reader.ReadFile(path.c_str());
-        if (readStatus == IFSelect_RetDone) transferred = reader.Transfer(doc);
+        if (readStatus == IFSelect_RetDone) broken = brokenStructure(reader.Reader().Model());
+        if (readStatus == IFSelect_RetDone && broken.empty()) transferred = reader.Transfer(doc);
       },
       error);
   auto closeDoc = [&] {
@@ -222,6 +282,14 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   if (!parsed) {
     out.status = ReadStatus::ReadFailed;
     out.message = fail(path, "STEP reader failed: " + error);
+    closeDoc();
+    return out;
+  }
+  if (!broken.empty()) {
+    out.status = ReadStatus::ReadFailed;
+    for (char& ch : broken)
+      if (ch == '\n' || ch == '\r') ch = ' ';
+    out.message = fail(path, "malformed STEP file, not transferred: " + broken);
     closeDoc();
     return out;
   }

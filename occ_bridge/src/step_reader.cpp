@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "occt_signals.h"
+#include "quiet_messages.h"
 #include "shape_conversion.h"
 #include "step_loading.h"
 
@@ -26,6 +28,10 @@ const char* toString(ReadStatus s) {
 
 ReadResult readStep(const std::string& path, const ReadOptions& options) {
   ReadResult r;
+  // A crash inside OpenCASCADE becomes a reported failure (occt_signals.h); its own reports
+  // (e.g. the parser's syntax errors) stay off stdout: the message says what matters.
+  const detail::OcctSignalScope signals;
+  const detail::QuietMessages quiet(Message_Alarm);
   // Read, transfer and heal.
   detail::LoadedStep loaded = detail::loadStep(path, options);
   r.readMs = loaded.readMs;
@@ -49,6 +55,14 @@ ReadResult readStep(const std::string& path, const ReadOptions& options) {
   if (model.faces.empty() && model.problems.size() == 1 && model.problems.front().face < 0) {
     r.status = ReadStatus::Failed;
     r.message = path + ": " + model.problems.front().reason;
+    return r;
+  }
+  if (model.faces.empty()) {
+    // Every face failed: nothing to work on (not a partial model).
+    const FaceProblem& first = model.problems.front();
+    r.status = ReadStatus::NoFaces;
+    r.message = path + ": none of the " + std::to_string(total) + " face(s) could be converted (face " +
+                std::to_string(first.face + 1) + ": " + first.reason + ")";
     return r;
   }
   if (!model.problems.empty()) {

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "shadowvol/trim.h"
+#include "shadowvol/validation.h"
 
 namespace sv {
 
@@ -229,6 +230,20 @@ double normalCurvatureAlongLightFD(const BSplineSurface& s, const Light& light, 
 LightContours modelContours(const Model& model, const Light& light, const ContourOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   LightContours out;
+  // Validation (validation.h): a model or a light the solver does not accept is reported
+  // (every face not finished, the problems listed), never solved.
+  std::vector<std::string> invalid = modelProblems(model);
+  if (const std::string e = lightProblem(light); !e.empty()) invalid.insert(invalid.begin(), "light: " + e);
+  if (!invalid.empty()) {
+    out.interior.faces.resize(model.faces.size());
+    for (FaceSilhouettes& f : out.interior.faces) {
+      f.finished = false;
+      f.message = "not solved: " + invalid.front();
+    }
+    out.interior.unfinishedFaces = static_cast<int>(model.faces.size());
+    out.problems = std::move(invalid);
+    return out;
+  }
   const double diag = model.box.diagonal() > 0 ? model.box.diagonal() : 1.0;
   ModelSilhouetteOptions mo = opt.interior;
   if (mo.face.diagonal <= 0) mo.face.diagonal = diag;

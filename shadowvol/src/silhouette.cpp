@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <tuple>
@@ -13,6 +14,7 @@
 #include "shadowvol/knots.h"
 #include "shadowvol/local_frame.h"
 #include "shadowvol/trim.h"
+#include "shadowvol/validation.h"
 #include "shadowvol/zero_set.h"
 
 namespace sv {
@@ -434,7 +436,7 @@ bool finiteCurve(const Curve2& a, const Curve3& b) {
 /// data's parameterisation is smooth and few poles suffice. Spans double until both curves stay
 /// within kFitSafety·tol of the zero set at every check point between the data.
 bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vector<glm::dvec3>& X, int p, double tolAbs,
-                Curve2& cuv, Curve3& c3, double& worst, long& steps) {
+                Curve2& cuv, Curve3& c3, double& worst, long& steps, const std::function<bool()>& stopped) {
   // Parameters: the mean of the normalised chord lengths in 3D and in uv. Either alone fails
   // somewhere: 3D chords vanish where the surface's parameterisation crowds (extreme weights,
   // near poles), uv chords where it stretches.
@@ -450,6 +452,7 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
   for (size_t k = 1; k < X.size(); ++k) segLength += glm::length(X[k] - X[k - 1]);
   int spans = 1;
   for (int round = 0; round < kFitMaxRounds; ++round) {
+    if (stopped && stopped()) return false;  // a round costs up to kMaxFitSpans·2p projections
     std::vector<double> U(p + 1, 0.0), t;
     for (int j = 1; j < spans; ++j) U.push_back(static_cast<double>(j) / spans);
     U.insert(U.end(), p + 1, 1.0);
@@ -556,11 +559,12 @@ void isoSegment(const Ctx& c, glm::dvec2 a, glm::dvec2 b, int iso, int p, Curve2
   if (cu.degree > cx.degree) cx = elevateDegree(cx, cu.degree - cx.degree);
 }
 
-enum class FitStatus { Ok, ZeroLength, Failed };
+enum class FitStatus { Ok, ZeroLength, Failed, Stopped };
 
 /// Fit a chain; ZeroLength when its 3D image is a point within the tolerance (e.g. a run along
 /// a nearly collapsed side, where F ≈ 0 because n ≈ 0): no curve, nothing lost.
-FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, SilhouetteCurve& out, long& steps) {
+FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel, SilhouetteCurve& out, long& steps,
+                   const std::function<bool()>& stopped) {
   // Step 1: the chain's points without repeats, with the kind of each edge.
   std::vector<glm::dvec2> P;
   std::vector<glm::dvec3> X;
@@ -605,7 +609,8 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
       isoSegment(c, sp.front(), sp.back(), kind, p, cu, cx);
     } else {
       double worst = 0;
-      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps)) return FitStatus::Failed;
+      if (!fitSegment(c, sp, sx, p, tolAbs, cu, cx, worst, steps, stopped))
+        return stopped && stopped() ? FitStatus::Stopped : FitStatus::Failed;
       worstAll = std::max(worstAll, worst);
     }
     double L = 0;
@@ -817,14 +822,18 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
   }
 
   // Step 4: fit each chain with as few poles as meet the tolerance, and measure it.
+  // The time budget and the cancel flag are polled between chains and between fitting rounds.
+  const std::function<bool()> stopped = [&] {
+    return (opt.cancel && opt.cancel->load()) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline);
+  };
   for (const auto& ch : clipped) {
-    if ((opt.cancel && opt.cancel->load()) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline)) {
+    SilhouetteCurve sc;
+    const FitStatus st = stopped() ? FitStatus::Stopped : fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps, stopped);
+    if (st == FitStatus::Stopped) {
       res.finished = false;
       res.message += (res.message.empty() ? "" : "; ") + std::string("stopped before fitting every curve (time budget or cancel)");
       break;
     }
-    SilhouetteCurve sc;
-    const FitStatus st = fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps);
     if (st == FitStatus::ZeroLength) continue;
     if (st == FitStatus::Failed) {
       // Never dropped silently: the face is reported as not finished.
@@ -881,10 +890,12 @@ namespace {
 FaceSilhouettes guarded(const BSplineSurface& s, const TrimRegion* trim, const Model* model, const Light& light,
                         const SilhouetteOptions& opt) {
   try {
-    if (!s.isValid()) {
+    // Validation (validation.h): such input is reported, never solved.
+    const std::string surfaceError = surfaceProblem(s), lightError = lightProblem(light);
+    if (!surfaceError.empty() || !lightError.empty()) {
       FaceSilhouettes r;
       r.finished = false;
-      r.message = "invalid surface (non-finite poles, weights <= 0 or a bad knot vector)";
+      r.message = surfaceError.empty() ? "invalid light: " + lightError : "invalid surface: " + surfaceError;
       return r;
     }
     return solve(s, trim, model, light, opt);
@@ -904,6 +915,13 @@ FaceSilhouettes surfaceSilhouettes(const BSplineSurface& s, const Light& light, 
 
 FaceSilhouettes faceSilhouettes(const Face& face, const Model* model, const Light& light, const SilhouetteOptions& opt) {
   if (!model) return guarded(face.surface, nullptr, nullptr, light, opt);
+  // The trims are built only from a valid face (its loops' pcurves); else it is reported.
+  if (const std::string e = faceProblem(face, *model); !e.empty()) {
+    FaceSilhouettes r;
+    r.finished = false;
+    r.message = "invalid face: " + e;
+    return r;
+  }
   const TrimRegion trim(face, *model);
   return guarded(face.surface, &trim, model, light, opt);
 }

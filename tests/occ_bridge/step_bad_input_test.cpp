@@ -63,5 +63,48 @@ TEST(StepBadInput, NoFaces) {
   EXPECT_NE(r.message.find("nothing.step: "), std::string::npos) << r.message;
 }
 
+// Found by fuzz_step_read: a file whose only face cannot be converted gave a "partial" model
+// with no face at all. Handwritten one-face files (tests/cli/data), each spoilt in one number.
+TEST(StepBadInput, NoUsableFaceIsNoModel) {
+  const std::string data = std::string(SV_SOURCE_DIR) + "/tests/cli/data/";
+  // infinite_pole and slow_conversion (a huge pole and a spoilt edge) made OpenCASCADE's
+  // healing loop for minutes (found by fuzz_step_read): refused before the transfer now.
+  for (const char* name : {"huge_pole.step", "infinite_pole.step", "slow_conversion.step", "weight_zero.step",
+                           "weight_negative.step", "nan_pole.step"}) {
+    SCOPED_TRACE(name);
+    const occ::ReadResult r = occ::readStep(data + name);
+    EXPECT_FALSE(occ::hasModel(r.status)) << occ::toString(r.status) << ": " << r.message;
+    EXPECT_EQ(r.message.rfind(data + name + ": ", 0), 0u) << r.message;
+    EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+    EXPECT_TRUE(r.model.faces.empty());
+  }
+  const occ::ReadResult good = occ::readStep(data + "one_face.step");
+  EXPECT_EQ(good.status, occ::ReadStatus::Ok) << good.message;
+  EXPECT_EQ(good.model.faces.size(), 1u);
+}
+
+// Found by fuzz_step_read: a syntax error that leaves references unresolved made
+// OpenCASCADE's transfer dereference a null handle (StepGeom_CartesianPoint::NbCoordinates).
+TEST(StepBadInput, UnresolvedReferencesAreRefusedBeforeTheTransfer) {
+  const std::string path = std::string(SV_SOURCE_DIR) + "/tests/fuzz/corpus/step/unresolved_reference.step";
+  const occ::ReadResult r = occ::readStep(path);
+  EXPECT_EQ(r.status, occ::ReadStatus::ReadFailed) << r.message;
+  EXPECT_NE(r.message.find("malformed STEP file"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+}
+
+// Found by fuzz_step_read: an entity of an illegal type where a representation item is
+// expected made OpenCASCADE's XCAF reader dereference a null handle (SIGSEGV in
+// StepRepr_RepresentationItem::Name); the bridge turns it into a reported failure.
+TEST(StepBadInput, ACrashInsideOpenCascadeIsAReportedFailure) {
+  const std::string path = std::string(SV_SOURCE_DIR) + "/tests/fuzz/corpus/step/illegal_type_null_name.step";
+  const occ::ReadResult r = occ::readStep(path);
+  EXPECT_EQ(r.message.rfind(path + ": ", 0), 0u) << r.message;
+  EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+  if (!occ::hasModel(r.status)) EXPECT_TRUE(r.model.faces.empty());
+  // Reading still works afterwards (the signal handlers and masks were put back).
+  EXPECT_EQ(occ::readStep(std::string(SV_SOURCE_DIR) + "/tests/cli/data/one_face.step").status, occ::ReadStatus::Ok);
+}
+
 }  // namespace
 }  // namespace sv::test

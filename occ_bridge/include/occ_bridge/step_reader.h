@@ -18,7 +18,7 @@ enum class ReadStatus {
   Truncated,       ///< the file has no END-ISO-10303-21 trailer
   ReadFailed,      ///< OpenCASCADE could not parse the file
   NoShape,         ///< the transfer produced no shape
-  NoFaces,         ///< the shape has no face
+  NoFaces,         ///< the shape has no face, or none of its faces could be converted
   Failed           ///< any other failure (an OpenCASCADE exception outside a face)
 };
 const char* toString(ReadStatus s);

@@ -21,6 +21,15 @@ inline constexpr double kDefaultModelTol = 1e-7;
 inline constexpr double kMinModelTol = 1e-12;
 inline constexpr double kMaxModelTol = 1e-1;
 
+/// Input limits of the solver (validation.h): degrees up to kMaxDegree (the fields have degree
+/// 3p − 1 per direction), coordinates and knots within ±kMaxCoordinate (products of three poles
+/// stay far from overflow), a parameter domain wider than kMinDomainWidth (knots are compared at
+/// kKnotEqual, absolute below a range of 1), weights whose max/min is at most kMaxWeightRatio.
+inline constexpr int kMaxDegree = 15;
+inline constexpr double kMaxCoordinate = 1e30;
+inline constexpr double kMinDomainWidth = 1e-9;
+inline constexpr double kMaxWeightRatio = 1e12;
+
 /// Unit round-off of IEEE double, for explicit rounding bounds (pbrt's gamma(n)).
 inline constexpr double kMachineEpsilon = 0.5 * 2.220446049250313e-16;
 
