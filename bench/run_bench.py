@@ -342,20 +342,22 @@ def plots(out):
     rows = read_csv(os.path.join(out, "render_offview.csv"))
     if rows:
         dat = os.path.join(tmp, "render_offview.dat")
+        base = int(rows[0]["shadow_surfaces"])  # the scene alone (no copies)
         with open(dat, "w") as f:
             for r in rows:
-                f.write("%s %s %s %s %s %s\n" % (r["culled"],
-                                                 r["render_ms"], r["render_min"], r["render_max"], r["shadow_pass_ms"],
-                                                 r["peak_mib"]))
+                f.write("%d %s %s %s %s %s \"%s culled\"\n" % (int(r["shadow_surfaces"]) - base, r["render_ms"],
+                                                             r["render_min"], r["render_max"], r["shadow_pass_ms"],
+                                                             r["peak_mib"], r["culled"]))
         png = os.path.join(out, "render_offview.png")
         gnuplot(head + "set output '%s'\nset y2tics\n"
                 "set title 'render time against shadow surfaces outside the view (torus_sphere + copies beside it, 500x350)'\n"
-                "set xlabel 'shadow surfaces culled (outside the view)'\nset ylabel 'time (ms)'\nset y2label 'peak memory (MiB)'\n"
-                "set yrange [0:*]\nset y2range [0:*]\n"
+                "set xlabel 'shadow surfaces of the copies outside the view (labels: surfaces the renderer culled, of all)'\n"
+                "set ylabel 'time (ms)'\nset y2label 'peak memory (MiB)'\nset yrange [0:*]\nset y2range [0:*]\n"
                 "plot '%s' using 1:2:3:4 with yerrorlines pt 7 title 'render', "
+                "'%s' using 1:2:7 with labels offset char 0,1 font ',8' notitle, "
                 "'%s' using 1:5 with linespoints pt 9 title 'shadow pass', "
                 "'%s' using 1:6 axes x1y2 with linespoints dt 2 pt 4 title 'peak memory (right axis)'\n"
-                % (png, dat, dat, dat), out)
+                % (png, dat, dat, dat, dat), out)
         print("wrote", png, flush=True)
 
 
@@ -365,7 +367,9 @@ def g3(x, digits=3):
         v = float(x)
     except (TypeError, ValueError):
         return str(x) if x else "-"
-    return "%.*g" % (digits, v)
+    if v == int(v) and abs(v) < 1e7:
+        return str(int(v))
+    return "%.*g" % (digits, v) if abs(v) < 10 ** digits else "%.0f" % v
 
 
 def md_table(header, rows):
