@@ -4,10 +4,14 @@
 /// SV_SHARED_STEP_DIR, for the light travelling along (−0.3, −0.5, −0.8) and, for torus_sphere,
 /// its preset light. Then a tolerance sweep 1e-2..1e-10 on the torus face of torus_sphere.
 ///
-///   silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS]
+///   silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS] [--no-tradeoff]
 ///
 /// OUT_DIR (default ./bench-out) receives models.csv (one row per model × light × method),
-/// faces.csv (one row per model × light × face, both methods), sweep.csv (tolerance sweep).
+/// faces.csv (one row per model × light × face, both methods), sweep.csv (tolerance sweep),
+/// and for the fixed light: tradeoff.csv (time against error per model and method: shadowvol
+/// at every tolerance of the sweep, Contap, HLRBRep_Algo, HLRBRep_PolyAlgo at two deflections,
+/// all scored against one projected oracle, outline_oracle.h), pruning.csv (patch pruning on
+/// and off) and edge_skip.csv (the edge contours' sign skips on and off).
 /// --quick: one repetition on torus_sphere only (the ctest smoke test).
 ///
 /// What is measured
