@@ -34,12 +34,14 @@ if [ "$fuzz" -eq 1 ]; then
   # are the repository's; a crash fails the run and leaves crash-* in build-fuzz.
   "$here/scripts/setup.sh" "$here/build-fuzz" -DSV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
   seconds=${SV_FUZZ_SECONDS:-60}
-  for t in solver:solver:20 step_read:step:60; do
-    IFS=: read -r target seeds limit <<<"$t"
+  # target:seeds:seconds per input:leak check (off for STEP reading: a crash inside
+  # OpenCASCADE is turned into an error by longjmp, leaking what its frames held).
+  for t in solver:solver:20:1 step_read:step:60:0; do
+    IFS=: read -r target seeds limit leaks <<<"$t"
     mkdir -p "$here/build-fuzz/corpus/$seeds"
     log="$here/build-fuzz/fuzz_$target.log"
-    if ! (cd "$here/build-fuzz" && LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 \
-      "$here/build-fuzz/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout="$limit" -rss_limit_mb=4096 \
+    if ! (cd "$here/build-fuzz" && ASAN_OPTIONS=detect_leaks=$leaks LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 \
+      "$here/build-fuzz/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout="$limit" -detect_leaks="$leaks" -rss_limit_mb=4096 \
       -print_final_stats=1 "$here/build-fuzz/corpus/$seeds" "$here/tests/fuzz/corpus/$seeds" >"$log" 2>&1); then
       tail -n 60 "$log"
       echo "test.sh: fuzz_$target failed (log $log, input build-fuzz/crash-* or timeout-*)" >&2

@@ -37,7 +37,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <system_error>
+#include <unordered_map>
 #include <vector>
 
 #include "occt_guard.h"
@@ -68,6 +70,70 @@ std::string nonFiniteNumber(const Handle(Standard_Transient)& e, int id) {
       if (std::string b = bad("weight", c->WeightsDataValue(i)); !b.empty()) return b;
   }
   return {};
+}
+
+/// The STEP id of an entity on a reference cycle of the file's instances, or 0, from the text
+/// itself: OpenCASCADE follows references recursively (derived attributes while it reads, the
+/// translators while it transfers), so an oriented edge that is its own edge element or a
+/// curve that is its own basis (found by fuzz_step_read) recurses until the stack overflows,
+/// which no handler can catch. One pass over the text (strings and comments skipped), then an
+/// iterative depth-first search.
+long referenceCycle(const std::string& text) {
+  std::unordered_map<long, std::vector<long>> refs;
+  std::vector<long> order;
+  long current = -1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\'') {  // a string ('' inside it toggles twice)
+      const size_t e = text.find('\'', i + 1);
+      if (e == std::string::npos) break;
+      i = e;
+    } else if (ch == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+      const size_t e = text.find("*/", i + 2);
+      if (e == std::string::npos) break;
+      i = e + 1;
+    } else if (ch == ';') {
+      current = -1;
+    } else if (ch == '#' && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]))) {
+      size_t j = i + 1;
+      long id = 0;
+      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j])) && id < (1L << 40)) id = id * 10 + (text[j++] - '0');
+      size_t k = j;
+      while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+      if (k < text.size() && text[k] == '=' && current < 0) {
+        current = id;
+        if (refs.emplace(id, std::vector<long>{}).second) order.push_back(id);
+      } else if (current >= 0) {
+        refs[current].push_back(id);
+      }
+      i = j - 1;
+    }
+  }
+  std::unordered_map<long, char> state;  // absent: new, 1 on the path, 2 done
+  std::vector<std::pair<long, size_t>> stack;  // entity, next reference to follow
+  for (long root : order) {
+    if (state.count(root)) continue;
+    state[root] = 1;
+    stack.emplace_back(root, 0);
+    while (!stack.empty()) {
+      auto& [e, next] = stack.back();
+      const std::vector<long>& out = refs[e];
+      if (next == out.size()) {
+        state[e] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const long r = out[next++];
+      if (!refs.count(r)) continue;  // unresolved: OpenCASCADE reports it
+      const auto it = state.find(r);
+      if (it != state.end() && it->second == 1) return r;
+      if (it == state.end()) {
+        state[r] = 1;
+        stack.emplace_back(r, 0);
+      }
+    }
+  }
+  return 0;
 }
 
 /// The first syntax error or unresolved reference the STEP parser recorded, or a non-finite
@@ -252,6 +318,18 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
     out.status = status;
     out.message = message;
     return out;
+  }
+
+  // Reference cycles, from the text, before OpenCASCADE follows them.
+  {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (const long id = referenceCycle(text); id != 0) {
+      out.status = ReadStatus::ReadFailed;
+      out.message = fail(path, "malformed STEP file, not transferred: entity #" + std::to_string(id) +
+                                   " refers back to itself (a reference cycle)");
+      return out;
+    }
   }
 
   Handle(XCAFApp_Application) app;

@@ -85,12 +85,16 @@ TEST(StepBadInput, NoUsableFaceIsNoModel) {
 
 // Found by fuzz_step_read: a syntax error that leaves references unresolved made
 // OpenCASCADE's transfer dereference a null handle (StepGeom_CartesianPoint::NbCoordinates).
-TEST(StepBadInput, UnresolvedReferencesAreRefusedBeforeTheTransfer) {
-  const std::string path = std::string(SV_SOURCE_DIR) + "/tests/fuzz/corpus/step/unresolved_reference.step";
-  const occ::ReadResult r = occ::readStep(path);
-  EXPECT_EQ(r.status, occ::ReadStatus::ReadFailed) << r.message;
-  EXPECT_NE(r.message.find("malformed STEP file"), std::string::npos) << r.message;
-  EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+// And a curve that is its own basis, an oriented edge that is its own edge element, made
+// OpenCASCADE recurse until the stack overflowed (while transferring; while reading).
+TEST(StepBadInput, UnresolvedReferencesAndCyclesAreRefusedBeforeTheTransfer) {
+  for (const char* name : {"unresolved_reference.step", "reference_cycle.step", "self_oriented_edge.step"}) {
+    const std::string path = std::string(SV_SOURCE_DIR) + "/tests/fuzz/corpus/step/" + name;
+    const occ::ReadResult r = occ::readStep(path);
+    EXPECT_EQ(r.status, occ::ReadStatus::ReadFailed) << r.message;
+    EXPECT_NE(r.message.find("malformed STEP file"), std::string::npos) << r.message;
+    EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+  }
 }
 
 // Found by fuzz_step_read: an entity of an illegal type where a representation item is
