@@ -8,5 +8,6 @@ add_executable(shadowvol
   cmd_silhouettes.cpp
   cmd_volume.cpp
   cmd_render.cpp
+  cmd_access.cpp
 )
 target_link_libraries(shadowvol PRIVATE sv::occ sv::render sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sv_warnings)

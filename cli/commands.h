@@ -18,6 +18,7 @@ enum ExitCode : int {
   kExitInput = 3,    ///< the input file is missing, unreadable, not STEP, truncated, has no shape/faces
   kExitPartial = 4,  ///< the model was read but some faces were not converted (or not finished)
   kExitOutput = 5,   ///< an output file could not be written (e.g. its folder is missing)
+  kExitTimeout = 6,  ///< --timeout ran out while the model was still being read (nothing written)
   kExitInterrupted = 130,  ///< stopped by SIGINT before anything was written
 };
 
@@ -44,6 +45,7 @@ struct SilhouettesOptions {
   int threads = 0;                  ///< 0 = all hardware threads
   std::string scene;                ///< scene preset; its lights are used when no --light is given
   double faceTimeout = 60;          ///< seconds per face before it is reported unfinished (0 = none)
+  double timeout = 0;               ///< seconds for the whole command; faces unfinished then are reported (0 = none)
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);
@@ -78,5 +80,16 @@ struct RenderCommandOptions {
 };
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
 int runRender(const RenderCommandOptions& options);
+
+/// `shadowvol access PART.step --dir X,Y,Z [--dir ...] -o OUT.step [--report R.json] [--mould]
+/// [--search] [--tol T] ...`: faces split into accessible and inaccessible regions.
+struct AccessCommandOptions {
+  SilhouettesOptions contour;     ///< model, -o, --report, --tol, --threads, timeouts (lights: from --dir)
+  std::vector<std::string> dirs;  ///< "X,Y,Z" directions the tool travels
+  bool mould = false;             ///< each direction with its opposite
+  bool search = false;            ///< rank candidate pull directions by undercut area
+};
+CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options);
+int runAccess(const AccessCommandOptions& options);
 
 }  // namespace sv::cli

@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   CLI::App* volumeCommand = addVolumeCommand(app, volume);
   RenderCommandOptions render;
   CLI::App* renderCommand = addRenderCommand(app, render);
+  AccessCommandOptions access;
+  CLI::App* accessCommand = addAccessCommand(app, access);
 
   try {
     app.parse(argc, argv);
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
   if (*volumeCommand) return runVolume(volume);
   if (*renderCommand) return runRender(render);
+  if (*accessCommand) return runAccess(access);
   reportError("no subcommand (see shadowvol --help)");
   return kExitUsage;
 }

@@ -7,6 +7,7 @@ add_library(sv_occ
   src/shape_conversion.cpp
   src/step_reader.cpp
   src/step_writer.cpp
+  src/accessibility.cpp
 )
 add_library(sv::occ ALIAS sv_occ)
 

@@ -33,6 +33,7 @@
 #include <system_error>
 
 #include "geom_conversion.h"
+#include "step_document.h"
 #include "step_loading.h"
 #include "occt_guard.h"
 
@@ -67,13 +68,12 @@ WriteResult failure(WriteStatus s, const std::string& path, const std::string& r
   return {s, path + ": " + reason};
 }
 
-/// Fills an XCAF document: adds the shapes of every group, names and colours them. Sets
-/// `error` (one line) on invalid input and returns false.
-using DocumentFiller =
-    std::function<bool(const Handle(XCAFDoc_ShapeTool)&, const Handle(XCAFDoc_ColorTool)&, std::string& error)>;
-
 // The common part of both writers: check the folder, fill a document, write it to a temporary
 // file beside the output, rename it onto the output.
+}  // namespace
+
+namespace detail {
+
 WriteResult writeDocument(const std::string& path, const DocumentFiller& fill) {
   // The output folder must exist.
   const fs::path out(path);
@@ -143,6 +143,12 @@ void setName(const TDF_Label& label, const std::string& name) {
   if (!name.empty()) TDataStd_Name::Set(label, TCollection_ExtendedString(name.c_str(), /*isMultiByte=*/true));
 }
 
+}  // namespace detail
+
+namespace {
+
+using detail::setName;
+
 std::string itemLabel(size_t group, size_t item, const std::string& name) {
   return "group " + std::to_string(group + 1) + " item " + std::to_string(item + 1) +
          (name.empty() ? std::string() : " (" + name + ")");
@@ -162,7 +168,7 @@ const char* toString(WriteStatus s) {
 
 WriteResult writeCurvesStep(const std::string& path, const std::vector<CurveGroup>& groups) {
   if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
-  return writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)&,
+  return detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)&,
                                  std::string& error) {
     for (size_t g = 0; g < groups.size(); ++g) {
       // One assembly per group (read back as one compound of edges); one part per curve, since
@@ -200,7 +206,7 @@ WriteResult writeSurfacesStep(const std::string& path, const std::vector<Surface
     if (model.status != ReadStatus::Ok && model.status != ReadStatus::Partial)
       return failure(WriteStatus::InvalidInput, path, "cannot add the model: " + model.message);
   }
-  return writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
+  return detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
                                  std::string& error) {
     for (size_t g = 0; g < groups.size(); ++g) {
       // One compound of faces per group, each face on the natural domain of its surface.

@@ -1,0 +1,248 @@
+/// \file access_test.cpp
+/// `shadowvol access` against an independent oracle: area-weighted random samples on every
+/// face, each classified by the definition (n·d < 0 and the ray p − t·d, t > 0, meets the part
+/// nowhere else) with OpenCASCADE's ray intersector on the part as read; the per-face
+/// accessible fractions of the report must match within kFractionTol (absolute).
+///
+/// Sampling: a jittered kGrid × kGrid grid over the face's uv bounds (one uniform point per
+/// cell), points outside the trim dropped, each weighted by |Su × Sv| (stratified importance
+/// sampling, seeded). Only cells that the class boundary crosses have a non-zero variance
+/// (at most 1/4), so the standard error is at most 0.5·sqrt(Σ_boundary w²)/Σw, taking as
+/// boundary cells those next to a cell of the other class; the test checks that this bound
+/// is at most kFractionTol / kSigmas: a confidence of at least 99.9 % (3.3σ two-sided) per
+/// face (boundary features narrower than a cell aside).
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepLProp_SLProps.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepTools.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
+#include <BRepBndLib.hxx>
+#include <Bnd_Box.hxx>
+#include <GProp_GProps.hxx>
+#include <IntCurvesFace_ShapeIntersector.hxx>
+#include <STEPControl_Reader.hxx>
+#include <STEPControl_Writer.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopExp.hxx>
+#include <gp_Lin.hxx>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+
+#include "cli_runner.h"
+#include "step_loading.h"
+
+namespace {
+
+using sv::test::Outcome;
+
+/// Per-face accessible fraction: report against oracle, absolute.
+constexpr double kFractionTol = 0.005;
+/// The oracle's worst-case standard error must be below kFractionTol / kSigmas.
+constexpr double kSigmas = 3.3;
+/// Samples per face: kGrid² cells (fewer inside trims).
+constexpr int kGrid = 160;
+/// Split pieces' areas against the face's own (relative).
+constexpr double kAreaSumRel = 1e-6;
+/// The oracle's ray starts this far off the surface along the normal (relative to the diagonal).
+constexpr double kLiftRel = 1e-6;
+/// Front-facing: n̂·d̂ below −kFacing.
+constexpr double kFacing = 1e-9;
+/// The sphere: exactly half of its area is accessible (relative).
+constexpr double kHalfRel = 1e-6;
+
+std::string folder() {
+  const std::string f = sv::test::cliFolder() + "/access";
+  std::filesystem::create_directories(f);
+  return f;
+}
+
+struct OracleFace {
+  double fraction = 0, sigmaBound = 0;
+  bool sampled = false;
+};
+
+/// The oracle for every face of `path` (the bridge's reading: the same faces, the same order).
+std::vector<OracleFace> oracle(const std::string& path, const glm::dvec3& dir, unsigned seed) {
+  const auto loaded = sv::occ::detail::loadStep(path, {});
+  EXPECT_TRUE(loaded.status == sv::occ::ReadStatus::Ok) << loaded.message;
+  const TopoDS_Shape& shape = loaded.shape;
+  Bnd_Box box;
+  BRepBndLib::Add(shape, box);
+  const double diag = std::sqrt(box.SquareExtent());
+  IntCurvesFace_ShapeIntersector inter;
+  inter.Load(shape, 1e-7 * diag);
+  const gp_Dir d(dir.x, dir.y, dir.z);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<OracleFace> out;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Face face = TopoDS::Face(ex.Current());
+    double u0, u1, v0, v1;
+    BRepTools::UVBounds(face, u0, u1, v0, v1);
+    BRepTopAdaptor_FClass2d fc(face, 1e-9);
+    BRepAdaptor_Surface s(face);
+    // Per cell: weight and class (−1 outside the face).
+    std::vector<double> w(kGrid * kGrid, 0);
+    std::vector<int> in(kGrid * kGrid, -1);
+    double sw = 0, swIn = 0;
+    for (int i = 0; i < kGrid; ++i)
+      for (int j = 0; j < kGrid; ++j) {
+        const double u = u0 + (u1 - u0) * (i + U(rng)) / kGrid, v = v0 + (v1 - v0) * (j + U(rng)) / kGrid;
+        if (fc.Perform(gp_Pnt2d(u, v)) != TopAbs_IN) continue;
+        BRepLProp_SLProps p(s, u, v, 1, 1e-12);
+        if (!p.IsNormalDefined()) continue;
+        const double wk = p.D1U().Crossed(p.D1V()).Magnitude();
+        gp_Dir n = p.Normal();
+        if (face.Orientation() == TopAbs_REVERSED) n.Reverse();
+        sw += wk;
+        w[i * kGrid + j] = wk;
+        in[i * kGrid + j] = 0;
+        if (!(n.Dot(d) < -kFacing)) continue;
+        // From just off the surface (along n, which the ray also climbs away from): no touch
+        // of the point's own surface near it.
+        const gp_Pnt start = p.Value().Translated(gp_Vec(n) * (kLiftRel * diag));
+        inter.Perform(gp_Lin(start, d.Reversed()), 0, Precision::Infinite());
+        const bool blocked = inter.IsDone() && inter.NbPnt() > 0;
+        if (!blocked) {
+          swIn += wk;
+          in[i * kGrid + j] = 1;
+        }
+      }
+    // Only cells next to a cell of the other class (or to the trim) can hold the boundary:
+    // the others have variance 0 under jittered sampling; each boundary cell at most 1/4.
+    double sw2 = 0;
+    for (int i = 0; i < kGrid; ++i)
+      for (int j = 0; j < kGrid; ++j) {
+        const int c = in[i * kGrid + j];
+        if (c < 0) continue;
+        bool edge = false;
+        for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          const int a = i + di, b = j + dj;
+          if (a >= 0 && a < kGrid && b >= 0 && b < kGrid && in[a * kGrid + b] >= 0 && in[a * kGrid + b] != c) edge = true;
+        }
+        if (edge) sw2 += w[i * kGrid + j] * w[i * kGrid + j];
+      }
+    OracleFace f;
+    f.fraction = sw > 0 ? swIn / sw : 0;
+    f.sigmaBound = sw > 0 ? 0.5 * std::sqrt(sw2) / sw : 1;
+    f.sampled = sw > 0;
+    out.push_back(f);
+  }
+  return out;
+}
+
+/// Run `access` on path with the direction and compare every face with the oracle; returns the report.
+nlohmann::json checkAgainstOracle(const std::string& path, const glm::dvec3& dir, const std::string& tag) {
+  const std::string out = folder() + "/" + tag + "_access.step", rep = folder() + "/" + tag + "_access.json";
+  char spec[128];
+  std::snprintf(spec, sizeof spec, "%.17g,%.17g,%.17g", dir.x, dir.y, dir.z);
+  const Outcome o = sv::test::runShadowvol("access " + sv::test::quoted(path) + " --dir " + spec + " -o " +
+                                                sv::test::quoted(out) + " --report " + sv::test::quoted(rep));
+  EXPECT_EQ(o.code, 0) << o.err;
+  const nlohmann::json r = nlohmann::json::parse(sv::test::slurp(rep));
+  const std::vector<OracleFace> truth = oracle(path, glm::normalize(dir), 12345u);
+  EXPECT_LE(r["faces"].size(), truth.size());  // a face repeated in the shape is reported once
+  for (const auto& f : r["faces"]) {
+    const size_t i = f["index"].get<size_t>() - 1;
+    if (i >= truth.size()) { ADD_FAILURE() << "face index " << i + 1; continue; }
+    const double area = f["area"].get<double>();
+    const double mine = area > 0 ? f["accessible_area"].get<double>() / area : 0;
+    EXPECT_LE(truth[i].sigmaBound, kFractionTol / kSigmas) << tag << " face " << i + 1 << ": too few samples";
+    EXPECT_NEAR(mine, truth[i].fraction, kFractionTol) << tag << " face " << i + 1 << " (" << f["class"] << ")";
+    double sum = 0;
+    for (const auto& p : f["pieces"]) sum += p["area"].get<double>();
+    EXPECT_NEAR(sum, area, kAreaSumRel * area) << tag << " face " << i + 1 << ": pieces' areas";
+  }
+  // OUT.step: valid, and its faces (the part's pieces) cover the part's area.
+  STEPControl_Reader reader;
+  EXPECT_EQ(reader.ReadFile(out.c_str()), IFSelect_RetDone);
+  reader.TransferRoots();
+  const TopoDS_Shape written = reader.OneShape();
+  EXPECT_TRUE(BRepCheck_Analyzer(written).IsValid()) << tag;
+  double total = 0;
+  for (TopExp_Explorer ex(written, TopAbs_FACE); ex.More(); ex.Next()) {
+    GProp_GProps g;
+    BRepGProp::SurfaceProperties(ex.Current(), g, 1e-10);
+    total += g.Mass();
+  }
+  EXPECT_NEAR(total, r["total_area"].get<double>(), kAreaSumRel * r["total_area"].get<double>()) << tag;
+  return r;
+}
+
+std::string writeShape(const TopoDS_Shape& s, const std::string& name) {
+  const std::string p = folder() + "/" + name + ".step";
+  STEPControl_Writer w;
+  w.Transfer(s, STEPControl_AsIs);
+  EXPECT_EQ(w.Write(p.c_str()), IFSelect_RetDone);
+  return p;
+}
+
+TEST(Access, SphereIsExactlyHalfAccessible) {
+  const double r = 1.5;
+  const std::string p = writeShape(BRepPrimAPI_MakeSphere(r).Shape(), "sphere");
+  const nlohmann::json rep = checkAgainstOracle(p, {0.3, -0.2, -1}, "sphere");
+  EXPECT_NEAR(rep["accessible_area"].get<double>(), 2 * M_PI * r * r, kHalfRel * 4 * M_PI * r * r);
+}
+
+TEST(Access, BoxFacesTowardTheToolAreAccessible) {
+  const std::string p = writeShape(BRepPrimAPI_MakeBox(2, 3, 1).Shape(), "box");
+  const nlohmann::json rep = checkAgainstOracle(p, {-1, -0.5, -2}, "box");
+  // The three faces facing the tool: x = 2 (2·... no: d = (−1, −.5, −2) reaches +x, +y, +z).
+  EXPECT_NEAR(rep["accessible_area"].get<double>(), 3 * 1 + 2 * 1 + 2 * 3, 1e-9);
+}
+
+TEST(Access, PartWithUndercut) { checkAgainstOracle(SV_SAMPLES_DIR "/part_undercut.step", {0.05, 0.03, -1}, "part_undercut"); }
+
+TEST(Access, PartWithoutUndercut) { checkAgainstOracle(SV_SAMPLES_DIR "/part_draft.step", {0.05, 0.03, -1}, "part_draft"); }
+
+TEST(Access, PartFromTheSide) { checkAgainstOracle(SV_SAMPLES_DIR "/part_draft.step", {1, 0, -0.2}, "part_draft_side"); }
+
+TEST(Access, TorusSphere) { checkAgainstOracle(SV_SAMPLES_DIR "/torus_sphere.step", {0.3, 0.5, -0.8}, "torus_sphere"); }
+
+TEST(Access, MouldOfThePartWithUndercut) {
+  const std::string out = folder() + "/mould.step", rep = folder() + "/mould.json";
+  const Outcome o = sv::test::runShadowvol("access " SV_SAMPLES_DIR "/part_undercut.step --dir 0.05,0.03,-1 --mould -o " +
+                                                sv::test::quoted(out) + " --report " + sv::test::quoted(rep));
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json r = nlohmann::json::parse(sv::test::slurp(rep));
+  // The oracle of the undercut: front-facing to d or −d, reachable from neither.
+  const auto a = oracle(SV_SAMPLES_DIR "/part_undercut.step", glm::normalize(glm::dvec3(0.05, 0.03, -1)), 7u);
+  const auto b = oracle(SV_SAMPLES_DIR "/part_undercut.step", -glm::normalize(glm::dvec3(0.05, 0.03, -1)), 7u);
+  double undercut = 0;
+  for (const auto& f : r["faces"]) {
+    const size_t i = f["index"].get<size_t>() - 1;
+    const double area = f["area"].get<double>();
+    // Accessible from d and from −d exclude each other on a non-edge-on face: the undercut
+    // fraction is 1 − a − b.
+    const double truth = 1 - a[i].fraction - b[i].fraction;
+    const double mine = f["areas_by_class"].contains("undercut") ? f["areas_by_class"]["undercut"].get<double>() / area : 0;
+    EXPECT_NEAR(mine, truth, 2 * kFractionTol) << "face " << i + 1;
+    undercut += mine * area;
+  }
+  EXPECT_GT(r["undercut_area"].get<double>(), 0);
+  EXPECT_NEAR(r["undercut_area"].get<double>(), undercut, 1e-9 * r["total_area"].get<double>());
+}
+
+TEST(Access, BadInput) {
+  const std::string out = folder() + "/bad.step";
+  std::filesystem::remove(out);
+  EXPECT_EQ(sv::test::runShadowvol("access " SV_SAMPLES_DIR "/part_draft.step --dir 0,0,0 -o " + out).code, 2);
+  EXPECT_EQ(sv::test::runShadowvol("access " SV_SAMPLES_DIR "/part_draft.step --dir nan,0,1 -o " + out).code, 2);
+  EXPECT_EQ(sv::test::runShadowvol("access " SV_SAMPLES_DIR "/part_draft.step -o " + out).code, 2);
+  EXPECT_EQ(sv::test::runShadowvol("access /nonexistent.step --dir 0,0,-1 -o " + out).code, 3);
+  EXPECT_EQ(sv::test::runShadowvol("access " SV_SAMPLES_DIR "/part_draft.step --dir 0,0,-1 -o /nonexistent/x.step").code, 5);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
