@@ -3,11 +3,15 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "scene_file.h"
 
@@ -23,9 +27,76 @@ namespace fs = std::filesystem;
 /// too coarse to cast shadow surfaces from.
 constexpr double kMinCliTol = 1e-10;
 constexpr double kMaxCliTol = 1e-3;
+/// Largest --timeout accepted (seconds; about 30 years).
+constexpr double kMaxTimeout = 1e9;
 
-std::atomic<bool> gInterrupted{false};
-extern "C" void onSigint(int) { gInterrupted.store(true); }
+/// Ctrl-C sets gInterrupted, --timeout running out sets gTimedOut; either sets gStop, the flag
+/// the solver polls (faces stop at their next check, faces not started are skipped).
+std::atomic<bool> gInterrupted{false}, gTimedOut{false}, gStop{false};
+extern "C" void onSigint(int) {
+  gInterrupted.store(true);
+  gStop.store(true);
+}
+
+/// Sets gTimedOut and gStop once `seconds` have passed (from construction), unless destroyed
+/// first; 0 = never. If the model is still being read then (OpenCASCADE cannot be
+/// interrupted, and some of its algorithms take minutes on broken geometry), it ends the
+/// process at once with kExitTimeout: nothing has been written yet.
+class Watchdog {
+ public:
+  Watchdog(double seconds, const std::string& model) : seconds_(seconds), model_(model) {
+    if (seconds <= 0) return;
+    thread_ = std::thread([this] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!wake_.wait_until(lock, deadline_, [this] { return disarmed_; })) {
+        gTimedOut.store(true);
+        gStop.store(true);
+        int reading = kReading;
+        if (phase_.compare_exchange_strong(reading, kExpired)) {
+          reportError(readingMessage());
+          std::_Exit(kExitTimeout);
+        }
+      }
+    });
+  }
+  /// Run read() as the reading phase. False when the budget ran out during it (whether the
+  /// watchdog saw it first, then it ends the process, or this thread after the read).
+  template <class F>
+  bool read(F&& read) {
+    phase_.store(kReading);
+    read();
+    int reading = kReading;
+    if (!phase_.compare_exchange_strong(reading, kAfter))
+      for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // the watchdog is ending the process
+    return !(seconds_ > 0 && std::chrono::steady_clock::now() >= deadline_);
+  }
+  std::string readingMessage() const {
+    return model_ + ": --timeout " + formatNumber(seconds_) + " s ran out while reading the model; nothing written";
+  }
+  ~Watchdog() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      disarmed_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+ private:
+  static constexpr int kBefore = 0, kReading = 1, kAfter = 2, kExpired = 3;
+  const double seconds_;
+  const std::string model_;
+  const std::chrono::steady_clock::time_point deadline_ =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds_));
+  std::atomic<int> phase_{kBefore};
+  std::thread thread_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool disarmed_ = false;
+};
 
 /// The folder a file would be written to ("." for a bare name).
 fs::path folderOf(const std::string& path) {
@@ -105,6 +176,10 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     reportError("--face-timeout " + std::to_string(options.faceTimeout) + ": must be a number of seconds >= 0");
     return kExitUsage;
   }
+  if (!(options.timeout >= 0 && options.timeout <= kMaxTimeout)) {
+    reportError("--timeout " + formatNumber(options.timeout) + ": must be a number of seconds in [0, 1e9] (0 = no limit)");
+    return kExitUsage;
+  }
   for (const std::string& text : options.lights) {
     const LightSpecResult l = parseLightSpec(text);
     if (!l.ok) {
@@ -141,20 +216,43 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     }
   }
 
+  // --timeout counts from here (reading included; OpenCASCADE's reading itself cannot be
+  // stopped, the solving after it starts stopped then).
+  gTimedOut.store(false);
+  gStop.store(false);
+  Watchdog watchdog(options.timeout, options.model);
+
   // Read the model; a partial model is still processed.
+  // Point lights are placed against the model while it is read: one inside a solid or on the
+  // faces has no meaningful shadow volume (usage error).
   auto t0 = std::chrono::steady_clock::now();
-  job.read = occ::readStep(options.model);
+  occ::ReadOptions readOptions;
+  for (const LightSpec& l : job.lights)
+    if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
+  if (!watchdog.read([&] { job.read = occ::readStep(options.model, readOptions); })) {
+    reportError(watchdog.readingMessage());
+    return kExitTimeout;
+  }
   job.readMs = msSince(t0);
   if (!occ::hasModel(job.read.status)) {
     reportError(job.read.message);
     return kExitInput;
+  }
+  for (size_t li = 0, k = 0; li < job.lights.size(); ++li) {
+    if (job.lights[li].light.kind != Light::Kind::Point || k >= job.read.probes.size()) continue;
+    const occ::Placement where = job.read.probes[k++];
+    if (where == occ::Placement::Outside) continue;
+    reportError("--light '" + job.lights[li].text + "': " +
+                (where == occ::Placement::InsideSolid ? "inside a solid of " : "on the faces of ") + options.model);
+    return kExitUsage;
   }
   const Model& model = job.read.model;
   if (afterRead)
     if (const int code = afterRead(model); code != kExitOk) return code;
   if (!solve) return kExitOk;
 
-  // Every light; Ctrl-C stops at the next face and writes nothing.
+  // Every light; Ctrl-C stops at the next face and writes nothing; --timeout stops the faces
+  // not finished, the edge contours of every light still complete.
   gInterrupted.store(false);
   auto previous = std::signal(SIGINT, onSigint);
   const Progress progress;
@@ -165,7 +263,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     opt.interior.face.diagonal = model.box.diagonal();
     opt.interior.face.timeBudgetMs = options.faceTimeout * 1000;
     opt.interior.threads = options.threads;
-    opt.interior.cancel = &gInterrupted;
+    opt.interior.cancel = &gStop;
     const int lightNo = static_cast<int>(li) + 1, lightCount = static_cast<int>(job.lights.size());
     const std::string& spec = job.lights[li].text;
     if (progress.enabled)
@@ -184,6 +282,14 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     reportError(options.model + ": interrupted; nothing written");
     return kExitInterrupted;
   }
+  // Faces the timeout stopped say so (the solver only knows it was cancelled).
+  if (gTimedOut.load())
+    for (LightRun& run : job.runs)
+      for (FaceSilhouettes& f : run.result.interior.faces)
+        if (!f.finished && f.message.find("cancel") != std::string::npos) {
+          f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
+          job.timedOut = true;
+        }
   return kExitOk;
 }
 
@@ -243,6 +349,11 @@ int writeReport(const SilhouettesOptions& options, const nlohmann::json& report)
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
   const Model& model = job.read.model;
   int code = kExitOk;
+  if (job.timedOut) {
+    reportError(options.model + ": --timeout " + formatNumber(options.timeout) +
+                " s ran out; the faces not finished by then are reported, everything else is complete");
+    code = kExitPartial;
+  }
   if (job.read.status == occ::ReadStatus::Partial) {
     reportError(job.read.message);
     code = kExitPartial;

@@ -43,6 +43,7 @@ struct ContourJob {
   double readMs = 0;
   std::vector<LightRun> runs;
   double solveMs = 0;
+  bool timedOut = false;  ///< --timeout ran out while solving (the faces it stopped say so)
 };
 
 /// Check the common arguments (tolerance, threads, timeout, lights or scene, output paths),
@@ -65,7 +66,8 @@ nlohmann::json reportHead(const ContourJob& job, const SilhouettesOptions& optio
 /// outputs or neither) and return kExitOutput after reporting; else kExitOk.
 int writeReport(const SilhouettesOptions& options, const nlohmann::json& report);
 
-/// Report faces not converted and faces not finished on stderr; kExitPartial if any, else kExitOk.
+/// Report faces not converted and faces not finished (and a --timeout that ran out) on stderr;
+/// kExitPartial if any, else kExitOk.
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options);
 
 }  // namespace sv::cli

@@ -100,6 +100,9 @@ void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::st
   cmd.add_option("--threads", options.threads, "Worker threads (default: all hardware threads)");
   cmd.add_option("--face-timeout", options.faceTimeout,
                  "Seconds one face may take before it is reported as not finished (default 60; 0 = no limit)");
+  cmd.add_option("--timeout", options.timeout,
+                 "Seconds for the whole command: faces not finished by then are reported as not finished, the rest "
+                 "completes, exit code 4 (default 0 = no limit)");
   cmd.add_option("--scene", options.scene, "Scene preset (*.scene) whose light lines are used when no --light is given");
 }
 

@@ -11,6 +11,8 @@
 ///      the solver could not finish a face or a contour could not be cast (outputs are written, the faces are listed in the report)
 ///   5  an output file could not be written (missing folder, write or rename failure); nothing
 ///      is left at the output path
+///   6  --timeout ran out while the model was still being read (nothing written; a timeout
+///      during the solving gives 4, with the faces not finished reported)
 /// 130  interrupted (SIGINT) before the outputs were written
 /// Errors go to stderr as one line "shadowvol: <file>: <reason>".
 #include <iostream>

@@ -8,6 +8,7 @@ add_library(sv_occ
   src/step_reader.cpp
   src/step_writer.cpp
   src/accessibility.cpp
+  src/point_placement.cpp
 )
 add_library(sv::occ ALIAS sv_occ)
 

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "occt_signals.h"
+#include "point_placement.h"
 #include "quiet_messages.h"
 #include "shape_conversion.h"
 #include "step_loading.h"
@@ -75,6 +76,7 @@ ReadResult readStep(const std::string& path, const ReadOptions& options) {
     r.message = path + ": " + std::to_string(total) + " faces";
   }
   r.model = std::move(model);
+  r.probes = detail::placePoints(loaded.shape, options.probes, options.probeOnRel * r.model.box.diagonal());
   return r;
 }
 

@@ -2,7 +2,9 @@
 /// \file step_reader.h
 /// Reading a STEP file (AP203/AP214/AP242) into the project's model. No OpenCASCADE type
 /// appears here; every OpenCASCADE exception is turned into a status at this boundary.
+#include <glm/vec3.hpp>
 #include <string>
+#include <vector>
 
 #include "shadowvol/model.h"
 
@@ -33,7 +35,15 @@ struct ReadOptions {
   /// Bounding box from BRepBndLib::AddOptimal (tight, exact on the geometry; default true).
   /// When false, or when AddOptimal fails, BRepBndLib::Add (may be loose for B-splines).
   bool optimalBox = true;
+  /// Points to place against the shape (e.g. point lights): each is reported in
+  /// ReadResult::probes as inside a solid, on the shape's faces, or outside.
+  std::vector<glm::dvec3> probes;
+  /// "On the faces" means within this fraction of the bounding-box diagonal (default 1e-7).
+  double probeOnRel = 1e-7;
 };
+
+/// Where a probe point lies with respect to the shape read.
+enum class Placement { Outside, OnFaces, InsideSolid };
 
 /// Result of readStep: a status, a one-line message and the model.
 struct ReadResult {
@@ -43,6 +53,7 @@ struct ReadResult {
   Model model;
   double readMs = 0;     ///< parsing, transfer and healing, in milliseconds
   double convertMs = 0;  ///< conversion to the project's model, in milliseconds
+  std::vector<Placement> probes;  ///< one per ReadOptions::probes (with a model only)
 
   bool ok() const { return status == ReadStatus::Ok; }
 };
