@@ -4,6 +4,7 @@ add_executable(sv_core_tests
   bspline_surface_test.cpp
   bezier_patch_test.cpp
   silhouette_test.cpp
+  determinism_test.cpp
   validation_test.cpp
 )
 target_link_libraries(sv_core_tests PRIVATE sv::core GTest::gtest_main sv_warnings)
