@@ -22,13 +22,6 @@ const std::string kTeapotMug = std::string(SV_SAMPLES_DIR) + "/teapot_mug.step";
 
 std::string out(const std::string& name) { return cliFolder() + "/" + name; }
 
-/// The STEP file from its DATA section on (the header carries a time stamp).
-std::string dataSection(const std::string& p) {
-  const std::string s = slurp(p);
-  const auto d = s.find("\nDATA;");
-  return d == std::string::npos ? std::string() : s.substr(d);
-}
-
 /// A budget that runs out while the lights are solved (the teapot and the mug under many
 /// lights, one thread: the reading takes a fraction of it, the solving many times more): the
 /// faces not finished by then are reported with the reason, the edge contours of every light
@@ -91,7 +84,7 @@ TEST(CliTimeout, ALargeBudgetChangesNothing) {
   const Outcome o = runShadowvol(args + " --timeout 600 -o " + quoted(out("budget.step")));
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_TRUE(o.err.empty()) << o.err;
-  EXPECT_EQ(dataSection(out("plain.step")), dataSection(out("budget.step")));
+  EXPECT_EQ(stepDataSection(out("plain.step")), stepDataSection(out("budget.step")));
 }
 
 }  // namespace

@@ -76,11 +76,4 @@ inline void dropTimings(nlohmann::json& j) {
   }
 }
 
-/// The DATA section of a STEP file (its header carries a time stamp).
-inline std::string stepDataSection(const std::string& p) {
-  const std::string s = slurp(p);
-  const auto d = s.find("\nDATA;");
-  return d == std::string::npos ? std::string() : s.substr(d);
-}
-
 }  // namespace sv::test
