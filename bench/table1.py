@@ -3,7 +3,8 @@
 shadows, to generate the shadow volumes, and to render with shadows, at 500x350 (one sample per
 pixel, as in the paper) and at 1920x1080, beside the paper's DEC 5000/240 figures. Medians (with
 min and max) of repeated runs of `shadowvol render`, from its report's stage times.
-Usage: bench/table1.py BUILD_DIR OUT_DIR [--reps N]   (writes table1.csv, table1.md, images)"""
+Usage: bench/table1.py BUILD_DIR OUT_DIR [--reps N] [--reps-large M]   (writes table1.csv,
+table1.md, images; M repetitions at 1920x1080, default N)"""
 import json
 import os
 import statistics
@@ -17,6 +18,7 @@ SIZES = ("500x350", "1920x1080")
 def main():
     build, out = sys.argv[1], sys.argv[2]
     reps = int(sys.argv[sys.argv.index("--reps") + 1]) if "--reps" in sys.argv else 5
+    reps_large = int(sys.argv[sys.argv.index("--reps-large") + 1]) if "--reps-large" in sys.argv else reps
     os.makedirs(out, exist_ok=True)
     sv = os.path.join(build, "cli", "shadowvol")
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -26,7 +28,7 @@ def main():
         preset = os.path.join(here, "samples", scene + ".scene")
         for size in SIZES:
             t = {"plain": [], "volumes": [], "shadows": []}
-            for r in range(reps):
+            for r in range(reps if size == SIZES[0] else reps_large):
                 for mode in ("plain", "shadows"):
                     png = os.path.join(out, "%s_%s_%s.png" % (scene, size, mode))
                     rep = os.path.join(out, "report.json")

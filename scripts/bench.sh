@@ -27,7 +27,7 @@ if [ -n "$quick" ]; then
 else
   "$build/bench/silhouette_bench" "$out" --reps $reps --face-timeout 10 | tee "$out/silhouette_bench.txt"
   python3 "$here/bench/run_bench.py" "$build" "$out" --reps $reps --max-instances 1000
-  python3 "$here/bench/table1.py" "$build" "$out/table1" --reps $reps
+  python3 "$here/bench/table1.py" "$build" "$out/table1" --reps $reps --reps-large 1
 fi
 rm -rf "$out/tmp"
 echo "bench: wrote $out in $(( $(date +%s) - start )) s (after the build)"
