@@ -349,7 +349,7 @@ int runAccess(const AccessCommandOptions& ao) {
   report["stats"] = {{"contours_traced", s.contours},      {"cut_curves", s.cutCurves},
                      {"rays_traced", s.raysTraced},        {"rays_classified", s.raysClassified},
                      {"faces_split", s.facesSplit},        {"faces_whole", s.facesWhole},
-                     {"faces_without_ray", s.facesNoRay},  {"pieces", s.pieces}, {"pieces_healed", s.piecesHealed}, {"split_attempts", s.splitAttempts},
+                     {"faces_without_ray", s.facesNoRay},  {"pieces", s.pieces}, {"pieces_healed", s.piecesHealed}, {"split_attempts", s.splitAttempts}, {"faces_split_unchecked", s.facesSplitUnchecked},
                      {"pieces_with_split_votes", s.disagreeingPieces}};
   double traceMs = 0, splitMs = 0, classifyMs = 0;
   for (const Evaluation& e : evals) {

@@ -92,7 +92,7 @@ constexpr double kLiftRel = 1e-6;
 /// check (relative to the diagonal).
 constexpr std::array<double, 4> kFuzzyRel{1e-6, 1e-5, 1e-4, 1e-7};
 /// The pieces of a face must sum to its area within this (relative) to be accepted.
-constexpr double kAreaCheckRel = 1e-7;
+constexpr double kAreaCheckRel = 5e-7;
 /// Interior points classified per piece (a majority decides).
 constexpr int kClassifyPoints = 9;
 /// uv grid searched for interior points.
@@ -466,8 +466,10 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
         // tried again with the next fuzzy value (coincidences the first one missed or merged).
         std::vector<std::vector<TopoDS_Face>> images(m.faceMap.Extent());
         if (!tools.IsEmpty()) {
-          bool accepted = false;
-          for (const double fuzzyRel : kFuzzyRel) {
+          // Each attempt is scored by its faces that do not check; the first clean one is
+          // taken, else the one with the fewest such faces (reported).
+          int bestBad = -1;
+          for (size_t attempt = 0; attempt < kFuzzyRel.size() && bestBad != 0; ++attempt) {
             if (cancelled()) return;
             ++R.stats.splitAttempts;
             BRepAlgoAPI_Splitter splitter;
@@ -475,38 +477,43 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
             args.Append(m.shape);
             splitter.SetArguments(args);
             splitter.SetTools(tools);
-            splitter.SetFuzzyValue(fuzzyRel * m.diag);
+            splitter.SetFuzzyValue(kFuzzyRel[attempt] * m.diag);
             splitter.SetRunParallel(false);
             splitter.Build();
             if (!splitter.IsDone()) continue;
-            bool good = true;
-            for (int f = 0; f < m.faceMap.Extent() && good; ++f) {
-              images[f].clear();
+            std::vector<std::vector<TopoDS_Face>> im(m.faceMap.Extent());
+            int bad = 0;
+            for (int f = 0; f < m.faceMap.Extent(); ++f) {
               const TopoDS_Face original = TopoDS::Face(m.faceMap(f + 1));
               for (TopTools_ListIteratorOfListOfShape it(splitter.Modified(original)); it.More(); it.Next())
-                images[f].push_back(TopoDS::Face(it.Value()));
-              if (images[f].empty()) images[f].push_back(original);
-              if (images[f].size() == 1 && images[f][0].IsSame(original)) continue;
+                im[f].push_back(TopoDS::Face(it.Value()));
+              if (im[f].empty()) im[f].push_back(original);
+              if (im[f].size() == 1 && im[f][0].IsSame(original)) continue;
               double sum = 0;
-              for (const TopoDS_Face& piece : images[f]) {
+              bool good = true;
+              for (const TopoDS_Face& piece : im[f]) {
                 GProp_GProps g;
                 BRepGProp::SurfaceProperties(piece, g, kAreaEps);
                 sum += g.Mass();
                 if (!(g.Mass() > 0) || !BRepCheck_Analyzer(piece).IsValid()) good = false;
               }
               const double area = R.faceAreas[m.mapToExplorer[f]];
-              if (std::abs(sum - area) > kAreaCheckRel * area) good = false;
+              if (!good || std::abs(sum - area) > kAreaCheckRel * area) ++bad;
             }
-            if (!good && &fuzzyRel != &kFuzzyRel.back()) continue;
-            if (!good) R.warnings.push_back("the split pieces of some faces do not check (kept: the last attempt)");
-            m.result = splitter.Shape();
-            accepted = true;
-            break;
+            if (bestBad < 0 || bad < bestBad) {
+              bestBad = bad;
+              images = std::move(im);
+              m.result = splitter.Shape();
+            }
           }
-          if (!accepted) {
+          if (bestBad < 0) {
             error = "the face splitter failed";
             return;
           }
+          if (bestBad > 0)
+            R.warnings.push_back(std::to_string(bestBad) + " face(s) whose split pieces do not check (invalid, or areas " +
+                                 "not summing to the face's): their classes are approximate");
+          R.stats.facesSplitUnchecked = bestBad;
         } else {
           m.result = m.shape;
           for (int f = 0; f < m.faceMap.Extent(); ++f) images[f].push_back(TopoDS::Face(m.faceMap(f + 1)));

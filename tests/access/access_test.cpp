@@ -246,3 +246,34 @@ TEST(Access, BadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Three parts of ../shared/data/step (label `real`, in the Release pass).
+TEST(AccessReal, T20Data) { checkAgainstOracle(SV_SHARED_STEP_DIR "/t20_data.step", {0.3, 0.5, -0.8}, "t20_data"); }
+TEST(AccessReal, MamboS34) { checkAgainstOracle(SV_SHARED_STEP_DIR "/mambo_s34.step", {0.3, 0.5, -0.8}, "mambo_s34"); }
+TEST(AccessReal, Wrenchnut) { checkAgainstOracle(SV_SHARED_STEP_DIR "/wrenchnut.stp", {0.3, 0.5, -0.8}, "wrenchnut"); }
+
+}  // namespace
+
+namespace {
+
+/// --search on the drafted part: pulled along its draft axis (z) nothing is an undercut, and
+/// that candidate ranks first; the written part is that candidate's.
+TEST(Access, SearchFindsTheDraftAxis) {
+  const std::string out = folder() + "/search.step", rep = folder() + "/search.json";
+  const Outcome o = sv::test::runShadowvol("access " SV_SAMPLES_DIR "/part_draft.step --search -o " + sv::test::quoted(out) +
+                                           " --report " + sv::test::quoted(rep));
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json r = nlohmann::json::parse(sv::test::slurp(rep));
+  ASSERT_GE(r["search"].size(), 3u);
+  const auto& best = r["search"][0];
+  EXPECT_NEAR(std::abs(best["direction"][2].get<double>()), 1.0, 1e-12);
+  EXPECT_LE(best["undercut_area"].get<double>(), 1e-9 * r["total_area"].get<double>());
+  for (size_t k = 1; k < r["search"].size(); ++k)
+    EXPECT_GE(r["search"][k]["undercut_area"].get<double>(), best["undercut_area"].get<double>());
+  EXPECT_EQ(r["mode"], "mould");
+  EXPECT_DOUBLE_EQ(r["undercut_area"].get<double>(), best["undercut_area"].get<double>());
+}
+
+}  // namespace

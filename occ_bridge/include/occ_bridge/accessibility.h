@@ -83,6 +83,7 @@ struct AccessStats {
   int facesNoRay = 0;      ///< faces back-facing or edge-on at every sample point for every
                            ///< direction: classified without casting a ray
   int pieces = 0;
+  int facesSplitUnchecked = 0;  ///< faces whose best split still fails the check (reported)
   int splitAttempts = 0;      ///< splitter runs (another fuzzy value when the pieces do not check)
   int piecesHealed = 0;       ///< pieces the shape checker rejected, healed by ShapeFix_Face
   int disagreeingPieces = 0;  ///< pieces whose sample points did not all vote alike
