@@ -27,10 +27,23 @@ class OcctSignalScope {
   OcctSignalScope() {
     for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], nullptr, &saved_[i]);
     OSD::SetSignal(OSD_SignalMode_Set, false);
+    // SIGSEGV on an alternate stack: a stack overflow (OpenCASCADE recursing along a
+    // reference cycle it does not detect) then reaches the handler too.
+    altStack_.ss_sp = altMemory_;
+    altStack_.ss_size = sizeof altMemory_;
+    altStack_.ss_flags = 0;
+    if (sigaltstack(&altStack_, &savedAltStack_) == 0) {
+      struct sigaction segv;
+      if (sigaction(SIGSEGV, nullptr, &segv) == 0) {
+        segv.sa_flags |= SA_ONSTACK;
+        sigaction(SIGSEGV, &segv, nullptr);
+      }
+    }
   }
   ~OcctSignalScope() {
     unblockCrashSignals();
     for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], &saved_[i], nullptr);
+    sigaltstack(&savedAltStack_, nullptr);
   }
   OcctSignalScope(const OcctSignalScope&) = delete;
   OcctSignalScope& operator=(const OcctSignalScope&) = delete;
@@ -41,6 +54,8 @@ class OcctSignalScope {
                                      SIGSEGV, SIGSYS, SIGXCPU, SIGXFSZ, SIGTERM, SIGPIPE, SIGALRM};
   static constexpr int kCount = sizeof kSignals / sizeof kSignals[0];
   struct sigaction saved_[kCount];
+  stack_t altStack_{}, savedAltStack_{};
+  alignas(16) char altMemory_[1 << 16];
 };
 
 }  // namespace sv::occ::detail

@@ -100,12 +100,18 @@ TEST(StepBadInput, UnresolvedReferencesAndCyclesAreRefusedBeforeTheTransfer) {
 // Found by fuzz_step_read: an entity of an illegal type where a representation item is
 // expected made OpenCASCADE's XCAF reader dereference a null handle (SIGSEGV in
 // StepRepr_RepresentationItem::Name); the bridge turns it into a reported failure.
+// And a damaged file whose oriented edges chain into a cycle the text scan does not see made
+// OpenCASCADE's reader recurse into a stack overflow (the handler runs on an alternate stack).
 TEST(StepBadInput, ACrashInsideOpenCascadeIsAReportedFailure) {
-  const std::string path = std::string(SV_SOURCE_DIR) + "/tests/fuzz/corpus/step/illegal_type_null_name.step";
-  const occ::ReadResult r = occ::readStep(path);
-  EXPECT_EQ(r.message.rfind(path + ": ", 0), 0u) << r.message;
-  EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
-  if (!occ::hasModel(r.status)) EXPECT_TRUE(r.model.faces.empty());
+  for (const char* name : {"illegal_type_null_name.step", "oriented_edge_chain.step"}) {
+    const std::string path = std::string(SV_SOURCE_DIR) + "/tests/fuzz/corpus/step/" + name;
+    const occ::ReadResult r = occ::readStep(path);
+    EXPECT_EQ(r.message.rfind(path + ": ", 0), 0u) << r.message;
+    EXPECT_EQ(r.message.find('\n'), std::string::npos) << r.message;
+    if (!occ::hasModel(r.status)) {
+      EXPECT_TRUE(r.model.faces.empty());
+    }
+  }
   // Reading still works afterwards (the signal handlers and masks were put back).
   EXPECT_EQ(occ::readStep(std::string(SV_SOURCE_DIR) + "/tests/cli/data/one_face.step").status, occ::ReadStatus::Ok);
 }
