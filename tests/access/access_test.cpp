@@ -277,3 +277,37 @@ TEST(Access, SearchFindsTheDraftAxis) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Every file of ../shared/data/step through `access`: a result (exit 0, or 4 with the faces
+/// not finished reported) with a valid report, or a one-line error with exit 3 and no output.
+TEST(AccessFiles, EveryRealFileGivesAResultOrAClearError) {
+  const std::filesystem::path dir(SV_SHARED_STEP_DIR);
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not present";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".step" && ext != ".stp") continue;
+    ++files;
+    const std::string tag = entry.path().stem().string();
+    const std::string out = folder() + "/" + tag + "_every.step", rep = folder() + "/" + tag + "_every.json";
+    std::filesystem::remove(out);
+    const Outcome o = sv::test::runShadowvol("access " + sv::test::quoted(entry.path().string()) + " --dir 0.3,0.5,-0.8 -o " +
+                                             sv::test::quoted(out) + " --report " + sv::test::quoted(rep));
+    if (o.code == 0 || o.code == 4) {
+      EXPECT_TRUE(std::filesystem::exists(out)) << tag;
+      const nlohmann::json r = nlohmann::json::parse(sv::test::slurp(rep));
+      EXPECT_GT(r["total_area"].get<double>(), 0) << tag;
+      EXPECT_LE(r["accessible_area"].get<double>(), r["total_area"].get<double>() * (1 + 1e-9)) << tag;
+    } else {
+      EXPECT_EQ(o.code, 3) << tag << ": " << o.err;
+      EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << tag << ": " << o.err;
+      EXPECT_NE(o.err.find(entry.path().filename().string()), std::string::npos) << tag << ": " << o.err;
+      EXPECT_FALSE(std::filesystem::exists(out)) << tag;
+    }
+  }
+  EXPECT_GT(files, 0);
+}
+
+}  // namespace
