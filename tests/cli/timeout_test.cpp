@@ -29,7 +29,8 @@ std::string out(const std::string& name) { return cliFolder() + "/" + name; }
 TEST(CliTimeout, RunsOutWhileSolvingThenReportsTheFacesAndWritesTheRest) {
   constexpr int kLights = 50;
   std::string lights;
-  // About 15 s of solving at --tol 1e-9 on one thread here, against 0.4 s of reading.
+  // About 15 s of solving at --tol 1e-9 on one thread here, against 0.4 s of reading (2 s
+  // under the sanitizers): the budget runs out while solving.
   for (int k = 0; k < kLights; ++k) lights += " --light dir:" + std::to_string(-0.2 - 0.02 * k) + ",-0.5,-0.8";
   for (const std::string command : {"silhouettes", "volume", "render"}) {
     SCOPED_TRACE(command);
@@ -38,10 +39,10 @@ TEST(CliTimeout, RunsOutWhileSolvingThenReportsTheFacesAndWritesTheRest) {
     fs::remove(result);
     fs::remove(json);
     const Outcome o = runShadowvol(command + " " + quoted(kTeapotMug) + lights + " --threads 1 --tol 1e-9" +
-                                   (command == "render" ? " --size 40x28" : "") + " --timeout 3 -o " + quoted(result) +
+                                   (command == "render" ? " --size 40x28" : "") + " --timeout 5 -o " + quoted(result) +
                                    " --report " + quoted(json));
     ASSERT_EQ(o.code, 4) << o.err;
-    EXPECT_NE(o.err.find("shadowvol: " + kTeapotMug + ": --timeout 3 s ran out; the faces not finished"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("shadowvol: " + kTeapotMug + ": --timeout 5 s ran out; the faces not finished"), std::string::npos) << o.err;
     EXPECT_NE(o.err.find("face(s) not finished"), std::string::npos) << o.err;
     ASSERT_TRUE(fs::exists(result));
     ASSERT_TRUE(fs::exists(json));
@@ -51,7 +52,7 @@ TEST(CliTimeout, RunsOutWhileSolvingThenReportsTheFacesAndWritesTheRest) {
     int stopped = 0, sharedEdges = 0;
     for (const auto& light : j["lights"]) {
       for (const auto& f : light["faces_unfinished"])
-        stopped += f["reason"].get<std::string>().find("--timeout 3 s ran out") != std::string::npos;
+        stopped += f["reason"].get<std::string>().find("--timeout 5 s ran out") != std::string::npos;
       const nlohmann::json& items = command == "volume" ? light["surfaces"] : light["curves"];
       for (const auto& c : items) sharedEdges += c["kind"] == "shared_edge";
     }
