@@ -617,6 +617,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
         ++w.stats.shadowSurfacesCulled;
         return;
       }
+      ++w.drawn;
       const Mesh m = keepHi > keepLo ? tessellate(ss.surface, nullptr, false, view, opt.tolPixels, 512, keepHi, keepLo) : Mesh{};
       w.stats.shadowTriangles += static_cast<long>(m.tri.size());
       // Rasterised fragments decide the count where they are unambiguous: one fragment of this

@@ -204,6 +204,7 @@ TEST(Render, SkipsWhatTheViewDoesNotNeed) {
   const render::RenderStats stats = expectShadowsMatch(s, cam, light, 0, 0.01);
   EXPECT_GT(stats.shadowSurfacesCulled, 0);
   EXPECT_LT(stats.shadowSurfacesCulled, stats.shadowSurfaces);
+  EXPECT_EQ(stats.lightsSkipped, 0);  // some of its surfaces are drawn
   // Looking up into the empty sky: nothing visible, every surface culled, the light skipped.
   cam.eye = {0, 0, 20};
   cam.target = {0, 0, 30};
