@@ -404,12 +404,12 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
         Tracer tracer(m, inter, options.tolRel);
         TopTools_ListOfShape tools;
         BRep_Builder builder;
-        auto addCurve = [&](const Handle(Geom_BSplineCurve)& curve) {
+        auto addCurve = [&](const Handle(Geom_BSplineCurve)& curve, double edgeTol) {
           if (curve.IsNull()) return;
           BRepBuilderAPI_MakeEdge me(curve);
           if (!me.IsDone()) return;
           TopoDS_Edge edge = me.Edge();
-          builder.UpdateEdge(edge, std::max(Precision::Confusion(), 2 * kFitFraction * tol));
+          builder.UpdateEdge(edge, std::max(Precision::Confusion(), edgeTol));
           tools.Append(edge);
           ++R.stats.cutCurves;
         };
@@ -427,9 +427,9 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
             for (int f : C.faces)
               if (f >= 0 && f < static_cast<int>(m.explorerToMap.size())) own.push_back(m.explorerToMap[f]);
             if (C.cutsItsFace) {
-              // The silhouette itself, extended a little past its ends along its tangents.
-              Handle(Geom_BSplineCurve) sc = detail::toOcct(C.curve);
-              addCurve(sc);
+              // The silhouette itself: the solver's curve lies within its tolerance of the face
+              // (the contours are solved to the same relative tolerance).
+              addCurve(detail::toOcct(C.curve), 2 * tol);
             }
             tracer.setTangent(C.cutsItsFace);
             for (Tracer::Run& run : tracer.trace(C.curve, d, own)) runs.push_back(std::move(run));
@@ -451,7 +451,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
           for (const Tracer::Run& run : runs) {
             Handle(Geom_BSplineCurve) rc = interpolateRun(run, tol, run.startsAtContourEnd ? 0 : kExtendRel * m.diag,
                                                          run.endsAtContourEnd ? 0 : kExtendRel * m.diag);
-            addCurve(rc);
+            addCurve(rc, 2 * kFitFraction * tol);
           }
         }
         R.stats.raysTraced = tracer.rays;
