@@ -33,6 +33,7 @@
 #include <system_error>
 
 #include "geom_conversion.h"
+#include "quiet_messages.h"
 #include "step_document.h"
 #include "step_loading.h"
 #include "occt_guard.h"
@@ -42,27 +43,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using detail::guarded;
-
-/// Lowers the default messenger's printers to failures only while alive, so that the STEP
-/// writer's transfer statistics do not land on the caller's stdout.
-class QuietMessages {
- public:
-  QuietMessages() {
-    const Message_SequenceOfPrinters& printers = Message::DefaultMessenger()->Printers();
-    for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) {
-      saved_.emplace_back(it.Value(), it.Value()->GetTraceLevel());
-      it.Value()->SetTraceLevel(Message_Fail);
-    }
-  }
-  ~QuietMessages() {
-    for (auto& [printer, level] : saved_) printer->SetTraceLevel(level);
-  }
-  QuietMessages(const QuietMessages&) = delete;
-  QuietMessages& operator=(const QuietMessages&) = delete;
-
- private:
-  std::vector<std::pair<Handle(Message_Printer), Message_Gravity>> saved_;
-};
 
 WriteResult failure(WriteStatus s, const std::string& path, const std::string& reason) {
   return {s, path + ": " + reason};
@@ -101,7 +81,7 @@ WriteResult writeDocument(const std::string& path, const DocumentFiller& fill) {
                       inputError);
         if (!filled) return;
         // The writer's constructor registers the XCAF parameters; set them after it.
-        QuietMessages quiet;
+        const detail::QuietMessages quiet;
         STEPCAFControl_Writer writer;
         Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);
         writer.SetNameMode(true);
