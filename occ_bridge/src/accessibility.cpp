@@ -65,7 +65,7 @@ constexpr double kFacing = 1e-9;
 constexpr double kSampleStepRel = 4e-3;
 constexpr int kMinSamples = 32, kMaxSamples = 4096;
 /// The polyline through the traced points is refined until it is within this distance
-/// (relative; or the tolerance if larger): the cubic interpolation through them is then
+/// (relative; or the tolerance if larger): the least-squares fit through them is then
 /// within about its square over the curvature radius, below the tolerance.
 constexpr double kPolylineRel = 1e-5;
 /// Longest chord between consecutive points of a cut line.
@@ -74,6 +74,9 @@ constexpr double kMaxChordRel = 2e-2;
 constexpr int kBisections = 48;
 /// Refinement depth limit per sample interval.
 constexpr int kMaxDepth = 30;
+/// An interval whose chord is below kChordDone polyline tolerances is done; one still longer
+/// than kJumpChord of them at the depth limit is a jump (the run ends there).
+constexpr double kChordDone = 2, kJumpChord = 100;
 /// Cut lines are extended past their ends by this much so that they cross the edge or curve
 /// they end on instead of stopping a rounding error short of it.
 constexpr double kExtendRel = 2e-5;
@@ -260,8 +263,8 @@ class Tracer {
     const double tm = 0.5 * (ta + tb);
     if (a.face >= 0 && a.face == b.face) {
       const double chord = a.p.Distance(b.p);
-      if (chord <= 2 * tol_ || depth >= kMaxDepth) {
-        if (chord > 100 * tol_ && depth >= kMaxDepth) {  // a jump on the same face
+      if (chord <= kChordDone * tol_ || depth >= kMaxDepth) {
+        if (chord > kJumpChord * tol_ && depth >= kMaxDepth) {  // a jump on the same face
           flush();
         }
         push(tb, b);
@@ -299,10 +302,9 @@ class Tracer {
     if (hi < tb && depth < kMaxDepth) refine(at, hi, hhi, tb, b, depth + 1, push, flush);
   }
 
-  friend class AccessSplit;
 };
 
-/// A cut curve through the run's points, extended by kExtendRel·diag at both ends; null when
+/// A cut curve through the run's points, extended by extendStart / extendEnd at those ends; null when
 /// the run is too short.
 Handle(Geom_BSplineCurve) interpolateRun(const Tracer::Run& r, double tol, double extendStart, double extendEnd) {
   std::vector<gp_Pnt> pts;

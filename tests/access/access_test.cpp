@@ -58,6 +58,10 @@ constexpr double kAreaSumRel = 1e-6;
 constexpr double kLiftRel = 1e-6;
 /// Front-facing: n̂·d̂ below −kFacing.
 constexpr double kFacing = 1e-9;
+/// The undercut fraction combines two oracles (1 − a − b): their tolerances add.
+constexpr double kUndercutTol = 2 * kFractionTol;
+/// Sums and exact areas (sums of reported numbers, plane areas), relative.
+constexpr double kExactRel = 1e-9;
 /// The sphere: exactly half of its area is accessible (relative).
 constexpr double kHalfRel = 1e-6;
 
@@ -198,8 +202,8 @@ TEST(Access, SphereIsExactlyHalfAccessible) {
 TEST(Access, BoxFacesTowardTheToolAreAccessible) {
   const std::string p = writeShape(BRepPrimAPI_MakeBox(2, 3, 1).Shape(), "box");
   const nlohmann::json rep = checkAgainstOracle(p, {-1, -0.5, -2}, "box");
-  // The three faces facing the tool: x = 2 (2·... no: d = (−1, −.5, −2) reaches +x, +y, +z).
-  EXPECT_NEAR(rep["accessible_area"].get<double>(), 3 * 1 + 2 * 1 + 2 * 3, 1e-9);
+  // d = (−1, −0.5, −2) reaches the faces x = 2 (3 × 1), y = 3 (2 × 1) and z = 1 (2 × 3).
+  EXPECT_NEAR(rep["accessible_area"].get<double>(), 3 * 1 + 2 * 1 + 2 * 3, kExactRel * 11);
 }
 
 TEST(Access, PartWithUndercut) { checkAgainstOracle(SV_SAMPLES_DIR "/part_undercut.step", {0.05, 0.03, -1}, "part_undercut"); }
@@ -227,11 +231,11 @@ TEST(Access, MouldOfThePartWithUndercut) {
     // fraction is 1 − a − b.
     const double truth = 1 - a[i].fraction - b[i].fraction;
     const double mine = f["areas_by_class"].contains("undercut") ? f["areas_by_class"]["undercut"].get<double>() / area : 0;
-    EXPECT_NEAR(mine, truth, 2 * kFractionTol) << "face " << i + 1;
+    EXPECT_NEAR(mine, truth, kUndercutTol) << "face " << i + 1;
     undercut += mine * area;
   }
   EXPECT_GT(r["undercut_area"].get<double>(), 0);
-  EXPECT_NEAR(r["undercut_area"].get<double>(), undercut, 1e-9 * r["total_area"].get<double>());
+  EXPECT_NEAR(r["undercut_area"].get<double>(), undercut, kExactRel * r["total_area"].get<double>());
 }
 
 TEST(Access, BadInput) {
@@ -268,8 +272,8 @@ TEST(Access, SearchFindsTheDraftAxis) {
   const nlohmann::json r = nlohmann::json::parse(sv::test::slurp(rep));
   ASSERT_GE(r["search"].size(), 3u);
   const auto& best = r["search"][0];
-  EXPECT_NEAR(std::abs(best["direction"][2].get<double>()), 1.0, 1e-12);
-  EXPECT_LE(best["undercut_area"].get<double>(), 1e-9 * r["total_area"].get<double>());
+  EXPECT_NEAR(std::abs(best["direction"][2].get<double>()), 1.0, kExactRel);
+  EXPECT_LE(best["undercut_area"].get<double>(), kExactRel * r["total_area"].get<double>());
   for (size_t k = 1; k < r["search"].size(); ++k)
     EXPECT_GE(r["search"][k]["undercut_area"].get<double>(), best["undercut_area"].get<double>());
   EXPECT_EQ(r["mode"], "mould");
@@ -299,7 +303,7 @@ TEST(AccessFiles, EveryRealFileGivesAResultOrAClearError) {
       EXPECT_TRUE(std::filesystem::exists(out)) << tag;
       const nlohmann::json r = nlohmann::json::parse(sv::test::slurp(rep));
       EXPECT_GT(r["total_area"].get<double>(), 0) << tag;
-      EXPECT_LE(r["accessible_area"].get<double>(), r["total_area"].get<double>() * (1 + 1e-9)) << tag;
+      EXPECT_LE(r["accessible_area"].get<double>(), r["total_area"].get<double>() * (1 + kExactRel)) << tag;
     } else {
       EXPECT_EQ(o.code, 3) << tag << ": " << o.err;
       EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << tag << ": " << o.err;

@@ -17,7 +17,7 @@
 ///    t with OpenCASCADE's ray/face intersector (every point exact on the face), refined where
 ///    the polyline would stray more than the tolerance, the points where the first hit jumps
 ///    (to another face, across an edge, or off a silhouette it grazes) located by bisection
-///    in t, and interpolated by cubic B-splines through the points.
+///    in t, and fitted by least-squares B-splines (degree 3–8) to 1e-2 of the tolerance.
 /// OpenCASCADE's General Fuse (BRepAlgoAPI_Splitter) splits the faces by those curves (edges
 /// lying on faces, no surface/surface intersection), and each piece is classified by the
 /// definition at interior points (majority of up to kClassifyPoints, the agreement reported).
