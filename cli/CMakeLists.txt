@@ -1,6 +1,8 @@
-# The `shadowvol` command. No algorithm here: it calls the modules and prints.
-add_executable(shadowvol
-  main.cpp
+# The `shadowvol` command. No algorithm here: it calls the modules and prints. The commands are
+# a library (sv::cli, entry point sv::cli::run in run.cpp) that the executable and the Python
+# module (python/) both call.
+add_library(sv_cli STATIC
+  run.cpp
   light_spec.cpp
   scene_file.cpp
   cmd_info.cpp
@@ -10,4 +12,11 @@ add_executable(shadowvol
   cmd_render.cpp
   cmd_access.cpp
 )
-target_link_libraries(shadowvol PRIVATE sv::occ sv::render sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads sv_warnings)
+add_library(sv::cli ALIAS sv_cli)
+target_include_directories(sv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sv_cli
+  PUBLIC sv::occ sv::render sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE sv_warnings)
+
+add_executable(shadowvol main.cpp)
+target_link_libraries(shadowvol PRIVATE sv::cli sv_warnings)

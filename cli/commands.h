@@ -1,10 +1,11 @@
 #pragma once
 /// \file commands.h
-/// Entry points of the `shadowvol` subcommands. Each subcommand lives in cmd_<name>.cpp with
+/// Entry points of the `shadowvol` subcommands (sv::cli::run dispatches to them). Each subcommand lives in cmd_<name>.cpp with
 /// an add<Name>Command (registers it and its options on the app) and a run<Name> (does the
 /// work, returns the exit code). The cli holds no algorithm: it calls the modules and prints.
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,8 +23,21 @@ enum ExitCode : int {
   kExitInterrupted = 130,  ///< stopped by SIGINT before anything was written
 };
 
-/// Print "shadowvol: <message>" as one line on stderr (line breaks in message become spaces).
+/// Print "shadowvol: <message>" as one line on stderr (line breaks in message become spaces),
+/// or hand that line to the error sink when one is set.
 void reportError(const std::string& message);
+
+/// Receives the lines reportError would print (the Python module turns them into its
+/// exceptions' messages). Called from the thread that reports, one line at a time.
+using ErrorSink = std::function<void(const std::string& line)>;
+/// Set the sink (empty: back to stderr).
+void setErrorSink(ErrorSink sink);
+
+/// The whole command line without the program name, e.g. {"volume", "m.step", "--light",
+/// "dir:0,0,-1", "-o", "v.step"}: parsed and run as `shadowvol` does; returns the exit code.
+/// Not reentrant: the commands share process-wide state (Ctrl-C and --timeout flags), one call
+/// at a time. --timeout that runs out while the model is being read ends the process (exit 6).
+int run(const std::vector<std::string>& args);
 
 /// `shadowvol info MODEL.step [--json]`: summary of a STEP model as the project reads it.
 struct InfoOptions {

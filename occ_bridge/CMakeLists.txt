@@ -1,5 +1,6 @@
 # occ_bridge: the only module that sees OpenCASCADE. STEP in (readStep) and out
-# (writeCurvesStep, writeSurfacesStep); OCCT is linked privately and never appears in the
+# (writeCurvesStep, writeSurfacesStep), BREP text to and from STEP (brep_exchange.h, for the
+# Python module); OCCT is linked privately and never appears in the
 # public headers.
 add_library(sv_occ
   src/geom_conversion.cpp
@@ -9,6 +10,7 @@ add_library(sv_occ
   src/step_writer.cpp
   src/accessibility.cpp
   src/point_placement.cpp
+  src/brep_exchange.cpp
 )
 add_library(sv::occ ALIAS sv_occ)
 

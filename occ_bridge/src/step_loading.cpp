@@ -394,6 +394,8 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
           const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(roots.Value(i));
           if (s.IsNull()) continue;
           parts.push_back(s);
+          out.roots.push_back(s);
+          out.rootNames.push_back(labelName(roots.Value(i)));
           collector.walk(roots.Value(i), TopLoc_Location(), {});
         }
         if (parts.size() == 1) {

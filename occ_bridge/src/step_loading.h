@@ -9,6 +9,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "occ_bridge/step_reader.h"
 
@@ -28,6 +29,10 @@ struct LoadedStep {
   std::string message;  ///< "<path>: <reason>" unless Ok
   TopoDS_Shape shape;   ///< healed shape (all free shapes of the file in one compound if several)
   FaceAttributeMap attributes;
+  /// The file's top-level (free) shapes in its order, as transferred (before healing), and
+  /// their XCAF names.
+  std::vector<TopoDS_Shape> roots;
+  std::vector<std::string> rootNames;
   double readMs = 0;
 };
 

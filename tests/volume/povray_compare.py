@@ -9,10 +9,11 @@ pixels may disagree. The shadow-map baseline (1024², 2048², 4096² texels) is 
 way and printed beside it. Usage: povray_compare.py SHADOWVOL SV_POV_SCENE SAMPLES_DIR WORK_DIR
 """
 import os
-import struct
 import subprocess
 import sys
-import zlib
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import png_read  # noqa: E402 (tests/png_read.py)
 
 MAX_OUTSIDE_BAND = 0.001  # fraction of the pixels both images cover
 SHADOW_MAPS = (1024, 2048, 4096)  # the baseline, reported side by side (not judged)
@@ -34,39 +35,9 @@ CASES = [
 
 
 def read_png(path):
-    data = open(path, "rb").read()
-    i, idat = 8, b""
-    while i < len(data):
-        n = struct.unpack(">I", data[i:i + 4])[0]
-        kind, chunk = data[i + 4:i + 8], data[i + 8:i + 8 + n]
-        if kind == b"IHDR":
-            w, h, depth, colour = struct.unpack(">IIBB", chunk[:10])
-        elif kind == b"IDAT":
-            idat += chunk
-        i += 12 + n
-    bpp = {2: 3, 6: 4}[colour] * (depth // 8)
-    raw, stride, prev, rows = zlib.decompress(idat), w * bpp, bytearray(w * bpp), []
-    for y in range(h):
-        f = raw[y * (stride + 1)]
-        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for x in range(stride):
-            a = line[x - bpp] if x >= bpp else 0
-            b = prev[x]
-            c = prev[x - bpp] if x >= bpp else 0
-            if f == 1:
-                line[x] = (line[x] + a) & 255
-            elif f == 2:
-                line[x] = (line[x] + b) & 255
-            elif f == 3:
-                line[x] = (line[x] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        step = depth // 8
-        rows.append([sum(line[k * bpp + ch * step] for ch in range(3)) for k in range(w)])
-        prev = line
-    return w, h, rows
+    """(width, height, rows): rows[y][x] is the sum of the pixel's R, G and B (0..765)."""
+    w, h, rows = png_read.read_png(path)
+    return w, h, [[sum(p[:3]) for p in row] for row in rows]
 
 
 def run(cmd):

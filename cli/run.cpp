@@ -1,0 +1,83 @@
+/// \file run.cpp
+/// The `shadowvol` command line as a library function (sv::cli::run): main.cpp calls it with
+/// argv, the Python module (python/) with the arguments it builds from its keyword arguments,
+/// so both go through the same parsing, checks, messages and exit codes.
+///
+/// Exit codes (every subcommand):
+///   0  success
+///   2  usage error (unknown subcommand or option, missing argument)
+///   3  input file error: missing, unreadable, not a STEP file, truncated STEP, the transfer
+///      yields no shape, or the shape has no faces
+///   4  partial: the model was read but some faces could not be converted (the summary is
+///      still printed; the first problem goes to stderr); `silhouettes` and `volume` also when
+///      the solver could not finish a face or a contour could not be cast (outputs are written, the faces are listed in the report)
+///   5  an output file could not be written (missing folder, write or rename failure); nothing
+///      is left at the output path
+///   6  --timeout ran out while the model was still being read (nothing written; a timeout
+///      during the solving gives 4, with the faces not finished reported)
+/// 130  interrupted (SIGINT) before the outputs were written
+/// Errors go to stderr as one line "shadowvol: <file>: <reason>" (or to the error sink).
+#include <iostream>
+#include <mutex>
+
+#include "commands.h"
+
+namespace sv::cli {
+namespace {
+
+std::mutex gSinkMutex;
+ErrorSink gSink;
+
+}  // namespace
+
+void setErrorSink(ErrorSink sink) {
+  const std::lock_guard<std::mutex> lock(gSinkMutex);
+  gSink = std::move(sink);
+}
+
+void reportError(const std::string& message) {
+  std::string line = "shadowvol: " + message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  const std::lock_guard<std::mutex> lock(gSinkMutex);
+  if (gSink)
+    gSink(line);
+  else
+    std::cerr << line << '\n';
+}
+
+int run(const std::vector<std::string>& args) {
+  CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
+  app.require_subcommand(1);
+
+  // Subcommands.
+  InfoOptions info;
+  CLI::App* infoCommand = addInfoCommand(app, info);
+  SilhouettesOptions silhouettes;
+  CLI::App* silhouettesCommand = addSilhouettesCommand(app, silhouettes);
+  VolumeOptions volume;
+  CLI::App* volumeCommand = addVolumeCommand(app, volume);
+  RenderCommandOptions render;
+  CLI::App* renderCommand = addRenderCommand(app, render);
+  AccessCommandOptions access;
+  CLI::App* accessCommand = addAccessCommand(app, access);
+
+  try {
+    // CLI11 takes the arguments last first.
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    reportError(std::string(e.what()) + " (see shadowvol --help)");
+    return kExitUsage;
+  }
+  if (*infoCommand) return runInfo(info);
+  if (*silhouettesCommand) return runSilhouettes(silhouettes);
+  if (*volumeCommand) return runVolume(volume);
+  if (*renderCommand) return runRender(render);
+  if (*accessCommand) return runAccess(access);
+  reportError("no subcommand (see shadowvol --help)");
+  return kExitUsage;
+}
+
+}  // namespace sv::cli

@@ -1,0 +1,11 @@
+# The Python module `shadowvol` (pybind11): the commands of sv::cli as functions
+# (shadowvol_module.cpp). Built into ${CMAKE_BINARY_DIR}/python/, where the FreeCAD plugin's
+# installer (scripts/install_freecad_plugin.sh) and its test find it.
+pybind11_add_module(sv_python MODULE shadowvol_module.cpp)
+set_target_properties(sv_python PROPERTIES
+  OUTPUT_NAME shadowvol
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+target_compile_definitions(sv_python PRIVATE SV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(sv_python PRIVATE sv::cli sv_warnings)
+# The static libraries it links go into a shared object.
+set_target_properties(sv_core sv_render sv_occ sv_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,470 @@
+/// \file shadowvol_module.cpp
+/// The Python module `shadowvol` (pybind11): the `shadowvol` commands `silhouettes`, `volume`,
+/// `render` and `access` as functions. Each call builds the command line from its arguments and
+/// runs it through sv::cli::run — the same parsing, checks, algorithms, reports and messages
+/// as the command — in a temporary folder, then returns the outputs as Python objects: shapes
+/// as OpenCASCADE BREP text (FreeCAD: `Part.Shape().importBrepFromString(text)`), with the
+/// names (and, for `access`, classes and colours) of their faces in `Shape.Faces` order, the
+/// JSON report as a dict, images as PNG bytes. A failure raises `shadowvol.Error` whose text
+/// is the command's own error lines ("shadowvol: <input>: <what is wrong>") and whose
+/// `exit_code` is the command's exit code; exit 4 (partial) returns with `partial` True and the
+/// lines in `warnings`.
+///
+/// Models are given as a path (STEP, or BREP with a .brep/.brp name), as STEP or BREP text, or
+/// as any object with `exportBrepToString()` (a FreeCAD `Part.Shape`): BREP goes to a STEP file
+/// through the bridge (occ_bridge/brep_exchange.h). The binding itself has no OpenCASCADE type.
+///
+/// Not exposed: `--timeout` (when it runs out while the model is being read, the command ends
+/// the process — here the Python interpreter, e.g. FreeCAD); `--face-timeout` is.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "occ_bridge/brep_exchange.h"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Exit codes the functions return from instead of raising (sv::cli::ExitCode).
+bool returns(int code) { return code == sv::cli::kExitOk || code == sv::cli::kExitPartial; }
+
+/// shadowvol.Error (a RuntimeError), created at import.
+PyObject* gErrorType = nullptr;
+
+/// Raise shadowvol.Error(text) with exit_code and messages (the command's lines).
+[[noreturn]] void raiseError(int code, const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& l : lines) text += (text.empty() ? "" : "\n") + l;
+  if (text.empty()) text = "shadowvol: the command failed (exit code " + std::to_string(code) + ")";
+  if (code == sv::cli::kExitInterrupted) {
+    PyErr_SetString(PyExc_KeyboardInterrupt, text.c_str());
+    throw py::error_already_set();
+  }
+  py::object error = py::reinterpret_borrow<py::object>(gErrorType)(text);
+  error.attr("exit_code") = code;
+  error.attr("messages") = py::cast(lines);
+  PyErr_SetObject(gErrorType, error.ptr());
+  throw py::error_already_set();
+}
+
+/// A folder for one call's files, removed with its content at the end of the call.
+class TempFolder {
+ public:
+  TempFolder() {
+    std::string pattern = (fs::temp_directory_path() / "shadowvol-py-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) raiseError(sv::cli::kExitOutput, {"shadowvol: cannot create a temporary folder in " + fs::temp_directory_path().string()});
+    path_ = pattern;
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  /// The folder's path with a trailing separator (stripped from messages).
+  std::string prefix() const { return path_.string() + "/"; }
+
+ private:
+  fs::path path_;
+};
+
+std::string readFile(const std::string& path, bool& ok) {
+  std::ifstream in(path, std::ios::binary);
+  ok = static_cast<bool>(in);
+  return ok ? std::string(std::istreambuf_iterator<char>(in), {}) : std::string();
+}
+
+bool endsWithNoCase(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b)); });
+}
+
+/// True when the text starts (after blanks and a UTF-8 BOM) with the STEP header.
+bool looksLikeStep(const std::string& text) {
+  size_t p = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  while (p < text.size() && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+  return text.compare(p, 12, "ISO-10303-21") == 0;
+}
+
+/// One call: its temporary folder, the model's STEP path, and the lines the command reports.
+struct Call {
+  TempFolder folder;
+  std::string model;               ///< the STEP path given to the command
+  std::vector<std::string> lines;  ///< the command's error and warning lines, temporary folder removed
+
+  /// Resolve the model argument to a STEP file (see the file comment). `name` names text
+  /// inputs in messages and is the temporary file's stem.
+  void setModel(const py::handle& input, const std::string& name) {
+    const std::string label = name + ".step";
+    std::string brep;
+    if (py::hasattr(input, "exportBrepToString")) {
+      brep = py::cast<std::string>(input.attr("exportBrepToString")());
+    } else {
+      std::string text;
+      if (py::isinstance<py::bytes>(input))
+        text = py::cast<std::string>(input);
+      else if (py::isinstance<py::str>(input) || py::hasattr(input, "__fspath__"))
+        text = py::cast<std::string>(py::module_::import("os").attr("fsdecode")(input));
+      else
+        throw py::type_error("model: expected a path, STEP or BREP text, or an object with exportBrepToString() (got " +
+                             py::cast<std::string>(py::str(input.get_type())) + ")");
+      if (text.find('\n') == std::string::npos) {
+        // A path: STEP goes to the command as it is (its checks, its messages).
+        if (!(endsWithNoCase(text, ".brep") || endsWithNoCase(text, ".brp"))) {
+          model = text;
+          return;
+        }
+        bool ok = false;
+        std::error_code ec;
+        if (!fs::is_regular_file(text, ec)) fail(sv::cli::kExitInput, text + ": " + (fs::exists(text, ec) ? "not a regular file" : "no such file"));
+        brep = readFile(text, ok);
+        if (!ok) fail(sv::cli::kExitInput, text + ": cannot open the file for reading");
+      } else if (looksLikeStep(text)) {
+        model = folder.file(label);
+        std::ofstream out(model, std::ios::binary);
+        out << text;
+        if (!out.flush()) fail(sv::cli::kExitOutput, label + ": cannot write the temporary STEP file");
+        return;
+      } else {
+        brep = std::move(text);
+      }
+    }
+    model = folder.file(label);
+    const sv::occ::WriteResult w = sv::occ::writeBrepAsStep(brep, model, name);
+    if (!w.ok()) fail(w.status == sv::occ::WriteStatus::InvalidInput ? sv::cli::kExitInput : sv::cli::kExitOutput, clean(w.message));
+  }
+
+  [[noreturn]] void fail(int code, const std::string& message) { raiseError(code, {"shadowvol: " + message}); }
+
+  std::string clean(std::string line) const {
+    const std::string p = folder.prefix();
+    for (size_t at; (at = line.find(p)) != std::string::npos;) line.erase(at, p.size());
+    return line;
+  }
+
+  /// Run the command line (one call at a time, without the GIL); raise unless it returns 0 or 4.
+  int run(const std::vector<std::string>& args) {
+    static std::mutex one;
+    int code = sv::cli::kExitOk;
+    std::string thrown;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(one);
+      std::vector<std::string> collected;
+      sv::cli::setErrorSink([&collected](const std::string& line) { collected.push_back(line); });
+      try {
+        code = sv::cli::run(args);
+      } catch (const std::exception& e) {
+        thrown = e.what();
+      }
+      sv::cli::setErrorSink({});
+      for (const std::string& l : collected) lines.push_back(clean(l));
+    }
+    if (!thrown.empty()) raiseError(1, {"shadowvol: " + thrown});
+    if (!returns(code)) raiseError(code, lines);
+    return code;
+  }
+
+  /// The report file as a dict.
+  py::object report(const std::string& path) {
+    bool ok = false;
+    const std::string text = readFile(path, ok);
+    if (!ok) fail(sv::cli::kExitOutput, "the report was not written");
+    return py::module_::import("json").attr("loads")(text);
+  }
+
+  /// A STEP output of the command as BREP shapes.
+  sv::occ::StepAsBrep shapes(const std::string& path) {
+    sv::occ::StepAsBrep s = sv::occ::readStepAsBrep(path);
+    if (!s.ok()) fail(sv::cli::kExitOutput, "reading the command's output back: " + clean(s.message));
+    return s;
+  }
+
+  py::dict result(int code, py::object report) const {
+    py::dict d;
+    d["report"] = std::move(report);
+    d["partial"] = code == sv::cli::kExitPartial;
+    d["warnings"] = lines;
+    return d;
+  }
+};
+
+/// "%.17g" (exact round trip) for numbers put on the command line.
+std::string number(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+/// "X,Y,Z" from a string (as it is) or a sequence of three numbers.
+std::string vectorText(const py::handle& v, const char* what) {
+  if (py::isinstance<py::str>(v)) return py::cast<std::string>(v);
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(v);
+  if (!py::isinstance<py::sequence>(v) || py::len(s) != 3)
+    throw py::type_error(std::string(what) + ": expected 'X,Y,Z' or a sequence of three numbers");
+  return number(py::cast<double>(s[0])) + "," + number(py::cast<double>(s[1])) + "," + number(py::cast<double>(s[2]));
+}
+
+/// A string as it is, or a sequence of `count` numbers joined by `sep` (whole numbers when
+/// `integers`), for options such as --size WxH and --clip-box X0,...,Z1.
+std::string textOrJoined(const py::handle& v, const char* sep, size_t count, bool integers, const char* what) {
+  if (py::isinstance<py::str>(v)) return py::cast<std::string>(v);
+  if (!py::isinstance<py::sequence>(v) || py::len(v) != count)
+    throw py::type_error(std::string(what) + ": expected a string or a sequence of " + std::to_string(count) + " numbers");
+  std::string text;
+  for (const py::handle x : v)
+    text += (text.empty() ? "" : sep) + (integers ? std::to_string(py::cast<long long>(x)) : number(py::cast<double>(x)));
+  return text;
+}
+
+bool isNumber(const py::handle& h) { return py::isinstance<py::float_>(h) || py::isinstance<py::int_>(h); }
+
+/// Light specs from a spec string, a direction (three numbers: dir:X,Y,Z), or a list of them.
+std::vector<std::string> lightSpecs(const py::handle& lights) {
+  std::vector<std::string> out;
+  if (lights.is_none()) return out;
+  auto one = [](const py::handle& l) { return py::isinstance<py::str>(l) ? py::cast<std::string>(l) : "dir:" + vectorText(l, "light"); };
+  if (py::isinstance<py::str>(lights)) return {py::cast<std::string>(lights)};
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(lights);
+  if (!py::isinstance<py::sequence>(lights)) throw py::type_error("lights: expected a spec string, a direction or a list of them");
+  if (py::len(s) == 3 && isNumber(s[0])) return {one(lights)};
+  for (const py::handle l : s) out.push_back(one(l));
+  return out;
+}
+
+/// Access directions from "X,Y,Z", three numbers, or a list of them.
+std::vector<std::string> directions(const py::handle& dirs) {
+  std::vector<std::string> out;
+  if (dirs.is_none()) return out;
+  if (py::isinstance<py::str>(dirs)) return {py::cast<std::string>(dirs)};
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(dirs);
+  if (!py::isinstance<py::sequence>(dirs)) throw py::type_error("dirs: expected 'X,Y,Z', a direction or a list of them");
+  if (py::len(s) == 3 && isNumber(s[0])) return {vectorText(dirs, "dir")};
+  for (const py::handle d : s) out.push_back(vectorText(d, "dir"));
+  return out;
+}
+
+/// The options every command shares, appended when given (absent: the command's defaults).
+struct Common {
+  std::optional<double> tol, faceTimeout;
+  std::optional<int> threads;
+  void append(std::vector<std::string>& a) const {
+    if (tol) a.insert(a.end(), {"--tol", number(*tol)});
+    if (threads) a.insert(a.end(), {"--threads", std::to_string(*threads)});
+    if (faceTimeout) a.insert(a.end(), {"--face-timeout", number(*faceTimeout)});
+  }
+};
+
+void appendLights(std::vector<std::string>& a, const py::handle& lights, const std::optional<std::string>& scene) {
+  for (const std::string& l : lightSpecs(lights)) a.insert(a.end(), {"--light", l});
+  if (scene) a.insert(a.end(), {"--scene", *scene});
+}
+
+py::dict shapeDict(const sv::occ::BrepShape& s) {
+  py::dict d;
+  d["name"] = s.name;
+  d["brep"] = s.brep;
+  d["faces"] = s.faceNames;
+  py::list colors;
+  for (const auto& c : s.faceColors) colors.append(c ? py::cast(*c) : py::none());
+  d["face_colors"] = colors;
+  d["edge_count"] = s.edgeCount;
+  return d;
+}
+
+py::dict silhouettesCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
+                     std::optional<double> faceTimeout, std::optional<std::string> scene, const std::string& name) {
+  Call call;
+  call.setModel(model, name);
+  const std::string out = call.folder.file("curves.step"), rep = call.folder.file("curves.json");
+  std::vector<std::string> a{"silhouettes", call.model, "-o", out, "--report", rep};
+  appendLights(a, lights, scene);
+  Common{tol, faceTimeout, threads}.append(a);
+  const int code = call.run(a);
+  py::object report = call.report(rep);
+  const sv::occ::StepAsBrep shapes = call.shapes(out);
+  py::list perLight;
+  const py::list lightReports = report["lights"];
+  for (size_t i = 0; i < shapes.shapes.size(); ++i) {
+    py::dict d = shapeDict(shapes.shapes[i]);
+    py::list names;
+    if (i < py::len(lightReports))
+      for (const py::handle c : lightReports[i]["curves"]) names.append(c["name"]);
+    d["curves"] = names;  // the report's curves, in the compound's order
+    perLight.append(d);
+  }
+  py::dict r = call.result(code, report);
+  r["lights"] = perLight;
+  return r;
+}
+
+py::dict volumeCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
+                std::optional<double> faceTimeout, std::optional<std::string> scene, const py::object& clipBox, bool withModel,
+                const std::string& name) {
+  Call call;
+  call.setModel(model, name);
+  const std::string out = call.folder.file("volume.step"), rep = call.folder.file("volume.json");
+  std::vector<std::string> a{"volume", call.model, "-o", out, "--report", rep};
+  appendLights(a, lights, scene);
+  Common{tol, faceTimeout, threads}.append(a);
+  if (!clipBox.is_none()) a.insert(a.end(), {"--clip-box", textOrJoined(clipBox, ",", 6, false, "clip_box")});
+  if (withModel) a.push_back("--with-model");
+  const int code = call.run(a);
+  py::object report = call.report(rep);
+  const sv::occ::StepAsBrep shapes = call.shapes(out);
+  const size_t lightCount = py::len(report["lights"]);
+  py::list perLight;
+  py::dict r = call.result(code, report);
+  for (size_t i = 0; i < shapes.shapes.size(); ++i) {
+    py::dict d = shapeDict(shapes.shapes[i]);
+    if (i < lightCount)
+      perLight.append(d);
+    else
+      r["model"] = d;
+  }
+  r["lights"] = perLight;
+  return r;
+}
+
+py::dict renderCommand(const py::object& model, const py::object& lights, const py::object& size, const py::object& eye,
+                const py::object& target, const py::object& up, std::optional<double> fov, std::optional<std::string> scene,
+                std::optional<std::string> volumes, bool shadowMask, bool noShadows, std::optional<double> pixelTol,
+                std::optional<int> shadowMap, std::optional<double> tol, std::optional<int> threads,
+                std::optional<double> faceTimeout, const std::string& name) {
+  Call call;
+  call.setModel(model, name);
+  const std::string out = call.folder.file("render.png"), rep = call.folder.file("render.json"),
+                    mask = call.folder.file("mask.png");
+  std::vector<std::string> a{"render", call.model, "-o", out, "--report", rep};
+  appendLights(a, lights, scene);
+  Common{tol, faceTimeout, threads}.append(a);
+  if (!size.is_none()) a.insert(a.end(), {"--size", textOrJoined(size, "x", 2, true, "size")});
+  if (!eye.is_none()) a.insert(a.end(), {"--eye", vectorText(eye, "eye")});
+  if (!target.is_none()) a.insert(a.end(), {"--target", vectorText(target, "target")});
+  if (!up.is_none()) a.insert(a.end(), {"--up", vectorText(up, "up")});
+  if (fov) a.insert(a.end(), {"--fov", number(*fov)});
+  if (volumes) a.insert(a.end(), {"--volumes", *volumes});
+  if (shadowMask) a.insert(a.end(), {"--shadow-mask", mask});
+  if (noShadows) a.push_back("--no-shadows");
+  if (pixelTol) a.insert(a.end(), {"--pixel-tol", number(*pixelTol)});
+  if (shadowMap) a.insert(a.end(), {"--shadow-map", std::to_string(*shadowMap)});
+  const int code = call.run(a);
+  py::object report = call.report(rep);
+  py::dict r = call.result(code, report);
+  bool ok = false;
+  r["png"] = py::bytes(readFile(out, ok));
+  if (!ok) call.fail(sv::cli::kExitOutput, "the image was not written");
+  r["width"] = report["camera"]["size"][py::int_(0)];
+  r["height"] = report["camera"]["size"][py::int_(1)];
+  r["shadow_mask"] = py::none();
+  if (shadowMask) {
+    r["shadow_mask"] = py::bytes(readFile(mask, ok));
+    if (!ok) call.fail(sv::cli::kExitOutput, "the shadow mask was not written");
+  }
+  return r;
+}
+
+/// The class of an `access` piece from its name "face F piece K CLASS".
+std::string pieceClass(const std::string& faceName) {
+  const size_t piece = faceName.find(" piece ");
+  const size_t last = faceName.rfind(' ');
+  return piece == std::string::npos || last == std::string::npos ? std::string() : faceName.substr(last + 1);
+}
+
+py::dict accessCommand(const py::object& model, const py::object& dirs, bool mould, bool search, std::optional<double> tol,
+                std::optional<int> threads, std::optional<double> faceTimeout, const std::string& name) {
+  Call call;
+  call.setModel(model, name);
+  const std::string out = call.folder.file("access.step"), rep = call.folder.file("access.json");
+  std::vector<std::string> a{"access", call.model, "-o", out, "--report", rep};
+  for (const std::string& d : directions(dirs)) a.insert(a.end(), {"--dir", d});
+  if (mould) a.push_back("--mould");
+  if (search) a.push_back("--search");
+  Common{tol, faceTimeout, threads}.append(a);
+  const int code = call.run(a);
+  py::object report = call.report(rep);
+  const sv::occ::StepAsBrep shapes = call.shapes(out);
+  if (shapes.shapes.empty()) call.fail(sv::cli::kExitOutput, "the accessibility output holds no shape");
+  py::dict r = call.result(code, report);
+  // The split part first, then one compound of parting lines per direction.
+  py::dict part = shapeDict(shapes.shapes.front());
+  py::list classes;
+  for (const std::string& n : shapes.shapes.front().faceNames) classes.append(pieceClass(n));
+  part["classes"] = classes;
+  r["part"] = part;
+  py::list lines;
+  for (size_t i = 1; i < shapes.shapes.size(); ++i) lines.append(shapeDict(shapes.shapes[i]));
+  r["parting_lines"] = lines;
+  return r;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(shadowvol, m) {
+  m.doc() = "Shadow volumes, silhouettes, shadowed renders and accessibility of STEP B-spline models "
+            "(the `shadowvol` command's silhouettes, volume, render and access as functions).";
+  gErrorType = PyErr_NewExceptionWithDoc(
+      "shadowvol.Error",
+      "A shadowvol command failed: the text is the command's error lines ('shadowvol: <input>: <what is wrong>'), "
+      "exit_code its exit code (2 usage, 3 input, 5 output), messages the lines as a list.",
+      PyExc_RuntimeError, nullptr);
+  m.attr("Error") = py::handle(gErrorType);
+  m.attr("__version__") = SV_VERSION;
+  using py::arg;
+  const py::none none;
+
+  m.def("silhouettes", &silhouettesCommand,
+        "silhouettes(model, lights=None, *, tol=None, threads=None, face_timeout=None, scene=None, name='model') -> dict\n\n"
+        "Every contour of every light (`shadowvol silhouettes`). model: a STEP/BREP path, STEP or BREP text, or an object "
+        "with exportBrepToString() (FreeCAD Part.Shape). lights: 'dir:X,Y,Z' / 'point:X,Y,Z', a direction (X, Y, Z) or a "
+        "list of them (or scene=FILE). Returns {'report': dict (the --report JSON), 'lights': [{'name', 'brep' (a compound "
+        "of edges), 'curves' (their names, in order), 'edge_count', ...}], 'partial', 'warnings'}.",
+        arg("model"), arg("lights") = none, py::kw_only(), arg("tol") = none, arg("threads") = none,
+        arg("face_timeout") = none, arg("scene") = none, arg("name") = "model");
+  m.def("volume", &volumeCommand,
+        "volume(model, lights=None, *, tol=None, threads=None, face_timeout=None, scene=None, clip_box=None, "
+        "with_model=False, name='model') -> dict\n\n"
+        "The shadow surfaces of every light (`shadowvol volume`). Returns {'report', 'lights': [{'name', 'brep' (a "
+        "compound of faces), 'faces' (their names in Shape.Faces order), ...}], 'model' (with with_model), 'partial', "
+        "'warnings'}.",
+        arg("model"), arg("lights") = none, py::kw_only(), arg("tol") = none, arg("threads") = none,
+        arg("face_timeout") = none, arg("scene") = none, arg("clip_box") = none, arg("with_model") = false,
+        arg("name") = "model");
+  m.def("render", &renderCommand,
+        "render(model, lights=None, *, size=None, eye=None, target=None, up=None, fov=None, scene=None, volumes=None, "
+        "shadow_mask=False, no_shadows=False, pixel_tol=None, shadow_map=None, tol=None, threads=None, "
+        "face_timeout=None, name='model') -> dict\n\n"
+        "The model rendered with exact hard shadows (`shadowvol render`). size: 'WxH' or (W, H); eye/target/up: "
+        "'X,Y,Z' or three numbers. Returns {'report', 'png': bytes, 'width', 'height', 'shadow_mask': PNG bytes "
+        "(white = occluded) or None, 'partial', 'warnings'}.",
+        arg("model"), arg("lights") = none, py::kw_only(), arg("size") = none, arg("eye") = none, arg("target") = none,
+        arg("up") = none, arg("fov") = none, arg("scene") = none, arg("volumes") = none, arg("shadow_mask") = false,
+        arg("no_shadows") = false, arg("pixel_tol") = none, arg("shadow_map") = none, arg("tol") = none,
+        arg("threads") = none, arg("face_timeout") = none, arg("name") = "model");
+  m.def("access", &accessCommand,
+        "access(model, dirs=None, *, mould=False, search=False, tol=None, threads=None, face_timeout=None, "
+        "name='model') -> dict\n\n"
+        "Accessibility from directions of access (`shadowvol access`). dirs: 'X,Y,Z', a direction or a list of them. "
+        "Returns {'report', 'part': {'brep' (the split part), 'faces' (piece names), 'classes' (per face of "
+        "Shape.Faces: accessible, shadowed, back_facing; mould: direction1, direction2, both, undercut, zero_draft), "
+        "'face_colors' (the command's RGB per class)}, 'parting_lines': [{'name', 'brep'}], 'partial', 'warnings'}.",
+        arg("model"), arg("dirs") = none, py::kw_only(), arg("mould") = false, arg("search") = false, arg("tol") = none,
+        arg("threads") = none, arg("face_timeout") = none, arg("name") = "model");
+}
