@@ -49,6 +49,8 @@ constexpr double kMinWeightSplitRel = 1.0 / 1024;
 /// A previous fit serves as the reference for new data once its error is below this fraction
 /// of the segment's length.
 constexpr double kTrustFitRel = 1e-3;
+/// Entries per datum of the table that maps a previous fit's parameter to its arc length.
+constexpr int kArcTablePerDatum = 4;
 /// Upper bound on knot spans of one fitted curve (a work bound).
 constexpr int kMaxFitSpans = 1 << 12;
 /// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
@@ -432,9 +434,10 @@ bool finiteCurve(const Curve2& a, const Curve3& b) {
 /// with B-spline curves in uv and 3D sharing one knot vector ("data reduction", section 3.1).
 /// The ends interpolate the segment's exact end points; the data are zero-set points placed
 /// 2p per span (so every span is well determined), each the Newton projection onto F = 0 of a
-/// reference curve: the chain's polyline first, then the previous fit, which is smooth, so the
-/// data's parameterisation is smooth and few poles suffice. Spans double until both curves stay
-/// within kFitSafety·tol of the zero set at every check point between the data.
+/// reference curve: the chain's polyline first, then the previous fit at its own arc length,
+/// which is smooth, so the data's parameterisation is smooth and few poles suffice. The spans
+/// that miss are split (the others kept) until both curves stay within kFitSafety·tol of the
+/// zero set at every check point between the data.
 bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vector<glm::dvec3>& X, int p, double tolAbs,
                 Curve2& cuv, Curve3& c3, double& worst, long& steps, const std::function<bool()>& stopped) {
   // Parameters: the mean of the normalised chord lengths in 3D and in uv. Either alone fails
@@ -450,25 +453,61 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
   };
   double segLength = 0;
   for (size_t k = 1; k < X.size(); ++k) segLength += glm::length(X[k] - X[k - 1]);
-  int spans = 1;
+  // The knot spans' break points; only the spans that miss the target are refined, so a
+  // tight turn (near a saddle of F, where two branches almost meet) does not multiply the
+  // spans of the whole curve.
+  std::vector<double> brk{0.0, 1.0};
   for (int round = 0; round < kFitMaxRounds; ++round) {
     if (stopped && stopped()) return false;  // a round costs up to kMaxFitSpans·2p projections
+    const int spans = static_cast<int>(brk.size()) - 1;
     std::vector<double> U(p + 1, 0.0), t;
-    for (int j = 1; j < spans; ++j) U.push_back(static_cast<double>(j) / spans);
+    U.insert(U.end(), brk.begin() + 1, brk.end() - 1);
     U.insert(U.end(), p + 1, 1.0);
     for (int k = 0; k < spans; ++k)
-      for (int i = 0; i < 2 * p; ++i) t.push_back((k + static_cast<double>(i) / (2 * p)) / spans);
+      for (int i = 0; i < 2 * p; ++i) t.push_back(brk[k] + (brk[k + 1] - brk[k]) * i / (2 * p));
     t.push_back(1.0);
     std::vector<glm::dvec2> duv;
     std::vector<glm::dvec3> dxyz;
+    // The previous fit is the better reference only once it is close to the zero set;
+    // before that, projecting across a poor fit can land on another part of a curling curve.
+    const bool trustFit = round > 0 && worst <= kTrustFitRel * segLength;
+    // The previous fit's own parameter carries the kinks of the chord parameterisation it was
+    // fitted to (and of any earlier reference): data placed at it would keep them, and a fit
+    // of kinked data converges like a low-degree one (thousands of spans for a smooth loop).
+    // So the data parameter t is the previous fit's normalised mixed arc length (the same mix
+    // of 3D and uv as tau), smooth wherever the curve is: x(t) by inverting a table of it.
+    std::vector<double> tabX, tabL;
+    if (trustFit) {
+      const int M = kArcTablePerDatum * static_cast<int>(t.size());
+      tabX.resize(M + 1);
+      tabL.assign(M + 1, 0.0);
+      std::vector<double> l3(M + 1, 0.0), l2(M + 1, 0.0);
+      glm::dvec3 X0 = c3.eval(0.0);
+      glm::dvec2 Q0 = cuv.eval(0.0);
+      for (int j = 0; j <= M; ++j) {
+        tabX[j] = static_cast<double>(j) / M;
+        if (j == 0) continue;
+        const glm::dvec3 X1 = c3.eval(tabX[j]);
+        const glm::dvec2 Q1 = cuv.eval(tabX[j]);
+        l3[j] = l3[j - 1] + glm::length(X1 - X0);
+        l2[j] = l2[j - 1] + glm::length(Q1 - Q0);
+        X0 = X1;
+        Q0 = Q1;
+      }
+      for (int j = 0; j <= M; ++j)
+        tabL[j] = 0.5 * (l3[M] > 0 ? l3[j] / l3[M] : tabX[j]) + 0.5 * (l2[M] > 0 ? l2[j] / l2[M] : tabX[j]);
+    }
+    auto fitParamAt = [&](double x) {
+      const size_t j = std::clamp<size_t>(std::upper_bound(tabL.begin(), tabL.end(), x) - tabL.begin(), 1, tabL.size() - 1);
+      const double a = (x - tabL[j - 1]) / std::max(tabL[j] - tabL[j - 1], 1e-300);
+      return std::clamp((1 - a) * tabX[j - 1] + a * tabX[j], 0.0, 1.0);
+    };
     for (double x : t) {
       glm::dvec2 ref, tangent;
-      // The previous fit is the better reference only once it is close to the zero set;
-      // before that, projecting across a poor fit can land on another part of a curling curve.
-      if (round == 0 || !(worst <= kTrustFitRel * segLength)) {
+      if (!trustFit) {
         std::tie(ref, tangent) = polylineAt(x);
       } else {
-        const auto d = cuv.derivs(x, 1);
+        const auto d = cuv.derivs(fitParamAt(x), 1);
         ref = d[0];
         tangent = d[1];
       }
@@ -500,28 +539,38 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
     // curve yet: refine.
     bool usable = finiteCurve(cuv, c3);
     for (const auto& Q : c3.poles) usable = usable && Q.w > 0;
-    if (!usable) {
-      worst = INFINITY;
-      spans *= 2;
-      if (spans > kMaxFitSpans) return false;
-      continue;
-    }
-    worst = 0;
-    for (size_t k = 0; k + 1 < t.size(); ++k)
+    // Error per span: the worst check point between the data of that span.
+    std::vector<double> spanWorst(spans, usable ? 0.0 : INFINITY);
+    worst = usable ? 0.0 : INFINITY;
+    for (size_t k = 0; usable && k + 1 < t.size(); ++k)
       for (int sI = 0; sI <= kChecksPerInterval; ++sI) {
         const double x = t[k] + (t[k + 1] - t[k]) * (sI + 0.5) / (kChecksPerInterval + 1);
         const glm::dvec2 q = cuv.eval(x);
         const glm::dvec3 Z = evalAt(c, project(c, q, &steps));
-        const double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
-        worst = std::max(worst, std::isfinite(d) ? d : INFINITY);
+        double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
+        if (!std::isfinite(d)) d = INFINITY;
+        const size_t span = k / (2 * p);
+        spanWorst[span] = std::max(spanWorst[span], d);
+        worst = std::max(worst, d);
       }
     if (worst <= kFitSafety * tolAbs) return true;
-    // The error of a degree-p fit falls like h^(p+1): jump to the span count that should
-    // meet the target, with a margin, but at least double (the estimate is rough early on).
-    const double ratio = std::isfinite(worst) ? worst / (kFitSafety * tolAbs) : 1e6;
-    const double grow = std::clamp(1.25 * std::pow(ratio, 1.0 / (p + 1)), 2.0, 16.0);
-    spans = static_cast<int>(std::ceil(spans * grow));
-    if (spans > kMaxFitSpans) return false;
+    // The error of a degree-p fit falls like h^(p+1): split each span that misses the target
+    // into the count that should meet it, with a margin, but at least two (the estimate is
+    // rough early on). A fit that is no curve yet (a non-positive weight: too few spans for
+    // weights varying by decades) has every span halved.
+    std::vector<double> next{0.0};
+    for (int k = 0; k < spans; ++k) {
+      int n = 1;
+      if (!usable) {
+        n = 2;
+      } else if (spanWorst[k] > kFitSafety * tolAbs) {
+        const double ratio = std::isfinite(spanWorst[k]) ? spanWorst[k] / (kFitSafety * tolAbs) : 1e6;
+        n = static_cast<int>(std::ceil(std::clamp(1.25 * std::pow(ratio, 1.0 / (p + 1)), 2.0, 16.0)));
+      }
+      for (int j = 1; j <= n; ++j) next.push_back(j == n ? brk[k + 1] : brk[k] + (brk[k + 1] - brk[k]) * j / n);
+    }
+    brk = std::move(next);
+    if (static_cast<int>(brk.size()) - 1 > kMaxFitSpans) return false;
   }
   return false;
 }

@@ -152,15 +152,33 @@ void traceLeaf(const BezierPatch<double>& F, const BezierPatch<double>& E, bool 
     size_t e = k + 1;
     while (e + 1 < nb && (brk[e + 1] - brk[e] <= 0 || valid(0.5 * (brk[e] + brk[e + 1])))) ++e;
     const double va = brk[k], vb = brk[e];
-    ZeroPiece piece;
+    // Samples (v, u(v)) of the graph, in increasing v.
+    std::vector<glm::dvec2> g;
     const int m = w.opt.samplesPerPiece;
     for (int s = 0; s <= m + 1; ++s) {
       // Chebyshev–Lobatto spacing: denser near the ends, where pieces meet their neighbours.
       const double x = 0.5 * (1 - std::cos(M_PI * s / (m + 1)));
       const double v = (s == 0) ? va : (s == m + 1 ? vb : va + x * (vb - va));
-      const double u = monotoneRoot(lineAtV(F, v), vt);
-      piece.pts.push_back(transposed ? glm::dvec2(v, u) : glm::dvec2(u, v));
+      g.emplace_back(v, monotoneRoot(lineAtV(F, v), vt));
     }
+    // Refine where the polygon strays from the curve: the fitter projects across this polygon
+    // (silhouette.cpp), which keeps the order of the data along the curve only where the
+    // polygon is close to it; a sharply turning piece (a U-turn inside one leaf) sampled at a
+    // few points is not. The piece is a graph u(v), so the midpoint of every interval lies
+    // between its ends along the curve.
+    for (size_t i = 0; i + 1 < g.size() && g.size() < static_cast<size_t>(w.opt.maxSamplesPerPiece);) {
+      const glm::dvec2 a = g[i], b = g[i + 1];
+      const double vm = 0.5 * (a.x + b.x);
+      if (!(vm > a.x && vm < b.x)) {
+        ++i;
+        continue;
+      }
+      const glm::dvec2 mid(vm, monotoneRoot(lineAtV(F, vm), vt));
+      if (std::abs(mid.y - 0.5 * (a.y + b.y)) > w.opt.traceFlatRel * glm::length(b - a)) g.insert(g.begin() + i + 1, mid);
+      else ++i;
+    }
+    ZeroPiece piece;
+    for (const auto& q : g) piece.pts.push_back(transposed ? q : glm::dvec2(q.y, q.x));
     w.out.pieces.push_back(std::move(piece));
     k = e;
   }

@@ -56,10 +56,25 @@ inline std::vector<glm::dvec3> oraclePoints(const BSplineSurface& s, const Light
   return out;
 }
 
-/// Dense polyline of a 3D curve.
+/// Dense polyline of a 3D curve: n + 1 evenly spaced parameters plus every distinct interior
+/// knot, so that the curve's corners are vertices. A silhouette has genuine corners where it
+/// turns from the interior onto a crease (a C0 knot line) or crosses a knot line on which the
+/// normal is only C0 (a simple knot of a degree-2 direction); the output curves have a knot of
+/// full multiplicity there. Evenly spaced samples alone cut such a corner by up to
+/// spacing·sin(angle)/2: zero-set points next to it, within 1e-7·diag of the curve, measured
+/// 1.05e-5 to 4.1e-5·diag from the polyline (seeds 149, 187, 188, 220, 335, 359, 431, 457, 758,
+/// 880, 923, 952 of SilhouetteStress.ThousandSeededFaces). Between vertices the polyline lies
+/// inside the curve's chords, so it can only overstate distances to the curve.
 inline std::vector<glm::dvec3> densePolyline(const Curve3& c, int n) {
+  const double a = c.firstParam(), b = c.lastParam();
+  std::vector<double> t;
+  for (int k = 0; k <= n; ++k) t.push_back(a + (b - a) * k / n);
+  for (double k : c.knots)
+    if (k > a && k < b) t.push_back(k);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
   std::vector<glm::dvec3> p;
-  for (int k = 0; k <= n; ++k) p.push_back(c.eval(c.firstParam() + (c.lastParam() - c.firstParam()) * k / n));
+  for (double x : t) p.push_back(c.eval(x));
   return p;
 }
 
@@ -74,9 +89,16 @@ inline double distanceToPolyline(const glm::dvec3& x, const std::vector<glm::dve
   return best;
 }
 
+/// Levenberg–Marquardt damping of the foot's Gauss–Newton steps, relative to |Su|² + |Sv|².
+inline constexpr double kFootDamping = 1e-6;
+
 /// Distance from a point X (with a starting guess uv for its foot) to the true zero set: the
-/// foot is found by Gauss–Newton closest point on the surface, then Newton with a
+/// foot is found by a damped Gauss–Newton closest point on the surface, then Newton with a
 /// finite-difference gradient walks along the surface onto V̂·n̂ = 0. Independent of the solver.
+/// The damping matters where the face nearly folds (Su nearly ∥ Sv): random seed 837 of
+/// SilhouetteStress has |n| = 6e-5·|Su||Sv| near its curve, where undamped steps slid the foot
+/// 4e-6 along (u, v) while moving S by 7e-12, and curve points within 1e-10·diag of the zero
+/// set of V·n (Newton on it from their own (u, v)) measured 3e-7 to 0.045·diag.
 inline double distanceToZeroSet(const BSplineSurface& s, const Light& L, const glm::dvec3& X, glm::dvec2 uv) {
   auto clampUV = [&](glm::dvec2 p) {
     return glm::dvec2(std::clamp(p.x, s.u0(), s.u1()), std::clamp(p.y, s.v0(), s.v1()));
@@ -85,7 +107,11 @@ inline double distanceToZeroSet(const BSplineSurface& s, const Light& L, const g
   for (int it = 0; it < 20; ++it) {  // foot: minimise |S(uv) − X|²
     const SurfaceDerivs D = s.derivs(uv.x, uv.y);
     const glm::dvec3 r = D.S - X;
-    const double a = glm::dot(D.Su, D.Su), b = glm::dot(D.Su, D.Sv), c = glm::dot(D.Sv, D.Sv);
+    // Levenberg–Marquardt damping: the same closest point where it is well defined, but
+    // where the face folds (Su nearly ∥ Sv) X is about as close to S along a whole stretch
+    // of (u, v), and an undamped step slides along it far from the start.
+    const double lm = kFootDamping * (glm::dot(D.Su, D.Su) + glm::dot(D.Sv, D.Sv));
+    const double a = glm::dot(D.Su, D.Su) + lm, b = glm::dot(D.Su, D.Sv), c = glm::dot(D.Sv, D.Sv) + lm;
     const double gu = glm::dot(r, D.Su), gv = glm::dot(r, D.Sv), det = a * c - b * b;
     if (det <= 0) break;
     uv = clampUV(uv - glm::dvec2((c * gu - b * gv) / det, (a * gv - b * gu) / det));

@@ -244,43 +244,110 @@ TEST(Silhouette, FarFromTheOriginTolerancesAreRelative) {
   EXPECT_EQ(p.curves, 1);
 }
 
+/// A seeded face with a light: the surface, the light and a label naming the seed.
+struct SeededFace {
+  BSplineSurface s;
+  Light light;
+  std::string what;
+};
+
+/// Degree 7–9 rational face whose weights span `decades` either side of 1, lit by a direction.
+SeededFace highDegreeFace(uint64_t seed, double decades, const std::string& what) {
+  std::mt19937_64 rng(seed);
+  BSplineSurface s = test::randomSurface(rng, 7 + static_cast<int>(seed % 3), 7, true);
+  std::uniform_real_distribution<double> E(-decades, decades);
+  for (auto& P : s.poles) {
+    const double w = std::pow(10.0, E(rng));
+    P = glm::dvec4(glm::dvec3(P) / P.w * w, w);
+  }
+  std::uniform_real_distribution<double> D(-3.0, 3.0);
+  const glm::dvec3 V = glm::normalize(glm::dvec3(D(rng), D(rng), D(rng)));
+  return {s, Light::directional(V), what + " seed " + std::to_string(seed)};
+}
+
+/// The random faces of SilhouetteStress.ThousandSeededFaces: degrees 1–7 (seeded), rational for
+/// even seeds, a point light for seeds divisible by 3, else a directional one.
+SeededFace randomFace(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> D(1, 7);
+  const int p = D(rng), q = D(rng);
+  BSplineSurface s = test::randomSurface(rng, p, q, seed % 2 == 0);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const Light L = seed % 3 == 0 ? Light::point(glm::dvec3(U(rng), U(rng), 2 + U(rng)) * 4.0)
+                                : Light::directional(glm::normalize(glm::dvec3(U(rng), U(rng), U(rng))));
+  return {s, L, "random seed " + std::to_string(seed) + " degree " + std::to_string(p) + "x" + std::to_string(q)};
+}
+
+/// The oracles of checkFace on a seeded face at T = 1e-7 with the 256×256 grid.
+Check checkSeeded(const SeededFace& f, FaceSilhouettes* keep = nullptr) {
+  return checkFace(f.s, f.light, 1e-7, 256, f.what, keep);
+}
+
 /// Degree 7–9 rational faces whose weights span `decades` either side of 1, checked against the
 /// oracles for 12 seeds.
 void highDegreeCase(double decades, const std::string& what) {
-  for (uint64_t seed = 1; seed <= 12; ++seed) {
-    std::mt19937_64 rng(seed);
-    BSplineSurface s = test::randomSurface(rng, 7 + static_cast<int>(seed % 3), 7, true);
-    std::uniform_real_distribution<double> E(-decades, decades);
-    for (auto& P : s.poles) {
-      const double w = std::pow(10.0, E(rng));
-      P = glm::dvec4(glm::dvec3(P) / P.w * w, w);
-    }
-    std::uniform_real_distribution<double> D(-3.0, 3.0);
-    const glm::dvec3 V = glm::normalize(glm::dvec3(D(rng), D(rng), D(rng)));
-    checkFace(s, Light::directional(V), 1e-7, 256, what + " seed " + std::to_string(seed));
-  }
+  for (uint64_t seed = 1; seed <= 12; ++seed) checkSeeded(highDegreeFace(seed, decades, what));
 }
 
 TEST(Silhouette, HighDegreeSevenToNine) { highDegreeCase(0.5, "degree 7-9, weights 0.3..3"); }
 
-// Stress (ctest label "stress", not in the default run): known failures are listed on issue 4.
+// Regressions from the stress suites, one per cause (each failed before its fix).
+
+TEST(Silhouette, UTurnInsideOneLeafIsFitted) {
+  // A piece that turns through 180° inside one leaf, traced at 8 points: projecting across
+  // that polygon put the fitter's data out of order along the curve, and no span count fitted
+  // them (the face ended unfinished). The trace now refines its polygon until it hugs the
+  // curve. Seeds 481 (degree 5×1), 272 (rational 3×1), 833 (3×2, a crease) of the stress suite.
+  for (uint64_t seed : {481, 272, 833}) {
+    FaceSilhouettes r;
+    checkSeeded(randomFace(seed), &r);
+    EXPECT_TRUE(r.finished) << "seed " << seed << ": " << r.message;
+  }
+}
+
+TEST(Silhouette, TightTurnNearASaddleRefinesOnlyItsSpans) {
+  // Two branches of a closed loop almost meet near a saddle of F (rational 6×2, point light):
+  // the loop turns within 1e-4 of the domain there. Uniform knots refined the whole loop to
+  // the work bound (4096 spans) and the face ended unfinished; only the spans that miss are
+  // refined now. Seed 600 of the stress suite.
+  FaceSilhouettes r;
+  checkSeeded(randomFace(600), &r);
+  ASSERT_TRUE(r.finished) << r.message;
+  for (const auto& cu : r.curves) EXPECT_LT(cu.uv.poleCount(), 2000) << "the whole loop was refined";
+}
+
+TEST(Silhouette, ExtremeWeightsFitAtArcLength) {
+  // Degree 7, weights 1e-3..1e3: the fit placed its data at the previous fit's own parameter,
+  // which keeps the kinks of the first (polygon) parameterisation; between the check points
+  // the curve strayed 1.05e-7·diag from the zero set. Data at the previous fit's arc length
+  // now. Seed 6 of SilhouetteStress.ExtremeWeightsAndHighDegree.
+  checkSeeded(highDegreeFace(6, 3.0, "weights 1e-3..1e3"));
+}
+
+TEST(Silhouette, OracleCornersAndFolds) {
+  // The oracles' own regressions. Seed 187 (degree 4×1): the silhouette turns onto a crease,
+  // a corner that an evenly sampled polyline cut by 1.26e-5·diag (densePolyline keeps the
+  // knots). Seed 837 (degree 6×7, point light): the face nearly folds (|n| = 6e-5·|Su||Sv|) by
+  // the curve, where the undamped foot slid away and measured 0.045·diag (distanceToZeroSet).
+  checkSeeded(randomFace(187));
+  checkSeeded(randomFace(837));
+  // A C0 corner between knots of the evenly spaced samples is a vertex of the polyline.
+  const Curve3 corner = Curve3::fromPoles(1, {0, 0, 0.3337, 1, 1}, {glm::dvec3(0, 0, 0), glm::dvec3(1, 1, 0), glm::dvec3(2, 0, 0)});
+  EXPECT_LT(test::distanceToPolyline(glm::dvec3(1, 1, 0), test::densePolyline(corner, 4)), 1e-15);
+}
+
+// Stress (ctest label "stress"; scripts/test.sh runs it).
 TEST(SilhouetteStress, ExtremeWeightsAndHighDegree) { highDegreeCase(3.0, "weights 1e-3..1e3"); }
 
 /// Random faces: the acceptance's 1,000+ seeded cases (degrees 1–7, rational and polynomial,
-/// both light kinds), 256×256 oracle each. Failures name the seed.
+/// both light kinds), 256×256 oracle each. Failures name the seed. SV_RANDOM_FACES=N sets the
+/// count (default 1000).
 TEST(SilhouetteStress, ThousandSeededFaces) {
   const int n = std::getenv("SV_RANDOM_FACES") ? std::atoi(std::getenv("SV_RANDOM_FACES")) : 1000;
   int failures = 0;
   for (uint64_t seed = 1; seed <= static_cast<uint64_t>(n); ++seed) {
-    std::mt19937_64 rng(seed);
-    std::uniform_int_distribution<int> D(1, 7);
-    const int p = D(rng), q = D(rng);
-    const BSplineSurface s = test::randomSurface(rng, p, q, seed % 2 == 0);
-    std::uniform_real_distribution<double> U(-1, 1);
-    const Light L = seed % 3 == 0 ? Light::point(glm::dvec3(U(rng), U(rng), 2 + U(rng)) * 4.0)
-                                  : Light::directional(glm::normalize(glm::dvec3(U(rng), U(rng), U(rng))));
     const int before = ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count();
-    checkFace(s, L, 1e-7, 256, "random seed " + std::to_string(seed) + " degree " + std::to_string(p) + "x" + std::to_string(q));
+    checkSeeded(randomFace(seed));
     if (::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count() != before) ++failures;
     if (failures > 10) FAIL() << "stopping after 10 failing seeds";
   }

@@ -35,6 +35,11 @@ struct ZeroSetOptions {
   double minPatchV = 1e-9;   ///< along v
   double rootTolRel = 1e-13; ///< parameter tolerance of roots, relative to the patch extent
   int samplesPerPiece = 6;   ///< interior samples per traced leaf piece (the fitter adds more)
+  /// Samples are added to a traced piece until the curve at the middle of every interval is
+  /// within this fraction of the interval's chord of the chord's midpoint (the fitter's first
+  /// reference; silhouette.cpp), up to maxSamplesPerPiece.
+  double traceFlatRel = 1e-2;
+  int maxSamplesPerPiece = 512;
   long maxPatches = 2'000'000;
   const std::atomic<bool>* cancel = nullptr;  ///< optional cancellation flag
   const std::chrono::steady_clock::time_point* deadline = nullptr;  ///< optional time limit
