@@ -44,8 +44,10 @@ constexpr int kChecksPerInterval = 1;
 constexpr double kCreaseMinSin = 1e-9;
 /// Patches whose weights differ by more than this factor are split before the field is built.
 constexpr double kMaxPatchWeightRatio = 16.0;
-/// ... but not below this size relative to the domain.
+/// ... but not below this size relative to the domain,
 constexpr double kMinWeightSplitRel = 1.0 / 1024;
+/// ... and not to pieces thinner than this ratio of their relative extents.
+constexpr double kMaxWeightSplitAspect = 16.0;
 /// A previous fit serves as the reference for new data once its error is below this fraction
 /// of the segment's length.
 constexpr double kTrustFitRel = 1e-3;
@@ -807,7 +809,15 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
               du = std::max(du, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(0, j).w)));
               dv = std::max(dv, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(i, 0).w)));
             }
-          const bool alongU = du >= dv;
+          // ... unless that makes the piece thinner than kMaxWeightSplitAspect: the rounding
+          // bound of a thin piece's field grows like one over its width (differences of
+          // nearly equal poles), and at a corner where weights jump by 1e4 splitting along u
+          // only made a piece 1.5e-4 wide whose bound hid a real sign change (stress seed 4 of
+          // ExtremeWeightsAndHighDegree).
+          const double eu = (pc.Sw.u1 - pc.Sw.u0) / c.du, ev = (pc.Sw.v1 - pc.Sw.v0) / c.dv;
+          bool alongU = du >= dv;
+          if (alongU && eu * kMaxWeightSplitAspect < ev) alongU = false;
+          else if (!alongU && ev * kMaxWeightSplitAspect < eu) alongU = true;
           auto halves = alongU ? splitU(pc.Sw, 0.5) : splitV(pc.Sw, 0.5);
           Piece lo{halves.first, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
           Piece hi{halves.second, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
@@ -883,7 +893,22 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
       res.message += (res.message.empty() ? "" : "; ") + std::string("stopped before fitting every curve (time budget or cancel)");
       break;
     }
-    if (st == FitStatus::ZeroLength) continue;
+    // A chain whose 3D image is a point within the tolerance is no curve. It is a stub
+    // along a (nearly) collapsed side, where F ≈ 0 because n ≈ 0, or a whole component of the
+    // zero set that small (where the weights crowd the parameterisation into a corner:
+    // 1e-9 of a model of diagonal 14, stress seed 4 of ExtremeWeightsAndHighDegree). The
+    // latter is reported as a point; where the normal vanishes there is no silhouette.
+    auto keepAsPoint = [&] {
+      const glm::dvec2 q = ch.pts[ch.pts.size() / 2];
+      const glm::dvec2 w = wrapUV(c, q);
+      const SurfaceDerivs D = s.derivs(w.x, w.y);
+      const double ln = glm::length(glm::cross(D.Su, D.Sv));
+      if (ln > kDegenerateNormalRel * glm::length(D.Su) * glm::length(D.Sv)) res.points.push_back({q, D.S});
+    };
+    if (st == FitStatus::ZeroLength) {
+      keepAsPoint();
+      continue;
+    }
     if (st == FitStatus::Failed) {
       // Never dropped silently: the face is reported as not finished.
       res.finished = false;
@@ -896,7 +921,10 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
     sc.endEnd = ch.endEnd;
     sc.startEdge = ch.startEdge;
     sc.endEdge = ch.endEdge;
-    if (sc.length <= 10 * tolAbs && !sc.closed) continue;  // a zero-length stub is no curve
+    if (sc.length <= 10 * tolAbs && !sc.closed) {
+      keepAsPoint();
+      continue;
+    }
     res.curves.push_back(std::move(sc));
   }
   res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

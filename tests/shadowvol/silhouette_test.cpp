@@ -73,6 +73,10 @@ Check checkFace(const BSplineSurface& s, const Light& L, double T, int grid, con
       c.worstDist = std::max(c.worstDist, d);
     }
   }
+  // Components shorter than the tolerance come as points: each on the zero set, and an
+  // oracle point may lie by one instead of by a curve.
+  for (const auto& pt : r.points)
+    if (!onCrease(s, pt.uv)) c.worstDist = std::max(c.worstDist, test::distanceToZeroSet(s, L, pt.xyz, pt.uv) / diag);
   const BSplineSurface& so = oracleSurface ? *oracleSurface : s;
   Light Lo = L;
   if (L.kind == Light::Kind::Point) Lo.v -= oracleShift;
@@ -80,6 +84,7 @@ Check checkFace(const BSplineSurface& s, const Light& L, double T, int grid, con
     const glm::dvec3 X = Xo + oracleShift;
     double best = INFINITY;
     for (const auto& P : polys) best = std::min(best, test::distanceToPolyline(X, P));
+    for (const auto& pt : r.points) best = std::min(best, glm::length(X - pt.xyz));
     c.worstCover = std::max(c.worstCover, best / diag);
   }
   // A curve within T·diag of the zero set covers the oracle points to T·diag at best: for
@@ -322,6 +327,20 @@ TEST(Silhouette, ExtremeWeightsFitAtArcLength) {
   // the curve strayed 1.05e-7·diag from the zero set. Data at the previous fit's arc length
   // now. Seed 6 of SilhouetteStress.ExtremeWeightsAndHighDegree.
   checkSeeded(highDegreeFace(6, 3.0, "weights 1e-3..1e3"));
+}
+
+TEST(Silhouette, CornerWhereWeightsJumpKeepsItsTinyComponent) {
+  // Degree 8×7, weights 1e-3..1e3: at the corner (1, 2) the weight 52 sits next to 0.005 and
+  // 0.0013, and a component of the zero set lies within 4e-8 × 1.5e-6 of the corner, 1e-9
+  // long in 3D. Splitting the weights along u only made a piece 1.5e-4 wide whose rounding
+  // bound hid the corner's sign, and a component that short was dropped as a stub: an oracle
+  // point 0.21·diag from every curve. Now found and reported as a point. Seed 4 of
+  // SilhouetteStress.ExtremeWeightsAndHighDegree.
+  FaceSilhouettes r;
+  checkSeeded(highDegreeFace(4, 3.0, "weights 1e-3..1e3"), &r);
+  ASSERT_EQ(r.points.size(), 1u);
+  EXPECT_NEAR(r.points[0].uv.x, 1.0, 1e-6);
+  EXPECT_NEAR(r.points[0].uv.y, 2.0, 1e-5);
 }
 
 TEST(Silhouette, OracleCornersAndFolds) {

@@ -54,6 +54,13 @@ struct SilhouetteCurve {
   double length = 0;        ///< 3D length (model units)
 };
 
+/// A component of the zero set whose 3D image lies within the tolerance of one point (shorter
+/// than 10·tol·diagonal): no curve is fitted to it; it is reported by its middle point.
+struct SilhouettePoint {
+  glm::dvec2 uv;
+  glm::dvec3 xyz;
+};
+
 struct SilhouetteStats {
   long patchesVisited = 0;   ///< Bézier patches and sub-patches examined
   long patchesPruned = 0;    ///< dropped because F has one sign on them
@@ -68,6 +75,7 @@ struct FaceSilhouettes {
   bool finished = true;    ///< false when the work bound was hit
   std::string message;     ///< why not finished, or notes
   std::vector<SilhouetteCurve> curves;
+  std::vector<SilhouettePoint> points;     ///< components shorter than the tolerance
   std::vector<glm::dvec2> singularPoints;  ///< uv of crossings / isolated points of F = 0
   SilhouetteStats stats;
 };
