@@ -9,3 +9,12 @@ target_compile_definitions(sv_python PRIVATE SV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sv_python PRIVATE sv::cli sv_warnings)
 # The static libraries it links go into a shared object.
 set_target_properties(sv_core sv_render sv_occ sv_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The module without FreeCAD (label "python"): every way of giving a model, against the command.
+if(SV_BUILD_TESTS)
+  add_test(NAME python.module
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/module_test.py
+            $<TARGET_FILE:shadowvol> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/test_work)
+  set_tests_properties(python.module PROPERTIES LABELS "python" TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()

@@ -86,7 +86,7 @@ def _guarded(function):
     def run(*args, **kwargs):
         try:
             return function(*args, **kwargs)
-        except (SelectionError, shadowvol.Error, ValueError, TypeError) as e:
+        except Exception as e:
             _report(e)
             raise
     run.__name__, run.__doc__ = function.__name__, function.__doc__
