@@ -26,9 +26,9 @@ ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress|accept
 if [ "$sanitize" -eq 1 ]; then
   "$here/scripts/setup.sh" "$here/build-asan" -DSV_SANITIZE=ON -DSV_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
   # The sanitizer pass runs the same suites (the stress label is run on request: ctest -L stress;
-  # freecad: the plugin's test loads the module into FreeCAD, which is not instrumented).
+  # freecad, python: they load the module into an interpreter that is not instrumented).
   LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench|real|slow|acceptance|freecad"
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench|real|slow|acceptance|freecad|python"
 fi
 
 if [ "$fuzz" -eq 1 ]; then
