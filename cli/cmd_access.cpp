@@ -213,6 +213,7 @@ int runAccess(const AccessCommandOptions& ao) {
         ac.faces.push_back(model.faces[c.sourceFace].sourceIndex);
         if (c.otherFace >= 0) ac.faces.push_back(model.faces[c.otherFace].sourceIndex);
         ac.cutsItsFace = c.kind == ContourKind::Silhouette;
+        if (c.sourceEdge >= 0) ac.tolerance = model.edges[c.sourceEdge].tolerance;
         in.contours.push_back(std::move(ac));
       }
       inputs.push_back(std::move(in));
@@ -314,6 +315,7 @@ int runAccess(const AccessCommandOptions& ao) {
     for (const auto& [c, a] : byClass) areas[c] = a;
     faces.push_back({{"index", f + 1},
                      {"area", area},
+                     {"area_uncertainty", R.faceAreaUncertainty[f]},
                      {"accessible_area", accessibleArea},
                      {"class", cls},
                      {"areas_by_class", areas},
@@ -350,7 +352,9 @@ int runAccess(const AccessCommandOptions& ao) {
                      {"rays_traced", s.raysTraced},        {"rays_classified", s.raysClassified},
                      {"faces_split", s.facesSplit},        {"faces_whole", s.facesWhole},
                      {"faces_without_ray", s.facesNoRay},  {"pieces", s.pieces}, {"pieces_healed", s.piecesHealed}, {"split_attempts", s.splitAttempts}, {"faces_split_unchecked", s.facesSplitUnchecked},
-                     {"pieces_with_split_votes", s.disagreeingPieces}};
+                     {"pieces_with_split_votes", s.disagreeingPieces},
+                     {"corner_runs_dropped", s.cornerRunsDropped},
+                     {"run_ends_snapped", s.runEndsSnapped}};
   double traceMs = 0, splitMs = 0, classifyMs = 0;
   for (const Evaluation& e : evals) {
     traceMs += e.result.stats.traceMs;

@@ -9,6 +9,7 @@ add_library(sv_occ
   src/step_reader.cpp
   src/step_writer.cpp
   src/accessibility.cpp
+  src/face_area.cpp
   src/point_placement.cpp
   src/brep_exchange.cpp
 )

@@ -6,11 +6,14 @@
 #include <BRepAlgoAPI_Splitter.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeVertex.hxx>
+#include <BRepExtrema_DistShapeShape.hxx>
 #include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_ReShape.hxx>
+#include <ShapeAnalysis_Edge.hxx>
 #include <ShapeFix_Face.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
@@ -19,6 +22,7 @@
 #include <GProp_GProps.hxx>
 #include <GeomAPI_Interpolate.hxx>
 #include <GeomAPI_PointsToBSpline.hxx>
+#include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <Geom_BSplineCurve.hxx>
 #include <IntCurvesFace_ShapeIntersector.hxx>
 #include <IntTools_Context.hxx>
@@ -40,6 +44,7 @@
 #include <cmath>
 #include <optional>
 
+#include "face_area.h"
 #include "geom_conversion.h"
 #include "glm_occt.h"
 #include "occt_guard.h"
@@ -51,12 +56,20 @@ using namespace detail;
 namespace {
 
 // All lengths below are relative to the model's bounding-box diagonal.
-/// Hits nearer than this to a ray's origin on the contour's own faces are the contour itself.
+/// Hits nearer than this to a ray's origin are the contour itself.
 constexpr double kSelfHitRel = 1e-7;
 /// |n̂·d̂| below this at a hit on the contour's own faces: the ray touching the surface it left
 /// (a silhouette's ruling is tangent there; the file's curve lies 1e-7 off, so the touch can
 /// come back up to ~sqrt(2·R·1e-7) away, with n̂·d̂ of that order over R).
 constexpr double kSelfGraze = 1e-2;
+/// A hit on a contour's own face within this many of the contour's tolerances (over |n̂·d̂|)
+/// is the contour itself (the file's edges lie up to their tolerance off their faces).
+constexpr double kOwnTolFactor = 2;
+/// ... for rays meeting the face at a sine of at least this (steeper than ~14°).
+constexpr double kSliverMinSine = 0.25;
+/// A front-facing and a back-facing crossing this close along a ray are one place (faces in
+/// contact within the file's tolerances).
+constexpr double kTieRel = 1e-6;
 /// |n̂·d̂| below this anywhere: a grazing touch, not a crossing.
 constexpr double kGraze = 1e-9;
 /// n·d below −kFacing (unit vectors) is front-facing; edge-on is not accessible.
@@ -85,10 +98,18 @@ constexpr double kExtendRel = 2e-5;
 /// along a boundary of length L moves the areas by ε·L (the pieces must sum to their face's
 /// area within 1e-6 relative).
 constexpr double kFitFraction = 1e-2;
-/// Degrees of the cut curves' least-squares fit.
-constexpr int kApproxDegMin = 3, kApproxDegMax = 8;
+/// Degree of the cut curves' least-squares fit: cubic. Higher degrees through hundreds of
+/// unevenly spaced points (bisection-refined where the hits curve) oscillate: a degree-8 fit of
+/// torus_sphere's shadow loop crossed itself next to its ends, and the splitter made
+/// self-intersecting wires of it.
+constexpr int kApproxDeg = 3;
 /// Run ends at contour ends closer than this are one point.
 constexpr double kSnapRel = 1e-4;
+/// A run's end where the first hit jumps, this near a contour's end on the run's face (within
+/// kOnFaceRel), ends there: next to such a point the ray grazes a face and the intersector
+/// finds or loses the short chord to it at random, so the bisection stops anywhere within
+/// about that chord (seen: 2.4e-4 of the diagonal on t20_data's bore).
+constexpr double kJunctionSnapRel = 1e-3, kOnFaceRel = 1e-6;
 /// Classification rays start this far off the surface, along its normal.
 constexpr double kLiftRel = 1e-6;
 /// The splitter's fuzzy values (entities this close are one), tried in turn until the pieces
@@ -100,11 +121,31 @@ constexpr double kAreaCheckRel = 5e-7;
 constexpr int kClassifyPoints = 9;
 /// uv grid searched for interior points.
 constexpr int kGrid = 7;
-/// Relative accuracy asked of the area integration.
-constexpr double kAreaEps = 1e-10;
+/// Samples per edge measuring its pcurve's deviation from its 3D curve.
+constexpr int kDeviationSamples = 64;
+/// Areas: BRepGProp's adaptive and fixed rules must agree within this (relative), else the
+/// face is integrated again by Green's theorem (face_area.h).
+constexpr double kAreaAgreeRel = 1e-9;
 
 double ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Σ over the face's edges of max(tolerance, deviation of its pcurve from its 3D curve) ×
+/// length: the area between the trims the face's edges allow (see faceAreaUncertainty).
+double areaUncertainty(const TopoDS_Face& face) {
+  double u = 0;
+  ShapeAnalysis_Edge sae;
+  for (TopExp_Explorer x(face, TopAbs_EDGE); x.More(); x.Next()) {
+    const TopoDS_Edge e = TopoDS::Edge(x.Current());
+    if (BRep_Tool::Degenerated(e)) continue;
+    double dev = 0;
+    sae.CheckSameParameter(e, face, dev, kDeviationSamples);
+    GProp_GProps g;
+    BRepGProp::LinearProperties(e, g);
+    u += std::max(dev, BRep_Tool::Tolerance(e)) * g.Mass();
+  }
+  return u;
 }
 
 /// One hit of a ray: face index (−1: none), point.
@@ -150,34 +191,47 @@ class Tracer {
   /// The rays leave the contour's own face tangentially (an interior silhouette).
   void setTangent(bool t) { tangentOwn_ = t; }
 
+  /// The contour's own tolerance (model units): see AccessContour::tolerance.
+  void setOwnTolerance(double t) { ownTol_ = t; }
+
   /// The first crossing of the ray from c along d beyond the contour, if it is front-facing.
   Hit firstHit(const gp_Pnt& c, const gp_Dir& d, const std::vector<int>& ownFaces) {
     ++rays;
     inter_.Perform(gp_Lin(c, d), -kSelfHitRel * m_.diag, Precision::Infinite());
     Hit best;
-    double bestW = Precision::Infinite();
-    bool bestFront = false;
+    double bestW = Precision::Infinite(), backW = Precision::Infinite();
     if (!inter_.IsDone()) return best;
     for (int i = 1; i <= inter_.NbPnt(); ++i) {
       const double w = inter_.WParameter(i);
-      if (w >= bestW) continue;
       const int f = m_.mapIndex(inter_.Face(i));
       if (f < 0) continue;
+      // Crossings at the ray's origin are the contour itself: on its own faces, or on the
+      // faces meeting it at its end vertices.
+      if (w < kSelfHitRel * m_.diag) continue;
       const bool own = std::find(ownFaces.begin(), ownFaces.end(), f) != ownFaces.end();
-      if (own && w < kSelfHitRel * m_.diag) continue;
-      if (!own && w <= 0) continue;
       gp_Dir n;
       if (!m_.normal(f, inter_.UParameter(i), inter_.VParameter(i), n)) continue;
       const double nd = n.Dot(d);
       if (std::abs(nd) < (own && tangentOwn_ ? kSelfGraze : kGraze)) continue;
-      bestW = w;
-      best.face = f;
-      best.p = inter_.Pnt(i);
-      bestFront = nd < 0;
+      // The curve lies up to its tolerance off its faces (and its vertices off the faces
+      // meeting there): a sliver of such a face beyond it is met within about the tolerance
+      // over |n̂·d̂| (the sine of the ray's angle with it). Grazing hits are left to the rules
+      // above (capped: a ray landing near a silhouette is not a sliver).
+      if (w < kOwnTolFactor * ownTol_ / std::max(std::abs(nd), kSliverMinSine)) continue;
+      if (nd > 0) {
+        backW = std::min(backW, w);
+        continue;
+      }
+      if (w < bestW) {
+        bestW = w;
+        best.face = f;
+        best.p = inter_.Pnt(i);
+      }
     }
-    // A first crossing that leaves material (n·d > 0): the ray started inside (a concave
-    // contour), so it bounds nothing.
-    if (best.face >= 0 && !bestFront) best.face = -1;
+    // A crossing that leaves material (n·d > 0) first, or together with the first front-facing
+    // one (two faces in contact, e.g. a part standing on a slab): the ray started inside (a
+    // concave contour), so it bounds nothing.
+    if (best.face >= 0 && backW <= bestW + kTieRel * m_.diag) best.face = -1;
     return best;
   }
 
@@ -238,6 +292,7 @@ class Tracer {
   IntCurvesFace_ShapeIntersector& inter_;
   double tol_;
   bool tangentOwn_ = false;
+  double ownTol_ = 0;
 
   Hit hitAt(const Curve3& c, double t, const gp_Dir& d, const std::vector<int>& own) {
     return firstHit(toPnt(c.eval(t)), d, own);
@@ -352,7 +407,7 @@ Handle(Geom_BSplineCurve) interpolateRun(const Tracer::Run& r, double tol, doubl
     if (!(T->Value(i) > T->Value(i - 1))) return nullptr;
   // A least-squares B-spline within the tolerance of the points (far fewer poles than an
   // interpolation through all of them: the splitter and the area integration work per span).
-  GeomAPI_PointsToBSpline approx(P->Array1(), T->Array1(), kApproxDegMin, kApproxDegMax, GeomAbs_C2, kFitFraction * tol);
+  GeomAPI_PointsToBSpline approx(P->Array1(), T->Array1(), kApproxDeg, kApproxDeg, GeomAbs_C2, kFitFraction * tol);
   if (approx.IsDone()) return approx.Curve();
   GeomAPI_Interpolate interp(P, T, false, kFitFraction * tol);
   interp.Perform();
@@ -392,11 +447,11 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
         R.diagonal = m.diag;
         const double tol = options.tolRel * m.diag;
 
-        // Areas of the original faces.
+        // Areas of the original faces, and how well their edges define them.
         for (int f : m.explorerToMap) {
-          GProp_GProps g;
-          BRepGProp::SurfaceProperties(TopoDS::Face(m.faceMap(f + 1)), g, kAreaEps);
-          R.faceAreas.push_back(g.Mass());
+          const TopoDS_Face face = TopoDS::Face(m.faceMap(f + 1));
+          R.faceAreas.push_back(faceArea(face, kAreaAgreeRel));
+          R.faceAreaUncertainty.push_back(areaUncertainty(face));
         }
 
         // 1. Cut lines.
@@ -434,6 +489,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
               addCurve(detail::toOcct(C.curve), 2 * tol);
             }
             tracer.setTangent(C.cutsItsFace);
+            tracer.setOwnTolerance(C.tolerance);
             for (Tracer::Run& run : tracer.trace(C.curve, d, own)) runs.push_back(std::move(run));
           }
           // Ends at the contours' own ends: the loop's next contour starts there, so its run
@@ -450,9 +506,55 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
                 *ends[i] = *ends[j];
                 break;
               }
-          for (const Tracer::Run& run : runs) {
-            Handle(Geom_BSplineCurve) rc = interpolateRun(run, tol, run.startsAtContourEnd ? 0 : kExtendRel * m.diag,
-                                                         run.endsAtContourEnd ? 0 : kExtendRel * m.diag);
+          // Ends where the first hit jumps: one that comes within the snap distance of a
+          // contour's end (a silhouette meeting an edge, two edges meeting) ends there — the
+          // hits degenerate next to such a point (the ray grazes the face the silhouette lies
+          // on), and a run stopping short of it leaves its region open.
+          std::vector<gp_Pnt> junctions;
+          for (const AccessContour& C : D.contours) {
+            junctions.push_back(toPnt(C.curve.eval(C.curve.firstParam())));
+            junctions.push_back(toPnt(C.curve.eval(C.curve.lastParam())));
+          }
+          // ... and one that stops short of a silhouette of its face (the rays graze that
+          // face there: the same random chord) ends on it, at its nearest point.
+          std::vector<std::pair<int, Handle(Geom_BSplineCurve)>> silhouettes;
+          for (const AccessContour& C : D.contours)
+            if (C.cutsItsFace && !C.faces.empty() && C.faces[0] >= 0 && C.faces[0] < static_cast<int>(m.explorerToMap.size()))
+              silhouettes.emplace_back(m.explorerToMap[C.faces[0]], detail::toOcct(C.curve));
+          auto snapToJunction = [&](gp_Pnt& p, int face) {
+            const double radius = kJunctionSnapRel * m.diag;
+            for (const gp_Pnt& q : junctions)
+              if (p.Distance(q) < radius &&
+                  BRepExtrema_DistShapeShape(BRepBuilderAPI_MakeVertex(q).Vertex(), TopoDS::Face(m.faceMap(face + 1))).Value() <
+                      kOnFaceRel * m.diag) {
+                p = q;
+                return true;
+              }
+            for (const auto& [f, curve] : silhouettes) {
+              if (f != face) continue;
+              GeomAPI_ProjectPointOnCurve proj(p, curve);
+              if (proj.NbPoints() > 0 && proj.LowerDistance() < radius) {
+                p = proj.NearestPoint();
+                return true;
+              }
+            }
+            return false;
+          };
+          for (Tracer::Run& run : runs) {
+            // A run wholly within the snap radius of one contour end is noise of the rays
+            // grazing the faces meeting there (its ends would both snap to that point).
+            const bool cornerNoise = std::any_of(junctions.begin(), junctions.end(), [&](const gp_Pnt& q) {
+              return std::all_of(run.p.begin(), run.p.end(), [&](const gp_Pnt& p) { return p.Distance(q) < kJunctionSnapRel * m.diag; });
+            });
+            if (cornerNoise) {
+              ++R.stats.cornerRunsDropped;
+              continue;
+            }
+            const bool startSnapped = !run.startsAtContourEnd && snapToJunction(run.p.front(), run.face);
+            const bool endSnapped = !run.endsAtContourEnd && snapToJunction(run.p.back(), run.face);
+            R.stats.runEndsSnapped += static_cast<int>(startSnapped) + static_cast<int>(endSnapped);
+            Handle(Geom_BSplineCurve) rc = interpolateRun(run, tol, run.startsAtContourEnd || startSnapped ? 0 : kExtendRel * m.diag,
+                                                         run.endsAtContourEnd || endSnapped ? 0 : kExtendRel * m.diag);
             addCurve(rc, 2 * kFitFraction * tol);
           }
         }
@@ -494,13 +596,12 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
               double sum = 0;
               bool good = true;
               for (const TopoDS_Face& piece : im[f]) {
-                GProp_GProps g;
-                BRepGProp::SurfaceProperties(piece, g, kAreaEps);
-                sum += g.Mass();
-                if (!(g.Mass() > 0) || !BRepCheck_Analyzer(piece).IsValid()) good = false;
+                const double a = faceArea(piece, kAreaAgreeRel);
+                sum += a;
+                if (!(a > 0) || !BRepCheck_Analyzer(piece).IsValid()) good = false;
               }
               const double area = R.faceAreas[m.mapToExplorer[f]];
-              if (!good || std::abs(sum - area) > kAreaCheckRel * area) ++bad;
+              if (!good || std::abs(sum - area) > kAreaCheckRel * area + R.faceAreaUncertainty[m.mapToExplorer[f]]) ++bad;
             }
             if (bestBad < 0 || bad < bestBad) {
               bestBad = bad;
@@ -555,9 +656,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
             }
             AccessPiece P;
             P.face = static_cast<int>(e);
-            GProp_GProps g;
-            BRepGProp::SurfaceProperties(piece, g, kAreaEps);
-            P.area = g.Mass();
+            P.area = faceArea(piece, kAreaAgreeRel);
             P.frontFacing.assign(directions.size(), false);
             P.accessible.assign(directions.size(), false);
             P.agreeing.assign(directions.size(), 0);

@@ -16,7 +16,10 @@
 #include <BRepLProp_SLProps.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
+#include <BRep_Tool.hxx>
+#include <TopoDS_Edge.hxx>
 #include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRepBndLib.hxx>
@@ -52,7 +55,7 @@ constexpr double kFractionTol = 0.005;
 constexpr double kSigmas = 3.3;
 /// Samples per face: kGrid² cells (fewer inside trims).
 constexpr int kGrid = 160;
-/// Split pieces' areas against the face's own (relative).
+/// Split pieces' areas against the face's own (relative), beyond the face's area uncertainty.
 constexpr double kAreaSumRel = 1e-6;
 /// The oracle's ray starts this far off the surface along the normal (relative to the diagonal).
 constexpr double kLiftRel = 1e-6;
@@ -74,7 +77,32 @@ std::string folder() {
 struct OracleFace {
   double fraction = 0, sigmaBound = 0;
   bool sampled = false;
+  /// How far the face's edges define its area: Σ max(tolerance, pcurve deviation) × length.
+  double areaUncertainty = 0;
 };
+
+/// Σ over the face's edges of max(its tolerance, the largest distance between its 3D curve and
+/// its pcurve on the face, sampled) × its length: a trim may lie that far off the edge, so the
+/// face's area is defined only to within this.
+double areaUncertainty(const TopoDS_Face& face) {
+  constexpr int kSamples = 200;
+  double u = 0;
+  for (TopExp_Explorer x(face, TopAbs_EDGE); x.More(); x.Next()) {
+    const TopoDS_Edge e = TopoDS::Edge(x.Current());
+    if (BRep_Tool::Degenerated(e)) continue;
+    BRepAdaptor_Curve c3(e);
+    BRepAdaptor_Curve c2(e, face);  // the pcurve, evaluated on the surface
+    double dev = 0;
+    for (int k = 0; k <= kSamples; ++k) {
+      const double t = c3.FirstParameter() + (c3.LastParameter() - c3.FirstParameter()) * k / kSamples;
+      dev = std::max(dev, c3.Value(t).Distance(c2.Value(t)));
+    }
+    GProp_GProps g;
+    BRepGProp::LinearProperties(e, g);
+    u += std::max(dev, BRep_Tool::Tolerance(e)) * g.Mass();
+  }
+  return u;
+}
 
 /// The oracle for every face of `path` (the bridge's reading: the same faces, the same order).
 std::vector<OracleFace> oracle(const std::string& path, const glm::dvec3& dir, unsigned seed) {
@@ -138,6 +166,7 @@ std::vector<OracleFace> oracle(const std::string& path, const glm::dvec3& dir, u
         if (edge) sw2 += w[i * kGrid + j] * w[i * kGrid + j];
       }
     OracleFace f;
+    f.areaUncertainty = areaUncertainty(face);
     f.fraction = sw > 0 ? swIn / sw : 0;
     f.sigmaBound = sw > 0 ? 0.5 * std::sqrt(sw2) / sw : 1;
     f.sampled = sw > 0;
@@ -166,7 +195,7 @@ nlohmann::json checkAgainstOracle(const std::string& path, const glm::dvec3& dir
     EXPECT_NEAR(mine, truth[i].fraction, kFractionTol) << tag << " face " << i + 1 << " (" << f["class"] << ")";
     double sum = 0;
     for (const auto& p : f["pieces"]) sum += p["area"].get<double>();
-    EXPECT_NEAR(sum, area, kAreaSumRel * area) << tag << " face " << i + 1 << ": pieces' areas";
+    EXPECT_NEAR(sum, area, kAreaSumRel * area + truth[i].areaUncertainty) << tag << " face " << i + 1 << ": pieces' areas";
   }
   // OUT.step: valid, and its faces (the part's pieces) cover the part's area.
   STEPControl_Reader reader;
@@ -174,13 +203,14 @@ nlohmann::json checkAgainstOracle(const std::string& path, const glm::dvec3& dir
   reader.TransferRoots();
   const TopoDS_Shape written = reader.OneShape();
   EXPECT_TRUE(BRepCheck_Analyzer(written).IsValid()) << tag;
-  double total = 0;
+  double total = 0, uncertainty = 0;
+  for (const OracleFace& f : truth) uncertainty += f.areaUncertainty;
   for (TopExp_Explorer ex(written, TopAbs_FACE); ex.More(); ex.Next()) {
     GProp_GProps g;
     BRepGProp::SurfaceProperties(ex.Current(), g, 1e-10);
     total += g.Mass();
   }
-  EXPECT_NEAR(total, r["total_area"].get<double>(), kAreaSumRel * r["total_area"].get<double>()) << tag;
+  EXPECT_NEAR(total, r["total_area"].get<double>(), kAreaSumRel * r["total_area"].get<double>() + uncertainty) << tag;
   return r;
 }
 

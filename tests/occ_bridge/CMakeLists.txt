@@ -9,6 +9,7 @@ add_executable(occ_bridge_tests
   shape_conversion_test.cpp
   no_occt_in_public_headers_test.cpp
   samples_read_test.cpp
+  face_area_test.cpp
 )
 target_include_directories(occ_bridge_tests PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
 target_include_directories(occ_bridge_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -46,6 +46,10 @@ struct AccessContour {
   std::vector<int> faces;
   /// An interior silhouette: the curve lies inside face `faces[0]` and is also a cut line.
   bool cutsItsFace = false;
+  /// How far the curve may lie off its faces (model units): a shared edge's own tolerance in
+  /// the file. A ray leaving the curve can meet an own face's sliver beyond it within about
+  /// this over the sine of its angle with the face: that touch is the contour itself.
+  double tolerance = 0;
 };
 
 struct AccessDirectionInput {
@@ -87,6 +91,8 @@ struct AccessStats {
   int splitAttempts = 0;      ///< splitter runs (another fuzzy value when the pieces do not check)
   int piecesHealed = 0;       ///< pieces the shape checker rejected, healed by ShapeFix_Face
   int disagreeingPieces = 0;  ///< pieces whose sample points did not all vote alike
+  int cornerRunsDropped = 0;  ///< traced runs lying wholly next to one contour end (noise)
+  int runEndsSnapped = 0;     ///< traced runs' ends moved onto a contour end or a silhouette
   double traceMs = 0, splitMs = 0, classifyMs = 0;
 };
 
@@ -94,6 +100,12 @@ struct AccessSplitResult {
   bool ok = false;
   std::string message;             ///< "<path>: <reason>" unless ok
   std::vector<double> faceAreas;   ///< per original face
+  /// Per original face: how far its area is defined at all, Σ over its edges of
+  /// max(tolerance, measured pcurve/3D-curve deviation) × length (model units²). A file's
+  /// edges may lie up to their tolerance off the faces' trims, so any piece boundary along them
+  /// may move by as much; the pieces must sum to the face's area within this (plus a relative
+  /// floor).
+  std::vector<double> faceAreaUncertainty;
   std::vector<AccessPiece> pieces; ///< ordered by face, then as the splitter made them
   std::vector<std::string> warnings;
   AccessStats stats;
