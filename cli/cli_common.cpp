@@ -294,7 +294,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
 }
 
 nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
-  nlohmann::json edgeOn = nlohmann::json::array(), unfinished = nlohmann::json::array();
+  nlohmann::json edgeOn = nlohmann::json::array(), unfinished = nlohmann::json::array(), points = nlohmann::json::array();
   long singular = 0;
   double facesMs = 0;
   for (size_t i = 0; i < run.result.interior.faces.size(); ++i) {
@@ -303,6 +303,9 @@ nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
     if (f.edgeOn) edgeOn.push_back(sourceFace);
     if (!f.finished) unfinished.push_back({{"face", sourceFace}, {"reason", f.message}});
     singular += static_cast<long>(f.singularPoints.size());
+    // Zero-set components within the tolerance of a point: no curve, listed here.
+    for (const SilhouettePoint& p : f.points)
+      points.push_back({{"face", sourceFace}, {"uv", {p.uv.x, p.uv.y}}, {"xyz", {p.xyz.x, p.xyz.y, p.xyz.z}}});
     facesMs += f.stats.millis;
   }
   const SilhouetteStats& t = run.result.interior.total;
@@ -310,6 +313,7 @@ nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
   return {{"faces_edge_on", edgeOn},
           {"faces_unfinished", unfinished},
           {"singular_points", singular},
+          {"point_components", points},
           {"contour_problems", run.result.problems},
           {"stats",
            {{"patches_visited", t.patchesVisited},

@@ -222,8 +222,9 @@ double normalCurvatureAlongLightFD(const BSplineSurface& s, const Light& light, 
   const double r1 = glm::dot(D.Su, V), r2 = glm::dot(D.Sv, V);
   const double det = g11 * g22 - g12 * g12;
   const double a = (r1 * g22 - r2 * g12) / det, b = (g11 * r2 - g12 * r1) / det;
-  // c(t) = S(u + a t, v + b t): c'' ≈ (c(h) − 2 c(0) + c(−h)) / h².
-  const glm::dvec3 cpp = (s.eval(u + a * h, v + b * h) - 2.0 * D.S + s.eval(u - a * h, v - b * h)) / (h * h);
+  // c(t) = S(u + a t, v + b t): c'' ≈ (c(h) − 2 c(0) + c(−h)) / h². The stencil wraps across a
+  // periodic seam (a point within h of it would otherwise evaluate S outside its domain).
+  const glm::dvec3 cpp = (evalWrapped(s, u + a * h, v + b * h) - 2.0 * D.S + evalWrapped(s, u - a * h, v - b * h)) / (h * h);
   return glm::dot(cpp, N / glm::length(N));
 }
 

@@ -355,19 +355,34 @@ TEST(ShadowVolume, OrientationAgreesWithFiniteDifferences) {
   const Light light = Light::directional(glm::dvec3(-1, -0.3, -0.5));
   const LightContours lc = modelContours(sc.model, light);
   const BSplineSurface& s = sc.model.faces[0].surface;
-  int compared = 0;
+  // The finite-difference form is second-order only where S is C2 across its stencil: probes
+  // within kFdKnotMargin (parameter units) of a knot line or of the seam (the NURBS torus is
+  // C1 there) are skipped; the stencil reaches about 2e-4 from the probe. One probe of the 25
+  // fell 4e-6 from the seam v = 0 once the silhouettes' parameterisation changed.
+  constexpr double kFdKnotMargin = 1e-3;
+  auto nearKnot = [&](double x, const std::vector<double>& K) {
+    for (double k : K)
+      if (std::abs(x - k) < kFdKnotMargin) return true;
+    return false;
+  };
+  int compared = 0, skipped = 0;
   for (const Contour& c : lc.contours) {
     ASSERT_TRUE(c.uv.has_value());
     for (double f : kProbeParams) {
       const glm::dvec2 uv = c.uv->eval(c.uv->firstParam() + f * (c.uv->lastParam() - c.uv->firstParam()));
       const glm::dvec2 w = wrapIntoDomain(s, closedInU(s), closedInV(s), uv);
+      if (nearKnot(w.x, s.knotsU) || nearKnot(w.y, s.knotsV)) {
+        ++skipped;
+        continue;
+      }
       const double a = normalCurvatureAlongLight(s, light, w.x, w.y);
       const double fd = normalCurvatureAlongLightFD(s, light, w.x, w.y, 1e-4);
       EXPECT_NEAR(a, fd, 1e-5 * (1 + std::abs(a)));
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 5 * static_cast<int>(std::size(kProbeParams)));
+  EXPECT_EQ(compared + skipped, 5 * static_cast<int>(std::size(kProbeParams)));
+  EXPECT_LE(skipped, 2);
 }
 
 }  // namespace
