@@ -98,11 +98,14 @@ constexpr double kExtendRel = 2e-5;
 /// along a boundary of length L moves the areas by ε·L (the pieces must sum to their face's
 /// area within 1e-6 relative).
 constexpr double kFitFraction = 1e-2;
-/// Degree of the cut curves' least-squares fit: cubic. Higher degrees through hundreds of
-/// unevenly spaced points (bisection-refined where the hits curve) oscillate: a degree-8 fit of
-/// torus_sphere's shadow loop crossed itself next to its ends, and the splitter made
-/// self-intersecting wires of it.
-constexpr int kApproxDeg = 3;
+/// Degrees of the cut curves' least-squares fit. Between its data points a high-degree fit
+/// through hundreds of unevenly spaced points (bisection-refined where the hits curve) can
+/// oscillate — a degree-8 fit of torus_sphere's shadow loop crossed itself next to its ends
+/// and the splitter made self-intersecting wires of it — so the fit is checked at the middle of
+/// every data interval against the polyline (within kFitMidFactor polyline tolerances) and
+/// made again as a cubic where it strays.
+constexpr int kApproxDegMin = 3, kApproxDegMax = 8;
+constexpr double kFitMidFactor = 2;
 /// Run ends at contour ends closer than this are one point.
 constexpr double kSnapRel = 1e-4;
 /// A run's end where the first hit jumps, this near a contour's end on the run's face (within
@@ -123,9 +126,8 @@ constexpr int kClassifyPoints = 9;
 constexpr int kGrid = 7;
 /// Samples per edge measuring its pcurve's deviation from its 3D curve.
 constexpr int kDeviationSamples = 64;
-/// Areas: BRepGProp's adaptive and fixed rules must agree within this (relative), else the
-/// face is integrated again by Green's theorem (face_area.h).
-constexpr double kAreaAgreeRel = 1e-9;
+/// Relative accuracy asked of the area integration (face_area.h).
+constexpr double kAreaEps = 1e-10;
 
 double ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -359,9 +361,11 @@ class Tracer {
 
 };
 
-/// A cut curve through the run's points, extended by extendStart / extendEnd at those ends; null when
+/// A cut curve through the run's points (a fit within tol of them that follows their polyline to
+/// kFitMidFactor·polylineTol), extended by extendStart / extendEnd at those ends; null when
 /// the run is too short.
-Handle(Geom_BSplineCurve) interpolateRun(const Tracer::Run& r, double tol, double extendStart, double extendEnd) {
+Handle(Geom_BSplineCurve) interpolateRun(const Tracer::Run& r, double tol, double polylineTol, double extendStart,
+                                         double extendEnd) {
   std::vector<gp_Pnt> pts;
   std::vector<double> ts;
   for (size_t i = 0; i < r.p.size(); ++i) {
@@ -407,8 +411,21 @@ Handle(Geom_BSplineCurve) interpolateRun(const Tracer::Run& r, double tol, doubl
     if (!(T->Value(i) > T->Value(i - 1))) return nullptr;
   // A least-squares B-spline within the tolerance of the points (far fewer poles than an
   // interpolation through all of them: the splitter and the area integration work per span).
-  GeomAPI_PointsToBSpline approx(P->Array1(), T->Array1(), kApproxDeg, kApproxDeg, GeomAbs_C2, kFitFraction * tol);
-  if (approx.IsDone()) return approx.Curve();
+  auto followsPolyline = [&](const Handle(Geom_BSplineCurve)& c) {
+    for (int i = 1; i < P->Length(); ++i) {
+      const gp_Pnt mid = c->Value(0.5 * (T->Value(i) + T->Value(i + 1)));
+      const gp_Pnt a = P->Value(i), b = P->Value(i + 1);
+      const gp_Vec ab(a, b);
+      const double L2 = ab.SquareMagnitude();
+      const double s = L2 > 0 ? std::clamp(gp_Vec(a, mid).Dot(ab) / L2, 0.0, 1.0) : 0.0;
+      if (mid.Distance(a.Translated(ab * s)) > kFitMidFactor * polylineTol) return false;
+    }
+    return true;
+  };
+  for (const int degMax : {kApproxDegMax, kApproxDegMin}) {
+    GeomAPI_PointsToBSpline approx(P->Array1(), T->Array1(), kApproxDegMin, degMax, GeomAbs_C2, kFitFraction * tol);
+    if (approx.IsDone() && followsPolyline(approx.Curve())) return approx.Curve();
+  }
   GeomAPI_Interpolate interp(P, T, false, kFitFraction * tol);
   interp.Perform();
   if (!interp.IsDone()) return nullptr;
@@ -450,7 +467,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
         // Areas of the original faces, and how well their edges define them.
         for (int f : m.explorerToMap) {
           const TopoDS_Face face = TopoDS::Face(m.faceMap(f + 1));
-          R.faceAreas.push_back(faceArea(face, kAreaAgreeRel));
+          R.faceAreas.push_back(faceAreaGreen(face, kAreaEps));
           R.faceAreaUncertainty.push_back(areaUncertainty(face));
         }
 
@@ -553,7 +570,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
             const bool startSnapped = !run.startsAtContourEnd && snapToJunction(run.p.front(), run.face);
             const bool endSnapped = !run.endsAtContourEnd && snapToJunction(run.p.back(), run.face);
             R.stats.runEndsSnapped += static_cast<int>(startSnapped) + static_cast<int>(endSnapped);
-            Handle(Geom_BSplineCurve) rc = interpolateRun(run, tol, run.startsAtContourEnd || startSnapped ? 0 : kExtendRel * m.diag,
+            Handle(Geom_BSplineCurve) rc = interpolateRun(run, tol, std::max(tol, kPolylineRel * m.diag), run.startsAtContourEnd || startSnapped ? 0 : kExtendRel * m.diag,
                                                          run.endsAtContourEnd || endSnapped ? 0 : kExtendRel * m.diag);
             addCurve(rc, 2 * kFitFraction * tol);
           }
@@ -596,7 +613,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
               double sum = 0;
               bool good = true;
               for (const TopoDS_Face& piece : im[f]) {
-                const double a = faceArea(piece, kAreaAgreeRel);
+                const double a = faceAreaGreen(piece, kAreaEps);
                 sum += a;
                 if (!(a > 0) || !BRepCheck_Analyzer(piece).IsValid()) good = false;
               }
@@ -656,7 +673,7 @@ AccessSplitResult AccessSplit::run(const std::string& path, const std::vector<Ac
             }
             AccessPiece P;
             P.face = static_cast<int>(e);
-            P.area = faceArea(piece, kAreaAgreeRel);
+            P.area = faceAreaGreen(piece, kAreaEps);
             P.frontFacing.assign(directions.size(), false);
             P.accessible.assign(directions.size(), false);
             P.agreeing.assign(directions.size(), 0);

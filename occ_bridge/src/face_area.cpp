@@ -3,24 +3,23 @@
 
 #include <BRepAdaptor_Curve2d.hxx>
 #include <BRepAdaptor_Surface.hxx>
-#include <BRepGProp.hxx>
 #include <BRepTools.hxx>
-#include <GProp_GProps.hxx>
+#include <BRepTools_WireExplorer.hxx>
 #include <TColStd_Array1OfReal.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
+#include <TopoDS_Wire.hxx>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 namespace sv::occ::detail {
 namespace {
 
-/// Relative accuracy asked of BRepGProp's adaptive rule.
-constexpr double kGPropEps = 1e-10;
 /// Recursion depth limit of the adaptive rule (2^-kMaxDepth of an interval).
 constexpr int kMaxDepth = 40;
 
@@ -44,7 +43,7 @@ double adapt(const F& f, double a, double b, double eps, double absEps, int dept
   }
   k *= h;
   g *= h;
-  if (std::abs(k - g) <= eps * std::abs(k) + absEps || depth >= kMaxDepth || !(h > 0)) return k;
+  if (std::abs(k - g) <= eps * std::abs(k) + absEps || depth >= kMaxDepth || !(std::abs(h) > 0)) return k;
   return adapt(f, a, c, eps, 0.5 * absEps, depth + 1) + adapt(f, c, b, eps, 0.5 * absEps, depth + 1);
 }
 
@@ -91,41 +90,52 @@ double faceAreaGreen(const TopoDS_Face& face, double epsRel) {
                     : adapt([&](double s) { return jac(u, s); }, b[i], b[i + 1], epsRel, floor);
     return sum;
   };
+  // ∫ of the outer integrand along a pcurve piece, or along the straight uv segment closing a
+  // gap between consecutive pcurves (edges meet at vertices within their tolerance, not exactly
+  // in uv; an open loop would make the result depend on u₀ by G times the gap).
+  auto along = [&](const std::function<void(double, gp_Pnt2d&, gp_Vec2d&)>& curve, double a, double b) {
+    return adapt(
+        [&](double t) {
+          gp_Pnt2d p;
+          gp_Vec2d d;
+          curve(t, p, d);
+          const double w = alongU ? d.Y() : -d.X();
+          return w == 0 ? 0.0 : inner(p.X(), p.Y()) * w;
+        },
+        a, b, epsRel, 1e-3 * epsRel * scale);
+  };
+  auto segment = [&](const gp_Pnt2d& a, const gp_Pnt2d& b) {
+    if (a.SquareDistance(b) == 0) return 0.0;
+    const gp_Vec2d ab(a, b);
+    return along([&](double s, gp_Pnt2d& p, gp_Vec2d& d) { p = a.Translated(ab * s), d = ab; }, 0, 1);
+  };
   double area = 0;
-  for (TopExp_Explorer ex(F, TopAbs_EDGE); ex.More(); ex.Next()) {
-    const TopoDS_Edge E = TopoDS::Edge(ex.Current());
-    if (E.Orientation() == TopAbs_INTERNAL || E.Orientation() == TopAbs_EXTERNAL) continue;
-    BRepAdaptor_Curve2d c(E, F);
-    const double t0 = c.FirstParameter(), t1 = c.LastParameter();
-    const int nt = c.NbIntervals(GeomAbs_C3);
-    TColStd_Array1OfReal tk(1, nt + 1);
-    c.Intervals(tk, GeomAbs_C3);
-    // The pcurve's parameters where it crosses a knot of the outer direction are not known;
-    // the adaptive rule finds the kinks of the integrand there.
-    const std::vector<double> b = breaks(t0, t1, tk);
-    double e = 0;
-    for (size_t i = 0; i + 1 < b.size(); ++i)
-      e += adapt(
-          [&](double t) {
-            gp_Pnt2d p;
-            gp_Vec2d d;
-            c.D1(t, p, d);
-            const double w = alongU ? d.Y() : -d.X();
-            return w == 0 ? 0.0 : inner(p.X(), p.Y()) * w;
-          },
-          b[i], b[i + 1], epsRel, 1e-3 * epsRel * scale);
-    area += E.Orientation() == TopAbs_REVERSED ? -e : e;
+  for (TopExp_Explorer wx(F, TopAbs_WIRE); wx.More(); wx.Next()) {
+    bool first = true;
+    gp_Pnt2d start, last;
+    for (BRepTools_WireExplorer ex(TopoDS::Wire(wx.Current()), F); ex.More(); ex.Next()) {
+      const TopoDS_Edge E = ex.Current();
+      if (E.Orientation() == TopAbs_INTERNAL || E.Orientation() == TopAbs_EXTERNAL) continue;
+      BRepAdaptor_Curve2d c(E, F);
+      const double t0 = c.FirstParameter(), t1 = c.LastParameter();
+      const bool reversed = E.Orientation() == TopAbs_REVERSED;
+      const gp_Pnt2d from = c.Value(reversed ? t1 : t0), to = c.Value(reversed ? t0 : t1);
+      if (first) start = from;
+      else area += segment(last, from);
+      first = false;
+      last = to;
+      const int nt = c.NbIntervals(GeomAbs_C3);
+      TColStd_Array1OfReal tk(1, nt + 1);
+      c.Intervals(tk, GeomAbs_C3);
+      const std::vector<double> b = breaks(t0, t1, tk);
+      double e = 0;
+      for (size_t i = 0; i + 1 < b.size(); ++i)
+        e += along([&](double t, gp_Pnt2d& p, gp_Vec2d& d) { c.D1(t, p, d); }, b[i], b[i + 1]);
+      area += reversed ? -e : e;
+    }
+    if (!first) area += segment(last, start);
   }
   return std::abs(area);
-}
-
-double faceArea(const TopoDS_Face& face, double checkRel) {
-  GProp_GProps adaptive, fixed;
-  BRepGProp::SurfaceProperties(face, adaptive, kGPropEps);
-  BRepGProp::SurfaceProperties(face, fixed);
-  const double a = adaptive.Mass(), f = fixed.Mass();
-  if (std::abs(a - f) <= checkRel * std::abs(a)) return a;
-  return faceAreaGreen(face, kGPropEps);
 }
 
 }  // namespace sv::occ::detail
