@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
 # Every test: install, build (Release), run ctest; then the same suite under ASan+UBSan; then
-# the libFuzzer targets for a bounded time (clang); the stress label on request.
-# Usage: scripts/test.sh [--no-sanitize] [--no-fuzz] [--stress]
+# the libFuzzer targets for a bounded time (clang); then the stress label (Release build).
+# Usage: scripts/test.sh [--no-sanitize] [--no-fuzz] [--no-stress]
 #   SV_FUZZ_SECONDS=N   seconds per fuzz target (default 60)
-#   SV_STRESS_FACES=N   random faces of the stress pass (default 300; SV_STRESS=1 = --stress)
+#   SV_STRESS_FACES=N   random faces of the stress pass (default 1000; SV_STRESS=0 = --no-stress)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 sanitize=1
 fuzz=1
-stress=${SV_STRESS:-0}
+stress=${SV_STRESS:-1}
 for a in "$@"; do
   case "$a" in
     --no-sanitize) sanitize=0 ;;
     --no-fuzz) fuzz=0 ;;
-    --stress) stress=1 ;;
+    --no-stress) stress=0 ;;
+    --stress) stress=1 ;;  # the default; kept for older command lines
     *) echo "test.sh: unknown option $a (see the usage at the top of the script)" >&2; exit 2 ;;
   esac
 done
@@ -54,8 +55,9 @@ if [ "$fuzz" -eq 1 ]; then
 fi
 
 if [ "$stress" -eq 1 ]; then
-  # Seeded random faces against the dense oracle and the determinism check (Release build);
-  # SilhouetteStress.* fail on about 2-3% of seeds today (issue 4).
-  SV_RANDOM_FACES=${SV_STRESS_FACES:-300} ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -L stress
+  # Seeded random faces against the dense oracle (1,000 by default: issue 4's acceptance),
+  # extreme weights and high degrees, and the determinism check (Release build); about 1.5 to
+  # 2.5 minutes on 2 cores.
+  SV_RANDOM_FACES=${SV_STRESS_FACES:-1000} ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -L stress
 fi
 echo "test.sh: all tests passed"

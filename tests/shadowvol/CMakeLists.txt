@@ -9,6 +9,6 @@ add_executable(sv_core_tests
 )
 target_link_libraries(sv_core_tests PRIVATE sv::core GTest::gtest_main sv_warnings)
 gtest_discover_tests(sv_core_tests TEST_FILTER "-SilhouetteStress.*" PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
-# Seeded stress suites (1,000 random faces, extreme weights): `ctest -L stress`, or longer with
-# SV_RANDOM_FACES=N. Not part of the default run (see issue 4 for their current failures).
+# Seeded stress suites (1,000 random faces, extreme weights; SV_RANDOM_FACES=N sets the count):
+# `ctest -L stress`, run by scripts/test.sh after the other passes (skip: --no-stress).
 gtest_discover_tests(sv_core_tests TEST_FILTER "SilhouetteStress.*" TEST_PREFIX "stress." PROPERTIES LABELS "stress" TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
