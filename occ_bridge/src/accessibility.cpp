@@ -202,18 +202,24 @@ class Tracer {
     inter_.Perform(gp_Lin(c, d), -kSelfHitRel * m_.diag, Precision::Infinite());
     Hit best;
     double bestW = Precision::Infinite(), backW = Precision::Infinite();
+    int touchFront = -1, touchBack = -1;
     if (!inter_.IsDone()) return best;
     for (int i = 1; i <= inter_.NbPnt(); ++i) {
       const double w = inter_.WParameter(i);
       const int f = m_.mapIndex(inter_.Face(i));
       if (f < 0) continue;
-      // Crossings at the ray's origin are the contour itself: on its own faces, or on the
-      // faces meeting it at its end vertices.
-      if (w < kSelfHitRel * m_.diag) continue;
       const bool own = std::find(ownFaces.begin(), ownFaces.end(), f) != ownFaces.end();
       gp_Dir n;
       if (!m_.normal(f, inter_.UParameter(i), inter_.VParameter(i), n)) continue;
       const double nd = n.Dot(d);
+      // Crossings at the ray's origin are the contour itself: on its own faces, or on the
+      // faces meeting it at its end vertices — or the contour lies on another face (a part
+      // standing on a slab: the pawn's base circle lies on the slab's top). Such a face,
+      // entered there, is where the shadow begins: the contour is a cut line on it.
+      if (w < kSelfHitRel * m_.diag) {
+        if (!own && std::abs(nd) >= kGraze) (nd < 0 ? touchFront : touchBack) = f;
+        continue;
+      }
       if (std::abs(nd) < (own && tangentOwn_ ? kSelfGraze : kGraze)) continue;
       // The curve lies up to its tolerance off its faces (and its vertices off the faces
       // meeting there): a sliver of such a face beyond it is met within about the tolerance
@@ -234,6 +240,10 @@ class Tracer {
     // one (two faces in contact, e.g. a part standing on a slab): the ray started inside (a
     // concave contour), so it bounds nothing.
     if (best.face >= 0 && backW <= bestW + kTieRel * m_.diag) best.face = -1;
+    if (touchFront >= 0 && touchBack < 0) {
+      best.face = touchFront;
+      best.p = c;
+    }
     return best;
   }
 

@@ -10,12 +10,11 @@ add_dependencies(access_tests shadowvol)
 # The sample parts: 6-15 s each in Release, minutes under the sanitizers (label "slow": the
 # sanitizer pass runs the sphere, the box, --search and the bad input, which go through the same
 # code).
-set(SV_ACCESS_SLOW "Access.Part*:Access.TorusSphere:Access.Mould*")
+set(SV_ACCESS_SLOW "Access.Part*:Access.Pawn*:Access.TorusSphere:Access.Mould*")
 gtest_discover_tests(access_tests TEST_FILTER "-AccessReal.*:AccessFiles.*:${SV_ACCESS_SLOW}" TEST_PREFIX "access." PROPERTIES TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(access_tests TEST_FILTER "${SV_ACCESS_SLOW}" TEST_PREFIX "access." PROPERTIES LABELS "slow" TIMEOUT 900 DISCOVERY_TIMEOUT 60)
-# Real parts (label "acceptance", run on request: ctest -L acceptance): issue #7 asks for three
-# files of ../shared/data/step; the splitter does not yet split every face of them cleanly
-# (see the README), so they are not part of the default run.
-gtest_discover_tests(access_tests TEST_FILTER "AccessReal.*" TEST_PREFIX "access." PROPERTIES LABELS "acceptance" TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
+# Three real parts of ../shared/data/step against the oracle (issue #7's acceptance; 1-3 min
+# each): label "real", the Release pass.
+gtest_discover_tests(access_tests TEST_FILTER "AccessReal.*" TEST_PREFIX "access." PROPERTIES LABELS "real" TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
 # Every real part through `access` (a result or a clear error): label "real", the Release pass.
 gtest_discover_tests(access_tests TEST_FILTER "AccessFiles.*" TEST_PREFIX "access." PROPERTIES LABELS "real" TIMEOUT 1200 DISCOVERY_TIMEOUT 60)

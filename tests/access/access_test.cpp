@@ -4,7 +4,8 @@
 /// nowhere else) with OpenCASCADE's ray intersector on the part as read; the per-face
 /// accessible fractions of the report must match within kFractionTol (absolute).
 ///
-/// Sampling: a jittered kGrid × kGrid grid over the face's uv bounds (one uniform point per
+/// Sampling: a jittered grid × grid grid (64, or 160 where 64 does not give the confidence)
+/// over the face's uv bounds (one uniform point per
 /// cell), points outside the trim dropped, each weighted by |Su × Sv| (stratified importance
 /// sampling, seeded). Only cells that the class boundary crosses have a non-zero variance
 /// (at most 1/4), so the standard error is at most 0.5·sqrt(Σ_boundary w²)/Σw, taking as
@@ -53,8 +54,9 @@ using sv::test::Outcome;
 constexpr double kFractionTol = 0.005;
 /// The oracle's worst-case standard error must be below kFractionTol / kSigmas.
 constexpr double kSigmas = 3.3;
-/// Samples per face: kGrid² cells (fewer inside trims).
-constexpr int kGrid = 160;
+/// Samples per face: kGridCoarse² cells (fewer inside trims), or kGrid² where the coarse
+/// grid's error bound is above kFractionTol / kSigmas.
+constexpr int kGridCoarse = 64, kGrid = 160;
 /// Split pieces' areas against the face's own (relative), beyond the face's area uncertainty.
 constexpr double kAreaSumRel = 1e-6;
 /// The oracle's ray starts this far off the surface along the normal (relative to the diagonal).
@@ -104,6 +106,62 @@ double areaUncertainty(const TopoDS_Face& face) {
   return u;
 }
 
+/// One face of the oracle on a grid × grid jittered uv grid.
+OracleFace sampleFace(const TopoDS_Face& face, int grid, IntCurvesFace_ShapeIntersector& inter, const gp_Dir& d,
+                      double diag, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(0, 1);
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  BRepTopAdaptor_FClass2d fc(face, 1e-9);
+  BRepAdaptor_Surface s(face);
+  // Per cell: weight and class (−1 outside the face).
+  std::vector<double> w(grid * grid, 0);
+  std::vector<int> in(grid * grid, -1);
+  double sw = 0, swIn = 0;
+  for (int i = 0; i < grid; ++i)
+    for (int j = 0; j < grid; ++j) {
+      const double u = u0 + (u1 - u0) * (i + U(rng)) / grid, v = v0 + (v1 - v0) * (j + U(rng)) / grid;
+      if (fc.Perform(gp_Pnt2d(u, v)) != TopAbs_IN) continue;
+      BRepLProp_SLProps p(s, u, v, 1, 1e-12);
+      if (!p.IsNormalDefined()) continue;
+      const double wk = p.D1U().Crossed(p.D1V()).Magnitude();
+      gp_Dir n = p.Normal();
+      if (face.Orientation() == TopAbs_REVERSED) n.Reverse();
+      sw += wk;
+      w[i * grid + j] = wk;
+      in[i * grid + j] = 0;
+      if (!(n.Dot(d) < -kFacing)) continue;
+      // From just off the surface (along n, which the ray also climbs away from): no touch
+      // of the point's own surface near it.
+      const gp_Pnt start = p.Value().Translated(gp_Vec(n) * (kLiftRel * diag));
+      inter.Perform(gp_Lin(start, d.Reversed()), 0, Precision::Infinite());
+      const bool blocked = inter.IsDone() && inter.NbPnt() > 0;
+      if (!blocked) {
+        swIn += wk;
+        in[i * grid + j] = 1;
+      }
+    }
+  // Only cells next to a cell of the other class (or to the trim) can hold the boundary:
+  // the others have variance 0 under jittered sampling; each boundary cell at most 1/4.
+  double sw2 = 0;
+  for (int i = 0; i < grid; ++i)
+    for (int j = 0; j < grid; ++j) {
+      const int c = in[i * grid + j];
+      if (c < 0) continue;
+      bool edge = false;
+      for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int a = i + di, b = j + dj;
+        if (a >= 0 && a < grid && b >= 0 && b < grid && in[a * grid + b] >= 0 && in[a * grid + b] != c) edge = true;
+      }
+      if (edge) sw2 += w[i * grid + j] * w[i * grid + j];
+    }
+  OracleFace f;
+  f.fraction = sw > 0 ? swIn / sw : 0;
+  f.sigmaBound = sw > 0 ? 0.5 * std::sqrt(sw2) / sw : 1;
+  f.sampled = sw > 0;
+  return f;
+}
+
 /// The oracle for every face of `path` (the bridge's reading: the same faces, the same order).
 std::vector<OracleFace> oracle(const std::string& path, const glm::dvec3& dir, unsigned seed) {
   const auto loaded = sv::occ::detail::loadStep(path, {});
@@ -116,60 +174,13 @@ std::vector<OracleFace> oracle(const std::string& path, const glm::dvec3& dir, u
   inter.Load(shape, 1e-7 * diag);
   const gp_Dir d(dir.x, dir.y, dir.z);
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0, 1);
   std::vector<OracleFace> out;
   for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
     const TopoDS_Face face = TopoDS::Face(ex.Current());
-    double u0, u1, v0, v1;
-    BRepTools::UVBounds(face, u0, u1, v0, v1);
-    BRepTopAdaptor_FClass2d fc(face, 1e-9);
-    BRepAdaptor_Surface s(face);
-    // Per cell: weight and class (−1 outside the face).
-    std::vector<double> w(kGrid * kGrid, 0);
-    std::vector<int> in(kGrid * kGrid, -1);
-    double sw = 0, swIn = 0;
-    for (int i = 0; i < kGrid; ++i)
-      for (int j = 0; j < kGrid; ++j) {
-        const double u = u0 + (u1 - u0) * (i + U(rng)) / kGrid, v = v0 + (v1 - v0) * (j + U(rng)) / kGrid;
-        if (fc.Perform(gp_Pnt2d(u, v)) != TopAbs_IN) continue;
-        BRepLProp_SLProps p(s, u, v, 1, 1e-12);
-        if (!p.IsNormalDefined()) continue;
-        const double wk = p.D1U().Crossed(p.D1V()).Magnitude();
-        gp_Dir n = p.Normal();
-        if (face.Orientation() == TopAbs_REVERSED) n.Reverse();
-        sw += wk;
-        w[i * kGrid + j] = wk;
-        in[i * kGrid + j] = 0;
-        if (!(n.Dot(d) < -kFacing)) continue;
-        // From just off the surface (along n, which the ray also climbs away from): no touch
-        // of the point's own surface near it.
-        const gp_Pnt start = p.Value().Translated(gp_Vec(n) * (kLiftRel * diag));
-        inter.Perform(gp_Lin(start, d.Reversed()), 0, Precision::Infinite());
-        const bool blocked = inter.IsDone() && inter.NbPnt() > 0;
-        if (!blocked) {
-          swIn += wk;
-          in[i * kGrid + j] = 1;
-        }
-      }
-    // Only cells next to a cell of the other class (or to the trim) can hold the boundary:
-    // the others have variance 0 under jittered sampling; each boundary cell at most 1/4.
-    double sw2 = 0;
-    for (int i = 0; i < kGrid; ++i)
-      for (int j = 0; j < kGrid; ++j) {
-        const int c = in[i * kGrid + j];
-        if (c < 0) continue;
-        bool edge = false;
-        for (const auto& [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-          const int a = i + di, b = j + dj;
-          if (a >= 0 && a < kGrid && b >= 0 && b < kGrid && in[a * kGrid + b] >= 0 && in[a * kGrid + b] != c) edge = true;
-        }
-        if (edge) sw2 += w[i * kGrid + j] * w[i * kGrid + j];
-      }
-    OracleFace f;
+    // The coarse grid first; the fine one where its error bound is too wide.
+    OracleFace f = sampleFace(face, kGridCoarse, inter, d, diag, rng);
+    if (f.sigmaBound > kFractionTol / kSigmas) f = sampleFace(face, kGrid, inter, d, diag, rng);
     f.areaUncertainty = areaUncertainty(face);
-    f.fraction = sw > 0 ? swIn / sw : 0;
-    f.sigmaBound = sw > 0 ? 0.5 * std::sqrt(sw2) / sw : 1;
-    f.sampled = sw > 0;
     out.push_back(f);
   }
   return out;
@@ -242,6 +253,10 @@ TEST(Access, PartWithoutUndercut) { checkAgainstOracle(SV_SAMPLES_DIR "/part_dra
 
 TEST(Access, PartFromTheSide) { checkAgainstOracle(SV_SAMPLES_DIR "/part_draft.step", {1, 0, -0.2}, "part_draft_side"); }
 
+/// The pawn stands on its slab: its base circle lies on the slab's top, so the footprint's edge is
+/// a cut line on the slab (the contour lies on another face).
+TEST(Access, PawnStandingOnItsSlab) { checkAgainstOracle(SV_SAMPLES_DIR "/pawn.step", {0.3, 0.5, -0.8}, "pawn"); }
+
 TEST(Access, TorusSphere) { checkAgainstOracle(SV_SAMPLES_DIR "/torus_sphere.step", {0.3, 0.5, -0.8}, "torus_sphere"); }
 
 TEST(Access, MouldOfThePartWithUndercut) {
@@ -283,7 +298,7 @@ TEST(Access, BadInput) {
 
 namespace {
 
-/// Three parts of ../shared/data/step (label `real`, in the Release pass).
+/// Three parts of ../shared/data/step (issue #7's acceptance; label `real`, the Release pass).
 TEST(AccessReal, T20Data) { checkAgainstOracle(SV_SHARED_STEP_DIR "/t20_data.step", {0.3, 0.5, -0.8}, "t20_data"); }
 TEST(AccessReal, MamboS34) { checkAgainstOracle(SV_SHARED_STEP_DIR "/mambo_s34.step", {0.3, 0.5, -0.8}, "mambo_s34"); }
 TEST(AccessReal, Wrenchnut) { checkAgainstOracle(SV_SHARED_STEP_DIR "/wrenchnut.stp", {0.3, 0.5, -0.8}, "wrenchnut"); }
