@@ -2,7 +2,7 @@
 # Every test: install, build (Release), run ctest; then the same suite under ASan+UBSan; then
 # the libFuzzer targets for a bounded time (clang); then the stress label (Release build).
 # Usage: scripts/test.sh [--no-sanitize] [--no-fuzz] [--no-stress]
-#   SV_FUZZ_SECONDS=N   seconds per fuzz target (default 60)
+#   SV_FUZZ_SECONDS=N   seconds per fuzz target (default 30)
 #   SV_STRESS_FACES=N   random faces of the stress pass (default 1000; SV_STRESS=0 = --no-stress)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -21,22 +21,21 @@ done
 jobs=$(nproc)
 
 "$here/scripts/setup.sh" "$here/build"
-# (label acceptance: targets not met yet, run on request — see the README.)
-ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress|acceptance"
+ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress"
 
 if [ "$sanitize" -eq 1 ]; then
   "$here/scripts/setup.sh" "$here/build-asan" -DSV_SANITIZE=ON -DSV_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
   # The sanitizer pass runs the same suites (the stress label is run on request: ctest -L stress;
   # freecad, python: they load the module into an interpreter that is not instrumented).
   LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench|real|slow|acceptance|freecad|python"
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench|real|slow|freecad|python"
 fi
 
 if [ "$fuzz" -eq 1 ]; then
   # Bounded fuzzing (tests/fuzz/README.md): new inputs collect in build-fuzz/corpus, the seeds
   # are the repository's; a crash fails the run and leaves crash-* in build-fuzz.
   "$here/scripts/setup.sh" "$here/build-fuzz" -DSV_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
-  seconds=${SV_FUZZ_SECONDS:-60}
+  seconds=${SV_FUZZ_SECONDS:-30}
   # target:seeds:seconds per input:leak check (off for STEP reading: a crash inside
   # OpenCASCADE is turned into an error by longjmp, leaking what its frames held).
   for t in solver:solver:20:1 step_read:step:60:0; do

@@ -7,7 +7,11 @@ target_compile_definitions(cli_tests PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadow
                                              SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
                                              SV_CLI_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(cli_tests shadowvol)
-gtest_discover_tests(cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
+# The solving-timeout run waits for its budget to run out on purpose: 30 s in Release, 100 s
+# under the sanitizers (label "slow": Release pass only; the reading timeout and the other
+# limits run in both).
+gtest_discover_tests(cli_tests TEST_FILTER "-CliTimeout.RunsOutWhileSolving*" TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cli_tests TEST_FILTER "CliTimeout.RunsOutWhileSolving*" TEST_PREFIX "cli." PROPERTIES LABELS "slow" DISCOVERY_TIMEOUT 60)
 
 # Every real part of ../shared/data/step through info, silhouettes and render (label "real":
 # the Release pass of scripts/test.sh runs it; `volume` has tests/volume/volume_real_files_test).
