@@ -57,7 +57,9 @@ constexpr double kSigmas = 3.3;
 /// Samples per face: kGridCoarse² cells (fewer inside trims), or kGrid² where the coarse
 /// grid's error bound is above kFractionTol / kSigmas.
 constexpr int kGridCoarse = 64, kGrid = 160;
-/// Split pieces' areas against the face's own (relative), beyond the face's area uncertainty.
+/// Split pieces' areas against the face's own (relative; issue #7's bar, met by the report's areas
+/// on every part here — the written file read back is compared with the total within the faces'
+/// area uncertainty too, as reading re-projects the pcurves).
 constexpr double kAreaSumRel = 1e-6;
 /// The oracle's ray starts this far off the surface along the normal (relative to the diagonal).
 constexpr double kLiftRel = 1e-6;
@@ -206,7 +208,7 @@ nlohmann::json checkAgainstOracle(const std::string& path, const glm::dvec3& dir
     EXPECT_NEAR(mine, truth[i].fraction, kFractionTol) << tag << " face " << i + 1 << " (" << f["class"] << ")";
     double sum = 0;
     for (const auto& p : f["pieces"]) sum += p["area"].get<double>();
-    EXPECT_NEAR(sum, area, kAreaSumRel * area + truth[i].areaUncertainty) << tag << " face " << i + 1 << ": pieces' areas";
+    EXPECT_NEAR(sum, area, kAreaSumRel * area) << tag << " face " << i + 1 << ": pieces' areas";
   }
   // OUT.step: valid, and its faces (the part's pieces) cover the part's area.
   STEPControl_Reader reader;

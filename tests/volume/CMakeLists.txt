@@ -32,10 +32,12 @@ add_executable(render_tests render_test.cpp)
 target_include_directories(render_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(render_tests PRIVATE sv::render sv::occ sv::core ${SV_OCC_LIBRARIES} GTest::gtest_main sv_warnings)
 target_compile_definitions(render_tests PRIVATE SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples")
-# The teapot and mug with open and closed shadows: 12 s in Release, 66 s under the sanitizers
-# (label "slow": Release pass only; the other render tests cover the same code there).
-gtest_discover_tests(render_tests TEST_FILTER "-Render.TeapotMugOpenAndClosedShadows" TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)
-gtest_discover_tests(render_tests TEST_FILTER "Render.TeapotMugOpenAndClosedShadows" TEST_PREFIX "render." PROPERTIES LABELS "slow" DISCOVERY_TIMEOUT 60)
+# The longest render tests under the sanitizers (36-66 s each there, 2-12 s in Release): label
+# "slow", Release pass only, to keep CI under 30 minutes; the sanitizer pass still renders the
+# pawn's self-shadow, the culling and skipping test, the thread-count comparison and the CLI.
+set(SV_RENDER_SLOW "Render.TeapotMugOpenAndClosedShadows:Render.EyeInsideAShadowVolume:Render.NearPlaneCuttingAShadowVolume:Render.TorusSphereShadowsMatchRayTracing")
+gtest_discover_tests(render_tests TEST_FILTER "-${SV_RENDER_SLOW}" TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(render_tests TEST_FILTER "${SV_RENDER_SLOW}" TEST_PREFIX "render." PROPERTIES LABELS "slow" DISCOVERY_TIMEOUT 60)
 add_executable(render_cli_tests render_cli_test.cpp)
 target_include_directories(render_cli_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/cli)
 target_link_libraries(render_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main sv_warnings)
