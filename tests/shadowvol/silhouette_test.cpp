@@ -296,6 +296,22 @@ void highDegreeCase(double decades, const std::string& what) {
 
 TEST(Silhouette, HighDegreeSevenToNine) { highDegreeCase(0.5, "degree 7-9, weights 0.3..3"); }
 
+/// Issue #4's tolerance sweep on the random faces: every kSweepStride-th seed of the thousand
+/// (both light kinds, rational and not, degrees 1-7) at T = 1e-4 and 1e-10, the same oracles.
+TEST(SilhouetteStress, ToleranceSweepOnSeededFaces) {
+  constexpr uint64_t kSweepStride = 10;
+  const int n = std::getenv("SV_RANDOM_FACES") ? std::atoi(std::getenv("SV_RANDOM_FACES")) : 1000;
+  int failures = 0;
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(n); seed += kSweepStride)
+    for (const double T : {kTols[0], kTols[2]}) {
+      const SeededFace f = randomFace(seed);
+      const int before = ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count();
+      checkFace(f.s, f.light, T, 256, f.what + " T=" + std::to_string(T));
+      if (::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count() != before) ++failures;
+      if (failures > 10) FAIL() << "stopping after 10 failing faces";
+    }
+}
+
 // Regressions from the stress suites, one per cause (each failed before its fix).
 
 TEST(Silhouette, UTurnInsideOneLeafIsFitted) {
