@@ -1,21 +1,23 @@
 /// \file cmd_access.cpp
 /// `shadowvol access PART.step --dir X,Y,Z [--dir ...] -o OUT.step [--report R.json] [--mould]
 /// [--search] [--tol T] [--threads N] [--face-timeout S] [--timeout S]`: accessibility of a part
-/// from directions of access (the paper's conclusion): the faces split along the shadow
-/// boundaries and silhouettes of the directional light along each d (sv::occ::AccessSplit),
-/// every piece classified by the definition (front-facing and unoccluded), measured, coloured
-/// and named in OUT.step; the silhouette loops of d reported as parting-line candidates.
+/// from directions of access (sv::accessibility, in each face's own (u, v)): every piece
+/// classified by the definition (front-facing and unoccluded), measured, coloured and named in
+/// OUT.step (sv::occ::writePiecesStep); the contours of d reported as parting-line candidates.
 ///  - Several --dir: a piece is accessible when it is from one of them (a multi-axis tool).
 ///  - --mould: each d with −d (a two-plate mould): pieces are reachable from d, from −d, from
 ///    both, from neither while facing one of them (an undercut), or edge-on to both (zero draft).
-///  - --search: also the principal axes and the normals of the three largest planes, each as a
-///    mould pair, ranked by undercut area; the best is written.
+///  - --search: pull directions over the whole sphere ranked by estimated undercut area
+///    (sv::searchPullDirections), the best few (and any --dir) evaluated exactly as mould pairs;
+///    the least undercut is written.
+/// Parsing, the calls and the report only: every geometric decision is the core's.
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,15 +25,20 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "occ_bridge/accessibility.h"
+#include "occ_bridge/piece_writer.h"
+#include "shadowvol/accessibility.h"
+#include "shadowvol/pull_search.h"
+#include "shadowvol/ray_caster.h"
 
 namespace sv::cli {
 namespace {
 
 /// Directions closer than this (|d̂₁·d̂₂| above 1 − it) are the same candidate.
 constexpr double kSameDirection = 1e-6;
-/// Plane normals tried by --search.
-constexpr int kSearchPlanes = 3;
+/// --search: the best estimated directions evaluated exactly.
+constexpr int kExactCandidates = 3;
+/// --search: the estimated ranking entries written to the report.
+constexpr int kReportedEstimates = 20;
 /// The default cut-line tolerance of `access` (relative to the diagonal).
 constexpr double kAccessTol = 1e-6;
 
@@ -46,211 +53,109 @@ std::string specOf(const glm::dvec3& d) {
   return b;
 }
 
-/// The class of one piece. Access mode: "accessible" / "shadowed" / "back_facing" (the two
-/// last are inaccessible). Mould mode (directions d, −d): "direction1", "direction2", "both",
-/// "undercut", "zero_draft".
-std::string pieceClass(const occ::AccessPiece& p, bool mould, size_t first) {
-  if (!mould) {
-    bool front = false;
-    for (size_t k = 0; k < p.accessible.size(); ++k) {
-      if (p.accessible[k]) return "accessible";
-      front = front || p.frontFacing[k];
-    }
-    return front ? "shadowed" : "back_facing";
+/// The class of one piece over an evaluation's directions. Access mode: "accessible" (from one
+/// of them), "shadowed" (facing one, reachable from none), "back_facing", "edge_on". Mould mode
+/// (directions d, −d): sv::MouldClass.
+std::string pieceClass(const AccessPiece& p, bool mould) {
+  if (mould) return toString(mouldClass(p, 0));
+  bool front = false, edgeOn = true;
+  for (AccessClass c : p.classes) {
+    if (c == AccessClass::Accessible) return "accessible";
+    front = front || c == AccessClass::Shadowed;
+    edgeOn = edgeOn && c == AccessClass::EdgeOn;
   }
-  const bool a = p.accessible[first], b = p.accessible[first + 1];
-  if (a && b) return "both";
-  if (a) return "direction1";
-  if (b) return "direction2";
-  return (p.frontFacing[first] || p.frontFacing[first + 1]) ? "undercut" : "zero_draft";
+  return front ? "shadowed" : edgeOn ? "edge_on" : "back_facing";
 }
 
 std::array<double, 3> classColor(const std::string& c) {
   if (c == "accessible" || c == "direction1") return kGreen;
   if (c == "direction2") return kBlue;
   if (c == "both") return kCyan;
-  if (c == "zero_draft") return kYellow;
+  if (c == "zero_draft" || c == "edge_on") return kYellow;
   if (c == "back_facing") return kGrey;
   return kRed;  // shadowed, undercut
 }
 
-bool inaccessible(const std::string& c) { return c == "shadowed" || c == "back_facing" || c == "undercut" || c == "zero_draft"; }
+std::array<double, 3> draftColor(DraftClass c) {
+  switch (c) {
+    case DraftClass::Sufficient: return kGreen;
+    case DraftClass::Insufficient: return kYellow;
+    case DraftClass::Negative: return kRed;
+  }
+  return kGrey;
+}
+
+bool inaccessible(const std::string& c) {
+  return c == "shadowed" || c == "back_facing" || c == "undercut" || c == "zero_draft" || c == "edge_on";
+}
 
 /// One evaluated set of directions (the given ones, or one --search candidate pair).
 struct Evaluation {
   std::vector<size_t> runs;  ///< indices into job.runs
-  occ::AccessSplitResult result;
-  std::unique_ptr<occ::AccessSplit> split;
+  AccessResult result;
   std::vector<std::string> classes;  ///< per piece
   double undercutArea = 0, accessibleArea = 0, totalArea = 0;
 };
 
-}  // namespace
-
-CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options) {
-  CLI::App* cmd = app.add_subcommand(
-      "access", "Accessibility from directions of access: faces split into reachable and inaccessible regions");
-  SilhouettesOptions& o = options.contour;
-  o.tol = kAccessTol;
-  cmd->add_option("model", o.model, "STEP file of the part (AP203/AP214/AP242)")->required();
-  cmd->add_option("--dir", options.dirs, "X,Y,Z: direction the tool travels (repeatable)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("-o,--output", o.output, "Output STEP: the split part, pieces coloured and named by class, and the parting lines")
-      ->required();
-  cmd->add_option("--report", o.report, "JSON report: areas per face and class, parting lines, undercuts, stats");
-  cmd->add_flag("--mould", options.mould, "Two-plate mould: each --dir with its opposite; classify and report undercuts");
-  cmd->add_flag("--search", options.search,
-                "Try the principal axes and the normals of the largest planes as mould pulls, rank by undercut area");
-  cmd->add_option("--tol", o.tol, "Tolerance of contours and cut lines relative to the diagonal, in [1e-10, 1e-3] (default 1e-6)");
-  cmd->add_option("--threads", o.threads, "Worker threads of the silhouette solver (default: all hardware threads)");
-  cmd->add_option("--face-timeout", o.faceTimeout, "Seconds one face's silhouettes may take (default 60; 0 = no limit)");
-  cmd->add_option("--timeout", o.timeout, "Seconds for the whole command (default 0 = no limit)");
-  return cmd;
+/// A --dir value: "X,Y,Z" or "dir:X,Y,Z", finite and non-zero; unit on success.
+bool parseDirection(const std::string& text, glm::dvec3& d) {
+  std::string error;
+  const std::string body = text.rfind("dir:", 0) == 0 ? text.substr(4) : text;
+  if (!parseVector3(body, d, error)) {
+    reportError("--dir '" + text + "': " + error);
+    return false;
+  }
+  if (!(glm::length(d) > 0)) {
+    reportError("--dir '" + text + "': zero-length direction");
+    return false;
+  }
+  d = glm::normalize(d);
+  return true;
 }
 
-int runAccess(const AccessCommandOptions& ao) {
-  SilhouettesOptions options = ao.contour;
-  // Directions: checked before reading.
-  std::vector<glm::dvec3> given;
-  for (const std::string& text : ao.dirs) {
-    glm::dvec3 d;
-    std::string error;
-    if (!parseVector3(text, d, error)) {
-      reportError("--dir '" + text + "': " + error);
-      return kExitUsage;
-    }
-    if (!(glm::length(d) > 0)) {
-      reportError("--dir '" + text + "': zero-length direction");
-      return kExitUsage;
-    }
-    given.push_back(glm::normalize(d));
-  }
-  if (given.empty() && !ao.search) {
-    reportError("no direction: give --dir X,Y,Z (or --search)");
-    return kExitUsage;
-  }
-  const bool mould = ao.mould || ao.search;
-  if (mould && given.size() > 1 && !ao.search) {
-    reportError("--mould takes one --dir (the pull direction; its opposite is added)");
-    return kExitUsage;
-  }
-  // The lights: each direction (with its opposite for a mould); --search adds candidates
-  // once the model is read.
-  std::vector<std::vector<size_t>> sets;  // per evaluation: indices into options.lights
-  auto addSet = [&](const std::vector<glm::dvec3>& ds) {
-    std::vector<size_t> set;
-    for (const glm::dvec3& d : ds) {
-      set.push_back(options.lights.size());
-      options.lights.push_back(specOf(d));
-    }
-    sets.push_back(set);
+/// Progress of the accessibility stages on a terminal.
+std::function<void(const std::string&, int, int)> terminalProgress(const std::string& prefix) {
+  if (::isatty(STDERR_FILENO) != 1) return {};
+  return [prefix](const std::string& stage, int done, int total) {
+    std::fprintf(stderr, "\r\033[Kshadowvol: %s%s %d/%d", prefix.c_str(), stage.c_str(), done, total);
+    std::fflush(stderr);
   };
-  std::vector<glm::dvec3> candidates;
-  auto addCandidate = [&](const glm::dvec3& d) {
-    for (const glm::dvec3& c : candidates)
-      if (std::abs(glm::dot(c, d)) > 1 - kSameDirection) return;
-    candidates.push_back(d);
-  };
-  if (ao.search) {
-    for (const glm::dvec3& d : given) addCandidate(d);
-    addCandidate({0, 0, -1});
-    addCandidate({0, -1, 0});
-    addCandidate({-1, 0, 0});
-    for (const glm::dvec3& d : candidates) addSet({d, -d});
-  } else if (mould) {
-    addSet({given[0], -given[0]});
-  } else {
-    addSet(given);
-  }
+}
 
-  ContourJob job;
-  auto afterRead = [&](const Model& model) {
-    if (!ao.search) return static_cast<int>(kExitOk);
-    // The normals of the largest planes (area of the untrimmed plane patch: a ranking only).
-    std::vector<std::pair<double, glm::dvec3>> planes;
-    for (const Face& f : model.faces) {
-      if (f.originalType != SurfaceType::Plane) continue;
-      const BSplineSurface& s = f.surface;
-      const double u = 0.5 * (s.u0() + s.u1()), v = 0.5 * (s.v0() + s.v1());
-      glm::dvec3 n = s.normal(u, v);
-      const double a = glm::length(n) * (s.u1() - s.u0()) * (s.v1() - s.v0());
-      if (!(glm::length(n) > 0)) continue;
-      n = glm::normalize(f.reversed ? -n : n);
-      planes.push_back({a, -n});  // the tool reaching the plane travels against its normal
-    }
-    std::stable_sort(planes.begin(), planes.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    const size_t before = candidates.size();
-    for (size_t k = 0; k < planes.size() && candidates.size() < before + kSearchPlanes; ++k) addCandidate(planes[k].second);
-    for (size_t c = before; c < candidates.size(); ++c) {
-      const glm::dvec3 d = candidates[c];
-      std::vector<size_t> set;
-      for (const glm::dvec3& e : {d, -d}) {
-        set.push_back(job.lights.size());
-        const LightSpecResult l = parseLightSpec(specOf(e));
-        job.lights.push_back(l.spec);
-      }
-      sets.push_back(set);
-    }
-    return static_cast<int>(kExitOk);
-  };
-  if (const int code = runContourJob(options, {options.output, options.report}, job, afterRead); code != kExitOk) return code;
+void clearProgress() {
+  if (::isatty(STDERR_FILENO) == 1) std::fprintf(stderr, "\r\033[K");
+}
+
+/// Run the core on one evaluation and total its classes.
+void evaluate(Evaluation& ev, const ContourJob& job, const SilhouettesOptions& options, bool mould, double draftAngle,
+              const std::string& prefix) {
+  std::vector<glm::dvec3> dirs;
+  std::vector<const LightContours*> contours;
+  for (size_t r : ev.runs) {
+    dirs.push_back(job.runs[r].spec.light.v);
+    contours.push_back(&job.runs[r].result);
+  }
+  AccessOptions opt;
+  opt.tolRel = options.tol;
+  opt.threads = options.threads;
+  opt.progress = terminalProgress(prefix);
+  opt.draftAngleDeg = draftAngle;
+  ev.result = accessibility(job.read.model, dirs, contours, opt);
+  clearProgress();
+  for (const AccessPiece& p : ev.result.pieces) {
+    const std::string c = pieceClass(p, mould);
+    ev.classes.push_back(c);
+    ev.totalArea += p.region.area;
+    if (c == "undercut") ev.undercutArea += p.region.area;
+    if (!inaccessible(c)) ev.accessibleArea += p.region.area;
+  }
+}
+
+/// Per direction: accessible and front-facing areas, the parting-line candidates; the curve
+/// groups written after the part.
+nlohmann::json directionsReport(const Evaluation& ev, const ContourJob& job, std::vector<occ::CurveGroup>& groups) {
   const Model& model = job.read.model;
-
-  // Each evaluation: its directions' contours → the bridge.
-  const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  std::vector<Evaluation> evals(sets.size());
-  for (size_t e = 0; e < sets.size(); ++e) {
-    Evaluation& ev = evals[e];
-    ev.runs = sets[e];
-    std::vector<occ::AccessDirectionInput> inputs;
-    for (size_t r : ev.runs) {
-      occ::AccessDirectionInput in;
-      in.direction = job.runs[r].spec.light.v;
-      for (const Contour& c : job.runs[r].result.contours) {
-        occ::AccessContour ac;
-        ac.curve = c.xyz;
-        ac.faces.push_back(model.faces[c.sourceFace].sourceIndex);
-        if (c.otherFace >= 0) ac.faces.push_back(model.faces[c.otherFace].sourceIndex);
-        ac.cutsItsFace = c.kind == ContourKind::Silhouette;
-        if (c.sourceEdge >= 0) ac.tolerance = model.edges[c.sourceEdge].tolerance;
-        in.contours.push_back(std::move(ac));
-      }
-      inputs.push_back(std::move(in));
-    }
-    occ::AccessOptions opt;
-    opt.tolRel = options.tol;
-    if (terminal)
-      opt.progress = [&, e](const std::string& s) {
-        std::fprintf(stderr, "\r\033[K%s%s", sets.size() > 1 ? ("candidate " + std::to_string(e + 1) + ": ").c_str() : "",
-                     s.c_str());
-      };
-    ev.split = std::make_unique<occ::AccessSplit>();
-    ev.result = ev.split->run(options.model, inputs, opt);
-    if (terminal) std::fprintf(stderr, "\r\033[K");
-    if (!ev.result.ok) {
-      reportError(ev.result.message);
-      return kExitInput;
-    }
-    for (const occ::AccessPiece& p : ev.result.pieces) {
-      const std::string c = pieceClass(p, mould, 0);
-      ev.classes.push_back(c);
-      ev.totalArea += p.area;
-      if (c == "undercut") ev.undercutArea += p.area;
-      if (!inaccessible(c)) ev.accessibleArea += p.area;
-    }
-  }
-  // The evaluation written: the given one, or the candidate with the least undercut area
-  // (ties: the earlier candidate).
-  size_t best = 0;
-  for (size_t e = 1; e < evals.size(); ++e)
-    if (evals[e].undercutArea < evals[best].undercutArea) best = e;
-  Evaluation& ev = evals[best];
-  const occ::AccessSplitResult& R = ev.result;
-
-  // Parting lines: the silhouette loops of each direction.
-  std::vector<occ::CurveGroup> curveGroups;
-  nlohmann::json directionsJson = nlohmann::json::array();
+  nlohmann::json out = nlohmann::json::array();
   for (size_t k = 0; k < ev.runs.size(); ++k) {
     const LightRun& run = job.runs[ev.runs[k]];
     occ::CurveGroup g;
@@ -272,56 +177,308 @@ int runAccess(const AccessCommandOptions& ao) {
       loops.push_back({{"closed", L.closed}, {"length", length}, {"curves", curves}});
     }
     double front = 0, acc = 0;
-    for (const occ::AccessPiece& p : R.pieces) {
-      if (p.frontFacing[k]) front += p.area;
-      if (p.accessible[k]) acc += p.area;
+    for (const AccessPiece& p : ev.result.pieces) {
+      const AccessClass c = p.classes[k];
+      if (c == AccessClass::Accessible || c == AccessClass::Shadowed) front += p.region.area;
+      if (c == AccessClass::Accessible) acc += p.region.area;
     }
-    directionsJson.push_back({{"direction", vec(run.spec.light.v)},
-                              {"accessible_area", acc},
-                              {"front_facing_area", front},
-                              {"parting_lines", loops}});
-    curveGroups.push_back(std::move(g));
+    out.push_back({{"direction", vec(run.spec.light.v)},
+                   {"accessible_area", acc},
+                   {"front_facing_area", front},
+                   {"parting_lines", loops}});
+    groups.push_back(std::move(g));
   }
+  return out;
+}
 
-  // Per face: areas by class, the pieces' sum against the face's own area.
-  nlohmann::json faces = nlohmann::json::array(), undercutFaces = nlohmann::json::array();
-  double worstSum = 0;
-  std::vector<std::string> names;
-  std::vector<std::array<double, 3>> colors;
-  std::vector<int> pieceNo(R.faceAreas.size(), 0);
-  for (size_t i = 0; i < R.pieces.size(); ++i) {
-    const occ::AccessPiece& p = R.pieces[i];
-    names.push_back("face " + std::to_string(p.face + 1) + " piece " + std::to_string(++pieceNo[p.face]) + " " + ev.classes[i]);
-    colors.push_back(classColor(ev.classes[i]));
-  }
-  for (size_t f = 0; f < R.faceAreas.size(); ++f) {
-    std::map<std::string, double> byClass;
+/// Per face: areas by class, the pieces, the pieces' sum against the face's own area; the
+/// pieces to write (named and coloured by class).
+nlohmann::json facesReport(const Evaluation& ev, const Model& model, bool mould, std::vector<occ::PieceFace>& write,
+                           nlohmann::json& undercutFaces, double& worstSum) {
+  const AccessResult& R = ev.result;
+  std::vector<std::vector<size_t>> byFace(R.faceAreas.size());
+  for (size_t i = 0; i < R.pieces.size(); ++i) byFace[R.pieces[i].face].push_back(i);
+  nlohmann::json faces = nlohmann::json::array();
+  worstSum = 0;
+  for (size_t f = 0; f < byFace.size(); ++f) {
+    std::map<std::string, double> byClass, byDraft;
     double sum = 0, accessibleArea = 0;
     nlohmann::json pieces = nlohmann::json::array();
-    for (size_t i = 0; i < R.pieces.size(); ++i) {
-      const occ::AccessPiece& p = R.pieces[i];
-      if (p.face != static_cast<int>(f)) continue;
-      sum += p.area;
-      byClass[ev.classes[i]] += p.area;
-      if (!inaccessible(ev.classes[i])) accessibleArea += p.area;
-      pieces.push_back({{"area", p.area}, {"class", ev.classes[i]}, {"points", p.points}, {"agreeing", p.agreeing},
-                        {"point", vec(p.point)}});
+    const int index = model.faces[f].sourceIndex + 1;
+    for (size_t i : byFace[f]) {
+      const AccessPiece& p = R.pieces[i];
+      const std::string& c = ev.classes[i];
+      sum += p.region.area;
+      byClass[c] += p.region.area;
+      if (!inaccessible(c)) accessibleArea += p.region.area;
+      nlohmann::json pj = {{"area", p.region.area}, {"class", c}, {"point", vec(p.point)}, {"clearance_uv", p.region.clearance}};
+      std::string label = c;
+      std::array<double, 3> color = classColor(c);
+      if (!p.draft.empty()) {
+        // Draft analysis: the first direction's draft class names and colours the piece.
+        const std::string dc = toString(p.draft[0]);
+        pj["draft"] = dc;
+        byDraft[dc] += p.region.area;
+        label += " " + dc;
+        color = draftColor(p.draft[0]);
+      }
+      pieces.push_back(pj);
+      write.push_back({p.face, p.region.loops, "face " + std::to_string(index) + " piece " + std::to_string(pieces.size()) + " " + label,
+                       color});
     }
     if (pieces.empty()) continue;
     const double area = R.faceAreas[f];
     worstSum = std::max(worstSum, area > 0 ? std::abs(sum - area) / area : 0.0);
-    std::string cls = byClass.size() == 1 ? byClass.begin()->first : (mould ? "straddle" : "partial");
+    const std::string cls = byClass.size() == 1 ? byClass.begin()->first : (mould ? "straddle" : "partial");
     nlohmann::json areas = nlohmann::json::object();
     for (const auto& [c, a] : byClass) areas[c] = a;
-    faces.push_back({{"index", f + 1},
-                     {"area", area},
-                     {"area_uncertainty", R.faceAreaUncertainty[f]},
-                     {"accessible_area", accessibleArea},
-                     {"class", cls},
-                     {"areas_by_class", areas},
-                     {"pieces", pieces}});
-    if (byClass.count("undercut")) undercutFaces.push_back({{"index", f + 1}, {"undercut_area", byClass["undercut"]}});
+    nlohmann::json fj = {{"index", index},
+                         {"area", area},
+                         {"area_uncertainty", R.faceAreaUncertainty[f]},
+                         {"accessible_area", accessibleArea},
+                         {"class", cls},
+                         {"areas_by_class", areas},
+                         {"pieces", pieces}};
+    if (!byDraft.empty()) {
+      nlohmann::json d = nlohmann::json::object();
+      for (const auto& [c, a] : byDraft) d[c] = a;
+      fj["areas_by_draft"] = d;
+    }
+    faces.push_back(fj);
+    if (byClass.count("undercut")) undercutFaces.push_back({{"index", index}, {"undercut_area", byClass["undercut"]}});
   }
+  return faces;
+}
+
+nlohmann::json statsReport(const AccessCutStats& s) {
+  return {{"contours_traced", s.contours},   {"rays_traced", s.raysTraced},     {"rays_classified", s.raysClassified},
+          {"traces", s.traces},              {"silhouette_cuts", s.silhouettes}, {"faces_split", s.facesSplit},
+          {"faces_whole", s.facesWhole},     {"pieces", s.pieces},              {"cuts_dangling", s.cutsDangling}};
+}
+
+/// Σ over the faces of their areas by draft class.
+nlohmann::json draftTotals(const nlohmann::json& faces) {
+  nlohmann::json totals = nlohmann::json::object();
+  for (const auto& f : faces)
+    if (f.contains("areas_by_draft"))
+      for (const auto& [c, a] : f["areas_by_draft"].items()) totals[c] = totals.value(c, 0.0) + a.get<double>();
+  return totals;
+}
+
+/// --search: the exact evaluations, least undercut first, and the estimated ranking.
+void searchReport(const std::vector<Evaluation>& evals, const ContourJob& job, const PullSearchResult& search,
+                  nlohmann::json& report) {
+  nlohmann::json exact = nlohmann::json::array(), estimates = nlohmann::json::array();
+  std::vector<size_t> order(evals.size());
+  for (size_t e = 0; e < order.size(); ++e) order[e] = e;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return evals[a].undercutArea < evals[b].undercutArea; });
+  for (size_t e : order)
+    exact.push_back({{"direction", vec(job.runs[evals[e].runs[0]].spec.light.v)},
+                     {"undercut_area", evals[e].undercutArea},
+                     {"accessible_area", evals[e].accessibleArea}});
+  for (size_t k = 0; k < search.ranked.size() && static_cast<int>(k) < kReportedEstimates; ++k)
+    estimates.push_back({{"direction", vec(search.ranked[k].d)}, {"undercut_area_estimate", search.ranked[k].undercutArea}});
+  report["search"] = exact;
+  report["search_estimates"] = {
+      {"directions_evaluated", search.ranked.size()}, {"samples", search.samples}, {"rays", search.rays}, {"best", estimates}};
+}
+
+/// The stage times over every evaluation.
+nlohmann::json timingReport(const std::vector<Evaluation>& evals, const ContourJob& job, double searchMs) {
+  double traceMs = 0, splitMs = 0, classifyMs = 0;
+  for (const Evaluation& e : evals) {
+    traceMs += e.result.stats.traceMs;
+    splitMs += e.result.stats.splitMs;
+    classifyMs += e.result.stats.classifyMs;
+  }
+  return {{"read", job.readMs}, {"contours", job.solveMs}, {"search", searchMs},
+          {"trace", traceMs},   {"split", splitMs},        {"classify", classifyMs}};
+}
+
+/// OUT.step, the parting lines and the report (all or none), the problems on stderr; the exit code.
+int writeOutputs(const SilhouettesOptions& options, bool solids, const std::string& partingPath, const ContourJob& job,
+                 const AccessResult& R, const std::vector<occ::PieceFace>& pieces,
+                 const std::vector<occ::CurveGroup>& curveGroups, nlohmann::json& report) {
+  std::error_code ec;
+  std::vector<std::string> warnings = R.problems, writeWarnings;
+  warnings.insert(warnings.end(), R.warnings.begin(), R.warnings.end());
+  const occ::WriteResult written = occ::writePiecesStep(options.output, job.read.model,
+                                                        std::filesystem::path(options.model).stem().string(), pieces, {}, solids,
+                                                        &writeWarnings);
+  if (!written.ok()) {
+    reportError(written.message);
+    return kExitOutput;
+  }
+  warnings.insert(warnings.end(), writeWarnings.begin(), writeWarnings.end());
+  report["warnings"] = warnings;
+  const occ::WriteResult lines = occ::writeCurvesStep(partingPath, curveGroups);
+  if (!lines.ok()) {
+    std::filesystem::remove(options.output, ec);  // both outputs or neither
+    reportError(lines.message);
+    return kExitOutput;
+  }
+  report["parting_lines_file"] = partingPath;
+  if (!options.report.empty())
+    if (const int code = writeReport(options, report); code != kExitOk) {
+      std::filesystem::remove(partingPath, ec);
+      return code;
+    }
+  for (const std::string& w : R.problems) reportError(options.model + ": " + w);
+  for (const std::string& w : writeWarnings) reportError(w);
+  const int partial = reportPartial(job, options);
+  if (partial == kExitOk && (!R.problems.empty() || !writeWarnings.empty())) return kExitPartial;
+  return partial;
+}
+
+/// The lights of every evaluation: the given directions (each with its opposite for a mould),
+/// or with --search each candidate pair. Returns the evaluations' light index sets.
+std::vector<std::vector<size_t>> addSets(const std::vector<glm::dvec3>& dirs, bool mould, SilhouettesOptions& options) {
+  std::vector<std::vector<size_t>> sets;
+  auto add = [&](const std::vector<glm::dvec3>& ds) {
+    std::vector<size_t> set;
+    for (const glm::dvec3& d : ds) {
+      set.push_back(options.lights.size());
+      options.lights.push_back(specOf(d));
+    }
+    sets.push_back(set);
+  };
+  if (mould)
+    for (const glm::dvec3& d : dirs) add({d, -d});
+  else if (!dirs.empty())
+    add(dirs);
+  return sets;
+}
+
+}  // namespace
+
+CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options) {
+  CLI::App* cmd = app.add_subcommand(
+      "access", "Accessibility from directions of access: faces split into reachable and inaccessible regions");
+  SilhouettesOptions& o = options.contour;
+  o.tol = kAccessTol;
+  cmd->add_option("model", o.model, "STEP file of the part (AP203/AP214/AP242)")->required();
+  cmd->add_option("--dir", options.dirs, "X,Y,Z or dir:X,Y,Z: direction the tool travels (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("-o,--output", o.output, "Output STEP: the split part, pieces coloured and named by class, and the parting lines")
+      ->required();
+  cmd->add_option("--report", o.report, "JSON report: areas per face and class, parting lines, undercuts, stats");
+  cmd->add_flag("--mould", options.mould, "Two-plate mould: each --dir with its opposite; classify and report undercuts");
+  cmd->add_flag("--search", options.search,
+                "Search pull directions over the whole sphere for the least undercut (mould pairs); the best is written");
+  cmd->add_option("--draft-angle", options.draftAngle,
+                  "Draft analysis at A degrees in (0, 90): faces also split where they make the angle A with the "
+                  "direction; pieces coloured draft_ok / draft_insufficient / draft_negative");
+  cmd->add_option("--parting-lines", options.partingLines,
+                  "STEP file of the parting-line candidates, one compound per direction (default: OUT_parting_lines.step "
+                  "beside OUT; kept out of OUT, whose edge compounds crash FreeCAD 0.20's Import.insert)");
+  cmd->add_flag("--solids", options.solids,
+                "Sew the pieces of each solid back into a shell (a solid when it closes); slower, the faces are loose otherwise");
+  cmd->add_option("--tol", o.tol, "Tolerance of contours and cut lines relative to the diagonal, in [1e-10, 1e-3] (default 1e-6)");
+  cmd->add_option("--threads", o.threads, "Worker threads of every stage (default: all hardware threads)");
+  cmd->add_option("--face-timeout", o.faceTimeout, "Seconds one face's silhouettes may take (default 60; 0 = no limit)");
+  cmd->add_option("--timeout", o.timeout, "Seconds for reading and the contours (default 0 = no limit)");
+  return cmd;
+}
+
+int runAccess(const AccessCommandOptions& ao) {
+  SilhouettesOptions options = ao.contour;
+  // Directions and outputs: checked before reading.
+  std::vector<glm::dvec3> given;
+  for (const std::string& text : ao.dirs) {
+    glm::dvec3 d;
+    if (!parseDirection(text, d)) return kExitUsage;
+    given.push_back(d);
+  }
+  if (!(ao.draftAngle >= 0 && ao.draftAngle < 90)) {
+    reportError("--draft-angle " + formatNumber(ao.draftAngle) + ": must be in (0, 90) degrees (0 = none)");
+    return kExitUsage;
+  }
+  if (given.empty() && !ao.search) {
+    reportError("no direction: give --dir X,Y,Z (or --search)");
+    return kExitUsage;
+  }
+  const bool mould = ao.mould || ao.search;
+  if (ao.mould && given.size() > 1 && !ao.search) {
+    reportError("--mould takes one --dir (the pull direction; its opposite is added)");
+    return kExitUsage;
+  }
+  std::string partingPath = ao.partingLines;
+  if (partingPath.empty()) {
+    const std::filesystem::path o(options.output);
+    partingPath = (o.parent_path() / (o.stem().string() + "_parting_lines.step")).string();
+  }
+  if (const std::string problem = outputProblem(partingPath); !problem.empty()) {
+    reportError(partingPath + ": " + problem);
+    return kExitOutput;
+  }
+  std::error_code ec;
+  for (const std::string& out : {options.output, options.report, partingPath})
+    if (!out.empty() && std::filesystem::equivalent(out, options.model, ec)) {
+      reportError(out + ": is the input model; give another output file");
+      return kExitUsage;
+    }
+  std::vector<std::vector<size_t>> sets = addSets(given, mould, options);
+
+  // --search: the sphere ranked on the model once read; the best few become mould pairs.
+  ContourJob job;
+  PullSearchResult search;
+  double searchMs = 0;
+  auto afterRead = [&](const Model& model) {
+    if (!ao.search) return static_cast<int>(kExitOk);
+    const auto t0 = std::chrono::steady_clock::now();
+    const RayCaster rc(model);
+    PullSearchOptions so;
+    so.threads = options.threads;
+    so.progress = terminalProgress("");
+    search = searchPullDirections(model, rc, so);
+    clearProgress();
+    searchMs = msSince(t0);
+    std::vector<glm::dvec3> picked = given;
+    for (const PullCandidate& c : search.ranked) {
+      if (static_cast<int>(picked.size()) >= static_cast<int>(given.size()) + kExactCandidates) break;
+      bool dup = false;
+      for (const glm::dvec3& p : picked) dup = dup || std::abs(glm::dot(p, c.d)) > 1 - kSameDirection;
+      if (!dup) picked.push_back(c.d);
+    }
+    for (size_t k = given.size(); k < picked.size(); ++k) {
+      std::vector<size_t> set;
+      for (const glm::dvec3& e : {picked[k], -picked[k]}) {
+        set.push_back(job.lights.size());
+        job.lights.push_back(parseLightSpec(specOf(e)).spec);
+      }
+      sets.push_back(set);
+    }
+    return static_cast<int>(kExitOk);
+  };
+  // runContourJob wants a light before reading: with --search alone, −z stands in (its contours
+  // are computed and not used).
+  if (ao.search && options.lights.empty()) options.lights.push_back(specOf({0, 0, -1}));
+  if (const int code = runContourJob(options, {options.output, options.report}, job, afterRead); code != kExitOk) return code;
+  const Model& model = job.read.model;
+
+  if (sets.empty()) {
+    reportError(options.model + ": --search found no direction to evaluate (no face could be sampled)");
+    return kExitInput;
+  }
+  // Each evaluation exactly; the given one is written, or the least undercut (ties: earlier).
+  std::vector<Evaluation> evals(sets.size());
+  for (size_t e = 0; e < sets.size(); ++e) {
+    evals[e].runs = sets[e];
+    evaluate(evals[e], job, options, mould, ao.draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "");
+  }
+  size_t best = 0;
+  for (size_t e = 1; e < evals.size(); ++e)
+    if (evals[e].undercutArea < evals[best].undercutArea) best = e;
+  const Evaluation& ev = evals[best];
+  const AccessResult& R = ev.result;
+
+  std::vector<occ::CurveGroup> curveGroups;
+  std::vector<occ::PieceFace> pieces;
+  nlohmann::json undercutFaces = nlohmann::json::array();
+  double worstSum = 0;
+  const nlohmann::json directionsJson = directionsReport(ev, job, curveGroups);
+  const nlohmann::json faces = facesReport(ev, model, mould, pieces, undercutFaces, worstSum);
 
   nlohmann::json report = reportHead(job, options);
   report["mode"] = mould ? "mould" : "access";
@@ -332,47 +489,18 @@ int runAccess(const AccessCommandOptions& ao) {
   report["faces"] = faces;
   report["parting_lines"] = directionsJson[0]["parting_lines"];
   report["pieces_area_max_relative_difference"] = worstSum;
+  if (ao.draftAngle > 0) {
+    report["draft_angle"] = ao.draftAngle;
+    report["areas_by_draft"] = draftTotals(faces);
+  }
   if (mould) {
     report["undercut_area"] = ev.undercutArea;
     report["undercut_faces"] = undercutFaces;
   }
-  if (ao.search) {
-    nlohmann::json ranked = nlohmann::json::array();
-    std::vector<size_t> order(evals.size());
-    for (size_t e = 0; e < order.size(); ++e) order[e] = e;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return evals[a].undercutArea < evals[b].undercutArea; });
-    for (size_t e : order)
-      ranked.push_back({{"direction", vec(job.runs[evals[e].runs[0]].spec.light.v)},
-                        {"undercut_area", evals[e].undercutArea},
-                        {"accessible_area", evals[e].accessibleArea}});
-    report["search"] = ranked;
-  }
-  const occ::AccessStats& s = R.stats;
-  report["stats"] = {{"contours_traced", s.contours},      {"cut_curves", s.cutCurves},
-                     {"rays_traced", s.raysTraced},        {"rays_classified", s.raysClassified},
-                     {"faces_split", s.facesSplit},        {"faces_whole", s.facesWhole},
-                     {"faces_without_ray", s.facesNoRay},  {"pieces", s.pieces}, {"pieces_healed", s.piecesHealed}, {"split_attempts", s.splitAttempts}, {"faces_split_unchecked", s.facesSplitUnchecked},
-                     {"pieces_with_split_votes", s.disagreeingPieces},
-                     {"corner_runs_dropped", s.cornerRunsDropped},
-                     {"run_ends_snapped", s.runEndsSnapped}};
-  double traceMs = 0, splitMs = 0, classifyMs = 0;
-  for (const Evaluation& e : evals) {
-    traceMs += e.result.stats.traceMs;
-    splitMs += e.result.stats.splitMs;
-    classifyMs += e.result.stats.classifyMs;
-  }
-  report["timing_ms"] = {{"read", job.readMs}, {"contours", job.solveMs}, {"trace", traceMs}, {"split", splitMs}, {"classify", classifyMs}};
-
-  const occ::WriteResult written = ev.split->write(options.output, model.source.empty() ? options.model : model.source, names, colors, curveGroups);
-  if (!written.ok()) {
-    reportError(written.message);
-    return kExitOutput;
-  }
-  report["warnings"] = R.warnings;
-  if (!options.report.empty())
-    if (const int code = writeReport(options, report); code != kExitOk) return code;
-  for (const std::string& w : R.warnings) reportError(options.model + ": " + w);
-  return reportPartial(job, options);
+  if (ao.search) searchReport(evals, job, search, report);
+  report["stats"] = statsReport(R.stats);
+  report["timing_ms"] = timingReport(evals, job, searchMs);
+  return writeOutputs(options, ao.solids, partingPath, job, R, pieces, curveGroups, report);
 }
 
 }  // namespace sv::cli

@@ -102,6 +102,9 @@ struct AccessCommandOptions {
   std::vector<std::string> dirs;  ///< "X,Y,Z" directions the tool travels
   bool mould = false;             ///< each direction with its opposite
   bool search = false;            ///< rank candidate pull directions by undercut area
+  double draftAngle = 0;          ///< --draft-angle A (degrees; 0 = no draft analysis)
+  bool solids = false;            ///< --solids: sew the pieces into shells and solids
+  std::string partingLines;       ///< --parting-lines FILE (default: OUT's name + "_parting_lines.step")
 };
 CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options);
 int runAccess(const AccessCommandOptions& options);

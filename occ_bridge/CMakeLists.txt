@@ -1,5 +1,5 @@
 # occ_bridge: the only module that sees OpenCASCADE. STEP in (readStep) and out
-# (writeCurvesStep, writeSurfacesStep), BREP text to and from STEP (brep_exchange.h, for the
+# (writeCurvesStep, writeSurfacesStep, writePiecesStep), BREP text to and from STEP (brep_exchange.h, for the
 # Python module); OCCT is linked privately and never appears in the
 # public headers.
 add_library(sv_occ
@@ -8,8 +8,7 @@ add_library(sv_occ
   src/shape_conversion.cpp
   src/step_reader.cpp
   src/step_writer.cpp
-  src/accessibility.cpp
-  src/face_area.cpp
+  src/piece_writer.cpp
   src/point_placement.cpp
   src/brep_exchange.cpp
 )

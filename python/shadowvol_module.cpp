@@ -393,7 +393,8 @@ py::dict accessCommand(const py::object& model, const py::object& dirs, bool mou
   Call call;
   call.setModel(model, name);
   const std::string out = call.folder.file("access.step"), rep = call.folder.file("access.json");
-  std::vector<std::string> a{"access", call.model, "-o", out, "--report", rep};
+  const std::string linesFile = call.folder.file("access_lines.step");
+  std::vector<std::string> a{"access", call.model, "-o", out, "--report", rep, "--parting-lines", linesFile};
   for (const std::string& d : directions(dirs)) a.insert(a.end(), {"--dir", d});
   if (mould) a.push_back("--mould");
   if (search) a.push_back("--search");
@@ -403,14 +404,14 @@ py::dict accessCommand(const py::object& model, const py::object& dirs, bool mou
   const sv::occ::StepAsBrep shapes = call.shapes(out);
   if (shapes.shapes.empty()) call.fail(sv::cli::kExitOutput, "the accessibility output holds no shape");
   py::dict r = call.result(code, report);
-  // The split part first, then one compound of parting lines per direction.
+  // The split part; the parting lines (one compound per direction) come in their own file.
   py::dict part = shapeDict(shapes.shapes.front());
   py::list classes;
   for (const std::string& n : shapes.shapes.front().faceNames) classes.append(pieceClass(n));
   part["classes"] = classes;
   r["part"] = part;
   py::list lines;
-  for (size_t i = 1; i < shapes.shapes.size(); ++i) lines.append(shapeDict(shapes.shapes[i]));
+  for (const auto& shape : call.shapes(linesFile).shapes) lines.append(shapeDict(shape));
   r["parting_lines"] = lines;
   return r;
 }

@@ -21,7 +21,7 @@ done
 jobs=$(nproc)
 
 "$here/scripts/setup.sh" "$here/build"
-ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress"
+ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress|sweep"
 
 if [ "$sanitize" -eq 1 ]; then
   # -O1 -g1 (line tables for the reports): compiles in ~60 % of -O2 -g's time.
@@ -30,7 +30,7 @@ if [ "$sanitize" -eq 1 ]; then
   # The sanitizer pass runs the same suites (the stress label is run on request: ctest -L stress;
   # freecad, python: they load the module into an interpreter that is not instrumented).
   LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|bench|real|slow|freecad|python"
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|sweep|bench|real|slow|freecad|python"
 fi
 
 if [ "$fuzz" -eq 1 ]; then

@@ -16,6 +16,11 @@ add_library(sv_core
   src/contours.cpp
   src/casting.cpp
   src/validation.cpp
+  src/ray_caster.cpp
+  src/surface_area.cpp
+  src/uv_regions.cpp
+  src/accessibility.cpp
+  src/pull_search.cpp
 )
 add_library(sv::core ALIAS sv_core)
 target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

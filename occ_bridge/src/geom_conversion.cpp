@@ -15,6 +15,7 @@
 #include <TColStd_Array1OfReal.hxx>
 #include <TColStd_Array2OfReal.hxx>
 #include <TColgp_Array1OfPnt.hxx>
+#include <TColgp_Array1OfPnt2d.hxx>
 #include <TColgp_Array2OfPnt.hxx>
 
 #include <cmath>
@@ -190,6 +191,22 @@ Handle(Geom_BSplineCurve) toOcct(const Curve3& c) {
   splitKnots(c.knots, k, m);
   if (c.rational) return new Geom_BSplineCurve(poles, weights, k, m, c.degree);
   return new Geom_BSplineCurve(poles, k, m, c.degree);
+}
+
+Handle(Geom2d_BSplineCurve) toOcct(const Curve2& c) {
+  const int n = c.poleCount();
+  TColgp_Array1OfPnt2d poles(1, n);
+  TColStd_Array1OfReal weights(1, n);
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec3& h = c.poles[i];
+    poles.SetValue(i + 1, gp_Pnt2d(h.x / h.z, h.y / h.z));
+    weights.SetValue(i + 1, h.z);
+  }
+  TColStd_Array1OfReal k(1, 1);
+  TColStd_Array1OfInteger m(1, 1);
+  splitKnots(c.knots, k, m);
+  if (c.rational) return new Geom2d_BSplineCurve(poles, weights, k, m, c.degree);
+  return new Geom2d_BSplineCurve(poles, k, m, c.degree);
 }
 
 }  // namespace sv::occ::detail

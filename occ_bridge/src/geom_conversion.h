@@ -44,5 +44,6 @@ Curve3 toSv(const Handle(Geom_BSplineCurve)& c);
 /// Project → OpenCASCADE. Preconditions: isValid() holds.
 Handle(Geom_BSplineSurface) toOcct(const BSplineSurface& s);
 Handle(Geom_BSplineCurve) toOcct(const Curve3& c);
+Handle(Geom2d_BSplineCurve) toOcct(const Curve2& c);
 
 }  // namespace sv::occ::detail

@@ -123,6 +123,19 @@ void setName(const TDF_Label& label, const std::string& name) {
   if (!name.empty()) TDataStd_Name::Set(label, TCollection_ExtendedString(name.c_str(), /*isMultiByte=*/true));
 }
 
+void nameSubShape(const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
+                  const TDF_Label& shape, const TopoDS_Shape& sub, const std::string& name,
+                  const std::optional<std::array<double, 3>>& color) {
+  if (name.empty() && !color) return;
+  const TDF_Label label = shapes->AddSubShape(shape, sub);
+  if (label.IsNull()) return;
+  setName(label, name);
+  if (color) {
+    const auto& c = *color;
+    colors->SetColor(label, Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB), XCAFDoc_ColorSurf);
+  }
+}
+
 }  // namespace detail
 
 namespace {
@@ -135,6 +148,36 @@ std::string itemLabel(size_t group, size_t item, const std::string& name) {
 }
 
 }  // namespace
+
+namespace detail {
+
+bool addCurveGroups(const Handle(XCAFDoc_ShapeTool)& shapes, const std::vector<CurveGroup>& groups, std::string& error) {
+  for (size_t g = 0; g < groups.size(); ++g) {
+    // One assembly per group (read back as one compound of edges); one part per curve, since
+    // OCCT 7.6 writes the names of products but not of edges inside a curve set.
+    const TDF_Label group = shapes->NewShape();
+    setName(group, groups[g].name);
+    for (size_t i = 0; i < groups[g].items.size(); ++i) {
+      const CurveItem& item = groups[g].items[i];
+      if (!item.curve.isValid()) {
+        error = itemLabel(g, i, item.name) + ": invalid B-spline curve";
+        return false;
+      }
+      BRepBuilderAPI_MakeEdge make(toOcct(item.curve));
+      if (!make.IsDone()) {
+        error = itemLabel(g, i, item.name) + ": cannot make an edge of the curve";
+        return false;
+      }
+      const TDF_Label part = shapes->AddShape(make.Edge(), /*makeAssembly=*/false);
+      setName(part, item.name);
+      const TDF_Label component = shapes->AddComponent(group, part, TopLoc_Location());
+      setName(component, item.name);
+    }
+  }
+  return true;
+}
+
+}  // namespace detail
 
 const char* toString(WriteStatus s) {
   switch (s) {
@@ -150,28 +193,7 @@ WriteResult writeCurvesStep(const std::string& path, const std::vector<CurveGrou
   if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
   return detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)&,
                                  std::string& error) {
-    for (size_t g = 0; g < groups.size(); ++g) {
-      // One assembly per group (read back as one compound of edges); one part per curve, since
-      // OCCT 7.6 writes the names of products but not of edges inside a curve set.
-      const TDF_Label group = shapes->NewShape();
-      setName(group, groups[g].name);
-      for (size_t i = 0; i < groups[g].items.size(); ++i) {
-        const CurveItem& item = groups[g].items[i];
-        if (!item.curve.isValid()) {
-          error = itemLabel(g, i, item.name) + ": invalid B-spline curve";
-          return false;
-        }
-        BRepBuilderAPI_MakeEdge make(detail::toOcct(item.curve));
-        if (!make.IsDone()) {
-          error = itemLabel(g, i, item.name) + ": cannot make an edge of the curve";
-          return false;
-        }
-        const TDF_Label part = shapes->AddShape(make.Edge(), /*makeAssembly=*/false);
-        setName(part, item.name);
-        const TDF_Label component = shapes->AddComponent(group, part, TopLoc_Location());
-        setName(component, item.name);
-      }
-    }
+    if (!detail::addCurveGroups(shapes, groups, error)) return false;
     shapes->UpdateAssemblies();
     return true;
   });
@@ -212,30 +234,15 @@ WriteResult writeSurfacesStep(const std::string& path, const std::vector<Surface
       }
       const TDF_Label label = shapes->AddShape(compound, /*makeAssembly=*/false);
       setName(label, groups[g].name);
-      for (size_t i = 0; i < faces.size(); ++i) {
-        const SurfaceItem& item = groups[g].items[i];
-        const TDF_Label sub = shapes->AddSubShape(label, faces[i]);
-        if (sub.IsNull()) continue;
-        setName(sub, item.name);
-        if (item.color) {
-          const auto& c = *item.color;
-          colors->SetColor(sub, Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB), XCAFDoc_ColorSurf);
-        }
-      }
+      for (size_t i = 0; i < faces.size(); ++i)
+        detail::nameSubShape(shapes, colors, label, faces[i], groups[g].items[i].name, groups[g].items[i].color);
     }
     if (!model.shape.IsNull()) {
       const TDF_Label label = shapes->AddShape(model.shape, /*makeAssembly=*/false);
       setName(label, appendModelName);
       for (TopExp_Explorer ex(model.shape, TopAbs_FACE); ex.More(); ex.Next()) {
         const detail::FaceAttributes* a = model.attributes.Seek(ex.Current());
-        if (!a || (a->name.empty() && !a->color)) continue;
-        const TDF_Label sub = shapes->AddSubShape(label, ex.Current());
-        if (sub.IsNull()) continue;
-        if (!a->name.empty()) setName(sub, a->name);
-        if (a->color) {
-          const auto& c = *a->color;
-          colors->SetColor(sub, Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB), XCAFDoc_ColorSurf);
-        }
+        if (a) detail::nameSubShape(shapes, colors, label, ex.Current(), a->name, a->color);
       }
     }
     return true;

@@ -106,8 +106,30 @@ SurfaceDerivs BSplineSurface::derivs(double u, double v) const {
 }
 
 glm::dvec3 BSplineSurface::normal(double u, double v) const {
-  const SurfaceDerivs D = derivs(u, v);
-  return glm::cross(D.Su, D.Sv);  // Eq. 1
+  // First derivatives only (A3.6 with d = 1, then A4.4's first-order quotient rule): the same
+  // Su, Sv as derivs() gives, at a third of its cost (the area integrals call this most).
+  u = std::clamp(u, u0(), u1());
+  v = std::clamp(v, v0(), v1());
+  const int ku = findSpan(nu - 1, degreeU, u, knotsU), kv = findSpan(nv - 1, degreeV, v, knotsV);
+  static thread_local std::vector<double> Nu, Nv;
+  basisDerivs(ku, u, degreeU, 1, knotsU, Nu);
+  basisDerivs(kv, v, degreeV, 1, knotsV, Nv);
+  glm::dvec4 A00(0.0), A10(0.0), A01(0.0);
+  for (int a = 0; a <= degreeU; ++a) {
+    glm::dvec4 row0(0.0), row1(0.0);
+    for (int b = 0; b <= degreeV; ++b) {
+      const glm::dvec4& P = hpole(ku - degreeU + a, kv - degreeV + b);
+      row0 += Nv[b] * P;
+      row1 += Nv[static_cast<size_t>(degreeV + 1) + b] * P;
+    }
+    A00 += Nu[a] * row0;
+    A10 += Nu[static_cast<size_t>(degreeU + 1) + a] * row0;
+    A01 += Nu[a] * row1;
+  }
+  const double w = A00.w;
+  const glm::dvec3 S = glm::dvec3(A00) / w;
+  const glm::dvec3 Su = (glm::dvec3(A10) - A10.w * S) / w, Sv = (glm::dvec3(A01) - A01.w * S) / w;
+  return glm::cross(Su, Sv);  // Eq. 1
 }
 
 Box BSplineSurface::poleBox() const {

@@ -30,4 +30,11 @@ const char* toString(EdgeKind k) {
   return "free";
 }
 
+glm::dvec3 outwardUnitNormal(const Face& f, double u, double v) {
+  const glm::dvec3 n = f.surface.normal(u, v);
+  const double l = glm::length(n);
+  if (!(l > 0)) return glm::dvec3(0.0);
+  return (f.reversed ? -1.0 : 1.0) * n / l;
+}
+
 }  // namespace sv

@@ -84,6 +84,7 @@ BezierPatch<glm::dvec3> absCross(const BezierPatch<glm::dvec3>& a, const BezierP
 
 namespace {
 BezierPatch<double> absField(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs);
+BezierPatch<glm::dvec3> absNormal(const BezierPatch<glm::dvec4>& Sw, double inputAbs, BezierPatch<glm::dvec3>* Pout);
 }
 
 BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs) {
@@ -99,9 +100,36 @@ BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, cons
   return A;
 }
 
+BezierPatch<double> isoclineField(const BezierPatch<glm::dvec4>& Sw, const glm::dvec3& V, double sine) {
+  // G = (V·N)² − sin²A |V|² (N·N): zero where |V̂·n̂| = sin A (N has the direction of n).
+  const BezierPatch<glm::dvec3> N = normalNumerator(Sw);
+  BezierPatch<double> F(N.du, N.dv);
+  F.setDomain(N.u0, N.u1, N.v0, N.v1);
+  for (size_t k = 0; k < N.c.size(); ++k) F.c[k] = glm::dot(V, N.c[k]);
+  return add(multiply(F, F), dot(N, N), -sine * sine * glm::dot(V, V));
+}
+
+BezierPatch<double> isoclineFieldBound(const BezierPatch<glm::dvec4>& Sw, const glm::dvec3& V, double sine,
+                                       double inputAbs) {
+  // With F = V·N known to E_F (silhouetteFieldBound) and N to γ·|N| per coefficient:
+  // |G − Ĝ| ≤ 2|F|E_F + E_F² + s²|V|²·2γ(|N|·|N|) + γ'·(|F|² + s²|V|²(|N|·|N|)) for the
+  // products and the difference themselves (Bernstein products have positive weights, so
+  // products of coefficient bounds bound the product's coefficients).
+  const Light light = Light::directional(V);
+  const BezierPatch<double> Fa = absField(Sw, light, inputAbs), EF = silhouetteFieldBound(Sw, light, inputAbs);
+  const BezierPatch<glm::dvec3> Na = absNormal(Sw, inputAbs, nullptr);
+  const double g = tol::gamma(16 + 4 * (Na.du + Na.dv)), g2 = tol::gamma(8 + 2 * (Na.du + Na.dv));
+  const double s2 = sine * sine * glm::dot(V, V);
+  const BezierPatch<double> FF = multiply(Fa, Fa), NN = dot(Na, Na);
+  BezierPatch<double> E = add(multiply(Fa, EF), multiply(EF, EF), 0.5);
+  for (size_t k = 0; k < E.c.size(); ++k) E.c[k] = 2 * E.c[k] + s2 * 2 * g * NN.c[k] + g2 * (FF.c[k] + s2 * NN.c[k]);
+  return E;
+}
+
 namespace {
 
-BezierPatch<double> absField(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs) {
+/// The absolute-value counterpart of normalNumerator (inputs widened by inputAbs).
+BezierPatch<glm::dvec3> absNormal(const BezierPatch<glm::dvec4>& Sw, double inputAbs, BezierPatch<glm::dvec3>* Pout) {
   // Absolute values of the inputs.
   BezierPatch<glm::dvec3> P(Sw.du, Sw.dv);
   P.setDomain(Sw.u0, Sw.u1, Sw.v0, Sw.v1);
@@ -122,6 +150,16 @@ BezierPatch<double> absField(const BezierPatch<glm::dvec4>& Sw, const Light& lig
     N = add(N, scale(wv, absCross(P, Pu)));
     N = add(N, scale(wu, absCross(Pv, P)));
   }
+  if (Pout) *Pout = P;
+  return N;
+}
+
+BezierPatch<double> absField(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs) {
+  BezierPatch<glm::dvec3> P;
+  const BezierPatch<glm::dvec3> N = absNormal(Sw, inputAbs, &P);
+  BezierPatch<double> w(Sw.du, Sw.dv);
+  w.setDomain(Sw.u0, Sw.u1, Sw.v0, Sw.v1);
+  for (size_t k = 0; k < Sw.c.size(); ++k) w.c[k] = std::abs(Sw.c[k].w);
   BezierPatch<double> A;
   if (light.kind == Light::Kind::Directional) {
     A = BezierPatch<double>(N.du, N.dv);

@@ -66,6 +66,10 @@ struct Ctx {
   const Light& light;
   bool closedU, closedV;
   double du, dv;  // domain extents
+  /// Isoclines (SilhouetteOptions::isoclineSine = s > 0): s²|V|², the field being
+  /// G = (V·n)² − s²|V|²(n·n) instead of V·n.
+  double iso2 = 0;
+  double sine = 0;
 };
 
 glm::dvec2 wrapUV(const Ctx& c, glm::dvec2 uv) {
@@ -84,7 +88,10 @@ glm::dvec3 fieldAndGradient(const Ctx& c, glm::dvec2 uv) {
   const glm::dvec3 nu = glm::cross(D.Suu, D.Sv) + glm::cross(D.Su, D.Suv);
   const glm::dvec3 nv = glm::cross(D.Suv, D.Sv) + glm::cross(D.Su, D.Svv);
   const glm::dvec3 V = c.light.kind == Light::Kind::Directional ? c.light.v : D.S - c.light.v;
-  return {glm::dot(V, n), glm::dot(V, nu), glm::dot(V, nv)};
+  const double f = glm::dot(V, n), fu = glm::dot(V, nu), fv = glm::dot(V, nv);
+  if (c.iso2 > 0)  // the isocline field G = f² − s²|V|²(n·n) and its gradient
+    return {f * f - c.iso2 * glm::dot(n, n), 2 * (f * fu - c.iso2 * glm::dot(n, nu)), 2 * (f * fv - c.iso2 * glm::dot(n, nv))};
+  return {f, fu, fv};
 }
 
 /// Newton onto F = 0 along the gradient from uv (the "foot" of a point): the zero-set point
@@ -692,7 +699,8 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
     const glm::dvec2 q = wrapUV(c, cuv.eval(x));
     // Crease runs are silhouettes of the Eq. 5 kind, not zeros of V·n: no residual there.
     const size_t seg = std::min<size_t>(std::upper_bound(lens.begin(), lens.end(), x) - lens.begin(), lens.size() - 1) - 1;
-    if (!isoSeg[std::min(seg, isoSeg.size() - 1)]) resid = std::max(resid, silhouetteResidual(c.s, c.light, q.x, q.y));
+    if (!isoSeg[std::min(seg, isoSeg.size() - 1)])
+      resid = std::max(resid, std::abs(silhouetteResidual(c.s, c.light, q.x, q.y) - c.sine));
     const glm::dvec3 Xk = c3.eval(x);
     len += glm::length(Xk - prev);
     prev = Xk;
@@ -712,6 +720,11 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
   const double diag = opt.diagonal > 0 ? opt.diagonal : s.poleBox().diagonal();
   const double tolAbs = opt.tol * diag;
   Ctx c{s, light, closedInU(s), closedInV(s), periodU(s), periodV(s)};
+  const bool isocline = opt.isoclineSine > 0 && light.kind == Light::Kind::Directional;
+  if (isocline) {
+    c.sine = opt.isoclineSine;
+    c.iso2 = c.sine * c.sine * glm::dot(light.v, light.v);
+  }
 
   // Step 1: the field F per Bézier patch (Eq. 2 / Eq. 4), with rounding bounds.
   // Built about the pole box's centre (local_frame.h).
@@ -766,7 +779,8 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
   };
   auto makeField = [&](const Piece& pc, int a, int b) {
     const auto& Sw = pc.Sw;
-    FieldPatch fp{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
+    FieldPatch fp = isocline ? FieldPatch{isoclineField(Sw, localLight.v, c.sine), isoclineFieldBound(Sw, localLight.v, c.sine, inputAbs)}
+                             : FieldPatch{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
     auto same = [&](int i0, int j0, int di, int dj, int n) {
       const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
       for (int k = 1; k < n; ++k) {

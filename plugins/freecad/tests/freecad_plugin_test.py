@@ -17,6 +17,12 @@ import traceback
 # Tolerances (named, relative unless said otherwise).
 AREA_REL_TOL = 1e-5          # FreeCAD's Face.Area against the command's BRepGProp areas
 TOTAL_AREA_REL_TOL = 1e-5    # sums of areas (classes, shadow surfaces)
+# Accessibility pieces lie on the faces' B-spline forms with rational (circle) pcurves, where
+# FreeCAD's Face.Area (BRepGProp at its fixed default order) is off by up to 6e-4: a half
+# cylinder of part_undercut's hole, exactly pi*0.2*1.2 = 0.7539822, reads 0.7544550 there, its
+# top face (exactly 11.748673, the file's own plane) 11.755213. The report's areas are the exact
+# ones (tests/access: against analytic areas to 1e-6).
+ACCESS_AREA_REL_TOL = 1e-3
 POINT_ON_FACE_REL_TOL = 1e-6  # a piece's point on a face: distance / bounding-box diagonal
 SHADOW_FRACTION_TOL = 0.002  # |shadowed fraction (plugin) - shadowed fraction (command)|, absolute
 MASK_DIFF_FRACTION_TOL = 0.005  # pixels whose mask value differs, fraction of all pixels
@@ -143,7 +149,7 @@ def test_accessibility(FreeCAD, doc):
     for p in pieces:
         theirs[p["class"]] += p["area"]
     for c in theirs:
-        check(rel(mine[c], theirs[c]) < TOTAL_AREA_REL_TOL,
+        check(rel(mine[c], theirs[c]) < ACCESS_AREA_REL_TOL,
               "accessibility: area of class %s %.9g here (Face.Area), %.9g in the report" % (c, mine[c], theirs[c]))
     check(rel(acc.AccessibleArea, report["accessible_area"]) < TOTAL_AREA_REL_TOL, "accessibility: accessible area")
     # Every piece of the report: the face of the result through its point has its class and area.
@@ -155,7 +161,7 @@ def test_accessibility(FreeCAD, doc):
         check(best < POINT_ON_FACE_REL_TOL * diag, "accessibility: a face through the piece point %s (nearest %.3g)" % (p["point"], best))
         check(acc.FaceClasses[i] == p["class"], "accessibility: the face through %s is %s, the report says %s"
               % (p["point"], acc.FaceClasses[i], p["class"]))
-        check(rel(faces[i].Area, p["area"]) < AREA_REL_TOL, "accessibility: the face through %s has area %.9g, the report %.9g"
+        check(rel(faces[i].Area, p["area"]) < ACCESS_AREA_REL_TOL, "accessibility: the face through %s has area %.9g, the report %.9g"
               % (p["point"], faces[i].Area, p["area"]))
     # Colours as the command's STEP output: accessible green, inaccessible red (back-facing grey).
     for cls, rgb in zip(acc.FaceClasses, acc.FaceColors):

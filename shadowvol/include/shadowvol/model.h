@@ -79,4 +79,8 @@ struct Model {
   int solidCount = 0, shellCount = 0;
 };
 
+/// The outward unit normal of face f at (u, v) (Face::reversed applied); zero where
+/// Su × Sv vanishes.
+glm::dvec3 outwardUnitNormal(const Face& f, double u, double v);
+
 }  // namespace sv

@@ -37,4 +37,13 @@ BezierPatch<double> silhouetteField(const BezierPatch<glm::dvec4>& Sw, const Lig
 /// of a translation): its first-order effect, the same expression with |P| + inputAbs, is added.
 BezierPatch<double> silhouetteFieldBound(const BezierPatch<glm::dvec4>& Sw, const Light& light, double inputAbs = 0.0);
 
+/// The isocline field of a directional V on one patch (draft analysis): G = (V·N)² −
+/// sin²A·|V|²·(N·N), zero exactly where |V̂·n̂| = sin A (the surface makes the angle A with V),
+/// negative where |V̂·n̂| < sin A (less draft than A), positive where more. sine = sin A ∈ (0, 1).
+BezierPatch<double> isoclineField(const BezierPatch<glm::dvec4>& Sw, const glm::dvec3& V, double sine);
+
+/// A bound on the absolute rounding error of every coefficient of isoclineField.
+BezierPatch<double> isoclineFieldBound(const BezierPatch<glm::dvec4>& Sw, const glm::dvec3& V, double sine,
+                                       double inputAbs = 0.0);
+
 }  // namespace sv

@@ -36,6 +36,10 @@ struct SilhouetteOptions {
   double timeBudgetMs = 0;
   /// Optional flag to stop the face early (e.g. Ctrl-C); the face is reported as not finished.
   const std::atomic<bool>* cancel = nullptr;
+  /// 0: silhouettes (V·n = 0). s ∈ (0, 1), directional lights only: the isoclines |V̂·n̂| = s
+  /// instead (draft analysis: where the surface makes the angle asin s with V), the zero set
+  /// of G = (V·N)² − s²|V|²(N·N) (normal_field.h); maxResidual then measures ||V̂·n̂| − s|.
+  double isoclineSine = 0;
 };
 
 /// Where an open curve ends.

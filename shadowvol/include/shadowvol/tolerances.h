@@ -30,6 +30,14 @@ inline constexpr double kMaxCoordinate = 1e30;
 inline constexpr double kMinDomainWidth = 1e-9;
 inline constexpr double kMaxWeightRatio = 1e12;
 
+/// Accessibility (accessibility.h, pull_search.h): n̂·d̂ below −kFacing faces the tool and
+/// within ±kFacing a point is edge-on (unit vectors); a ray hit with |n̂·d̂| below kGraze is a
+/// grazing touch, not a crossing; classification rays start kLiftRel (of the diagonal) off the
+/// surface along its normal.
+inline constexpr double kFacing = 1e-9;
+inline constexpr double kGraze = 1e-12;
+inline constexpr double kLiftRel = 1e-7;
+
 /// Unit round-off of IEEE double, for explicit rounding bounds (pbrt's gamma(n)).
 inline constexpr double kMachineEpsilon = 0.5 * 2.220446049250313e-16;
 

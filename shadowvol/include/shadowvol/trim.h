@@ -24,6 +24,9 @@ class TrimRegion {
   /// be unwrapped past a periodic seam; it is wrapped into the domain first.
   bool inside(glm::dvec2 uv) const;
   const std::vector<std::vector<glm::dvec2>>& polygons() const { return polys_; }
+  /// Per polygon vertex: the co-edge (index into Model::coedges) and pcurve parameter it was
+  /// sampled at (parallel to polygons()).
+  const std::vector<std::vector<std::pair<int, double>>>& origins() const { return origin_; }
 
   /// The point of the loops' polygons nearest to uv (wrapped), and where it came from: the
   /// co-edge (index into Model::coedges) and its pcurve parameter, interpolated along the

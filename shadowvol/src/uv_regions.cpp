@@ -1,0 +1,1053 @@
+/// \file uv_regions.cpp
+/// The arrangement of cut curves and trimming loops in a face's (u, v) domain (issue #16).
+///
+/// Method: every curve (co-edge pcurves on their edge ranges, cuts wrapped into the domain and
+/// split at periodic seams) is sampled into a polyline that keeps, per vertex, the source
+/// curve and its parameter. Crossings of polyline segments are refined by Newton's method on
+/// the exact curves; curve vertices within the (u, v) tolerance of another curve are joined
+/// to it (ends stopping short or running past, stretches lying along each other). The events
+/// on each curve, clustered into nodes, cut it into graph edges; cut edges duplicating another
+/// edge are dropped, the faces of the planar graph are traced (region to the left), cut edges
+/// with the same face on both sides (dangling, bridges) are dropped, holes are assigned to
+/// their enclosing region, and each region is kept when its interior point lies in the
+/// trimmed face. Stretches are restrictions of the exact source curves; areas are integrated
+/// on them by Green's theorem (surface_area.h).
+#include "shadowvol/uv_regions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <tuple>
+
+#include "shadowvol/knots.h"
+#include "shadowvol/trim.h"
+#include "surface_area.h"
+
+namespace sv {
+namespace {
+
+/// Polyline samples per Bézier span of curves of degree ≥ 2 (degree-1 curves: their knots).
+constexpr int kSamplesPerSpan = 32;
+/// Samples per knot span and direction when measuring the surface's largest speed.
+constexpr int kSpeedSamples = 8;
+/// The (u, v) tolerance is kept within [kMinUvTolRel, kMaxUvTolRel] × the domain extent.
+constexpr double kMinUvTolRel = 1e-13;
+constexpr double kMaxUvTolRel = 1e-4;
+/// Segments with |d1 × d2| ≤ kParallelRel · |d1||d2| are parallel (overlaps are found by
+/// the vertex joins instead).
+constexpr double kParallelRel = 1e-12;
+/// Chord parameters of a crossing may lie this far outside [0, 1] (crossings at vertices are
+/// found on both neighbouring segments and merged as one node).
+constexpr double kSegmentSlack = 1e-9;
+/// Newton iterations for crossings and projections (quadratic convergence from chord starts).
+constexpr int kNewtonIterations = 12;
+/// A half-edge's direction at its node is taken towards its point at this arc length
+/// (relative to the domain extent, at least kDirTolFactor uv tolerances, at most a third of
+/// the edge).
+constexpr double kDirRadiusRel = 1e-5;
+constexpr double kDirTolFactor = 10;
+/// Two edges between the same nodes are one when every sample of one lies within
+/// kDuplicateTolFactor uv tolerances of the other.
+constexpr double kDuplicateTolFactor = 4;
+constexpr int kDuplicateSamples = 7;
+/// A closed edge (both ends on one node) shorter than this many uv tolerances is a point.
+constexpr double kMinLoopTolFactor = 4;
+/// Pole-of-inaccessibility precision, relative to the region's bounding box.
+constexpr double kPoleRel = 1e-3;
+constexpr int kPoleMaxCells = 20000;
+/// Margin (relative to the largest squared coordinate) by which an edge's box must be farther
+/// than the nearest edge so far to be skipped: far above the rounding of squared distances.
+constexpr double kPruneSlackRel = 1e-12;
+/// At most this many horizontal bands index the polygons of one region.
+constexpr int kMaxBands = 1024;
+/// Σ region areas must match the whole face to this (relative); otherwise a problem is reported.
+constexpr double kAreaCheckRel = 1e-9;
+/// Trim side probes lie this far (relative to the domain's extent) off the trim.
+constexpr double kTrimProbeRel = 1e-3;
+/// Cell side (in uv tolerances) of the hash that clusters events into nodes: below 1/√2 with
+/// a margin for the rounding of the scaled coordinates, so that two events in one cell are
+/// always within the tolerance; events within the tolerance are then at most kNodeCellReach
+/// cells apart along each axis.
+constexpr double kNodeCellTolFactor = 0.99 / 1.4142135623730951;
+constexpr long long kNodeCellReach = 2;
+/// Bisection steps for seam crossings (the parameter is halved each time).
+constexpr int kSeamBisections = 80;
+
+using P2 = glm::dvec2;
+
+/// A curve of the arrangement: a co-edge's pcurve, a piece of a cut, or a side of the domain.
+struct Source {
+  UvStretch::Source kind = UvStretch::Source::Trim;
+  int index = -1, tag = -1;
+  Curve2 curve;          ///< exact (cuts: unwrapped, shift added on evaluation)
+  double ta = 0, tb = 0;  ///< range used, ta < tb
+  P2 shift{0.0};
+  std::vector<double> ts;
+  std::vector<P2> pts;       ///< polyline at ts, shifted into the domain
+  std::vector<double> chord;  ///< per segment: bound on its distance to the exact curve
+  P2 at(double t) const { return curve.eval(t) + shift; }
+  P2 tangent(double t) const { return curve.derivs(t, 1)[1]; }
+  bool isTrim() const { return kind != UvStretch::Source::Cut; }
+};
+
+struct Event {
+  int src;
+  double t;
+  P2 p;
+};
+
+struct GraphEdge {
+  int src;
+  double ta, tb;
+  int n0, n1;
+  std::vector<P2> poly;
+  bool alive = true;
+  bool dangling = false;
+};
+
+double segDist(P2 p, P2 a, P2 b, double* f = nullptr) {
+  const P2 ab = b - a;
+  const double L2 = glm::dot(ab, ab);
+  const double s = L2 > 0 ? std::clamp(glm::dot(p - a, ab) / L2, 0.0, 1.0) : 0.0;
+  if (f) *f = s;
+  return glm::length(p - (a + s * ab));
+}
+
+double cross2(P2 a, P2 b) { return a.x * b.y - a.y * b.x; }
+
+double shoelace(const std::vector<P2>& poly) {
+  double a = 0;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) a += cross2(poly[j], poly[i]);
+  return 0.5 * a;
+}
+
+/// Even–odd rule over a set of polygons.
+bool insideEvenOdd(const std::vector<std::vector<P2>>& polys, P2 p) {
+  bool in = false;
+  for (const auto& poly : polys)
+    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const P2 a = poly[j], b = poly[i];
+      if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    }
+  return in;
+}
+
+double distToPolys(const std::vector<std::vector<P2>>& polys, P2 p) {
+  double d = INFINITY;
+  for (const auto& poly : polys)
+    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) d = std::min(d, segDist(p, poly[j], poly[i]));
+  return d;
+}
+
+/// Polygons' edges in horizontal bands (an edge in every band its y-range meets), for the
+/// signed distance (insideEvenOdd(polys, p) ? 1 : −1) × distToPolys(polys, p) with the same
+/// values: the even–odd test only toggles on edges whose y-range holds p.y (all in p's band:
+/// the band index is monotone in y), and the distance is the minimum of squared distances (the
+/// square root is monotone) over the bands nearest p, stopping once a band is farther than the
+/// best by more than `slack_` (squared, far above the rounding of squared distances).
+class BandedPolys {
+ public:
+  explicit BandedPolys(const std::vector<std::vector<P2>>& polys) {
+    // Step 1: the y-range, the band count, the rounding margin.
+    lo_ = INFINITY;
+    double hi = -INFINITY, reach = 0;
+    size_t n = 0;
+    for (const auto& poly : polys)
+      for (const P2& q : poly) {
+        lo_ = std::min(lo_, q.y), hi = std::max(hi, q.y), ++n;
+        reach = std::max({reach, std::abs(q.x), std::abs(q.y)});
+      }
+    slack_ = kPruneSlackRel * reach * reach;
+    bands_ = hi > lo_ ? std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n))), 1, kMaxBands) : 1;
+    h_ = hi > lo_ ? (hi - lo_) / bands_ : 1;
+    // Step 2: each edge into the bands it meets.
+    edges_.resize(static_cast<size_t>(bands_));
+    for (const auto& poly : polys)
+      for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+        for (int b = band(std::min(poly[j].y, poly[i].y)); b <= band(std::max(poly[j].y, poly[i].y)); ++b)
+          edges_[b].push_back({poly[j], poly[i]});
+  }
+  double signedDist(P2 p) const {
+    if (edges_.empty()) return -double(INFINITY);
+    // Step 1: even–odd on p's band.
+    const int k = band(p.y);
+    bool in = false;
+    for (const auto& [a, b] : edges_[k])
+      if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    // Step 2: the nearest edge, band by band outwards from p's.
+    double d2 = INFINITY;
+    for (int r = 0; r < bands_; ++r) {
+      bool any = false;
+      for (int side = 0; side < (r == 0 ? 1 : 2); ++side) {
+        const int b = side == 0 ? k - r : k + r;
+        if (b < 0 || b >= bands_) continue;
+        const double gap = std::max({lo_ + b * h_ - p.y, p.y - (lo_ + (b + 1) * h_), 0.0});
+        if (gap * gap > d2 + slack_ && r > 0) continue;
+        any = true;
+        for (const auto& [a, c] : edges_[b]) d2 = std::min(d2, sqSegDist(p, a, c));
+      }
+      if (!any && r > 0) break;
+    }
+    return (in ? 1.0 : -1.0) * std::sqrt(d2);
+  }
+
+ private:
+  int band(double y) const { return std::clamp(static_cast<int>(std::floor((y - lo_) / h_)), 0, bands_ - 1); }
+  /// segDist(p, a, b)², in the same operations.
+  static double sqSegDist(P2 p, P2 a, P2 b) {
+    const P2 ab = b - a;
+    const double L2 = glm::dot(ab, ab);
+    const double s = L2 > 0 ? std::clamp(glm::dot(p - a, ab) / L2, 0.0, 1.0) : 0.0;
+    const P2 e = p - (a + s * ab);
+    return glm::dot(e, e);
+  }
+  double lo_ = 0, h_ = 1, slack_ = 0;
+  int bands_ = 1;
+  std::vector<std::vector<std::pair<P2, P2>>> edges_;
+};
+
+Curve2 translated(Curve2 c, P2 s) {
+  if (s == P2(0.0)) return c;
+  for (auto& P : c.poles) {
+    P.x += P.z * s.x;
+    P.y += P.z * s.y;
+  }
+  return c;
+}
+
+/// Sample a source on [ta, tb]: degree-1 curves at their knots (the polyline is the curve),
+/// others kSamplesPerSpan times per span; chord error bounds from the chord midpoints.
+void sample(Source& s) {
+  s.ts = {s.ta};
+  const int n = s.curve.degree <= 1 ? 1 : kSamplesPerSpan;
+  const auto ks = distinctKnots(s.curve.knots);
+  for (size_t k = 0; k + 1 < ks.size(); ++k)
+    for (int i = 0; i < n; ++i) {
+      const double t = ks[k] + (ks[k + 1] - ks[k]) * i / n;
+      if (t > s.ta && t < s.tb) s.ts.push_back(t);
+    }
+  s.ts.push_back(s.tb);
+  s.pts.clear();
+  for (double t : s.ts) s.pts.push_back(s.at(t));
+  s.chord.assign(s.ts.size() - 1, 0.0);
+  if (s.curve.degree > 1)
+    for (size_t k = 0; k + 1 < s.ts.size(); ++k) {
+      const P2 m = s.at(0.5 * (s.ts[k] + s.ts[k + 1]));
+      // The midpoint deviation of a smooth arc, doubled as a margin for where it peaks.
+      s.chord[k] = 2 * segDist(m, s.pts[k], s.pts[k + 1]);
+    }
+}
+
+/// The largest speed max(|Su|, |Sv|) over the domain, sampled per knot span.
+double maxSpeed(const BSplineSurface& S) {
+  auto grid = [](const std::vector<double>& U) {
+    std::vector<double> out;
+    const auto ks = distinctKnots(U);
+    for (size_t k = 0; k + 1 < ks.size(); ++k)
+      for (int i = 0; i <= kSpeedSamples; ++i) out.push_back(ks[k] + (ks[k + 1] - ks[k]) * i / kSpeedSamples);
+    return out;
+  };
+  double m = 0;
+  for (double u : grid(S.knotsU))
+    for (double v : grid(S.knotsV)) {
+      const SurfaceDerivs d = S.derivs(u, v);
+      m = std::max({m, glm::length(d.Su), glm::length(d.Sv)});
+    }
+  return m;
+}
+
+/// Union–find over event indices.
+struct Dsu {
+  std::vector<int> p;
+  explicit Dsu(size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) {
+    while (p[x] != x) x = p[x] = p[p[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) p[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+/// A uniform grid of polyline segments (their boxes grown by the tolerance and chord error).
+class SegmentGrid {
+ public:
+  SegmentGrid(const std::vector<Source>& srcs, double tol) {
+    lo_ = P2(INFINITY), hi_ = P2(-INFINITY);
+    size_t n = 0;
+    for (const Source& s : srcs)
+      for (const P2& p : s.pts) lo_ = glm::min(lo_, p), hi_ = glm::max(hi_, p), ++n;
+    lo_ -= P2(2 * tol + 1e-300), hi_ += P2(2 * tol + 1e-300);
+    g_ = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n) / 2)), 1, 256);
+    cells_.resize(static_cast<size_t>(g_) * g_);
+    first_.resize(srcs.size());
+    for (size_t si = 0; si < srcs.size(); ++si) first_[si].resize(srcs[si].pts.size());
+    for (int si = 0; si < static_cast<int>(srcs.size()); ++si)
+      for (int k = 0; k + 1 < static_cast<int>(srcs[si].pts.size()); ++k) {
+        const double grow = tol + srcs[si].chord[k];
+        const P2 a = glm::min(srcs[si].pts[k], srcs[si].pts[k + 1]) - P2(grow);
+        const P2 b = glm::max(srcs[si].pts[k], srcs[si].pts[k + 1]) + P2(grow);
+        const auto [i0, j0] = cell(a);
+        const auto [i1, j1] = cell(b);
+        first_[si][k] = {i0, j0};
+        for (int i = i0; i <= i1; ++i)
+          for (int j = j0; j <= j1; ++j) cells_[static_cast<size_t>(i) * g_ + j].push_back({si, k});
+      }
+  }
+  std::pair<int, int> cell(P2 p) const {
+    const P2 f = (p - lo_) / (hi_ - lo_) * static_cast<double>(g_);
+    return {std::clamp(static_cast<int>(f.x), 0, g_ - 1), std::clamp(static_cast<int>(f.y), 0, g_ - 1)};
+  }
+  const std::vector<std::pair<int, int>>& at(P2 p) const {
+    const auto [i, j] = cell(p);
+    return cells_[static_cast<size_t>(i) * g_ + j];
+  }
+  const std::vector<std::vector<std::pair<int, int>>>& cells() const { return cells_; }
+  /// The cell of the corner of segment (source, k)'s box nearest the origin of the grid.
+  std::pair<int, int> firstCell(std::pair<int, int> seg) const { return first_[seg.first][seg.second]; }
+  int size() const { return g_; }
+
+ private:
+  std::vector<std::vector<std::pair<int, int>>> first_;  ///< per source and segment
+  P2 lo_, hi_;
+  int g_ = 1;
+  std::vector<std::vector<std::pair<int, int>>> cells_;
+};
+
+/// The arrangement of one face: all state of one splitFaceUv call.
+class Arrangement {
+ public:
+  Arrangement(const Model& m, int face, const std::vector<UvCut>& cuts, const UvRegionOptions& opt)
+      : model_(m), F_(m.faces[face]), S_(F_.surface), cuts_(cuts), opt_(opt) {}
+  UvRegions run();
+
+ private:
+  void addTrims();
+  void addCuts();
+  void findCrossings();
+  void joinNearVertices();
+  void clusterEvents(Dsu& dsu) const;
+  void buildEdges();
+  void dropOutsideAndDuplicates();
+  bool traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<int>>& cycles);
+  void buildRegions(const std::vector<std::vector<int>>& cycles, UvRegions& out);
+  UvLoop makeLoop(const std::vector<int>& cycle) const;
+  /// +1 when the loop runs along a trim with the face on its left, −1 with the face on its
+  /// right (the cycle is outside the face), 0 when no trim stretch decides.
+  int trimSide(const UvLoop& loop) const;
+  std::pair<double, double> project(const Source& s, int seg, P2 p) const;
+  int addEvent(int src, double t) {
+    events_.push_back({src, t, srcs_[src].at(t)});
+    return static_cast<int>(events_.size()) - 1;
+  }
+  std::vector<P2> halfPoly(int h) const {
+    std::vector<P2> p = edges_[h / 2].poly;
+    if (h % 2) std::reverse(p.begin(), p.end());
+    return p;
+  }
+
+  const Model& model_;
+  const Face& F_;
+  const BSplineSurface& S_;
+  const std::vector<UvCut>& cuts_;
+  const UvRegionOptions& opt_;
+  double tol_ = 0, extent_ = 1;
+  std::vector<Source> srcs_;
+  std::vector<std::vector<P2>> trimPolys_;
+  std::vector<std::vector<std::pair<int, bool>>> loopSrcs_;  ///< per loop: (source, reversed)
+  bool closedU_ = false, closedV_ = false;
+  std::vector<Event> events_;
+  std::vector<std::pair<int, int>> unions_;  ///< events that are one point by construction
+  std::vector<int> nodeOf_;                  ///< per event
+  std::vector<P2> nodePos_;
+  std::vector<GraphEdge> edges_;
+  std::vector<std::vector<int>> edgesOfSrc_;
+};
+
+void Arrangement::addTrims() {
+  // Step 1: co-edges in loop order, on their edges' ranges; consecutive ends are one vertex.
+  for (const Loop& loop : F_.loops) {
+    std::vector<std::pair<int, bool>> ids;
+    std::vector<P2> poly;
+    for (int ci : loop.coedges) {
+      const CoEdge& ce = model_.coedges[ci];
+      const Edge& ed = model_.edges[ce.edge];
+      Source s;
+      s.kind = UvStretch::Source::Trim;
+      s.index = ci;
+      s.curve = ce.pcurve;
+      s.ta = std::max(std::min(ed.t0, ed.t1), ce.pcurve.firstParam());
+      s.tb = std::min(std::max(ed.t0, ed.t1), ce.pcurve.lastParam());
+      if (!(s.ta < s.tb)) continue;
+      sample(s);
+      if (ce.reversed) poly.insert(poly.end(), s.pts.rbegin(), s.pts.rend());
+      else poly.insert(poly.end(), s.pts.begin(), s.pts.end());
+      ids.push_back({static_cast<int>(srcs_.size()), ce.reversed});
+      srcs_.push_back(std::move(s));
+    }
+    if (poly.size() >= 3) trimPolys_.push_back(std::move(poly));
+    loopSrcs_.push_back(std::move(ids));
+  }
+  if (!trimPolys_.empty()) return;
+  // Step 2: no loops: the sides of the domain rectangle, counter-clockwise.
+  loopSrcs_.clear();
+  const P2 c[4] = {{S_.u0(), S_.v0()}, {S_.u1(), S_.v0()}, {S_.u1(), S_.v1()}, {S_.u0(), S_.v1()}};
+  std::vector<std::pair<int, bool>> ids;
+  for (int k = 0; k < 4; ++k) {
+    Source s;
+    s.kind = UvStretch::Source::Domain;
+    s.index = k;
+    s.curve = Curve2::fromPoles(1, {0, 0, 1, 1}, {c[k], c[(k + 1) % 4]});
+    s.ta = 0, s.tb = 1;
+    sample(s);
+    ids.push_back({static_cast<int>(srcs_.size()), false});
+    srcs_.push_back(std::move(s));
+  }
+  loopSrcs_.push_back(ids);
+  trimPolys_.push_back({c[0], c[1], c[2], c[3]});
+}
+
+void Arrangement::addCuts() {
+  // Step 1: the cell of the periodic tiling a point lies in (0 along directions that do not close).
+  const double P = S_.u1() - S_.u0(), Q = S_.v1() - S_.v0();
+  auto cellOf = [&](const Curve2& c, double t) {
+    const P2 p = c.eval(t);
+    return std::pair<double, double>(closedU_ ? std::floor((p.x - S_.u0()) / P) : 0.0,
+                                     closedV_ ? std::floor((p.y - S_.v0()) / Q) : 0.0);
+  };
+  for (int ci = 0; ci < static_cast<int>(cuts_.size()); ++ci) {
+    const Curve2& c = cuts_[ci].curve;
+    if (!c.isValid()) continue;
+    // Step 2: split at seam crossings: sample, then bisect each change of cell.
+    Source probe;
+    probe.curve = c, probe.ta = c.firstParam(), probe.tb = c.lastParam();
+    sample(probe);
+    std::vector<double> cutsAt{probe.ta};
+    for (size_t k = 0; k + 1 < probe.ts.size(); ++k) {
+      double lo = probe.ts[k];
+      const double hi0 = probe.ts[k + 1];
+      while (cellOf(c, lo) != cellOf(c, hi0)) {
+        double a = lo, b = hi0;
+        for (int it = 0; it < kSeamBisections && b - a > 0; ++it) {
+          const double m = 0.5 * (a + b);
+          (cellOf(c, m) == cellOf(c, lo) ? a : b) = m;
+        }
+        if (!(b > lo) || b >= hi0) break;
+        cutsAt.push_back(0.5 * (a + b));
+        lo = b;
+      }
+    }
+    cutsAt.push_back(probe.tb);
+    // Step 3: one source per piece, shifted by whole periods into the domain.
+    for (size_t k = 0; k + 1 < cutsAt.size(); ++k) {
+      Source s;
+      s.kind = UvStretch::Source::Cut;
+      s.index = ci, s.tag = cuts_[ci].tag, s.curve = c;
+      s.ta = cutsAt[k], s.tb = cutsAt[k + 1];
+      if (!(s.ta < s.tb)) continue;
+      const auto [ku, kv] = cellOf(c, 0.5 * (s.ta + s.tb));
+      s.shift = P2(-ku * P, -kv * Q);
+      sample(s);
+      double len = 0;
+      for (size_t i = 0; i + 1 < s.pts.size(); ++i) len += glm::length(s.pts[i + 1] - s.pts[i]);
+      if (len > tol_) srcs_.push_back(std::move(s));
+    }
+  }
+}
+
+/// The parameter of the point of `s` nearest to p, started on segment `seg`, and the distance.
+std::pair<double, double> Arrangement::project(const Source& s, int seg, P2 p) const {
+  double f = 0;
+  segDist(p, s.pts[seg], s.pts[seg + 1], &f);
+  const double lo = s.ts[std::max(seg - 1, 0)], hi = s.ts[std::min<size_t>(seg + 2, s.ts.size() - 1)];
+  double t = s.ts[seg] + f * (s.ts[seg + 1] - s.ts[seg]);
+  for (int it = 0; it < kNewtonIterations; ++it) {
+    const auto d = s.curve.derivs(t, 1);
+    const double L2 = glm::dot(d[1], d[1]);
+    if (!(L2 > 0)) break;
+    const double step = glm::dot(d[0] + s.shift - p, d[1]) / L2;
+    const double tn = std::clamp(t - step, lo, hi);
+    if (tn == t) break;
+    t = tn;
+  }
+  return {t, glm::length(s.at(t) - p)};
+}
+
+/// True iff chord ka of A and chord kb of B cross properly (within kSegmentSlack of their
+/// ends, not parallel); fa, fb: the crossing's chord parameters.
+bool chordsCross(const Source& A, int ka, const Source& B, int kb, double* fa = nullptr, double* fb = nullptr) {
+  const P2 p = A.pts[ka], r = A.pts[ka + 1] - p, q = B.pts[kb], s = B.pts[kb + 1] - q;
+  const double den = cross2(r, s);
+  if (std::abs(den) <= kParallelRel * glm::length(r) * glm::length(s)) return false;
+  const double a = cross2(q - p, s) / den, b = cross2(q - p, r) / den;
+  if (fa) *fa = a;
+  if (fb) *fb = b;
+  return !(a < -kSegmentSlack || a > 1 + kSegmentSlack || b < -kSegmentSlack || b > 1 + kSegmentSlack);
+}
+
+void Arrangement::findCrossings() {
+  // Step 1: candidate pairs of segments sharing a grid cell whose chords cross (not neighbours on one source).
+  const SegmentGrid grid(srcs_, tol_);
+  // A pair is taken in one cell only, the first both boxes cover (no duplicates to sort out);
+  // it is keyed by the global indices of its segments (source-major), in the order of the
+  // tuples (source, segment, source, segment).
+  std::vector<uint64_t> offset(srcs_.size() + 1, 0);
+  for (size_t s = 0; s < srcs_.size(); ++s) offset[s + 1] = offset[s] + srcs_[s].pts.size();
+  const uint64_t total = offset.back();
+  std::vector<uint64_t> pairs;
+  std::vector<std::pair<int, int>> firsts;
+  for (int c = 0; c < static_cast<int>(grid.cells().size()); ++c) {
+    const auto& cell = grid.cells()[c];
+    firsts.clear();
+    for (const auto& seg : cell) firsts.push_back(grid.firstCell(seg));
+    for (size_t i = 0; i < cell.size(); ++i)
+      for (size_t j = i + 1; j < cell.size(); ++j) {
+        if (std::max(firsts[i].first, firsts[j].first) * grid.size() + std::max(firsts[i].second, firsts[j].second) != c) continue;
+        auto a = cell[i], b = cell[j];
+        if (b < a) std::swap(a, b);
+        if (a.first == b.first && std::abs(a.second - b.second) <= 1) continue;
+        if (a.first == b.first && srcs_[a.first].kind != UvStretch::Source::Cut) continue;
+        if (!chordsCross(srcs_[a.first], a.second, srcs_[b.first], b.second)) continue;
+        pairs.push_back((offset[a.first] + a.second) * total + offset[b.first] + b.second);
+      }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  auto segOf = [&](uint64_t g) {
+    const int s = static_cast<int>(std::upper_bound(offset.begin(), offset.end(), g) - offset.begin()) - 1;
+    return std::pair<int, int>(s, static_cast<int>(g - offset[s]));
+  };
+  // Step 2: proper crossings of the chords, refined by Newton on the exact curves.
+  for (const uint64_t key : pairs) {
+    const auto [sa, ka] = segOf(key / total);
+    const auto [sb, kb] = segOf(key % total);
+    const Source &A = srcs_[sa], &B = srcs_[sb];
+    double fa = 0, fb = 0;
+    chordsCross(A, ka, B, kb, &fa, &fb);
+    double ta = A.ts[ka] + std::clamp(fa, 0.0, 1.0) * (A.ts[ka + 1] - A.ts[ka]);
+    double tb = B.ts[kb] + std::clamp(fb, 0.0, 1.0) * (B.ts[kb + 1] - B.ts[kb]);
+    const double aLo = A.ts[std::max(ka - 1, 0)], aHi = A.ts[std::min<size_t>(ka + 2, A.ts.size() - 1)];
+    const double bLo = B.ts[std::max(kb - 1, 0)], bHi = B.ts[std::min<size_t>(kb + 2, B.ts.size() - 1)];
+    double best = glm::length(A.at(ta) - B.at(tb));
+    double bestA = ta, bestB = tb;
+    for (int it = 0; it < kNewtonIterations && best > 0; ++it) {
+      const P2 F = A.at(ta) - B.at(tb), da = A.tangent(ta), db = -B.tangent(tb);
+      const double det = cross2(da, db);
+      if (!(std::abs(det) > 0)) break;
+      ta = std::clamp(ta - cross2(F, db) / det, aLo, aHi);
+      tb = std::clamp(tb - cross2(da, F) / det, bLo, bHi);
+      const double e = glm::length(A.at(ta) - B.at(tb));
+      if (e < best) best = e, bestA = ta, bestB = tb;
+    }
+    if (best > tol_ + A.chord[ka] + B.chord[kb]) continue;
+    unions_.emplace_back(addEvent(sa, bestA), addEvent(sb, bestB));
+  }
+}
+
+void Arrangement::joinNearVertices() {
+  // Every polyline vertex within the tolerance of another curve is joined to it (ends that stop
+  // short or run past, stretches lying along another curve). Not between two trims: the loops
+  // meet only where they are given to.
+  const SegmentGrid grid(srcs_, tol_);
+  for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
+    const Source& A = srcs_[sa];
+    for (size_t k = 0; k < A.pts.size(); ++k) {
+      int lastB = -1;
+      double lastT = NAN;
+      for (const auto& [sb, kb] : grid.at(A.pts[k])) {
+        const Source& B = srcs_[sb];
+        if (sb == sa || (A.isTrim() && B.isTrim())) continue;
+        if (segDist(A.pts[k], B.pts[kb], B.pts[kb + 1]) > tol_ + B.chord[kb]) continue;
+        const auto [t, d] = project(B, kb, A.pts[k]);
+        if (d > tol_ || (sb == lastB && t == lastT)) continue;
+        lastB = sb, lastT = t;
+        unions_.emplace_back(addEvent(sa, A.ts[k]), addEvent(sb, t));
+      }
+    }
+  }
+}
+
+/// Unite the events within tol_ of each other. They are hashed into square cells of side
+/// kNodeCellTolFactor·tol_, whose diagonal is below tol_: the events of one cell are one node
+/// (each checked against the cell's first), and two cells are joined when any of their events are within tol_ (only cells up
+/// to kNodeCellReach apart can be). The same components as testing every pair; the union–find's
+/// roots are the smallest indices, so the numbering does not depend on the order of unions.
+void Arrangement::clusterEvents(Dsu& dsu) const {
+  // Step 1: events sorted by cell.
+  P2 origin(INFINITY);
+  for (const Event& e : events_) origin = glm::min(origin, e.p);
+  using Key = std::tuple<long long, long long, int>;
+  std::vector<Key> keys(events_.size());
+  for (size_t e = 0; e < events_.size(); ++e) {
+    const P2 c = (events_[e].p - origin) / (kNodeCellTolFactor * tol_);
+    keys[e] = {static_cast<long long>(std::floor(c.x)), static_cast<long long>(std::floor(c.y)), static_cast<int>(e)};
+  }
+  std::sort(keys.begin(), keys.end());
+  // Step 2: runs of one cell, each united.
+  std::vector<std::pair<size_t, size_t>> runs;
+  for (size_t i = 0; i < keys.size();) {
+    size_t j = i + 1;
+    while (j < keys.size() && std::get<0>(keys[j]) == std::get<0>(keys[i]) && std::get<1>(keys[j]) == std::get<1>(keys[i])) ++j;
+    // (Checked against the first event: rounding of far-off coordinates may break the bound.)
+    auto near = [&](size_t a, size_t b) { return glm::length(events_[std::get<2>(keys[a])].p - events_[std::get<2>(keys[b])].p) <= tol_; };
+    for (size_t k = i + 1; k < j; ++k)
+      if (near(i, k)) dsu.unite(std::get<2>(keys[i]), std::get<2>(keys[k]));
+      else
+        for (size_t l = i + 1; l < j; ++l)
+          if (l != k && near(k, l)) dsu.unite(std::get<2>(keys[k]), std::get<2>(keys[l]));
+    runs.push_back({i, j});
+    i = j;
+  }
+  // Step 3: each cell against the later cells within reach, until one pair is within tol_.
+  for (const auto& [i0, i1] : runs) {
+    const long long cx = std::get<0>(keys[i0]), cy = std::get<1>(keys[i0]);
+    for (long long dx = 0; dx <= kNodeCellReach; ++dx) {
+      auto it = std::lower_bound(keys.begin(), keys.end(), Key{cx + dx, dx ? cy - kNodeCellReach : cy + 1, -1});
+      while (it != keys.end() && std::get<0>(*it) == cx + dx && std::get<1>(*it) <= cy + kNodeCellReach) {
+        auto end = it;
+        while (end != keys.end() && std::get<0>(*end) == std::get<0>(*it) && std::get<1>(*end) == std::get<1>(*it)) ++end;
+        bool joined = dsu.find(std::get<2>(*it)) == dsu.find(std::get<2>(keys[i0]));
+        for (size_t a = i0; a < i1 && !joined; ++a)
+          for (auto b = it; b != end && !joined; ++b)
+            if (glm::length(events_[std::get<2>(*b)].p - events_[std::get<2>(keys[a])].p) <= tol_) {
+              dsu.unite(std::get<2>(keys[a]), std::get<2>(*b));
+              joined = true;
+            }
+        it = end;
+      }
+    }
+  }
+}
+
+void Arrangement::buildEdges() {
+  // Step 1: every source's ends are events; consecutive co-edges of a loop meet.
+  std::vector<int> startEv(srcs_.size()), endEv(srcs_.size());
+  for (int s = 0; s < static_cast<int>(srcs_.size()); ++s) {
+    startEv[s] = addEvent(s, srcs_[s].ta);
+    endEv[s] = addEvent(s, srcs_[s].tb);
+  }
+  for (const auto& loop : loopSrcs_)
+    for (size_t k = 0; k < loop.size(); ++k) {
+      const auto [a, ra] = loop[k];
+      const auto [b, rb] = loop[(k + 1) % loop.size()];
+      unions_.emplace_back(ra ? startEv[a] : endEv[a], rb ? endEv[b] : startEv[b]);
+    }
+  // Step 2: nodes: the unions above plus events within the tolerance (sweep along u).
+  Dsu dsu(events_.size());
+  for (const auto& [a, b] : unions_) dsu.unite(a, b);
+  clusterEvents(dsu);
+  std::map<int, int> id;
+  nodeOf_.assign(events_.size(), -1);
+  std::vector<int> count;
+  for (size_t e = 0; e < events_.size(); ++e) {
+    const int r = dsu.find(static_cast<int>(e));
+    auto it = id.find(r);
+    if (it == id.end()) {
+      it = id.emplace(r, static_cast<int>(nodePos_.size())).first;
+      nodePos_.push_back(P2(0.0));
+      count.push_back(0);
+    }
+    nodeOf_[e] = it->second;
+    nodePos_[it->second] += events_[e].p;
+    ++count[it->second];
+  }
+  for (size_t n = 0; n < nodePos_.size(); ++n) nodePos_[n] /= static_cast<double>(count[n]);
+  // Step 3: each source cut at its events into edges between consecutive nodes.
+  std::vector<std::vector<int>> evOf(srcs_.size());
+  for (size_t e = 0; e < events_.size(); ++e) evOf[events_[e].src].push_back(static_cast<int>(e));
+  edgesOfSrc_.assign(srcs_.size(), {});
+  for (int s = 0; s < static_cast<int>(srcs_.size()); ++s) {
+    auto& ev = evOf[s];
+    std::sort(ev.begin(), ev.end(), [&](int a, int b) { return events_[a].t < events_[b].t; });
+    // Consecutive events bound one edge; an edge from a node back to it is kept only when it
+    // has some length (a closed curve), not when it is a cluster of events at one point.
+    for (size_t k = 0; k + 1 < ev.size(); ++k) {
+      const size_t j = k + 1;
+      const double ta = events_[ev[k]].t, tb = events_[ev[j]].t;
+      GraphEdge g{s, ta, tb, nodeOf_[ev[k]], nodeOf_[ev[j]], {}, true, false};
+      const Source& S = srcs_[s];
+      g.poly.push_back(S.at(ta));
+      // The samples strictly inside (ta, tb) (S.ts ascending).
+      for (size_t i = std::upper_bound(S.ts.begin(), S.ts.end(), ta) - S.ts.begin(); i < S.ts.size() && S.ts[i] < tb; ++i)
+        g.poly.push_back(S.pts[i]);
+      g.poly.push_back(S.at(tb));
+      double len = 0;
+      for (size_t i = 0; i + 1 < g.poly.size(); ++i) len += glm::length(g.poly[i + 1] - g.poly[i]);
+      if (ta < tb && (g.n0 != g.n1 || len > kMinLoopTolFactor * tol_)) {
+        edgesOfSrc_[s].push_back(static_cast<int>(edges_.size()));
+        edges_.push_back(std::move(g));
+      }
+    }
+  }
+}
+
+void Arrangement::dropOutsideAndDuplicates() {
+  // Step 1: cut edges outside the trimmed face (beyond the tolerance and the loops' chords).
+  double chord = 0;
+  for (const Source& s : srcs_)
+    if (s.isTrim())
+      for (double c : s.chord) chord = std::max(chord, c);
+  for (GraphEdge& g : edges_) {
+    const Source& s = srcs_[g.src];
+    if (s.isTrim()) continue;
+    const P2 m = s.at(0.5 * (g.ta + g.tb));
+    if (!insideEvenOdd(trimPolys_, m) && distToPolys(trimPolys_, m) > tol_ + chord) g.alive = false;
+  }
+  // Step 2: edges between the same two nodes that lie within the tolerance of each other are
+  // one: the trim (or the earlier cut) is kept.
+  auto distToEdge = [&](const GraphEdge& f, P2 p) {
+    const Source& s = srcs_[f.src];
+    double best = INFINITY;
+    int bestSeg = -1;
+    for (int k = 0; k + 1 < static_cast<int>(s.ts.size()); ++k)
+      if (s.ts[k + 1] > f.ta && s.ts[k] < f.tb) {
+        const double d = segDist(p, s.pts[k], s.pts[k + 1]);
+        if (d < best) best = d, bestSeg = k;
+      }
+    if (bestSeg < 0) return double(INFINITY);
+    const double t = std::clamp(project(s, bestSeg, p).first, f.ta, f.tb);
+    return glm::length(s.at(t) - p);
+  };
+  std::map<std::pair<int, int>, std::vector<int>> byNodes;
+  for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
+    if (edges_[e].alive) byNodes[{std::min(edges_[e].n0, edges_[e].n1), std::max(edges_[e].n0, edges_[e].n1)}].push_back(e);
+  for (auto& [key, group] : byNodes) {
+    if (group.size() < 2) continue;
+    std::stable_sort(group.begin(), group.end(), [&](int a, int b) {
+      return srcs_[edges_[a].src].isTrim() > srcs_[edges_[b].src].isTrim();
+    });
+    for (size_t i = 0; i < group.size(); ++i) {
+      GraphEdge& e = edges_[group[i]];
+      if (srcs_[e.src].isTrim()) continue;
+      for (size_t j = 0; j < i && e.alive; ++j) {
+        const GraphEdge& f = edges_[group[j]];
+        if (!f.alive) continue;
+        bool same = true;
+        for (int k = 1; k <= kDuplicateSamples && same; ++k) {
+          const P2 p = srcs_[e.src].at(e.ta + (e.tb - e.ta) * k / (kDuplicateSamples + 1));
+          same = distToEdge(f, p) <= kDuplicateTolFactor * tol_;
+        }
+        if (same) e.alive = false;
+      }
+    }
+  }
+}
+
+/// Faces of the planar graph: at each node the outgoing half-edges sorted counter-clockwise;
+/// the face to the left of h continues with the half-edge preceding twin(h). Cut edges with one
+/// face on both sides (dangling trees, bridges between loops) are dropped; true if any was.
+bool Arrangement::traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<int>>& cycles) {
+  const int H = 2 * static_cast<int>(edges_.size());
+  auto tail = [&](int h) { return h % 2 ? edges_[h / 2].n1 : edges_[h / 2].n0; };
+  std::vector<std::vector<std::pair<double, int>>> out(nodePos_.size());
+  for (int h = 0; h < H; ++h) {
+    if (!edges_[h / 2].alive) continue;
+    const std::vector<P2> poly = halfPoly(h);
+    double len = 0;
+    for (size_t i = 0; i + 1 < poly.size(); ++i) len += glm::length(poly[i + 1] - poly[i]);
+    const double r = std::min(len / 3, std::max(kDirRadiusRel * extent_, kDirTolFactor * tol_));
+    // The point at arc length r along the half-edge.
+    P2 q = poly.back();
+    double acc = 0;
+    for (size_t i = 0; i + 1 < poly.size(); ++i) {
+      const double l = glm::length(poly[i + 1] - poly[i]);
+      if (acc + l >= r && l > 0) {
+        q = poly[i] + (poly[i + 1] - poly[i]) * ((r - acc) / l);
+        break;
+      }
+      acc += l;
+    }
+    const P2 d = q - nodePos_[tail(h)];
+    out[tail(h)].push_back({std::atan2(d.y, d.x), h});
+  }
+  std::vector<int> pos(H, -1);
+  for (auto& o : out) {
+    std::sort(o.begin(), o.end());
+    for (size_t i = 0; i < o.size(); ++i) pos[o[i].second] = static_cast<int>(i);
+  }
+  cycleOf.assign(H, -1);
+  cycles.clear();
+  for (int h0 = 0; h0 < H; ++h0) {
+    if (!edges_[h0 / 2].alive || cycleOf[h0] >= 0) continue;
+    std::vector<int> cyc;
+    int h = h0;
+    for (int steps = 0; steps <= H && cycleOf[h] < 0; ++steps) {
+      cycleOf[h] = static_cast<int>(cycles.size());
+      cyc.push_back(h);
+      const int twin = h ^ 1;
+      const auto& o = out[tail(twin)];
+      h = o[(pos[twin] + o.size() - 1) % o.size()].second;
+    }
+    cycles.push_back(std::move(cyc));
+  }
+  bool any = false;
+  for (size_t e = 0; e < edges_.size(); ++e)
+    if (edges_[e].alive && !srcs_[edges_[e].src].isTrim() && cycleOf[2 * e] == cycleOf[2 * e + 1]) {
+      edges_[e].alive = false;
+      edges_[e].dangling = true;
+      any = true;
+    }
+  return any;
+}
+
+/// Pole of inaccessibility of polygons (outer + holes, even–odd) by the quadtree search of
+/// polylabel (Agafonkin 2016): the point farthest from the boundary to kPoleRel of the box.
+std::pair<P2, double> poleOfInaccessibility(const std::vector<std::vector<P2>>& polys) {
+  P2 lo(INFINITY), hi(-INFINITY);
+  for (const auto& p : polys)
+    for (const P2& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const P2 size = hi - lo;
+  const double precision = kPoleRel * std::max(size.x, size.y);
+  const BandedPolys banded(polys);
+  auto sdist = [&](P2 p) { return banded.signedDist(p); };
+  struct Cell {
+    P2 c;
+    double h, d, max;
+    bool operator<(const Cell& o) const { return max < o.max; }
+  };
+  auto make = [&](P2 c, double h) {
+    const double d = sdist(c);
+    return Cell{c, h, d, d + h * std::sqrt(2.0)};
+  };
+  // Step 1: cover the box with square cells; the best so far starts at the box centre.
+  std::priority_queue<Cell> queue;
+  const double cs = std::min(size.x, size.y) > 0 ? std::min(size.x, size.y) : std::max(size.x, size.y);
+  const double h = 0.5 * cs;
+  for (double x = lo.x; x < hi.x; x += cs)
+    for (double y = lo.y; y < hi.y; y += cs) queue.push(make(P2(x + h, y + h), h));
+  Cell best = make(0.5 * (lo + hi), 0);
+  // Step 2: refine the most promising cells until none can beat the best by the precision.
+  int cells = 0;
+  while (!queue.empty() && cells < kPoleMaxCells) {
+    const Cell c = queue.top();
+    queue.pop();
+    if (c.d > best.d) best = c;
+    if (c.max - best.d <= precision) continue;
+    const double q = 0.5 * c.h;
+    for (const P2 o : {P2(-q, -q), P2(q, -q), P2(-q, q), P2(q, q)}) queue.push(make(c.c + o, q)), ++cells;
+  }
+  return {best.c, best.d};
+}
+
+int Arrangement::trimSide(const UvLoop& loop) const {
+  // Probes on both sides of a trim stretch's middle, kTrimProbeRel of the domain away (beyond
+  // the trim polygons' chord error): the face lies on the side whose probe is inside.
+  for (const UvStretch& st : loop.stretches) {
+    if (st.source == UvStretch::Source::Cut) continue;
+    const Curve2& c = st.curve;
+    const std::vector<P2> d = c.derivs(0.5 * (c.firstParam() + c.lastParam()), 1);
+    const double l = glm::length(d[1]);
+    if (!(l > 0)) continue;
+    const P2 left = P2(-d[1].y, d[1].x) * (kTrimProbeRel * extent_ / l);
+    const bool inL = insideEvenOdd(trimPolys_, d[0] + left), inR = insideEvenOdd(trimPolys_, d[0] - left);
+    if (inL != inR) return inL ? 1 : -1;
+  }
+  return 0;
+}
+
+UvLoop Arrangement::makeLoop(const std::vector<int>& cycle) const {
+  // Step 1: the half-edges as stretches of their sources (traversal order).
+  struct Piece {
+    int src;
+    double t0, t1;
+    int endNode;
+  };
+  std::vector<int> degree(nodePos_.size(), 0);
+  for (const GraphEdge& g : edges_)
+    if (g.alive) ++degree[g.n0], ++degree[g.n1];
+  std::vector<Piece> ps;
+  for (int h : cycle) {
+    const GraphEdge& g = edges_[h / 2];
+    ps.push_back(h % 2 ? Piece{g.src, g.tb, g.ta, g.n0} : Piece{g.src, g.ta, g.tb, g.n1});
+  }
+  // Step 2: merge consecutive pieces of one source through nodes nothing else touches.
+  auto joins = [&](const Piece& a, const Piece& b) {
+    return a.src == b.src && a.t1 == b.t0 && degree[a.endNode] == 2 && (a.t1 - a.t0) * (b.t1 - b.t0) > 0;
+  };
+  const size_t n = ps.size();
+  size_t start = 0;
+  while (start < n && joins(ps[(start + n - 1) % n], ps[start])) ++start;
+  if (start == n) start = 0;
+  std::vector<Piece> merged;
+  for (size_t k = 0; k < n; ++k) {
+    const Piece& p = ps[(start + k) % n];
+    if (!merged.empty() && k > 0 && joins(merged.back(), p)) merged.back().t1 = p.t1, merged.back().endNode = p.endNode;
+    else merged.push_back(p);
+  }
+  // Step 3: exact stretches; the loop starts at its smallest (u, v) start point.
+  UvLoop loop;
+  for (const Piece& p : merged) {
+    const Source& s = srcs_[p.src];
+    UvStretch st;
+    st.source = s.kind, st.index = s.index, st.tag = s.tag, st.t0 = p.t0, st.t1 = p.t1;
+    st.curve = translated(restrictCurve(s.curve, std::min(p.t0, p.t1), std::max(p.t0, p.t1)), s.shift);
+    if (p.t0 > p.t1) st.curve = reverseCurve(st.curve);
+    loop.stretches.push_back(std::move(st));
+  }
+  auto startOf = [](const UvStretch& s) { return s.curve.eval(s.curve.firstParam()); };
+  const auto it = std::min_element(loop.stretches.begin(), loop.stretches.end(), [&](const UvStretch& a, const UvStretch& b) {
+    const P2 pa = startOf(a), pb = startOf(b);
+    return std::tie(pa.x, pa.y) < std::tie(pb.x, pb.y);
+  });
+  std::rotate(loop.stretches.begin(), it, loop.stretches.end());
+  return loop;
+}
+
+void Arrangement::buildRegions(const std::vector<std::vector<int>>& cycles, UvRegions& out) {
+  // Step 1: each cycle's polygon and signed (u, v) area; components of the graph.
+  std::vector<std::vector<P2>> polys;
+  std::vector<double> area;
+  for (const auto& cyc : cycles) {
+    std::vector<P2> poly;
+    for (int h : cyc) {
+      const std::vector<P2> p = halfPoly(h);
+      poly.insert(poly.end(), p.begin(), p.end() - 1);
+    }
+    area.push_back(shoelace(poly));
+    polys.push_back(std::move(poly));
+  }
+  Dsu comp(nodePos_.size());
+  for (const GraphEdge& g : edges_)
+    if (g.alive) comp.unite(g.n0, g.n1);
+  auto compOf = [&](size_t c) { return comp.find(edges_[cycles[c][0] / 2].n0); };
+  // Step 2: counter-clockwise cycles bound regions; a clockwise one is a hole of the smallest
+  // region of another component that contains it (none: the unbounded face).
+  std::vector<std::vector<size_t>> holes(cycles.size());
+  for (size_t c = 0; c < cycles.size(); ++c) {
+    if (area[c] > 0) continue;
+    size_t best = cycles.size();
+    for (size_t r = 0; r < cycles.size(); ++r)
+      if (area[r] > 0 && compOf(r) != compOf(c) && insideEvenOdd({polys[r]}, polys[c].front()) &&
+          (best == cycles.size() || area[r] < area[best]))
+        best = r;
+    if (best < cycles.size()) holes[best].push_back(c);
+  }
+  // Step 3: regions whose interior point lies in the trimmed face; exact loops and areas.
+  const detail::GreenArea green(S_, opt_.areaRel);
+  std::map<std::tuple<int, int, double, double>, double> stretchArea;  // (source, index, t0, t1) → ∫ P dv
+  double chord = 0;
+  for (const Source& s : srcs_)
+    for (double c : s.chord) chord = std::max(chord, c);
+  for (size_t c = 0; c < cycles.size(); ++c) {
+    if (!(area[c] > 0)) continue;
+    std::vector<std::vector<P2>> rp{polys[c]};
+    for (size_t hc : holes[c]) rp.push_back(polys[hc]);
+    const auto [interior, dist] = poleOfInaccessibility(rp);
+    UvLoop outer = makeLoop(cycles[c]);
+    // In the face or not: decided by a trim stretch of the cycle where it has one (the side of
+    // the trim it runs on), else by the interior point. A sliver between a cut and a trim
+    // (a shadow meeting the trim at a shallow angle) is thinner than the trim polygons' chord
+    // error, so its interior point cannot decide it; dropping it would lose its area.
+    const int side = trimSide(outer);
+    if (side < 0 || (side == 0 && !insideEvenOdd(trimPolys_, interior))) continue;
+    UvRegion reg;
+    reg.interior = interior;
+    reg.clearance = std::max(0.0, dist - chord);
+    reg.loops.push_back(std::move(outer));
+    reg.loops.back().outer = true;
+    for (size_t hc : holes[c]) reg.loops.push_back(makeLoop(cycles[hc]));
+    out.regions.push_back(std::move(reg));
+  }
+  // Step 4: the areas (a single region is the whole face: run() gives it the face's area).
+  for (UvRegion& reg : out.regions)
+    for (const UvLoop& l : reg.loops)
+      for (size_t k = 0; k < l.stretches.size(); ++k) {
+        const UvStretch& st = l.stretches[k];
+        const Curve2& a = st.curve;
+        const Curve2& b = l.stretches[(k + 1) % l.stretches.size()].curve;
+        const P2 end = a.eval(a.lastParam()), next = b.eval(b.firstParam());
+        // A cut stretch bounds the regions on both its sides, traversed once each way: its
+        // integral is computed once and negated for the other side.
+        const auto key = std::make_tuple(static_cast<int>(st.source), st.index, st.t0, st.t1);
+        const auto back = stretchArea.find(std::make_tuple(static_cast<int>(st.source), st.index, st.t1, st.t0));
+        if (out.regions.size() == 1) continue;
+        double g = 0;
+        if (back != stretchArea.end()) g = -back->second;
+        else stretchArea[key] = g = green.curve(a);
+        reg.area += g + green.segment(end, next);
+      }
+  for (UvRegion& reg : out.regions)
+    for (const UvLoop& l : reg.loops)
+      for (size_t k = 0; k < l.stretches.size(); ++k) {
+        const Curve2& a = l.stretches[k].curve;
+        const Curve2& b = l.stretches[(k + 1) % l.stretches.size()].curve;
+        reg.uvArea += detail::GreenArea::uvCurve(a) + detail::GreenArea::uvSegment(a.eval(a.lastParam()), b.eval(b.firstParam()));
+      }
+}
+
+UvRegions Arrangement::run() {
+  UvRegions out;
+  // Step 1: the (u, v) tolerance from the model one and the surface's largest speed.
+  extent_ = std::max(S_.u1() - S_.u0(), S_.v1() - S_.v0());
+  const double speed = maxSpeed(S_);
+  tol_ = speed > 0 ? opt_.tol / speed : kMaxUvTolRel * extent_;
+  tol_ = std::clamp(tol_, kMinUvTolRel * extent_, kMaxUvTolRel * extent_);
+  closedU_ = closedInU(S_), closedV_ = closedInV(S_);
+  // Step 2: the curves, their crossings and joins, the graph.
+  addTrims();
+  addCuts();
+  findCrossings();
+  joinNearVertices();
+  buildEdges();
+  dropOutsideAndDuplicates();
+  // Step 3: faces, dropping what splits nothing until nothing more is dropped.
+  std::vector<int> cycleOf;
+  std::vector<std::vector<int>> cycles;
+  for (int pass = 0; pass < 64 && traceFaces(cycleOf, cycles); ++pass) {
+  }
+  // Step 4: regions, in a deterministic order (by their smallest (u, v) boundary point).
+  buildRegions(cycles, out);
+  auto key = [](const UvRegion& r) {
+    P2 m(INFINITY);
+    for (const UvStretch& s : r.loops[0].stretches)
+      for (double t : {s.curve.firstParam(), 0.5 * (s.curve.firstParam() + s.curve.lastParam())}) {
+        const P2 p = s.curve.eval(t);
+        if (std::tie(p.x, p.y) < std::tie(m.x, m.y)) m = p;
+      }
+    return m;
+  };
+  std::vector<std::pair<P2, size_t>> keys;
+  for (size_t i = 0; i < out.regions.size(); ++i) keys.push_back({key(out.regions[i]), i});
+  std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.first.x, a.first.y, a.second) < std::tie(b.first.x, b.first.y, b.second);
+  });
+  std::vector<UvRegion> sorted;
+  for (const auto& k : keys) sorted.push_back(std::move(out.regions[k.second]));
+  out.regions = std::move(sorted);
+  // Step 5: counts and the check of Σ region areas against the whole face.
+  std::vector<bool> used(cuts_.size(), false);
+  for (const UvRegion& r : out.regions)
+    for (const UvLoop& l : r.loops)
+      for (const UvStretch& s : l.stretches)
+        if (s.source == UvStretch::Source::Cut) used[s.index] = true;
+  out.cutsUsed = static_cast<int>(std::count(used.begin(), used.end(), true));
+  for (size_t s = 0; s < srcs_.size(); ++s) {
+    bool prev = false;
+    double prevEnd = NAN;
+    for (int e : edgesOfSrc_[s]) {
+      const bool d = edges_[e].dangling;
+      if (d && !(prev && edges_[e].ta == prevEnd)) ++out.cutsDangling;
+      prev = d, prevEnd = edges_[e].tb;
+    }
+  }
+  out.faceArea = trimmedFaceArea(model_, static_cast<int>(&F_ - model_.faces.data()), opt_.areaRel);
+  // One region: the whole face (the same integral over the same loops, up to rounding).
+  if (out.regions.size() == 1) out.regions[0].area = out.faceArea;
+  double sum = 0;
+  for (const UvRegion& r : out.regions) sum += r.area;
+  if (std::abs(sum - out.faceArea) > kAreaCheckRel * std::abs(out.faceArea))
+    out.problems.push_back("regions' areas sum to " + std::to_string(sum) + ", the face's is " + std::to_string(out.faceArea) +
+                           " (relative difference " + std::to_string((sum - out.faceArea) / out.faceArea) + ")");
+  return out;
+}
+
+}  // namespace
+
+UvRegions splitFaceUv(const Model& model, int face, const std::vector<UvCut>& cuts, const UvRegionOptions& opt) {
+  return Arrangement(model, face, cuts, opt).run();
+}
+
+}  // namespace sv
