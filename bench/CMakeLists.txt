@@ -37,3 +37,17 @@ add_executable(sv_instance_step instance_step.cpp)
 target_include_directories(sv_instance_step SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_include_directories(sv_instance_step PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
 target_link_libraries(sv_instance_step PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_LIBS} sv_warnings)
+
+# The exact ray caster against IntCurvesFace_ShapeIntersector: first hits per second.
+add_executable(sv_ray_bench ray_bench.cpp)
+target_include_directories(sv_ray_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(sv_ray_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests/occ_bridge)
+target_link_libraries(sv_ray_bench PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} sv_warnings)
+target_compile_definitions(sv_ray_bench PRIVATE
+  SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
+  SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+# The accessibility benchmark's baseline: read a STEP file and run Contap_Contour on every face
+# (bench/access_bench.py times it whole-process beside `shadowvol access`).
+add_executable(sv_contap_read contap_read.cpp)
+target_include_directories(sv_contap_read SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(sv_contap_read PRIVATE ${SV_BENCH_OCCT_LIBS})
