@@ -42,19 +42,35 @@ constexpr std::array<double, 8> kWK{0.022935322010529225, 0.063092092629978553, 
                                     0.169004726639267903, 0.190350578064785410, 0.204432940075298892, 0.209482141084727828};
 constexpr std::array<double, 4> kWG{0.129484966168869693, 0.279705391489276668, 0.381830050505118945, 0.417959183673469388};
 
+/// An integrand's value, and the size of the terms it is made of (for its rounding).
+struct Term {
+  double value, size;
+};
+inline Term term(double v) { return {v, std::abs(v)}; }
+inline Term term(Term t) { return t; }
+
+/// The error is asked within eps of ∫ size (QUADPACK's resabs with the integrand's own scale),
+/// not of |∫f|: a boundary curve running along an iso-line has v' made of rounding, so
+/// f = G·v' is noise far above eps·|∫f|, and a test relative to the result subdivides down
+/// to kMaxDepth (2^20 intervals: minutes on one trim curve of a real part). The curve terms'
+/// size is |G|·(|u'| + |v'|): the error is then bounded by eps × G × the curve's length in
+/// (u, v), of the order of eps × the face's area.
 template <class F>
 double adapt(const F& f, double a, double b, double eps, double absEps, int depth = 0) {
   const double c = 0.5 * (a + b), h = 0.5 * (b - a);
-  const double fc = f(c);
-  double k = kWK[7] * fc, g = kWG[3] * fc;
+  const Term fc = term(f(c));
+  double k = kWK[7] * fc.value, g = kWG[3] * fc.value, kAbs = kWK[7] * fc.size;
   for (int i = 0; i < 7; ++i) {
-    const double s = f(c - h * kX[i]) + f(c + h * kX[i]);
+    const Term f0 = term(f(c - h * kX[i])), f1 = term(f(c + h * kX[i]));
+    const double s = f0.value + f1.value;
     k += kWK[i] * s;
+    kAbs += kWK[i] * (f0.size + f1.size);
     if (i % 2 == 1) g += kWG[i / 2] * s;
   }
   k *= h;
   g *= h;
-  if (std::abs(k - g) <= eps * std::abs(k) + absEps || depth >= kMaxDepth || !(std::abs(h) > 0)) return k;
+  kAbs *= std::abs(h);
+  if (std::abs(k - g) <= eps * kAbs + absEps || depth >= kMaxDepth || !(std::abs(h) > 0)) return k;
   return adapt(f, a, c, eps, 0.5 * absEps, depth + 1) + adapt(f, c, b, eps, 0.5 * absEps, depth + 1);
 }
 
@@ -234,7 +250,9 @@ double GreenArea::curve(const Curve2& c) const {
   auto f = [&](double t) {
     const auto d = c.derivs(t, 1);
     const double w = alongU_ ? d[1].y : -d[1].x;
-    return w == 0 ? 0.0 : inner(d[0].x, d[0].y) * w;
+    if (w == 0) return Term{0.0, 0.0};
+    const double G = inner(d[0].x, d[0].y);
+    return Term{G * w, std::abs(G) * (std::abs(d[1].x) + std::abs(d[1].y))};
   };
   return overBreaks(f, breaksOf(c), rel_, kAbsFloorRel * rel_ * scale_);
 }
@@ -253,7 +271,10 @@ double GreenArea::segment(glm::dvec2 a, glm::dvec2 b) const {
         if (s > 0 && s < 1) br.push_back(s);
       }
   std::sort(br.begin(), br.end());
-  auto f = [&](double s) { return inner(a.x + s * ab.x, a.y + s * ab.y) * w; };
+  auto f = [&](double s) {
+    const double G = inner(a.x + s * ab.x, a.y + s * ab.y);
+    return Term{G * w, std::abs(G) * (std::abs(ab.x) + std::abs(ab.y))};
+  };
   return overBreaks(f, br, rel_, kAbsFloorRel * rel_ * scale_);
 }
 
@@ -293,7 +314,7 @@ double GreenArea::uvCurve(const Curve2& c) {
   }
   auto f = [&](double t) {
     const auto d = c.derivs(t, 1);
-    return d[0].x * d[1].y;
+    return Term{d[0].x * d[1].y, std::abs(d[0].x) * (std::abs(d[1].x) + std::abs(d[1].y))};
   };
   // A polynomial curve (all weights equal): u·v' has degree 2p − 1 on each span, which the
   // (p + 1)-point Gauss–Legendre rule integrates exactly (up to rounding).
@@ -305,7 +326,7 @@ double GreenArea::uvCurve(const Curve2& c) {
     for (size_t k = 0; k + 1 < ks.size(); ++k) {
       const double m = 0.5 * (ks[k] + ks[k + 1]), h = 0.5 * (ks[k + 1] - ks[k]);
       double s = 0;
-      for (const auto& [x, w] : rule) s += w * f(m + h * x);
+      for (const auto& [x, w] : rule) s += w * f(m + h * x).value;
       sum += h * s;
     }
     return sum;

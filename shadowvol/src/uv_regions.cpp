@@ -58,6 +58,9 @@ constexpr double kMinLoopTolFactor = 4;
 /// Pole-of-inaccessibility precision, relative to the region's bounding box.
 constexpr double kPoleRel = 1e-3;
 constexpr int kPoleMaxCells = 20000;
+/// At most this many initial cells along the box's long side (a sliver region's box, 1e-9 wide
+/// and 1 long, would otherwise start with 1e9 square cells).
+constexpr int kPoleGridCells = 256;
 /// Margin (relative to the largest squared coordinate) by which an edge's box must be farther
 /// than the nearest edge so far to be skipped: far above the rounding of squared distances.
 constexpr double kPruneSlackRel = 1e-12;
@@ -814,7 +817,9 @@ std::pair<P2, double> poleOfInaccessibility(const std::vector<std::vector<P2>>& 
   };
   // Step 1: cover the box with square cells; the best so far starts at the box centre.
   std::priority_queue<Cell> queue;
-  const double cs = std::min(size.x, size.y) > 0 ? std::min(size.x, size.y) : std::max(size.x, size.y);
+  const double longSide = std::max(size.x, size.y);
+  if (!(longSide > 0)) return {0.5 * (lo + hi), 0.0};  // a point: no interior
+  const double cs = std::max(std::min(size.x, size.y), longSide / kPoleGridCells);
   const double h = 0.5 * cs;
   for (double x = lo.x; x < hi.x; x += cs)
     for (double y = lo.y; y < hi.y; y += cs) queue.push(make(P2(x + h, y + h), h));
