@@ -76,6 +76,9 @@ constexpr double kTrimProbeRel = 1e-3;
 /// cells apart along each axis.
 constexpr double kNodeCellTolFactor = 0.99 / 1.4142135623730951;
 constexpr long long kNodeCellReach = 2;
+/// A cut's end that meets nothing within the tolerance is joined to a curve within this many
+/// tolerances (snapLooseEnds).
+constexpr double kEndSnapFactor = 20;
 /// Bisection steps for seam crossings (the parameter is halved each time).
 constexpr int kSeamBisections = 80;
 
@@ -333,6 +336,7 @@ class Arrangement {
   void addCuts();
   void findCrossings();
   void joinNearVertices();
+  void snapLooseEnds(const std::vector<bool>& joinedEnd);
   void clusterEvents(Dsu& dsu) const;
   void buildEdges();
   void dropOutsideAndDuplicates();
@@ -439,7 +443,13 @@ void Arrangement::addCuts() {
           const double m = 0.5 * (a + b);
           (cellOf(c, m) == cellOf(c, lo) ? a : b) = m;
         }
-        if (!(b > lo) || b >= hi0) break;
+        if (!(b > lo)) break;
+        // The crossing may be the next sample itself (a fitted curve through a point on the
+        // seam): split there.
+        if (b >= hi0) {
+          cutsAt.push_back(hi0);
+          break;
+        }
         cutsAt.push_back(0.5 * (a + b));
         lo = b;
       }
@@ -555,6 +565,7 @@ void Arrangement::joinNearVertices() {
   // short or run past, stretches lying along another curve). Not between two trims: the loops
   // meet only where they are given to.
   const SegmentGrid grid(srcs_, tol_);
+  std::vector<bool> joinedEnd(2 * srcs_.size(), false);  // per source: its first, last vertex joined
   for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
     const Source& A = srcs_[sa];
     for (size_t k = 0; k < A.pts.size(); ++k) {
@@ -568,8 +579,54 @@ void Arrangement::joinNearVertices() {
         if (d > tol_ || (sb == lastB && t == lastT)) continue;
         lastB = sb, lastT = t;
         unions_.emplace_back(addEvent(sa, A.ts[k]), addEvent(sb, t));
+        if (!A.isTrim() && (k == 0 || k + 1 == A.pts.size())) joinedEnd[2 * sa + (k == 0 ? 0 : 1)] = true;
       }
     }
+  }
+  snapLooseEnds(joinedEnd);
+}
+
+void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
+  // A cut's end that met nothing within the tolerance is joined, within kEndSnapFactor
+  // tolerances, to the other loose ends there (all of them: one node), else to the nearest
+  // point of another curve: silhouette branches end short of the singular point where they
+  // cross (a torus across its axis: four iso-lines meeting in fours, their ends up to about
+  // the solver's tolerance apart), and such an end must still be a node.
+  const double reach = kEndSnapFactor * tol_;
+  struct End {
+    int src;
+    double t;
+    P2 p;
+  };
+  std::vector<End> loose;
+  for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
+    const Source& A = srcs_[sa];
+    if (A.isTrim()) continue;
+    if (!joinedEnd[2 * sa]) loose.push_back({sa, A.ta, A.pts.front()});
+    if (!joinedEnd[2 * sa + 1]) loose.push_back({sa, A.tb, A.pts.back()});
+  }
+  std::vector<bool> paired(loose.size(), false);
+  for (size_t a = 0; a < loose.size(); ++a)
+    for (size_t b = a + 1; b < loose.size(); ++b)
+      if (loose[a].src != loose[b].src && glm::length(loose[a].p - loose[b].p) <= reach) {
+        unions_.emplace_back(addEvent(loose[a].src, loose[a].t), addEvent(loose[b].src, loose[b].t));
+        paired[a] = paired[b] = true;
+      }
+  for (size_t a = 0; a < loose.size(); ++a) {
+    if (paired[a]) continue;
+    int bestSrc = -1, bestSeg = -1;
+    double best = INFINITY;
+    for (int sb = 0; sb < static_cast<int>(srcs_.size()); ++sb) {
+      if (sb == loose[a].src) continue;
+      const Source& B = srcs_[sb];
+      for (int k = 0; k + 1 < static_cast<int>(B.pts.size()); ++k) {
+        const double d = segDist(loose[a].p, B.pts[k], B.pts[k + 1]) - B.chord[k];
+        if (d < best) best = d, bestSrc = sb, bestSeg = k;
+      }
+    }
+    if (bestSrc < 0 || best > reach) continue;
+    const auto [t, d] = project(srcs_[bestSrc], bestSeg, loose[a].p);
+    if (d <= reach) unions_.emplace_back(addEvent(loose[a].src, loose[a].t), addEvent(bestSrc, t));
   }
 }
 

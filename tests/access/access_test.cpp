@@ -28,6 +28,7 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
+#include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRep_Tool.hxx>
@@ -670,6 +671,24 @@ TEST(AccessExact, SphereUnderMinusZ) {
   ASSERT_TRUE(x.ok);
   EXPECT_NEAR(x.r["accessible_area"].get<double>(), 2 * M_PI * r * r, kHalfRel * 4 * M_PI * r * r);
   checkPiecesAndOutput(x, "exact_sphere", 0);
+}
+
+/// A torus (R = 2, r = 0.5, axis z) pulled across its axis: its silhouettes are four iso-lines
+/// — the top and bottom circles and two meridians — crossing each other and both seams of the
+/// converted surface; the outer half facing the tool is reachable, r·π·(R·π + 2r), the inner
+/// half facing it is hidden by the tube (the regions across the seams were merged once).
+TEST(AccessExact, TorusAcrossItsAxis) {
+  const double R = 2, r = 0.5;
+  const std::string p = writeShape(BRepPrimAPI_MakeTorus(R, r).Shape(), "exact_torus");
+  for (const glm::dvec3& d : {glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0)}) {
+    const AccessRun x = runAccess(p, d, "exact_torus");
+    ASSERT_EQ(x.code, 0) << x.err;
+    ASSERT_TRUE(x.ok);
+    const double whole = 4 * M_PI * M_PI * R * r;
+    EXPECT_NEAR(x.r["accessible_area"].get<double>(), r * M_PI * (R * M_PI + 2 * r), kAnalyticRel * whole)
+        << "direction " << d.x << "," << d.y << "," << d.z;
+    checkPiecesAndOutput(x, "exact_torus", 0);
+  }
 }
 
 /// Draft analysis at A = 10° on a sphere pulled along −z: the isocline |n̂·d̂| = sin A is the

@@ -285,6 +285,43 @@ TEST(UvRegions, PeriodicCylinderCutAcrossTheSeam) {
   EXPECT_NEAR(regionWith(hx, {0.5, 0.5})->area, A - lowerRight - upperLeft, 1e-11 * A);
 }
 
+TEST(UvRegions, ACutCrossingTheSeamAtOneOfItsSamples) {
+  // The torus_sphere sample along +x: a fitted silhouette passed through the seam u = 0 exactly
+  // at one of the points it is sampled at (its middle a little before the seam), and the piece
+  // after the seam was lost (its region merged with the next). A helix-like polyline with a
+  // vertex on the seam, run both ways: three regions, the one above its upper piece (linear in
+  // u over the first quarter, see PeriodicCylinderCutAcrossTheSeam) r·h·(π/2)·0.25.
+  const double R = 2, h = 3;
+  const Model m = faceModel(test::cylinder(R, h));
+  const double A = 2 * kPi * R * h;
+  for (const bool up : {true, false}) {
+    std::vector<P2> pts{{-0.3, 0}, {-0.1, 0.3}, {0, 0.5}, {0.25, 1}};
+    if (!up) std::reverse(pts.begin(), pts.end());
+    const UvRegions hx = splitFaceUv(m, 0, {{polyline(pts), 0}});
+    ASSERT_EQ(hx.regions.size(), 3u) << (up ? "increasing u" : "decreasing u");
+    commonChecks(hx, A);
+    EXPECT_NEAR(regionWith(hx, {0.05, 0.9})->area, R * h * 0.5 * kPi * 0.25, 1e-11 * A);
+  }
+}
+
+TEST(UvRegions, FourArmsEndingShortOfTheirCrossing) {
+  // Silhouette branches end short of the singular point where they cross (a torus across its
+  // axis: four iso-lines meeting in fours, their ends about the solver's tolerance apart). Four
+  // arms of a cross each stopping 3e-7 (about 9 uv tolerances) short of the centre still make
+  // four quadrants.
+  const Model m = faceModel(tiltedPlane());
+  const double gap = 3e-7;
+  const UvRegions r = splitFaceUv(m, 0,
+                                  {{line({-0.1, 0.5}, {0.5 - gap, 0.5}), 0},
+                                   {line({0.5 + gap, 0.5}, {1.1, 0.5}), 1},
+                                   {line({0.5, -0.1}, {0.5, 0.5 - gap}), 2},
+                                   {line({0.5, 0.5 + gap}, {0.5, 1.1}), 3}});
+  ASSERT_EQ(r.regions.size(), 4u);
+  commonChecks(r, kJ);
+  for (const P2 q : {P2(0.25, 0.25), P2(0.75, 0.25), P2(0.25, 0.75), P2(0.75, 0.75)})
+    EXPECT_NEAR(regionWith(r, q)->area, 0.25 * kJ, 1e-6 * kJ) << q.x << "," << q.y;
+}
+
 TEST(UvRegions, PolylineCutOf500Points) {
   const Model m = faceModel(tiltedPlane());
   std::vector<P2> p;
