@@ -69,6 +69,9 @@ using tol::kLiftRel;
 constexpr double kPointRunRel = 1e-7;
 /// Points of a traced run closer than this (uv, relative to the face's domain) are one.
 constexpr double kSamePointUvRel = 1e-14;
+/// A run is extended to its contour's end only if the chord between them lies on the face,
+/// checked at this many − 1 interior points.
+constexpr int kChordChecks = 4;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -243,6 +246,16 @@ class ContourTracer {
     if (closed(r.face, 0)) uv.x += (S.u1() - S.u0()) * std::round((near.x - uv.x) / (S.u1() - S.u0()));
     if (closed(r.face, 1)) uv.y += (S.v1() - S.v0()) * std::round((near.y - uv.y) / (S.v1() - S.v0()));
     if (glm::length(uv - near) <= kSamePointUvRel * std::max(S.u1() - S.u0(), S.v1() - S.v0())) return;
+    // Only along the face: the run's end is the hit of a ruling that grazes the face into the
+    // contour there (the chord between them lies on the face). A ruling that crosses the air
+    // before it lands leaves its contour's point off the trace (teapot_mug along +z: the
+    // extension crossed another trace and left a pinched region no writer can orient).
+    const glm::dvec3 E = evalWrapped(S, near.x, near.y);
+    for (int k = 1; k < kChordChecks; ++k) {
+      const double f = static_cast<double>(k) / kChordChecks;
+      glm::dvec2 q = near + f * (uv - near);
+      if (!footOnSurface(S, E + f * (X - E), q, polyTol_)) return;
+    }
     if (atStart) r.uv.insert(r.uv.begin(), uv);
     else r.uv.push_back(uv);
   }

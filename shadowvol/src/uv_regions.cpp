@@ -794,6 +794,37 @@ void Arrangement::dropOutsideAndDuplicates() {
       }
     }
   }
+  // Step 3: a cut edge lying along other curves between nodes they do not share (two copies of
+  // one curve along a trim, each joined to it at its own vertices: the trim is cut at the
+  // vertices of both, so no single trim edge has the cut edge's two nodes) is one with them
+  // too: dropped when every sample lies within the tolerance of a trim edge or of an earlier
+  // cut edge still alive. Left in, it bounded a zero-width sliver that no writer can orient.
+  std::vector<glm::dvec4> box(edges_.size());
+  for (size_t e = 0; e < edges_.size(); ++e) {
+    P2 lo(INFINITY), hi(-INFINITY);
+    for (const P2& q : edges_[e].poly) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    box[e] = glm::dvec4(lo, hi);
+  }
+  const double reach = kDuplicateTolFactor * tol_;
+  for (size_t e = 0; e < edges_.size(); ++e) {
+    GraphEdge& g = edges_[e];
+    if (!g.alive || srcs_[g.src].isTrim()) continue;
+    std::vector<size_t> near;
+    for (size_t f = 0; f < edges_.size(); ++f) {
+      const GraphEdge& h = edges_[f];
+      if (f == e || !h.alive || h.src == g.src || (!srcs_[h.src].isTrim() && f > e)) continue;
+      if (box[f].x > box[e].z + reach || box[f].z < box[e].x - reach || box[f].y > box[e].w + reach || box[f].w < box[e].y - reach)
+        continue;
+      near.push_back(f);
+    }
+    if (near.empty()) continue;
+    bool along = true;
+    for (int k = 1; k <= kDuplicateSamples && along; ++k) {
+      const P2 p = srcs_[g.src].at(g.ta + (g.tb - g.ta) * k / (kDuplicateSamples + 1));
+      along = std::any_of(near.begin(), near.end(), [&](size_t f) { return distToEdge(edges_[f], p) <= reach; });
+    }
+    if (along) g.alive = false;
+  }
 }
 
 /// Faces of the planar graph: at each node the outgoing half-edges sorted counter-clockwise;
@@ -925,9 +956,11 @@ UvLoop Arrangement::makeLoop(const std::vector<int>& cycle) const {
     const GraphEdge& g = edges_[h / 2];
     ps.push_back(h % 2 ? Piece{g.src, g.tb, g.ta, g.n0} : Piece{g.src, g.ta, g.tb, g.n1});
   }
-  // Step 2: merge consecutive pieces of one source through nodes nothing else touches.
+  // Step 2: merge consecutive pieces of one source through nodes nothing else touches (their
+  // parameters there may differ within the tolerance: the node clusters events of several
+  // joins, e.g. of a dropped cut lying along a trim).
   auto joins = [&](const Piece& a, const Piece& b) {
-    return a.src == b.src && a.t1 == b.t0 && degree[a.endNode] == 2 && (a.t1 - a.t0) * (b.t1 - b.t0) > 0;
+    return a.src == b.src && degree[a.endNode] == 2 && (a.t1 - a.t0) * (b.t1 - b.t0) > 0 && (b.t0 - a.t0) * (a.t1 - a.t0) > 0;
   };
   const size_t n = ps.size();
   size_t start = 0;
