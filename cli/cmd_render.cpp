@@ -47,7 +47,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
   cmd->add_option("--up", o.up, "Up direction X,Y,Z (default 0,0,1)");
   cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
   cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
-  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: white where some light is occluded");
+  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at least one light");
   cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
   cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
   cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
@@ -199,7 +199,7 @@ int runRender(const RenderCommandOptions& o) {
   }
   if (!o.shadowMask.empty()) {
     std::vector<std::uint8_t> mask(img.rgb.size());
-    for (size_t k = 0; k < img.shadowMask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.shadowMask[k] ? 255 : 0;
+    for (size_t k = 0; k < img.mask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.mask[k];
     problem = render::writePng(o.shadowMask, img.width, img.height, mask);
     if (!problem.empty()) {
       std::remove(options.output.c_str());

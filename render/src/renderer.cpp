@@ -4,60 +4,19 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <functional>
-#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 
-#include "shadowvol/bernstein_roots.h"
+#include "occlusion_counts.h"
+#include "render_tolerances.h"
+#include "scan_convert.h"
 #include "shadowvol/knots.h"
+#include "shadowvol/ray_caster.h"
 
 namespace sv::render {
-
-namespace {
-
-/// Initial grid cells per Bézier span of a face, per direction.
-constexpr int kStartCellsPerSpan = 4;
-/// Trimmed faces: cells at most this many pixels across, so that the trim (decided per cell)
-/// is drawn to about a pixel.
-constexpr double kTrimCellPixels = 1.5;
-/// Near plane distance relative to the model's diagonal.
-constexpr double kNearRel = 1e-4;
-/// Newton on ray–surface intersections: iterations, parameter step (relative to the domain)
-/// and residual (relative to the distance along the ray) that count as settled.
-constexpr int kRayNewton = 12;
-constexpr double kRayNewtonStepRel = 1e-13;
-constexpr double kRayNewtonResidualRel = 1e-9;
-/// Exact ray / shadow-surface crossings: the rounding bound of the composed polynomial (ulps
-/// of its largest term) and the root tolerance (relative to a segment's parameter range).
-constexpr double kCrossingRoundingUlps = 64;
-constexpr double kCrossingRootTolRel = 1e-12;
-/// Surfaces whose pole box comes this close to the eye (in units of the near distance along
-/// the widest pixel ray) are checked for crossings between the eye and the near plane.
-constexpr double kNearSlack = 1.01;
-/// Stretches of a shadow surface's rulings culled one by one.
-constexpr int kCullChunks = 16;
-/// Shadow-map depth bias, in texels of the map (the usual constant bias).
-constexpr double kMapBiasTexels = 1.5;
-/// A pixel behind both its neighbours by more than this (relative to depth) is a crack.
-constexpr double kCrackDepthRel = 1e-3;
-/// Display gamma of the PNG output.
-constexpr double kGamma = 2.2;
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// A vertex after projection: screen x, y, view depth z, and its attributes.
-struct SV {
-  glm::dvec3 s;  // x, y (pixels), z (depth along forward)
-  glm::dvec3 p, n;
-  glm::dvec2 uv;
-};
 
 /// Clip a triangle against the near plane z > near (view depth) — the part behind the eye is
 /// cut off, so rulings that pass the eye still rasterise their visible part.
@@ -80,54 +39,10 @@ std::vector<std::array<SV, 3>> clipNear(const View& v, const Mesh& mesh, const s
   return out;
 }
 
-/// Scan-line rasterisation of one screen triangle: for each row whose pixel centres it covers,
-/// the span between its edges; fragments get perspective-correct depth and barycentrics.
-template <class F>
-void scanTriangle(const std::array<SV, 3>& t, int width, int height, F&& fragment) {
-  const glm::dvec3 &a = t[0].s, &b = t[1].s, &c = t[2].s;
-  const double area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-  if (area == 0 || !std::isfinite(area)) return;
-  const double ymin = std::min({a.y, b.y, c.y}), ymax = std::max({a.y, b.y, c.y});
-  const int j0 = std::max(0, static_cast<int>(std::ceil(ymin - 0.5))), j1 = std::min(height - 1, static_cast<int>(std::floor(ymax - 0.5)));
-  for (int j = j0; j <= j1; ++j) {
-    const double y = j + 0.5;
-    // The span of the row: where it crosses the triangle's edges.
-    double xl = INFINITY, xr = -INFINITY;
-    const glm::dvec3* e[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
-    for (auto& ed : e) {
-      const glm::dvec3 &p = *ed[0], &q = *ed[1];
-      if ((p.y <= y && q.y >= y) || (q.y <= y && p.y >= y)) {
-        if (p.y == q.y) {
-          xl = std::min({xl, p.x, q.x});
-          xr = std::max({xr, p.x, q.x});
-        } else {
-          const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
-          xl = std::min(xl, x);
-          xr = std::max(xr, x);
-        }
-      }
-    }
-    const int i0 = std::max(0, static_cast<int>(std::ceil(xl - 0.5))), i1 = std::min(width - 1, static_cast<int>(std::floor(xr - 0.5)));
-    for (int i = i0; i <= i1; ++i) {
-      const double x = i + 0.5;
-      const double l1 = ((x - a.x) * (c.y - a.y) - (c.x - a.x) * (y - a.y)) / area;
-      const double l2 = ((b.x - a.x) * (y - a.y) - (x - a.x) * (b.y - a.y)) / area;
-      const double l0 = 1 - l1 - l2;
-      // Perspective-correct weights: linear in 1/z on the screen.
-      const double w0 = l0 / a.z, w1 = l1 / b.z, w2 = l2 / c.z, ws = w0 + w1 + w2;
-      if (!(ws > 0)) continue;
-      fragment(i, j, 1.0 / ws, glm::dvec3(w0, w1, w2) / ws);
-    }
-  }
-}
+namespace {
 
-/// The weight w(t) of a homogeneous curve (de Boor on the weights alone).
-double homogeneousWeight(const Curve3& c, double t) {
-  Curve1 w;
-  w.degree = c.degree;
-  w.knots = c.knots;
-  for (const auto& P : c.poles) w.poles.push_back(glm::dvec2(P.w, 1.0));
-  return w.eval(t).x;
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 /// The point where the ray o + w·d meets s near (u, v): Newton on S(u, v) − o − w·d = 0 in
@@ -138,7 +53,7 @@ bool rayOnSurface(const BSplineSurface& s, const glm::dvec3& o, const glm::dvec3
   SurfaceDerivs D = s.derivs(uv.x, uv.y);
   w = glm::dot(D.S - o, d);
   const double scale = std::max({std::abs(s.u1() - s.u0()), std::abs(s.v1() - s.v0())});
-  for (int it = 0; it < kRayNewton; ++it) {
+  for (int it = 0; it < tol::kRayNewton; ++it) {
     const glm::dvec3 r = D.S - o - w * d;
     // Solve [Su Sv −d]·(du, dv, dw) = −r by Cramer's rule.
     const glm::dvec3 a = D.Su, b = D.Sv, c = -d;
@@ -151,103 +66,26 @@ bool rayOnSurface(const BSplineSurface& s, const glm::dvec3& o, const glm::dvec3
     w += dw;
     if (uv.x < s.u0() || uv.x > s.u1() || uv.y < s.v0() || uv.y > s.v1()) return false;
     D = s.derivs(uv.x, uv.y);
-    if (std::abs(du) + std::abs(dv) <= kRayNewtonStepRel * scale) {
+    if (std::abs(du) + std::abs(dv) <= tol::kRayNewtonStepRel * scale) {
       p = D.S;
       const glm::dvec3 nn = glm::cross(D.Su, D.Sv);
       const double l = glm::length(nn);
       n = l > 0 ? nn / l : nn;
-      return glm::length(D.S - o - w * d) <= kRayNewtonResidualRel * (1 + std::abs(w));
+      return glm::length(D.S - o - w * d) <= tol::kRayNewtonResidualRel * (1 + std::abs(w));
     }
   }
   return false;
 }
 
-/// The two rows of poles of a ruled shadow surface (degree 1 in v) as Bézier segments: the
-/// contour A(t) and the far ends B(t), homogeneous.
-struct RuledRows {
-  std::vector<Curve3> a, b;
-};
-
-RuledRows ruledRows(const BSplineSurface& s) {
-  Curve3 A, B;
-  A.degree = B.degree = s.degreeU;
-  A.knots = B.knots = s.knotsU;
-  A.rational = B.rational = true;
-  for (int i = 0; i < s.nu; ++i) {
-    A.poles.push_back(s.hpole(i, 0));
-    B.poles.push_back(s.hpole(i, s.nv - 1));
-  }
-  return {bezierSegments(A), bezierSegments(B)};
-}
-
-/// Σ (facing) over the exact crossings, at depths in (zmin, zmax), of the ray eye + w·d with the
-/// ruled surface: the ray meets the ruling through a(t) and b(t) iff
-/// (A − o·A_w)·((B − o·B_w) × d) = 0, a polynomial of degree 2p per Bézier segment whose roots
-/// the Bernstein isolator finds; the crossing must lie within the ruling (s ∈ [0, 1]).
-/// Facing +1 where the surface's normal (pointing out of the shadow) faces the eye.
-int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View& view, const glm::dvec3& d, double zmax,
-                   double zmin) {
-  const glm::dvec3 o = view.eye;
-  int sum = 0;
-  double last = -INFINITY;
-  for (size_t g = 0; g < rows.a.size(); ++g) {
-    const Curve3& A = rows.a[g];
-    const Curve3& B = rows.b[g];
-    const int q = A.degree;
-    std::vector<double> X[3], Y[3];
-    double mag = 0;
-    for (int c = 0; c < 3; ++c) {
-      X[c].resize(q + 1);
-      Y[c].resize(q + 1);
-    }
-    for (int k = 0; k <= q; ++k) {
-      const glm::dvec3 x = glm::dvec3(A.poles[k]) - o * A.poles[k].w;
-      const glm::dvec3 y = glm::cross(glm::dvec3(B.poles[k]) - o * B.poles[k].w, d);
-      for (int c = 0; c < 3; ++c) {
-        X[c][k] = x[c];
-        Y[c][k] = y[c];
-      }
-      mag = std::max(mag, glm::length(x) * glm::length(y));
-    }
-    Bernstein1 f;
-    f.c.assign(2 * q + 1, 0.0);
-    for (int c = 0; c < 3; ++c) {
-      const std::vector<double> pc = bernsteinProduct(X[c], Y[c]);
-      for (size_t k = 0; k < pc.size(); ++k) f.c[k] += pc[k];
-    }
-    f.err.assign(f.c.size(), kCrossingRoundingUlps * std::numeric_limits<double>::epsilon() * mag);
-    f.a = A.firstParam();
-    f.b = A.lastParam();
-    for (const double t : signChangeRoots(f, kCrossingRootTolRel)) {
-      if (t - last <= kCrossingRootTolRel * (f.b - f.a)) continue;  // a root at a segment joint
-      last = t;
-      const glm::dvec3 a = A.eval(t), b = B.eval(t), e = b - a;
-      // o + w·d = a + s·e in the least-squares sense.
-      const double dd = glm::dot(d, d), de = glm::dot(d, e), ee = glm::dot(e, e);
-      const double det = dd * ee - de * de;
-      if (!(det > 0)) continue;
-      const double r1 = glm::dot(d, a - o), r2 = -glm::dot(e, a - o);
-      const double w = (r1 * ee + r2 * de) / det, sl = (dd * r2 + de * r1) / det;
-      if (sl < 0 || sl > 1 || w <= 0) continue;
-      if (w * glm::dot(d, view.forward) >= zmax || w * glm::dot(d, view.forward) <= zmin) continue;
-      // The surface parameter v of the affine fraction sl along the ruling (weights α, β).
-      const double alpha = homogeneousWeight(A, t), beta = homogeneousWeight(B, t);
-      const double v = sl * alpha / (sl * alpha + (1 - sl) * beta);
-      const glm::dvec3 n = surf.normal(t, v);
-      sum += glm::dot(n, -d) > 0 ? 1 : -1;
-    }
-  }
-  return sum;
-}
-
 /// The shadow-map baseline: the model's triangles rasterised from the light into a depth map
 /// (orthographic along V for a directional light; a perspective view from l toward the model for
 /// a point light), each visible point shadowed when it lies behind the map's depth by more than
-/// a bias of kMapBiasTexels texels, or when it faces away from the light (the mask convention of
+/// a bias of tol::kMapBiasTexels texels, or when it faces away from the light (the mask convention of
 /// the shadow volumes).
-void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light& light, int n, const std::vector<int>& faceAt,
-                   const std::vector<glm::dvec3>& posAt, const std::vector<glm::dvec3>& nrmAt, int li,
-                   const glm::dvec3& eye, std::vector<std::uint8_t>& mask) {
+void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light& light, int n, const VisibleSurface& vis,
+                   const glm::dvec3& eye, std::vector<std::uint8_t>& occluded) {
+  const std::vector<int>& faceAt = vis.face;
+  const std::vector<glm::dvec3>&posAt = vis.pos, &nrmAt = vis.nrm;
   const double diag = std::max(box.diagonal(), 1e-300);
   const bool point = light.kind == Light::Kind::Point;
   View lv;
@@ -291,7 +129,7 @@ void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light&
         d = std::min(d, z);
       });
     }
-  const double bias = kMapBiasTexels * texel;
+  const double bias = tol::kMapBiasTexels * texel;
   for (size_t k = 0; k < faceAt.size(); ++k) {
     if (faceAt[k] < 0) continue;
     const glm::dvec3 p = posAt[k];
@@ -302,30 +140,169 @@ void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light&
     const glm::dvec3 q = toMap(p);
     const int i = static_cast<int>(std::floor(q.x)), j = static_cast<int>(std::floor(q.y));
     if (!shadowed && i >= 0 && j >= 0 && i < n && j < n) shadowed = q.z > depth[static_cast<size_t>(j) * n + i] + bias;
-    if (shadowed) mask[k] |= static_cast<std::uint8_t>(1u << std::min(li, 7));
+    occluded[k] = shadowed ? 1 : 0;
   }
 }
 
-/// Number of triangles of the mesh the segment from o along d (length len) crosses.
-int crossings(const std::vector<Mesh>& meshes, const glm::dvec3& o, const glm::dvec3& d, double len) {
-  int n = 0;
-  for (const Mesh& m : meshes)
-    for (const auto& t : m.tri) {
-      // Möller–Trumbore.
-      const glm::dvec3 e1 = m.pos[t[1]] - m.pos[t[0]], e2 = m.pos[t[2]] - m.pos[t[0]];
-      const glm::dvec3 pv = glm::cross(d, e2);
-      const double det = glm::dot(e1, pv);
-      if (std::abs(det) < 1e-300) continue;
-      const glm::dvec3 tv = o - m.pos[t[0]];
-      const double u = glm::dot(tv, pv) / det;
-      if (u < 0 || u > 1) continue;
-      const glm::dvec3 qv = glm::cross(tv, e1);
-      const double v = glm::dot(d, qv) / det;
-      if (v < 0 || u + v > 1) continue;
-      const double s = glm::dot(e2, qv) / det;
-      if (s > 0 && s < len) ++n;
+/// The model's faces tessellated for this view (no global polygonal approximation).
+std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels) {
+  std::vector<Mesh> meshes;
+  for (const Face& f : model.faces) {
+    const TrimRegion trim(f, model);
+    meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, tolPixels));
+  }
+  return meshes;
+}
+
+/// The faces' triangles scan-converted into the Z-buffer: per pixel the nearest fragment's
+/// depth, face, and interpolated position, normal and (u, v).
+VisibleSurface rasterFaces(const std::vector<Mesh>& meshes, const View& view, RenderStats& stats) {
+  const int W = view.width, H = view.height;
+  const size_t npix = static_cast<size_t>(W) * H;
+  VisibleSurface vis;
+  vis.width = W;
+  vis.height = H;
+  vis.depth.assign(npix, std::numeric_limits<double>::infinity());
+  vis.face.assign(npix, -1);
+  vis.pos.resize(npix);
+  vis.nrm.resize(npix);
+  vis.uv.resize(npix);
+  for (size_t fi = 0; fi < meshes.size(); ++fi) {
+    const Mesh& m = meshes[fi];
+    stats.modelTriangles += static_cast<long>(m.tri.size());
+    if (!m.tri.empty()) ++stats.facesDrawn;
+    for (const auto& t : m.tri)
+      for (const auto& st : clipNear(view, m, t))
+        scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3& w) {
+          const size_t k = static_cast<size_t>(j) * W + i;
+          if (z >= vis.depth[k]) return;
+          vis.depth[k] = z;
+          vis.face[k] = static_cast<int>(fi);
+          vis.pos[k] = w.x * st[0].p + w.y * st[1].p + w.z * st[2].p;
+          vis.nrm[k] = w.x * st[0].n + w.y * st[1].n + w.z * st[2].n;
+          vis.uv[k] = w.x * st[0].uv + w.y * st[1].uv + w.z * st[2].uv;
+        });
+  }
+  return vis;
+}
+
+/// Cracks: faces are tessellated one by one, so along an edge shared by two faces their
+/// polygons differ by up to the tolerance, and a pixel centre can fall between them. Such a
+/// pixel sees past both (or nothing) while its two neighbours across it show the two faces (or
+/// one): it takes the nearer neighbour's point. Only faces that share an edge qualify, so a
+/// real one-pixel gap between separate parts stays open.
+void fillCracks(const Model& model, VisibleSurface& vis, RenderStats& stats) {
+  const int W = vis.width, H = vis.height;
+  std::vector<std::vector<int>> adjacent(model.faces.size());
+  for (const Edge& e : model.edges)
+    for (int a : e.coedges)
+      for (int b : e.coedges) adjacent[model.coedges[a].face].push_back(model.coedges[b].face);
+  auto joined = [&](int fa, int fb) {
+    return fa == fb || std::find(adjacent[fa].begin(), adjacent[fa].end(), fb) != adjacent[fa].end();
+  };
+  const std::vector<double> z0 = vis.depth;
+  const std::vector<int> f0 = vis.face;
+  for (int j = 1; j + 1 < H; ++j)
+    for (int i = 1; i + 1 < W; ++i) {
+      const size_t k = static_cast<size_t>(j) * W + i;
+      for (const auto& [a, b] : {std::pair<size_t, size_t>{k - 1, k + 1}, {k - W, k + W}}) {
+        if (f0[a] < 0 || f0[b] < 0 || !joined(f0[a], f0[b])) continue;
+        const double znear = std::min(z0[a], z0[b]), zfar = std::max(z0[a], z0[b]);
+        if (f0[k] >= 0 && (f0[k] == f0[a] || f0[k] == f0[b] || z0[k] <= zfar * (1 + tol::kCrackDepthRel))) continue;
+        const size_t from = z0[a] == znear ? a : b;
+        vis.depth[k] = z0[from];
+        vis.face[k] = f0[from];
+        vis.pos[k] = vis.pos[from];
+        vis.nrm[k] = vis.nrm[from];
+        vis.uv[k] = vis.uv[from];
+        ++stats.cracksFilled;
+        break;
+      }
     }
-  return n;
+}
+
+/// Visible points onto the true surfaces: the ray through each pixel's centre meets the face
+/// where Newton from the tessellation's (u, v) settles.
+void refineVisiblePoints(const Model& model, const View& view, VisibleSurface& vis, RenderStats& stats) {
+  for (int j = 0; j < vis.height; ++j)
+    for (int i = 0; i < vis.width; ++i) {
+      const size_t k = static_cast<size_t>(j) * vis.width + i;
+      if (vis.face[k] < 0) continue;
+      const Face& f = model.faces[vis.face[k]];
+      glm::dvec2 uv = vis.uv[k];
+      double w;
+      glm::dvec3 p, n;
+      if (rayOnSurface(f.surface, view.eye, view.ray(i, j), uv, w, p, n)) {
+        vis.depth[k] = w * glm::dot(view.ray(i, j), view.forward);
+        vis.pos[k] = p;
+        vis.nrm[k] = f.reversed ? -n : n;
+        ++stats.pixelsRefined;
+      }
+    }
+}
+
+/// Per light, per pixel: 1 where the light is occluded at the visible point — from the shadow
+/// volumes (section 5: the eye's count, then the shadow surfaces' counts; occlusion_counts.h),
+/// or from a shadow map when RenderOptions::shadowMapSize > 0.
+std::vector<std::vector<std::uint8_t>> shadowPass(const Model& model, const std::vector<Mesh>& meshes,
+                                                  const std::vector<SceneLight>& lights, const View& view,
+                                                  const VisibleSurface& vis, const RenderOptions& opt, RenderStats& stats) {
+  const double diag = std::max(model.box.diagonal(), 1e-300);
+  std::vector<std::vector<std::uint8_t>> occluded(lights.size(), std::vector<std::uint8_t>(vis.size(), 0));
+  if (!opt.shadows) return occluded;
+  if (opt.shadowMapSize > 0) {
+    for (size_t li = 0; li < lights.size(); ++li)
+      shadowMapPass(meshes, model.box, lights[li].light, opt.shadowMapSize, vis, view.eye, occluded[li]);
+    return occluded;
+  }
+  const RayCaster caster(model);
+  CountingOptions co;
+  co.tolPixels = opt.tolPixels;
+  co.bias = opt.depthBiasRel * diag;
+  co.band = opt.refineBandRel * diag;
+  co.threads = opt.threads;
+  for (size_t li = 0; li < lights.size(); ++li) {
+    const int eyeCount = eyeOcclusionCount(caster, view.eye, lights[li].light, diag);
+    stats.eyeCounts.push_back(eyeCount);
+    const std::vector<int> count = occlusionCounts(lights[li].shadows, eyeCount, view, vis, co, stats);
+    for (size_t k = 0; k < vis.size(); ++k) occluded[li][k] = vis.face[k] >= 0 && count[k] > 0;
+  }
+  return occluded;
+}
+
+/// Shading: ambient + Lambert + Blinn-Phong, two-sided, each light left out where occluded;
+/// 8-bit RGB with display gamma.
+std::vector<std::uint8_t> shade(const Model& model, const std::vector<SceneLight>& lights, const View& view,
+                                const VisibleSurface& vis, const std::vector<std::vector<std::uint8_t>>& occluded,
+                                const RenderOptions& opt) {
+  std::vector<std::uint8_t> rgb(vis.size() * 3, 0);
+  for (size_t k = 0; k < vis.size(); ++k) {
+    glm::dvec3 col = opt.background;
+    if (vis.face[k] >= 0) {
+      const Face& f = model.faces[vis.face[k]];
+      const glm::dvec3 base = f.color ? glm::dvec3((*f.color)[0], (*f.color)[1], (*f.color)[2]) : opt.defaultColour;
+      const glm::dvec3 p = vis.pos[k];
+      glm::dvec3 n = vis.nrm[k];
+      const glm::dvec3 toEye = glm::normalize(view.eye - p);
+      if (glm::length(n) == 0) n = toEye;
+      n = glm::normalize(n);
+      if (glm::dot(n, toEye) < 0) n = -n;
+      col = base * opt.ambient;
+      for (size_t li = 0; li < lights.size(); ++li) {
+        if (occluded[li][k]) continue;
+        const Light& L = lights[li].light;
+        const glm::dvec3 l = L.kind == Light::Kind::Directional ? -glm::normalize(L.v) : glm::normalize(L.v - p);
+        const double nl = glm::dot(n, l);
+        if (nl <= 0) continue;
+        const glm::dvec3 h = glm::normalize(l + toEye);
+        col += lights[li].colour * (base * (opt.diffuse * nl) + glm::dvec3(opt.specular * std::pow(std::max(0.0, glm::dot(n, h)), opt.shininess)));
+      }
+    }
+    // Linear radiance to 8-bit sRGB-like output (gamma 2.2).
+    for (int c = 0; c < 3; ++c)
+      rgb[3 * k + c] = static_cast<std::uint8_t>(std::lround(255 * std::pow(std::clamp(col[c], 0.0, 1.0), 1 / tol::kGamma)));
+  }
+  return rgb;
 }
 
 }  // namespace
@@ -374,8 +351,8 @@ Camera frameBox(const Box& box, int width, int height, double fovDeg) {
 Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels, int maxCells,
                 double vFraction, double vStart) {
   const double v1 = s.v0() + vFraction * (s.v1() - s.v0()), vBegin = s.v0() + vStart * (s.v1() - s.v0());
-  int nu = std::max(2, kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsU).size() - 1));
-  int nv = std::max(2, kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsV).size() - 1));
+  int nu = std::max(2, tol::kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsU).size() - 1));
+  int nv = std::max(2, tol::kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsV).size() - 1));
   const bool trimmed = trim && !trim->wholeDomain();
   std::vector<glm::dvec3> P, S;
   auto uAt = [&](int i) { return s.u0() + (s.u1() - s.u0()) * i / nu; };
@@ -400,7 +377,7 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
             const glm::dvec3 m = view.project(s.eval(0.5 * (uAt(i) + uAt(i + 1)), vAt(j)));
             const double dev = glm::length(glm::dvec2(m) - 0.5 * (glm::dvec2(a) + glm::dvec2(b)));
             const double size = glm::length(glm::dvec2(b) - glm::dvec2(a));
-            refineU = dev > tolPixels || (trimmed && size > kTrimCellPixels);
+            refineU = dev > tolPixels || (trimmed && size > tol::kTrimCellPixels);
           }
         }
         if (j < nv && !refineV) {
@@ -409,7 +386,7 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
             const glm::dvec3 m = view.project(s.eval(uAt(i), 0.5 * (vAt(j) + vAt(j + 1))));
             const double dev = glm::length(glm::dvec2(m) - 0.5 * (glm::dvec2(a) + glm::dvec2(b)));
             const double size = glm::length(glm::dvec2(b) - glm::dvec2(a));
-            refineV = dev > tolPixels || (trimmed && size > kTrimCellPixels);
+            refineV = dev > tolPixels || (trimmed && size > tol::kTrimCellPixels);
           }
         }
       }
@@ -445,290 +422,34 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
                   RenderStats* statsOut) {
   RenderStats stats;
   const double diag = std::max(model.box.diagonal(), 1e-300);
-  const View view = makeView(camera, kNearRel * diag);
-  const int W = camera.width, H = camera.height;
-  const size_t npix = static_cast<size_t>(W) * H;
-  std::vector<double> zbuf(npix, std::numeric_limits<double>::infinity());
-  std::vector<int> faceAt(npix, -1);
-  std::vector<glm::dvec3> posAt(npix), nrmAt(npix);
-  std::vector<glm::dvec2> uvAt(npix);
-
-  // Model faces: tessellated for this view, rasterised into the Z-buffer.
+  const View view = makeView(camera, tol::kNearRel * diag);
+  // Tessellate: the model's faces, for this view.
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<Mesh> meshes;
-  for (const Face& f : model.faces) {
-    const TrimRegion trim(f, model);
-    meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, opt.tolPixels));
-  }
+  const std::vector<Mesh> meshes = tessellateFaces(model, view, opt.tolPixels);
   stats.tessellateMs = msSince(t0);
+  // Raster: the Z-buffer, its cracks filled, its visible points on the true surfaces.
   t0 = std::chrono::steady_clock::now();
-  for (size_t fi = 0; fi < meshes.size(); ++fi) {
-    const Mesh& m = meshes[fi];
-    stats.modelTriangles += static_cast<long>(m.tri.size());
-    if (!m.tri.empty()) ++stats.facesDrawn;
-    for (const auto& t : m.tri)
-      for (const auto& st : clipNear(view, m, t))
-        scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3& w) {
-          const size_t k = static_cast<size_t>(j) * W + i;
-          if (z >= zbuf[k]) return;
-          zbuf[k] = z;
-          faceAt[k] = static_cast<int>(fi);
-          posAt[k] = w.x * st[0].p + w.y * st[1].p + w.z * st[2].p;
-          nrmAt[k] = w.x * st[0].n + w.y * st[1].n + w.z * st[2].n;
-          uvAt[k] = w.x * st[0].uv + w.y * st[1].uv + w.z * st[2].uv;
-        });
-  }
-  // Cracks: faces are tessellated one by one, so along an edge shared by two faces their
-  // polygons differ by up to the tolerance, and a pixel centre can fall between them. Such a
-  // pixel sees past both (or nothing) while its two neighbours across it show the two faces (or
-  // one): it takes the nearer neighbour's point. Only faces that share an edge qualify, so a
-  // real one-pixel gap between separate parts stays open.
-  {
-    std::vector<std::vector<int>> adjacent(model.faces.size());
-    for (const Edge& e : model.edges)
-      for (int a : e.coedges)
-        for (int b : e.coedges) adjacent[model.coedges[a].face].push_back(model.coedges[b].face);
-    auto joined = [&](int fa, int fb) {
-      return fa == fb || std::find(adjacent[fa].begin(), adjacent[fa].end(), fb) != adjacent[fa].end();
-    };
-    const std::vector<double> z0 = zbuf;
-    const std::vector<int> f0 = faceAt;
-    for (int j = 1; j + 1 < H; ++j)
-      for (int i = 1; i + 1 < W; ++i) {
-        const size_t k = static_cast<size_t>(j) * W + i;
-        for (const auto& [a, b] : {std::pair<size_t, size_t>{k - 1, k + 1}, {k - W, k + W}}) {
-          if (f0[a] < 0 || f0[b] < 0 || !joined(f0[a], f0[b])) continue;
-          const double znear = std::min(z0[a], z0[b]), zfar = std::max(z0[a], z0[b]);
-          if (f0[k] >= 0 && (f0[k] == f0[a] || f0[k] == f0[b] || z0[k] <= zfar * (1 + kCrackDepthRel))) continue;
-          const size_t from = z0[a] == znear ? a : b;
-          zbuf[k] = z0[from];
-          faceAt[k] = f0[from];
-          posAt[k] = posAt[from];
-          nrmAt[k] = nrmAt[from];
-          uvAt[k] = uvAt[from];
-          ++stats.cracksFilled;
-          break;
-        }
-      }
-  }
-  // Visible points onto the true surfaces: the ray through each pixel's centre meets the face
-  // where Newton from the tessellation's (u, v) settles.
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i) {
-      const size_t k = static_cast<size_t>(j) * W + i;
-      if (faceAt[k] < 0) continue;
-      const Face& f = model.faces[faceAt[k]];
-      glm::dvec2 uv = uvAt[k];
-      double w;
-      glm::dvec3 p, n;
-      if (rayOnSurface(f.surface, view.eye, view.ray(i, j), uv, w, p, n)) {
-        zbuf[k] = w * glm::dot(view.ray(i, j), view.forward);
-        posAt[k] = p;
-        nrmAt[k] = f.reversed ? -n : n;
-        ++stats.pixelsRefined;
-      }
-    }
+  VisibleSurface vis = rasterFaces(meshes, view, stats);
+  fillCracks(model, vis, stats);
+  refineVisiblePoints(model, view, vis, stats);
   stats.rasterMs = msSince(t0);
-
-  // Shadows: per light, the occlusion count of every visible point (section 5).
+  // Counts: per light, which visible points it does not reach (section 5).
   t0 = std::chrono::steady_clock::now();
   Image img;
-  img.width = W;
-  img.height = H;
-  img.shadowMask.assign(npix, 0);
-  img.covered.assign(npix, 0);
-  for (size_t k = 0; k < npix; ++k) img.covered[k] = faceAt[k] >= 0;
-  const double bias = opt.depthBiasRel * diag, band = opt.refineBandRel * diag;
-  // The rectangle of the visible pixels (pixel edges), and the farthest visible depth.
-  glm::dvec2 coveredLo(W, H), coveredHi(0, 0);
-  double zVisibleMax = 0;
-  for (size_t k = 0; k < npix; ++k)
-    if (faceAt[k] >= 0) zVisibleMax = std::max(zVisibleMax, zbuf[k] + band);
-  for (int j = 0; j < H; ++j)
-    for (int i = 0; i < W; ++i)
-      if (faceAt[static_cast<size_t>(j) * W + i] >= 0) {
-        coveredLo = glm::min(coveredLo, glm::dvec2(i, j));
-        coveredHi = glm::max(coveredHi, glm::dvec2(i + 1, j + 1));
-      }
-  for (size_t li = 0; li < lights.size() && opt.shadows && opt.shadowMapSize > 0; ++li)
-    shadowMapPass(meshes, model.box, lights[li].light, opt.shadowMapSize, faceAt, posAt, nrmAt, static_cast<int>(li), view.eye,
-                  img.shadowMask);
-  for (size_t li = 0; li < lights.size() && opt.shadows && opt.shadowMapSize <= 0; ++li) {
-    const Light& L = lights[li].light;
-    // The eye's own count: sheets between it and the light.
-    glm::dvec3 toLight;
-    double len;
-    if (L.kind == Light::Kind::Directional) {
-      toLight = -glm::normalize(L.v);
-      len = std::numeric_limits<double>::infinity();
-    } else {
-      toLight = L.v - view.eye;
-      len = glm::length(toLight);
-      toLight /= len;
-    }
-    const int eyeCount = crossings(meshes, view.eye, toLight, len);
-    stats.eyeCounts.push_back(eyeCount);
-    // Every shadow surface adds its counts into a worker's own buffer; the buffers are summed
-    // afterwards (integers: the result does not depend on the thread count or order).
-    struct Worker {
-      std::vector<int> count, fragCount, fragSum;
-      std::vector<std::uint8_t> nearVisible;
-      std::vector<size_t> touchedPixels;
-      RenderStats stats;
-      int drawn = 0;
-    };
-    auto processSurface = [&](const ShadowSurface& ss, Worker& w) {
-      ++w.stats.shadowSurfaces;
-      const Box pb = ss.surface.poleBox();
-      const bool nearEye = glm::length(glm::clamp(view.eye, pb.lo, pb.hi) - view.eye) <= kNearSlack * view.nearDist / view.minCos;
-      // Culling, per stretch of the rulings (chunks in v, whose pole boxes are the rows lerped):
-      // a stretch behind the eye, beyond every visible point, or wholly beside the rectangle of
-      // the visible pixels can change no visible point's count. The kept stretches' hull in v
-      // is drawn (one piece, so its tessellation has no seam of its own).
-      double keepLo = 1, keepHi = 0;
-      for (int c = 0; c < kCullChunks; ++c) {
-        const double va = static_cast<double>(c) / kCullChunks, vb = static_cast<double>(c + 1) / kCullChunks;
-        Box cb;
-        for (int i = 0; i < ss.surface.nu; ++i)
-          for (double a : {va, vb}) {
-            const glm::dvec4 P = (1 - a) * ss.surface.hpole(i, 0) + a * ss.surface.hpole(i, ss.surface.nv - 1);
-            cb.add(glm::dvec3(P) / P.w);
-          }
-        bool allBehind = true, allBeyond = true, allLeft = true, allRight = true, allAbove = true, allBelow = true;
-        for (int k = 0; k < 8; ++k) {
-          const glm::dvec3 q((k & 1) ? cb.hi.x : cb.lo.x, (k & 2) ? cb.hi.y : cb.lo.y, (k & 4) ? cb.hi.z : cb.lo.z);
-          const glm::dvec3 sp = view.project(q);
-          allBeyond = allBeyond && sp.z > zVisibleMax;
-          if (sp.z > view.nearDist) {
-            allBehind = false;
-            allLeft = allLeft && sp.x < coveredLo.x;
-            allRight = allRight && sp.x > coveredHi.x;
-            allAbove = allAbove && sp.y < coveredLo.y;
-            allBelow = allBelow && sp.y > coveredHi.y;
-          } else {
-            allLeft = allRight = allAbove = allBelow = false;
-          }
-        }
-        if (allBehind || allBeyond || allLeft || allRight || allAbove || allBelow) continue;
-        keepLo = std::min(keepLo, va);
-        keepHi = std::max(keepHi, vb);
-      }
-      if (!nearEye && !(keepHi > keepLo)) {
-        ++w.stats.shadowSurfacesCulled;
-        return;
-      }
-      ++w.drawn;
-      const Mesh m = keepHi > keepLo ? tessellate(ss.surface, nullptr, false, view, opt.tolPixels, 512, keepHi, keepLo) : Mesh{};
-      w.stats.shadowTriangles += static_cast<long>(m.tri.size());
-      // Rasterised fragments decide the count where they are unambiguous: one fragment of this
-      // surface at the pixel, well in front of the visible point. Elsewhere (the surface folds
-      // in the view, or it passes near the visible point) its exact crossings with the pixel's
-      // ray decide (exactCrossings).
-      const RuledRows rows = ruledRows(ss.surface);
-      // The near plane cuts the surface: the part between the eye and the near plane is no
-      // fragment, so its exact crossings there start the pixels' counts (the count of each
-      // pixel's near-plane point, not the eye's).
-      if (nearEye) {
-        ++w.stats.nearPlaneCuts;
-        for (size_t k = 0; k < npix; ++k) {
-          if (faceAt[k] < 0) continue;
-          const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
-          const int add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j),
-                                                        std::min(view.nearDist, zbuf[k] - bias), 0.0);
-          w.count[k] += add;
-        }
-      }
-      for (const auto& t : m.tri)
-        for (const auto& st : clipNear(view, m, t)) {
-          // Facing of the triangle (its normal points out of the shadow): towards the eye means
-          // the eye ray enters the shadow here.
-          const glm::dvec3 n = st[0].n + st[1].n + st[2].n;
-          const glm::dvec3 c = (st[0].p + st[1].p + st[2].p) / 3.0;
-          const int sign = glm::dot(n, view.eye - c) > 0 ? 1 : -1;
-          scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3&) {
-            const size_t k = static_cast<size_t>(j) * W + i;
-            if (faceAt[k] < 0 || z >= zbuf[k] + band) return;
-            if (w.fragCount[k]++ == 0) w.touchedPixels.push_back(k);
-            if (z > zbuf[k] - band) w.nearVisible[k] = 1;
-            w.fragSum[k] += sign * ss.occlusion;
-          });
-        }
-      for (size_t k : w.touchedPixels) {
-        int add = w.fragSum[k];
-        if (w.fragCount[k] > 1 || w.nearVisible[k]) {
-          const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
-          add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j), zbuf[k] - bias, view.nearDist);
-          ++w.stats.fragmentsRefined;
-        }
-        w.count[k] += add;
-        w.fragCount[k] = 0;
-        w.fragSum[k] = 0;
-        w.nearVisible[k] = 0;
-      }
-      w.touchedPixels.clear();
-    };
-    const int nThreads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                                    static_cast<int>(lights[li].shadows.size())));
-    std::vector<Worker> workers(nThreads);
-    for (Worker& w : workers) {
-      w.count.assign(npix, 0);
-      w.fragCount.assign(npix, 0);
-      w.fragSum.assign(npix, 0);
-      w.nearVisible.assign(npix, 0);
-    }
-    std::atomic<size_t> next{0};
-    auto work = [&](Worker& w) {
-      for (size_t k; (k = next.fetch_add(1)) < lights[li].shadows.size();) processSurface(lights[li].shadows[k], w);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < nThreads; ++t) pool.emplace_back(work, std::ref(workers[t]));
-    work(workers[0]);
-    for (auto& th : pool) th.join();
-    std::vector<int> count(npix, eyeCount);
-    int drawn = 0;
-    for (const Worker& w : workers) {
-      for (size_t k = 0; k < npix; ++k) count[k] += w.count[k];
-      drawn += w.drawn;
-      stats.shadowSurfaces += w.stats.shadowSurfaces;
-      stats.shadowSurfacesCulled += w.stats.shadowSurfacesCulled;
-      stats.shadowTriangles += w.stats.shadowTriangles;
-      stats.fragmentsRefined += w.stats.fragmentsRefined;
-      stats.nearPlaneCuts += w.stats.nearPlaneCuts;
-    }
-    if (drawn == 0) ++stats.lightsSkipped;  // every visible point keeps the eye's count
-    for (size_t k = 0; k < npix; ++k)
-      if (faceAt[k] >= 0 && count[k] > 0) img.shadowMask[k] |= static_cast<std::uint8_t>(1u << std::min<size_t>(li, 7));
-  }
+  img.width = camera.width;
+  img.height = camera.height;
+  img.occluded = shadowPass(model, meshes, lights, view, vis, opt, stats);
   stats.shadowMs = msSince(t0);
-
-  // Shading: ambient + Lambert + Blinn-Phong, two-sided, lights left out where occluded.
+  // Shade, and the mask: no surface, lit by every light, or in some light's shadow.
   t0 = std::chrono::steady_clock::now();
-  img.rgb.assign(npix * 3, 0);
-  for (size_t k = 0; k < npix; ++k) {
-    glm::dvec3 col = opt.background;
-    if (faceAt[k] >= 0) {
-      const Face& f = model.faces[faceAt[k]];
-      const glm::dvec3 base = f.color ? glm::dvec3((*f.color)[0], (*f.color)[1], (*f.color)[2]) : opt.defaultColour;
-      const glm::dvec3 p = posAt[k];
-      glm::dvec3 n = nrmAt[k];
-      const glm::dvec3 toEye = glm::normalize(view.eye - p);
-      if (glm::length(n) == 0) n = toEye;
-      n = glm::normalize(n);
-      if (glm::dot(n, toEye) < 0) n = -n;
-      col = base * opt.ambient;
-      for (size_t li = 0; li < lights.size(); ++li) {
-        if (li < 8 && (img.shadowMask[k] >> li) & 1u) continue;
-        const Light& L = lights[li].light;
-        const glm::dvec3 l = L.kind == Light::Kind::Directional ? -glm::normalize(L.v) : glm::normalize(L.v - p);
-        const double nl = glm::dot(n, l);
-        if (nl <= 0) continue;
-        const glm::dvec3 h = glm::normalize(l + toEye);
-        col += lights[li].colour * (base * (opt.diffuse * nl) + glm::dvec3(opt.specular * std::pow(std::max(0.0, glm::dot(n, h)), opt.shininess)));
-      }
-    }
-    // Linear radiance to 8-bit sRGB-like output (gamma 2.2).
-    for (int c = 0; c < 3; ++c)
-      img.rgb[3 * k + c] = static_cast<std::uint8_t>(std::lround(255 * std::pow(std::clamp(col[c], 0.0, 1.0), 1 / kGamma)));
+  img.rgb = shade(model, lights, view, vis, img.occluded, opt);
+  img.covered.assign(vis.size(), 0);
+  img.mask.assign(vis.size(), kMaskNoSurface);
+  for (size_t k = 0; k < vis.size(); ++k) {
+    if (vis.face[k] < 0) continue;
+    img.covered[k] = 1;
+    const bool inShadow = std::any_of(img.occluded.begin(), img.occluded.end(), [&](const auto& o) { return o[k] != 0; });
+    img.mask[k] = inShadow ? kMaskShadowed : kMaskLit;
   }
   stats.shadeMs = msSince(t0);
   if (statsOut) *statsOut = stats;

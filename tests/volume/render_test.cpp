@@ -80,10 +80,10 @@ Comparison compare(const render::Image& img, const Oracle& o) {
       const size_t k = static_cast<size_t>(j) * W + i;
       if (!o.covered[k] || !img.covered[k]) continue;
       ++c.common;
-      if ((img.shadowMask[k] != 0) == (o.shadowed[k] != 0)) continue;
+      if (img.shadowed(k) == (o.shadowed[k] != 0)) continue;
       ++c.mismatched;
       if (!edge(i, j) && c.awayFromEdges++ < 5)
-        c.where += " (" + std::to_string(i) + "," + std::to_string(j) + ": drawn " + (img.shadowMask[k] ? "shadowed" : "lit") + ")";
+        c.where += " (" + std::to_string(i) + "," + std::to_string(j) + ": drawn " + (img.shadowed(k) ? "shadowed" : "lit") + ")";
     }
   return c;
 }

@@ -10,9 +10,10 @@
 /// way, per light: every fragment in front of the visible point adds its occlusion count when it
 /// faces the eye (entering the shadow) and subtracts it when it faces away (leaving); a positive
 /// total means the light is occluded there. Each pixel starts from the count of the eye itself
-/// (the number of sheets the segment from the eye to the light crosses, computed on the
-/// tessellated model), plus the exact crossings of shadow surfaces between the eye and the near
-/// plane along its ray, so an eye inside a shadow volume, or a near plane cutting one, is right.
+/// (the number of the model's faces the segment from the eye to the light crosses, from their
+/// exact crossings: sv::RayCaster), plus the exact crossings of shadow surfaces between the eye
+/// and the near plane along its ray, so an eye inside a shadow volume, or a near plane cutting
+/// one, is right. The counting is in render/src/occlusion_counts.h.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -110,15 +111,28 @@ struct RenderStats {
   /// pixels (outside the view frustum, or where no model face is seen).
   long shadowSurfacesCulled = 0;
   int lightsSkipped = 0;  ///< lights none of whose shadow surfaces was drawn (all culled)
-  std::vector<int> eyeCounts;  ///< per light: the count the eye starts from
+  std::vector<int> eyeCounts;  ///< per light: the count the eye starts from (shadow volumes only)
   double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
 };
 
+/// The shadow mask's values (issue 18), one byte per pixel: no visible surface, a visible
+/// surface in the shadow of at least one light, a visible surface every light reaches.
+inline constexpr std::uint8_t kMaskNoSurface = 0;
+inline constexpr std::uint8_t kMaskShadowed = 100;
+inline constexpr std::uint8_t kMaskLit = 255;
+
 struct Image {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;          ///< row-major from the top, 3 bytes per pixel
-  std::vector<std::uint8_t> shadowMask;   ///< per pixel: bit k set when light k is occluded there
-  std::vector<std::uint8_t> covered;      ///< per pixel: 1 when a model face is visible
+  std::vector<std::uint8_t> rgb;  ///< row-major from the top, 3 bytes per pixel
+  /// Per light (in the order given), per pixel: 1 where that light is occluded at the visible
+  /// point (shadowed by the model, or the surface turned away from it), else 0; any number of
+  /// lights. All 0 with RenderOptions::shadows off.
+  std::vector<std::vector<std::uint8_t>> occluded;
+  /// Per pixel: kMaskNoSurface, kMaskShadowed (some light occluded) or kMaskLit.
+  std::vector<std::uint8_t> mask;
+  std::vector<std::uint8_t> covered;  ///< per pixel: 1 when a model face is visible
+  /// Whether some light is occluded at pixel k (row-major index).
+  bool shadowed(size_t k) const { return mask[k] == kMaskShadowed; }
 };
 
 /// Render the model's faces (colours from Face::color or the default) lit by the lights.
