@@ -454,7 +454,8 @@ PYBIND11_MODULE(shadowvol, m) {
         "face_timeout=None, name='model') -> dict\n\n"
         "The model rendered with exact hard shadows (`shadowvol render`). size: 'WxH' or (W, H); eye/target/up: "
         "'X,Y,Z' or three numbers. Returns {'report', 'png': bytes, 'width', 'height', 'shadow_mask': PNG bytes "
-        "(white = occluded) or None, 'partial', 'warnings'}.",
+        "(every channel of a pixel: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at "
+        "least one light) or None, 'partial', 'warnings'}.",
         arg("model"), arg("lights") = none, py::kw_only(), arg("size") = none, arg("eye") = none, arg("target") = none,
         arg("up") = none, arg("fov") = none, arg("scene") = none, arg("volumes") = none, arg("shadow_mask") = false,
         arg("no_shadows") = false, arg("pixel_tol") = none, arg("shadow_map") = none, arg("tol") = none,

@@ -198,7 +198,9 @@ def accessibility(obj=None, direction=(0, 0, -1), mould=False, **options):
 def render_with_shadows(obj=None, light=DEFAULT_LIGHT, path=None, **options):
     """Render with shadows (`shadowvol render`): writes the PNG to path (default: a temporary
     file) and returns shadowvol.render's dict with 'path' added. options: size, eye, target, up,
-    fov, scene, shadow_mask, no_shadows, pixel_tol, tol, threads, face_timeout."""
+    fov, scene, shadow_mask, no_shadows, pixel_tol, tol, threads, face_timeout. With shadow_mask
+    the result's 'shadow_mask' is a PNG whose pixels are 0 (no surface), 255 (surface lit by every
+    light) or 100 (surface in the shadow of at least one light)."""
     source, shape, label = _resolve(obj)
     if options.get("scene") and light == DEFAULT_LIGHT:
         light = None  # the scene's lights

@@ -3,6 +3,7 @@
 # each against the `shadowvol` command run on the same STEP file, the outputs as BREP with their
 # names, and errors with the command's messages and exit codes.
 # Usage: module_test.py SHADOWVOL_EXE SAMPLES_DIR WORK_DIR   (PYTHONPATH: the module's folder)
+import collections
 import json
 import os
 import subprocess
@@ -10,6 +11,9 @@ import sys
 import unittest
 
 import shadowvol
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tests"))
+import png_read  # noqa: E402 (tests/png_read.py)
 
 EXE, SAMPLES, WORK = sys.argv[1:4]
 del sys.argv[1:4]
@@ -100,6 +104,22 @@ class ModuleTest(unittest.TestCase):
         self.assertEqual((r["width"], r["height"]), (64, 48))
         self.assertEqual(r["png"][:8], b"\x89PNG\r\n\x1a\n")
         self.assertEqual(r["shadow_mask"][:8], b"\x89PNG\r\n\x1a\n")
+        # The mask's convention: 0 no surface, 255 lit by every light, 100 in some light's shadow;
+        # the command's own mask of the same render is the reference, the image's background
+        # (white) the independent check of 'no surface'.
+        path, png = os.path.join(WORK, "mask.png"), os.path.join(WORK, "image.png")
+        with open(path, "wb") as f:
+            f.write(r["shadow_mask"])
+        with open(png, "wb") as f:
+            f.write(r["png"])
+        _, _, mask = png_read.read_png(path)
+        _, _, image = png_read.read_png(png)
+        values = collections.Counter(p[0] for row in mask for p in row)
+        self.assertTrue(all(p[0] == p[1] == p[2] for row in mask for p in row))
+        self.assertEqual(set(values), {0, 100, 255})
+        for mrow, irow in zip(mask, image):
+            for m, i in zip(mrow, irow):
+                self.assertEqual(m[0] == 0, tuple(i[:3]) == (255, 255, 255))
 
     def test_errors_are_the_commands(self):
         out = os.path.join(WORK, "x.step")

@@ -798,9 +798,12 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
     // Crease handling pairs whole neighbouring patches; split patches take no part in it.
     fp.crease[1] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && a + 1 < grid.spansU() && creaseU[a + 1];
     fp.crease[3] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && b + 1 < grid.spansV() && creaseV[b + 1];
-    fp.onDomainBoundary[0] = pc.side[0] && a == 0;
+    // A periodic seam is one curve with two sides in the domain (u0 ≡ u1, v0 ≡ v1): a
+    // silhouette lying on it is emitted from the u1 / v1 side only, as on interior knot lines
+    // (zeroSet), not a second time from the u0 / v0 side.
+    fp.onDomainBoundary[0] = pc.side[0] && a == 0 && !c.closedU;
     fp.onDomainBoundary[1] = pc.side[1] && a == grid.spansU() - 1;
-    fp.onDomainBoundary[2] = pc.side[2] && b == 0;
+    fp.onDomainBoundary[2] = pc.side[2] && b == 0 && !c.closedV;
     fp.onDomainBoundary[3] = pc.side[3] && b == grid.spansV() - 1;
     return fp;
   };

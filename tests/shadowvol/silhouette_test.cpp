@@ -179,6 +179,26 @@ TEST(Silhouette, TorusLitPerpendicularToItsAxisReportsTheCrossings) {
   EXPECT_FALSE(r.singularPoints.empty()) << "the crossings must be reported";
 }
 
+TEST(Silhouette, TorusLitAlongItsAxisHasEachEquatorOnce) {
+  // V·n = 0 on the outer equator (r = 2.5, the periodic seam v = 0 ≡ 1 of this torus) and the
+  // inner one (r = 1.5, the knot line v = 0.5): total length 2π·2.5 + 2π·1.5 = 8π. The seam's
+  // two sides (v = 0 and v = 1) are one curve: reported twice, its shadow surface counted
+  // twice, the render shadowed the torus's hole (issue 18's POV-Ray sweep).
+  const auto s = test::torus(2.0, 0.5);
+  for (const glm::dvec3 V : {glm::dvec3(0, 0, -1), glm::dvec3(0, 0, 1)}) {
+    FaceSilhouettes r;
+    const Check c = checkFace(s, Light::directional(V), 1e-7, kAnalyticGrid, "torus axis", &r);
+    EXPECT_NEAR(c.totalLength, 8 * M_PI, 1e-3) << "a branch is duplicated or dropped";
+    for (const auto& cu : r.curves)
+      for (int k = 0; k <= 50; ++k) {
+        const glm::dvec3 X = cu.xyz.eval(k / 50.0);
+        EXPECT_NEAR(X.z, 0.0, 1e-9);
+        const double rho = std::hypot(X.x, X.y);
+        EXPECT_LT(std::min(std::abs(rho - 2.5), std::abs(rho - 1.5)), 1e-7);
+      }
+  }
+}
+
 TEST(Silhouette, CylinderHasTwoRulingsAndIsEdgeOnAlongItsAxis) {
   const auto s = test::cylinder(1.0, 2.0);
   FaceSilhouettes r;

@@ -54,4 +54,14 @@ if(SV_BUILD_BENCH AND SV_POVRAY AND Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/povray_compare.py $<TARGET_FILE:shadowvol>
                    $<TARGET_FILE:sv_pov_scene> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/povray-compare)
   set_tests_properties(render.PovRayShadowMasks PROPERTIES LABELS "povray" TIMEOUT 600)
+  # Issue 18's sweep: seeded cameras with the eye inside a shadow volume (the sphere's and the
+  # torus's columns, the pawn's, under the teapot's spout) or a near plane cutting one, COUNT per
+  # family (8 families); label "stress" (last in scripts/test.sh). The full sweep:
+  # -DSV_POVRAY_SWEEP_COUNT=8 (64 cameras).
+  set(SV_POVRAY_SWEEP_COUNT 2 CACHE STRING "Cameras per family of the POV-Ray eye-in-shadow sweep")
+  add_test(NAME stress.render.PovRayEyeInShadowSweep
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/povray_compare.py $<TARGET_FILE:shadowvol>
+                   $<TARGET_FILE:sv_pov_scene> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/povray-sweep
+                   --sweep 1 ${SV_POVRAY_SWEEP_COUNT})
+  set_tests_properties(stress.render.PovRayEyeInShadowSweep PROPERTIES LABELS "stress;povray" TIMEOUT 3600)
 endif()

@@ -73,8 +73,9 @@ def cli_ok(*args):
         raise Mismatch("shadowvol %s: exit %d: %s" % (args[0], code, err))
 
 
-def white(pixel):
-    return pixel[0] > 127
+def shadowed(pixel):
+    """A mask pixel in the shadow of some light (0 no surface, 255 lit by every light, 100 shadowed)."""
+    return pixel[0] == 100
 
 
 def open_sample(doc, path):
@@ -195,9 +196,11 @@ def test_render(FreeCAD, doc):
     _, _, mine = read_png(mask_path)
     _, _, theirs = read_png(cli_mask)
     n = w * h
-    fm = sum(white(p) for row in mine for p in row) / n
-    ft = sum(white(p) for row in theirs for p in row) / n
-    differ = sum(white(a) != white(b) for ra, rb in zip(mine, theirs) for a, b in zip(ra, rb)) / n
+    values = set(p[0] for row in theirs for p in row) | set(p[0] for row in mine for p in row)
+    check(values <= {0, 100, 255}, "render: mask values %s, expected 0, 100 and 255 only" % sorted(values))
+    fm = sum(shadowed(p) for row in mine for p in row) / n
+    ft = sum(shadowed(p) for row in theirs for p in row) / n
+    differ = sum(shadowed(a) != shadowed(b) for ra, rb in zip(mine, theirs) for a, b in zip(ra, rb)) / n
     check(ft > 0.01, "render: the command's mask has shadows (%.4f)" % ft)
     check(abs(fm - ft) < SHADOW_FRACTION_TOL, "render: shadowed fraction %.5f here, %.5f from the command" % (fm, ft))
     check(differ < MASK_DIFF_FRACTION_TOL, "render: %.5f of the mask's pixels differ from the command's" % differ)

@@ -20,7 +20,8 @@ struct FieldPatch {
   /// Sides whose 3D image is a single point (a pole): 0 = u0, 1 = u1, 2 = v0, 3 = v1. F vanishes
   /// there identically because n = 0, which is no silhouette.
   bool collapsed[4] = {false, false, false, false};
-  /// Sides lying on the domain boundary of the face.
+  /// Sides lying on the domain boundary of the face; on a periodic seam only the u1 / v1 side
+  /// (the u0 / v0 side is the same curve, emitted once like an interior knot line).
   bool onDomainBoundary[4] = {false, false, false, false};
   /// Sides on a C0 knot line (multiplicity ≥ degree): the normal jumps there, so the
   /// surface has a crease that acts like a shared edge (Eq. 5): where the two sides' signs
