@@ -115,13 +115,22 @@ def in_shadow_of(interior, radius, light, clear, rng, t_min=0.0):
     raise RuntimeError("no clear eye found near %s" % (interior,))
 
 
-def looking_out(eye, light, rng):
-    """A target on the slab around where the eye's shadow ray meets it, 0.5 to 3 further out."""
+def looking_out(eye, light, rng, fov):
+    """A target on the slab around where the eye's shadow ray meets it (G), 0.5 to 3 further out,
+    brought closer until G lies well inside the view (within 0.6 of the half field of view):
+    the view shows the shadow the eye stands in and the lit slab beyond."""
     d = unit(light)
     t = eye[2] / -d[2]
-    g = (eye[0] + t * d[0], eye[1] + t * d[1])
+    g = (eye[0] + t * d[0], eye[1] + t * d[1], 0.0)
+    to_g = unit(tuple(g[k] - eye[k] for k in range(3)))
     phi, r = rng.uniform(0, 2 * math.pi), rng.uniform(0.5, 3.0)
-    return (g[0] + r * math.cos(phi), g[1] + r * math.sin(phi), 0.0)
+    for _ in range(60):
+        target = (g[0] + r * math.cos(phi), g[1] + r * math.sin(phi), 0.0)
+        view = unit(tuple(target[k] - eye[k] for k in range(3)))
+        if math.degrees(math.acos(max(-1.0, min(1.0, sum(view[k] * to_g[k] for k in range(3)))))) < 0.3 * fov:
+            return target
+        r *= 0.85
+    return (g[0] + 0.05 * math.cos(phi), g[1] + 0.05 * math.sin(phi), 0.0)
 
 
 def near_plane_cut(rng):
@@ -172,12 +181,12 @@ def sweep_cases(seed, count):
     for k, (name, model, light, maker) in enumerate(SWEEP_FAMILIES + [NEAR_FAMILY + (None,)]):
         rng = random.Random(seed * 1000 + k)
         for i in range(count):
+            fov = round(rng.uniform(70, 100), 1)
             if maker is None:
                 eye, target = near_plane_cut(rng)
             else:
                 eye = maker(rng, light)
-                target = looking_out(eye, light, rng)
-            fov = round(rng.uniform(70, 100), 1)
+                target = looking_out(eye, light, rng, fov)
             cases.append(("%s_%d" % (name, i), model, "dir:" + fmt(light), fmt(eye), fmt(target), "160x112", fov))
     return cases
 
