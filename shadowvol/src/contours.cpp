@@ -34,6 +34,48 @@ constexpr double kAlongRel = 1e-6;
 constexpr double kEdgeTolFactor = 2.0;
 /// Chords measuring whether an edge piece is shorter than the tolerance.
 constexpr int kShortPieceSamples = 16;
+/// Edge pieces: the first-order measure (C' × V)·inward, relative to |C'|·|V|, decides nothing
+/// below kEdgeFlatRel (the face runs along the light at the edge, e.g. a vertical skirt under a
+/// light straight down); then the face's points kEdgeSideSteps (fractions of its domain extent,
+/// growing) inside the edge decide, by their displacement across the light.
+constexpr double kEdgeFlatRel = 1e-9;
+constexpr double kEdgeSideSteps[] = {1e-6, 1e-5, 1e-4, 1e-3, 1e-2};
+
+double orientationMeasure(const Curve3& c, const Light& light, double t, const glm::dvec3& shadowSide);
+
+/// Which side of an edge piece's curve c the face of the co-edge lies on, seen from the light,
+/// at c's parameter t (the edge's): the sign of orientationMeasure toward the face (> 0: c's
+/// C' × V points into the face, i.e. into the shadow). `secondOrder` is set when the face runs
+/// along the light at the edge and its points a finite step inside decided (0 is returned when
+/// nothing decides).
+double edgeSideMeasure(const Model& model, int coedge, const Curve3& c, double t, const TrimRegion& trim, const Light& light,
+                       bool& secondOrder) {
+  secondOrder = false;
+  const glm::dvec3 d = inwardDirection(model, coedge, t, trim);
+  const auto cd = c.derivs(t, 1);
+  const double scale = glm::length(cd[1]) * glm::length(lightDirectionAt(light, cd[0]));
+  const double m = orientationMeasure(c, light, t, d);
+  if (!(scale > 0) || std::abs(m) > kEdgeFlatRel * scale) return m;
+  // The face along the light at the edge: where its points inside the edge lie across the light.
+  const CoEdge& ce = model.coedges[coedge];
+  const BSplineSurface& s = model.faces[ce.face].surface;
+  const glm::dvec2 uv = ce.pcurve.eval(t), duv = inwardDirectionUV(model, coedge, t, trim);
+  const double ext = std::max(s.u1() - s.u0(), s.v1() - s.v0());
+  const glm::dvec3 p0 = s.eval(std::clamp(uv.x, s.u0(), s.u1()), std::clamp(uv.y, s.v0(), s.v1()));
+  for (double step : kEdgeSideSteps) {
+    glm::dvec2 q = wrapIntoDomain(s, closedInU(s), closedInV(s), uv + step * ext * duv);
+    q = {std::clamp(q.x, s.u0(), s.u1()), std::clamp(q.y, s.v0(), s.v1())};
+    const glm::dvec3 delta = s.eval(q.x, q.y) - p0;
+    const double l = glm::length(delta);
+    if (!(l > 0)) continue;
+    const double m2 = orientationMeasure(c, light, t, delta / l);
+    if (std::abs(m2) > kEdgeFlatRel * scale) {
+      secondOrder = true;
+      return m2;
+    }
+  }
+  return 0;
+}
 
 double curveLength(const Curve3& c, int n = 256) {
   double len = 0;
@@ -394,15 +436,20 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       auto& trim = trims[c.sourceFace];
       if (!trim) trim = std::make_unique<TrimRegion>(model.faces[c.sourceFace], model);
       // The face lies on the side of its inward direction: that side is shadowed. Decide where
-      // the measure is largest among a few points (it vanishes where V runs along the edge).
+      // the measure is largest among a few points (it vanishes where V runs along the edge);
+      // a first-order decision anywhere on the piece beats one from the face's points inside
+      // the edge (where the face runs along the light: edgeSideMeasure).
       double best = 0;
+      bool bestSecond = true;
       glm::dvec3 nrm(0.0);
       for (int j = 1; j <= kOrientSamples; ++j) {
         const double t = p.ta + (p.tb - p.ta) * j / (kOrientSamples + 1);
-        const glm::dvec3 d = inwardDirection(model, p.coedge, t, *trim);
-        const double m = orientationMeasure(c.xyz, light, t, d);
-        if (std::abs(m) > std::abs(best)) {
+        bool second = false;
+        const double m = edgeSideMeasure(model, p.coedge, c.xyz, t, *trim, light, second);
+        if (m == 0) continue;
+        if ((bestSecond && !second) || (second == bestSecond && std::abs(m) > std::abs(best))) {
           best = m;
+          bestSecond = second;
           const glm::dvec2 uv = model.coedges[p.coedge].pcurve.eval(t);
           nrm = model.faces[c.sourceFace].surface.normal(uv.x, uv.y);
         }

@@ -278,6 +278,19 @@ TEST(ShadowVolume, TeapotBoundariesCountOne) {
   }
 }
 
+TEST(ShadowVolume, BoundaryWhereTheFaceRunsAlongTheLight) {
+  // Light straight down: the teapot lid's rim (radius 1.3, z = 2.4) ends in a vertical skirt, so
+  // at that free edge the face's inward direction is the light's direction and the first-order
+  // measure (C' × V)·inward vanishes; its shadow side comes from where the face goes beyond
+  // that (it turns inward, over the lid). Three of its four pieces were reversed (found by the
+  // POV-Ray sweep of issue 18, eye under the spout).
+  const Scene sc = sceneOf(samples::makeTeapot(), "teapot_down");
+  const Light light = Light::directional(glm::dvec3(0, 0, -1));
+  const LightContours lc = modelContours(sc.model, light);
+  EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
+  expectOriented(sc, lc, light);
+}
+
 TEST(ShadowVolume, MugSilhouettesAlongTheBooleanEdge) {
   const samples::Mug mug = samples::makeMug();
   const Scene sc = sceneOf(mug.solid, "mug");
