@@ -11,8 +11,11 @@ add_library(sv_cli STATIC
   cmd_volume.cpp
   cmd_render.cpp
   cmd_access.cpp
+  output_files.cpp
+  cli_help.cpp
 )
 add_library(sv::cli ALIAS sv_cli)
+target_compile_definitions(sv_cli PRIVATE SV_VERSION="${PROJECT_VERSION}" SV_OCCT_VERSION="${OpenCASCADE_VERSION}")
 target_include_directories(sv_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sv_cli
   PUBLIC sv::occ sv::render sv::core CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads

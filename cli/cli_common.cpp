@@ -29,6 +29,9 @@ constexpr double kMinCliTol = 1e-10;
 constexpr double kMaxCliTol = 1e-3;
 /// Largest --timeout accepted (seconds; about 30 years).
 constexpr double kMaxTimeout = 1e9;
+/// The unit of every model coordinate: the bridge reads through STEPControl with OpenCASCADE's
+/// default "xstep.cascade.unit" (millimetre), which converts the file's own length unit.
+constexpr const char* kLengthUnit = "mm";
 
 /// Ctrl-C sets gInterrupted, --timeout running out sets gTimedOut; either sets gStop, the flag
 /// the solver polls (faces stop at their next check, faces not started are skipped).
@@ -44,7 +47,9 @@ extern "C" void onSigint(int) {
 /// process at once with kExitTimeout: nothing has been written yet.
 class Watchdog {
  public:
-  Watchdog(double seconds, const std::string& model) : seconds_(seconds), model_(model) {
+  /// `beforeExit` runs on the watchdog's thread just before it ends the process (the report).
+  Watchdog(double seconds, const std::string& model, std::function<void(const std::string&)> beforeExit = {})
+      : seconds_(seconds), model_(model), beforeExit_(std::move(beforeExit)) {
     if (seconds <= 0) return;
     thread_ = std::thread([this] {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -54,6 +59,7 @@ class Watchdog {
         int reading = kReading;
         if (phase_.compare_exchange_strong(reading, kExpired)) {
           reportError(readingMessage());
+          if (beforeExit_) beforeExit_(readingMessage());
           std::_Exit(kExitTimeout);
         }
       }
@@ -71,7 +77,7 @@ class Watchdog {
     return !(seconds_ > 0 && std::chrono::steady_clock::now() >= deadline_);
   }
   std::string readingMessage() const {
-    return model_ + ": --timeout " + formatNumber(seconds_) + " s ran out while reading the model; nothing written";
+    return model_ + ": --timeout " + formatNumber(seconds_) + " s ran out while reading the model; no output written";
   }
   ~Watchdog() {
     if (!thread_.joinable()) return;
@@ -89,6 +95,7 @@ class Watchdog {
   static constexpr int kBefore = 0, kReading = 1, kAfter = 2, kExpired = 3;
   const double seconds_;
   const std::string model_;
+  const std::function<void(const std::string&)> beforeExit_;
   const std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds_));
   std::atomic<int> phase_{kBefore};
@@ -107,9 +114,9 @@ fs::path folderOf(const std::string& path) {
 /// Progress on stderr, only for a terminal: one line rewritten in place.
 struct Progress {
   bool enabled = ::isatty(STDERR_FILENO) == 1;
-  void show(int light, int lights, const std::string& spec, int done, int total) const {
+  void show(const std::string& noun, int light, int lights, const std::string& spec, int done, int total) const {
     if (!enabled) return;
-    std::fprintf(stderr, "\rshadowvol: light %d/%d %s: face %d/%d", light, lights, spec.c_str(), done, total);
+    std::fprintf(stderr, "\r\033[Kshadowvol: %s %d/%d %s: face %d/%d", noun.c_str(), light, lights, spec.c_str(), done, total);
     std::fflush(stderr);
   }
   void clear() const {
@@ -161,6 +168,8 @@ std::string formatNumber(double v) {
   return buf;
 }
 
+std::string counted(size_t n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
 int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
                   const std::function<int(const Model&)>& afterRead, bool solve) {
   // Check the arguments before reading anything.
@@ -174,6 +183,10 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   }
   if (!(options.faceTimeout >= 0) || !std::isfinite(options.faceTimeout)) {
     reportError("--face-timeout " + std::to_string(options.faceTimeout) + ": must be a number of seconds >= 0");
+    return kExitUsage;
+  }
+  if (options.maxPatches < 1) {
+    reportError("--max-patches " + std::to_string(options.maxPatches) + ": must be 1 or more (the subdivided patches one face may take)");
     return kExitUsage;
   }
   if (!(options.timeout >= 0 && options.timeout <= kMaxTimeout)) {
@@ -220,7 +233,8 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   // stopped, the solving after it starts stopped then).
   gTimedOut.store(false);
   gStop.store(false);
-  Watchdog watchdog(options.timeout, options.model);
+  Watchdog watchdog(options.timeout, options.model,
+                    [&options](const std::string& message) { writeStopReport(options, kExitTimeout, message); });
 
   // Read the model; a partial model is still processed.
   // Point lights are placed against the model while it is read: one inside a solid or on the
@@ -231,6 +245,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
   if (!watchdog.read([&] { job.read = occ::readStep(options.model, readOptions); })) {
     reportError(watchdog.readingMessage());
+    writeStopReport(options, kExitTimeout, watchdog.readingMessage());
     return kExitTimeout;
   }
   job.readMs = msSince(t0);
@@ -265,10 +280,11 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     opt.interior.threads = options.threads;
     opt.interior.cancel = &gStop;
     const int lightNo = static_cast<int>(li) + 1, lightCount = static_cast<int>(job.lights.size());
-    const std::string& spec = job.lights[li].text;
+    opt.interior.face.maxPatches = options.maxPatches;
+    const std::string spec = shortSpec(job.lights[li].light);
     if (progress.enabled)
-      opt.interior.progress = [&progress, lightNo, lightCount, &spec](int done, int total) {
-        progress.show(lightNo, lightCount, spec, done, total);
+      opt.interior.progress = [&progress, &options, lightNo, lightCount, &spec](int done, int total) {
+        progress.show(options.progressNoun, lightNo, lightCount, spec, done, total);
       };
     const auto tl = std::chrono::steady_clock::now();
     LightRun run{job.lights[li], modelContours(model, job.lights[li].light, opt), 0};
@@ -279,7 +295,8 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   progress.clear();
   std::signal(SIGINT, previous);
   if (gInterrupted.load()) {
-    reportError(options.model + ": interrupted; nothing written");
+    reportError(options.model + ": interrupted; no output written");
+    writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
     return kExitInterrupted;
   }
   // Faces the timeout stopped say so (the solver only knows it was cancelled).
@@ -290,6 +307,14 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
           f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
           job.timedOut = true;
         }
+  // Every limit a reason names gets the option that sets it (from the face's own statistics).
+  for (LightRun& run : job.runs)
+    for (FaceSilhouettes& f : run.result.interior.faces) {
+      if (f.finished) continue;
+      if (f.stats.patchesVisited > options.maxPatches) f.message += "; --max-patches raises the bound";
+      else if (options.faceTimeout > 0 && f.stats.millis >= options.faceTimeout * 1000)
+        f.message += "; --face-timeout " + formatNumber(options.faceTimeout) + " s ran out (raise it, 0 = no limit)";
+    }
   return kExitOk;
 }
 
@@ -334,21 +359,75 @@ nlohmann::json reportHead(const ContourJob& job, const SilhouettesOptions& optio
   const Model& model = job.read.model;
   nlohmann::json notConverted = nlohmann::json::array();
   for (const FaceProblem& p : model.problems) notConverted.push_back({{"face", p.face + 1}, {"reason", p.reason}});
-  return {{"model", options.model},
-          {"status", occ::toString(job.read.status)},
+  return {{"version", versionText()},
+          {"command_line", options.commandLine},
+          {"model", options.model},
+          {"length_unit", kLengthUnit},
+          {"read_status", occ::toString(job.read.status)},
+          {"timeout_ran_out", job.timedOut},
           {"faces", model.faces.size() + model.problems.size()},
           {"faces_not_converted", notConverted},
           {"tolerance", options.tol},
           {"diagonal", model.box.diagonal()}};
 }
 
-int writeReport(const SilhouettesOptions& options, const nlohmann::json& report) {
+const char* statusOf(int exitCode) {
+  switch (exitCode) {
+    case kExitOk: return "ok";
+    case kExitPartial: return "partial";
+    case kExitTimeout: return "timed_out";
+    case kExitInterrupted: return "cancelled";
+    default: return "failed";  // no report is written with any other code
+  }
+}
+
+int writeReport(const SilhouettesOptions& options, nlohmann::json& report, int exitCode) {
+  report["status"] = statusOf(exitCode);
+  report["exit_code"] = exitCode;
   const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
   if (problem.empty()) return kExitOk;
   std::remove(options.output.c_str());  // both outputs or neither
   reportError(options.report + ": " + problem);
   return kExitOutput;
 }
+
+void writeStopReport(const SilhouettesOptions& options, int exitCode, const std::string& message) {
+  if (options.report.empty()) return;
+  const nlohmann::json report = {{"version", versionText()},       {"command_line", options.commandLine},
+                                 {"model", options.model},         {"status", statusOf(exitCode)},
+                                 {"exit_code", exitCode},          {"message", message},
+                                 {"outputs_written", false}};
+  // Best effort: a report that cannot be written is no reason for another exit code.
+  (void)writeFileAtomically(options.report, report.dump(2) + "\n");
+}
+
+int partialCode(const ContourJob& job) {
+  bool partial = job.timedOut || job.read.status == occ::ReadStatus::Partial;
+  for (const LightRun& run : job.runs) partial = partial || !run.result.problems.empty() || run.result.interior.unfinishedFaces > 0;
+  return partial ? kExitPartial : kExitOk;
+}
+
+void reportWritten(const SilhouettesOptions& options, const ContourJob& job, const std::string& path, const std::string& what) {
+  if (options.quiet) return;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.2f", msSince(job.start) / 1000);
+  reportInfo(path + ": " + what + " (" + seconds + " s)");
+}
+
+std::string shortSpec(const Light& light) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%s:%.3g,%.3g,%.3g", light.kind == Light::Kind::Point ? "point" : "dir", light.v.x, light.v.y, light.v.z);
+  return b;
+}
+
+InterruptScope::InterruptScope() {
+  gInterrupted.store(false);
+  previous_ = std::signal(SIGINT, onSigint);
+}
+
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
+
+const std::atomic<bool>* InterruptScope::flag() const { return &gInterrupted; }
 
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
   const Model& model = job.read.model;
@@ -362,24 +441,33 @@ int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
     reportError(job.read.message);
     code = kExitPartial;
   }
+  // "light 2 dir:-0.3,-0.5,-0.8" as given; a direction of access (computed) with few digits.
+  auto label = [&](size_t li) {
+    const LightRun& run = job.runs[li];
+    return options.progressNoun + " " + std::to_string(li + 1) + " " +
+           (options.progressNoun == "light" ? run.spec.text : shortSpec(run.spec.light));
+  };
   for (size_t li = 0; li < job.runs.size(); ++li) {
     const auto& problems = job.runs[li].result.problems;
     if (!problems.empty()) {
-      reportError(options.model + ": light " + std::to_string(li + 1) + " " + job.runs[li].spec.text + ": " +
-                  std::to_string(problems.size()) + " contour problem(s), first: " + problems.front() +
+      reportError(options.model + ": " + label(li) + ": " + std::to_string(problems.size()) + " contour problem(s), first: " + problems.front() +
                   (options.report.empty() ? "" : " (listed in the report)"));
       code = kExitPartial;
     }
     const int n = job.runs[li].result.interior.unfinishedFaces;
     if (n == 0) continue;
     int first = -1;
+    std::string why;
     for (size_t i = 0; i < job.runs[li].result.interior.faces.size() && first < 0; ++i)
-      if (!job.runs[li].result.interior.faces[i].finished) first = model.faces[i].sourceIndex + 1;
-    reportError(options.model + ": light " + std::to_string(li + 1) + " " + job.runs[li].spec.text + ": " +
-                std::to_string(n) + " face(s) not finished, first face " + std::to_string(first) +
+      if (!job.runs[li].result.interior.faces[i].finished) {
+        first = model.faces[i].sourceIndex + 1;
+        why = job.runs[li].result.interior.faces[i].message;
+      }
+    reportError(options.model + ": " + label(li) + ": " + std::to_string(n) + " face(s) not finished, first face " + std::to_string(first) + ": " + why +
                 (options.report.empty() ? "" : " (listed in the report)"));
     code = kExitPartial;
   }
+  if (code != partialCode(job)) reportError("internal error: the exit code and the report's status disagree");
   return code;
 }
 

@@ -29,6 +29,9 @@ std::string writeFileAtomically(const std::string& path, const std::string& text
 /// "%g" formatting for messages.
 std::string formatNumber(double v);
 
+/// "1 light", "3 lights": a count with its noun (plural by an "s").
+std::string counted(size_t n, const std::string& noun);
+
 /// One light's contours.
 struct LightRun {
   LightSpec spec;
@@ -44,6 +47,7 @@ struct ContourJob {
   std::vector<LightRun> runs;
   double solveMs = 0;
   bool timedOut = false;  ///< --timeout ran out while solving (the faces it stopped say so)
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();  ///< the command's start
 };
 
 /// Check the common arguments (tolerance, threads, timeout, lights or scene, output paths),
@@ -62,12 +66,50 @@ nlohmann::json contourStatsJson(const LightRun& run, const Model& model);
 /// tolerance, diagonal.
 nlohmann::json reportHead(const ContourJob& job, const SilhouettesOptions& options);
 
-/// Write the report (atomically); on failure remove the already written output too (both
-/// outputs or neither) and return kExitOutput after reporting; else kExitOk.
-int writeReport(const SilhouettesOptions& options, const nlohmann::json& report);
+/// The report's "status" for the exit code it comes with: "ok" 0, "partial" 4 (also when
+/// --timeout ran out while solving: the outputs are written, "timeout_ran_out" is true),
+/// "timed_out" 6 (--timeout ran out while reading: no output, only the report), "cancelled"
+/// 130 (Ctrl-C: no output, only the report). No other exit code comes with a report.
+const char* statusOf(int exitCode);
+
+/// Write the report (atomically) with "status" and "exit_code" for `exitCode` (the code the
+/// command then returns); on failure remove the already written output too (both outputs or
+/// neither) and return kExitOutput after reporting; else kExitOk.
+int writeReport(const SilhouettesOptions& options, nlohmann::json& report, int exitCode);
+
+/// With --report: a report of a run stopped before any output (exit 6 or 130): version,
+/// command line, model, status, exit code and the message. Nothing without --report.
+void writeStopReport(const SilhouettesOptions& options, int exitCode, const std::string& message);
+
+/// kExitPartial when the run is partial (faces not converted or not finished, contour
+/// problems, --timeout ran out while solving), else kExitOk; prints nothing.
+int partialCode(const ContourJob& job);
 
 /// Report faces not converted and faces not finished (and a --timeout that ran out) on stderr;
-/// kExitPartial if any, else kExitOk.
+/// partialCode(job).
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options);
+
+/// The summary of one output written: "shadowvol: <path>: <what> (<seconds since the
+/// command's start> s)" on stderr, unless -q.
+void reportWritten(const SilhouettesOptions& options, const ContourJob& job, const std::string& path, const std::string& what);
+
+/// A short form of a light for progress lines and summaries: "dir:0.577,-0.577,0.577" (three
+/// significant digits).
+std::string shortSpec(const Light& light);
+
+/// Ctrl-C handled while it lives (for stages after runContourJob, e.g. access's evaluation):
+/// flag() is set by SIGINT, to be passed as the algorithms' cancel flag.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  const std::atomic<bool>* flag() const;
+  bool interrupted() const { return flag()->load(); }
+
+ private:
+  void (*previous_)(int);
+};
 
 }  // namespace sv::cli

@@ -26,6 +26,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "occ_bridge/piece_writer.h"
+#include "output_files.h"
 #include "shadowvol/accessibility.h"
 #include "shadowvol/pull_search.h"
 #include "shadowvol/ray_caster.h"
@@ -100,8 +101,7 @@ struct Evaluation {
 /// A --dir value: "X,Y,Z" or "dir:X,Y,Z", finite and non-zero; unit on success.
 bool parseDirection(const std::string& text, glm::dvec3& d) {
   std::string error;
-  const std::string body = text.rfind("dir:", 0) == 0 ? text.substr(4) : text;
-  if (!parseVector3(body, d, error)) {
+  if (!parseTaggedVector(text, "dir", d, error)) {
     reportError("--dir '" + text + "': " + error);
     return false;
   }
@@ -128,7 +128,7 @@ void clearProgress() {
 
 /// Run the core on one evaluation and total its classes.
 void evaluate(Evaluation& ev, const ContourJob& job, const SilhouettesOptions& options, bool mould, double draftAngle,
-              const std::string& prefix) {
+              const std::string& prefix, const std::atomic<bool>* cancel) {
   std::vector<glm::dvec3> dirs;
   std::vector<const LightContours*> contours;
   for (size_t r : ev.runs) {
@@ -140,6 +140,7 @@ void evaluate(Evaluation& ev, const ContourJob& job, const SilhouettesOptions& o
   opt.threads = options.threads;
   opt.progress = terminalProgress(prefix);
   opt.draftAngleDeg = draftAngle;
+  opt.cancel = cancel;
   ev.result = accessibility(job.read.model, dirs, contours, opt);
   clearProgress();
   for (const AccessPiece& p : ev.result.pieces) {
@@ -318,16 +319,27 @@ int writeOutputs(const SilhouettesOptions& options, bool solids, const std::stri
     return kExitOutput;
   }
   report["parting_lines_file"] = partingPath;
+  const int code = R.problems.empty() && writeWarnings.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty())
-    if (const int code = writeReport(options, report); code != kExitOk) {
+    if (const int failed = writeReport(options, report, code); failed != kExitOk) {
       std::filesystem::remove(partingPath, ec);
-      return code;
+      return failed;
     }
+  size_t curves = 0;
+  for (const occ::CurveGroup& g : curveGroups) curves += g.items.size();
+  char share[32];
+  const double total = report.value("total_area", 0.0), accessible = report.value("accessible_area", 0.0);
+  std::snprintf(share, sizeof share, "%.1f%%", total > 0 ? 100 * accessible / total : 0.0);
+  reportWritten(options, job, options.output,
+                counted(pieces.size(), "piece") + " of " + counted(job.read.model.faces.size(), "face") + ", " +
+                    share + " of the area accessible");
+  reportWritten(options, job, partingPath,
+                counted(curves, "parting-line curve") + " of " + counted(curveGroups.size(), "direction"));
+  if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
   for (const std::string& w : R.problems) reportError(options.model + ": " + w);
   for (const std::string& w : writeWarnings) reportError(w);
-  const int partial = reportPartial(job, options);
-  if (partial == kExitOk && (!R.problems.empty() || !writeWarnings.empty())) return kExitPartial;
-  return partial;
+  reportPartial(job, options);
+  return code;
 }
 
 /// The lights of every evaluation: the given directions (each with its opposite for a mould),
@@ -356,6 +368,7 @@ CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options) {
       "access", "Accessibility from directions of access: faces split into reachable and inaccessible regions");
   SilhouettesOptions& o = options.contour;
   o.tol = kAccessTol;
+  o.progressNoun = "direction";
   cmd->add_option("model", o.model, "STEP file of the part (AP203/AP214/AP242)")->required();
   cmd->add_option("--dir", options.dirs, "X,Y,Z or dir:X,Y,Z: direction the tool travels (repeatable)")
       ->expected(1)
@@ -378,6 +391,7 @@ CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options) {
   cmd->add_option("--threads", o.threads, "Worker threads of every stage (default: all hardware threads)");
   cmd->add_option("--face-timeout", o.faceTimeout, "Seconds one face's silhouettes may take (default 60; 0 = no limit)");
   cmd->add_option("--timeout", o.timeout, "Seconds for reading and the contours (default 0 = no limit)");
+  addLimitAndQuietOptions(*cmd, o);
   return cmd;
 }
 
@@ -412,12 +426,12 @@ int runAccess(const AccessCommandOptions& ao) {
     reportError(partingPath + ": " + problem);
     return kExitOutput;
   }
-  std::error_code ec;
-  for (const std::string& out : {options.output, options.report, partingPath})
-    if (!out.empty() && std::filesystem::equivalent(out, options.model, ec)) {
-      reportError(out + ": is the input model; give another output file");
-      return kExitUsage;
-    }
+  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}},
+                                         {"--parting-lines", partingPath, {OutputFormat::Step}},
+                                         {"--report", options.report, {}}},
+                                        {options.model});
+      code != kExitOk)
+    return code;
   std::vector<std::vector<size_t>> sets = addSets(given, mould, options);
 
   // --search: the sphere ranked on the model once read; the best few become mould pairs.
@@ -428,12 +442,19 @@ int runAccess(const AccessCommandOptions& ao) {
     if (!ao.search) return static_cast<int>(kExitOk);
     const auto t0 = std::chrono::steady_clock::now();
     const RayCaster rc(model);
+    const InterruptScope sigint;
     PullSearchOptions so;
     so.threads = options.threads;
+    so.cancel = sigint.flag();
     so.progress = terminalProgress("");
     search = searchPullDirections(model, rc, so);
     clearProgress();
     searchMs = msSince(t0);
+    if (sigint.interrupted()) {
+      reportError(options.model + ": interrupted; no output written");
+      writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
+      return static_cast<int>(kExitInterrupted);
+    }
     std::vector<glm::dvec3> picked = given;
     for (const PullCandidate& c : search.ranked) {
       if (static_cast<int>(picked.size()) >= static_cast<int>(given.size()) + kExactCandidates) break;
@@ -462,10 +483,20 @@ int runAccess(const AccessCommandOptions& ao) {
     return kExitInput;
   }
   // Each evaluation exactly; the given one is written, or the least undercut (ties: earlier).
+  // Ctrl-C stops the evaluation and writes nothing.
   std::vector<Evaluation> evals(sets.size());
-  for (size_t e = 0; e < sets.size(); ++e) {
-    evals[e].runs = sets[e];
-    evaluate(evals[e], job, options, mould, ao.draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "");
+  {
+    const InterruptScope sigint;
+    for (size_t e = 0; e < sets.size() && !sigint.interrupted(); ++e) {
+      evals[e].runs = sets[e];
+      evaluate(evals[e], job, options, mould, ao.draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "",
+               sigint.flag());
+    }
+    if (sigint.interrupted()) {
+      reportError(options.model + ": interrupted; no output written");
+      writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
+      return kExitInterrupted;
+    }
   }
   size_t best = 0;
   for (size_t e = 1; e < evals.size(); ++e)

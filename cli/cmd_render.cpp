@@ -4,6 +4,7 @@
 /// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--report R.json]`: the model drawn by
 /// render::renderScene with hard shadows from its shadow volumes — computed here
 /// (sv::modelContours + sv::castContour) or read from a `shadowvol volume` file.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "occ_bridge/brep_exchange.h"
+#include "output_files.h"
 #include "render/renderer.h"
 #include "scene_file.h"
 #include "shadowvol/casting.h"
@@ -27,6 +30,51 @@ constexpr double kMinFov = 0.0, kMaxFov = 180.0;
 constexpr double kMinPixelTol = 0.05, kMaxPixelTol = 8.0;
 /// Smallest shadow map accepted (texels per side).
 constexpr int kMinShadowMap = 16;
+/// Two lights are the same when their unit directions (or positions, relative to the larger
+/// of 1 and their distance from the origin) differ by at most this.
+constexpr double kSameLightRel = 1e-9;
+
+bool sameLight(const Light& a, const Light& b) {
+  if (a.kind != b.kind) return false;
+  const double scale = a.kind == Light::Kind::Point ? std::max(1.0, glm::length(a.v)) : 1.0;
+  return glm::length(a.v - b.v) <= kSameLightRel * scale;
+}
+
+std::string specList(const std::vector<std::string>& specs) {
+  std::string s;
+  for (const std::string& t : specs) s += (s.empty() ? "" : ", ") + t;
+  return "[" + s + "]";
+}
+
+/// --volumes against the lights: the file's compounds are named "light N SPEC" by `shadowvol
+/// volume`, one per light in order. The same lights in the same order, or a usage error naming
+/// both lists (returns kExitUsage after reporting; kExitInput when the file cannot be read).
+int checkVolumeLights(const std::string& volumes, const std::vector<LightSpec>& lights) {
+  const occ::StepAsBrep file = occ::readStepAsBrep(volumes);
+  if (!occ::hasModel(file.status)) {
+    reportError(file.message);
+    return kExitInput;
+  }
+  const std::regex re(R"(^light (\d+) (.+)$)");
+  std::vector<std::string> fileSpecs;
+  bool same = true;
+  for (const occ::BrepShape& shape : file.shapes) {
+    std::smatch m;
+    if (!std::regex_match(shape.name, m, re)) continue;  // e.g. the model of --with-model
+    const size_t k = fileSpecs.size();
+    fileSpecs.push_back(m[2].str());
+    const LightSpecResult l = parseLightSpec(m[2].str());
+    same = same && std::stoul(m[1]) == k + 1 && l.ok && k < lights.size() && sameLight(l.spec.light, lights[k].light);
+  }
+  if (fileSpecs.empty()) return kExitOk;  // no light compounds: the face names are checked when read
+  if (same && fileSpecs.size() == lights.size()) return kExitOk;
+  std::vector<std::string> given;
+  for (const LightSpec& l : lights) given.push_back(l.text);
+  reportError("--volumes " + volumes + ": its shadow surfaces are for the lights " + specList(fileSpecs) +
+              ", the lights given are " + specList(given) +
+              "; give the same lights in the same order, or compute the volumes again with `shadowvol volume`");
+  return kExitUsage;
+}
 
 bool parseSize(const std::string& s, int& w, int& h) {
   const std::regex re(R"(\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*)");
@@ -42,9 +90,9 @@ bool parseSize(const std::string& s, int& w, int& h) {
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
   CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
   addContourOptions(*cmd, o.contour, "Output PNG image");
-  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z (with --target; default: the scene's, else framed automatically)");
-  cmd->add_option("--target", o.target, "Point the camera looks at X,Y,Z");
-  cmd->add_option("--up", o.up, "Up direction X,Y,Z (default 0,0,1)");
+  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z or point:X,Y,Z (with --target; default: the scene's, else framed automatically)");
+  cmd->add_option("--target", o.target, "Point the camera looks at: X,Y,Z or point:X,Y,Z");
+  cmd->add_option("--up", o.up, "Up direction X,Y,Z or dir:X,Y,Z (default 0,0,1)");
   cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
   cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
   cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: white where some light is occluded");
@@ -58,6 +106,12 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
 
 int runRender(const RenderCommandOptions& o) {
   const SilhouettesOptions& options = o.contour;
+  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Png}},
+                                         {"--shadow-mask", o.shadowMask, {OutputFormat::Png}},
+                                         {"--report", options.report, {}}},
+                                        {options.model, options.scene, o.volumes});
+      code != kExitOk)
+    return code;
   // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
   Scene scene;
   if (!options.scene.empty()) {
@@ -74,9 +128,10 @@ int runRender(const RenderCommandOptions& o) {
   cam.width = scene.width;
   cam.height = scene.height;
   std::optional<glm::dvec3> eye = scene.eye, target = scene.target;
+  // --eye and --target are positions (X,Y,Z or point:X,Y,Z), --up a direction (X,Y,Z or dir:X,Y,Z).
   auto vector = [&](const std::string& flag, const std::string& text, glm::dvec3& v) {
     std::string error;
-    if (parseVector3(text, v, error)) return true;
+    if (parseTaggedVector(text, flag == "--up" ? "dir" : "point", v, error)) return true;
     reportError(flag + " '" + text + "': " + error);
     return false;
   };
@@ -134,7 +189,9 @@ int runRender(const RenderCommandOptions& o) {
   ContourJob job;
   std::vector<std::string> outputs{options.output, o.shadowMask, options.report};
   // Lights and outputs are checked, the model read, and its contours computed when needed.
-  if (const int code = runContourJob(options, outputs, job, {}, computeVolumes); code != kExitOk) return code;
+  const bool readVolumes = !o.noShadows && !o.volumes.empty() && o.shadowMap == 0;
+  auto checkVolumes = [&](const Model&) { return readVolumes ? checkVolumeLights(o.volumes, job.lights) : static_cast<int>(kExitOk); };
+  if (const int code = runContourJob(options, outputs, job, checkVolumes, computeVolumes); code != kExitOk) return code;
   const Model& model = job.read.model;
   if (eye) {
     cam.eye = *eye;
@@ -207,6 +264,7 @@ int runRender(const RenderCommandOptions& o) {
       return kExitOutput;
     }
   }
+  const int code = problems.empty() ? (computeVolumes ? partialCode(job) : kExitOk) : kExitPartial;
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
     report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
@@ -225,16 +283,23 @@ int runRender(const RenderCommandOptions& o) {
     report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
                            {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
                            {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
-    if (const int code = writeReport(options, report); code != kExitOk) {
+    if (const int failed = writeReport(options, report, code); failed != kExitOk) {
       std::remove(o.shadowMask.c_str());
-      return code;
+      return failed;
     }
   }
-  int code = computeVolumes ? reportPartial(job, options) : kExitOk;
-  for (const std::string& p : problems) {
-    reportError(options.model + ": " + p);
-    code = kExitPartial;
+  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
+  reportWritten(options, job, options.output,
+                size + " image, " + counted(lights.size(), "light") + ", " +
+                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
+  if (!o.shadowMask.empty()) {
+    size_t shadowed = 0;
+    for (const auto m : img.shadowMask) shadowed += m ? 1 : 0;
+    reportWritten(options, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
   }
+  if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
+  if (computeVolumes) reportPartial(job, options);
+  for (const std::string& p : problems) reportError(options.model + ": " + p);
   return code;
 }
 

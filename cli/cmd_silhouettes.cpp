@@ -12,6 +12,7 @@
 
 #include "cli_common.h"
 #include "occ_bridge/step_writer.h"
+#include "output_files.h"
 
 namespace sv::cli {
 namespace {
@@ -104,9 +105,21 @@ void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::st
                  "Seconds for the whole command: faces not finished by then are reported as not finished, the rest "
                  "completes, exit code 4 (default 0 = no limit)");
   cmd.add_option("--scene", options.scene, "Scene preset (*.scene) whose light lines are used when no --light is given");
+  addLimitAndQuietOptions(cmd, options);
+}
+
+void addLimitAndQuietOptions(CLI::App& cmd, SilhouettesOptions& options) {
+  cmd.add_option("--max-patches", options.maxPatches,
+                 "Work bound of the silhouette solver: subdivided patches one face may take before it is reported as not "
+                 "finished (default " + std::to_string(SilhouetteOptions{}.maxPatches) + ")");
+  cmd.add_flag("-q,--quiet", options.quiet, "No summary lines on success (errors and warnings are still printed)");
 }
 
 int runSilhouettes(const SilhouettesOptions& options) {
+  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}}, {"--report", options.report, {}}},
+                                        {options.model, options.scene});
+      code != kExitOk)
+    return code;
   ContourJob job;
   if (const int code = runContourJob(options, {options.output, options.report}, job); code != kExitOk) return code;
   const Model& model = job.read.model;
@@ -122,14 +135,20 @@ int runSilhouettes(const SilhouettesOptions& options) {
     return kExitOutput;
   }
   const double writeMs = msSince(t0);
+  const int code = partialCode(job);
   if (!options.report.empty()) {
     nlohmann::json lightsJson = nlohmann::json::array();
     for (const LightRun& run : job.runs) lightsJson.push_back(lightReport(run, model, diagonal));
     nlohmann::json report = reportHead(job, options);
     report["lights"] = lightsJson;
     report["timing_ms"] = {{"read", job.readMs}, {"solve", job.solveMs}, {"write", writeMs}};
-    if (const int code = writeReport(options, report); code != kExitOk) return code;
+    if (const int failed = writeReport(options, report, code); failed != kExitOk) return failed;
   }
+  size_t curves = 0;
+  for (const occ::CurveGroup& g : groups) curves += g.items.size();
+  reportWritten(options, job, options.output,
+                counted(curves, "contour curve") + " of " + counted(groups.size(), "light"));
+  if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
   return reportPartial(job, options);
 }
 

@@ -14,6 +14,7 @@
 
 #include "cli_common.h"
 #include "occ_bridge/step_writer.h"
+#include "output_files.h"
 #include "shadowvol/casting.h"
 
 namespace sv::cli {
@@ -42,6 +43,10 @@ CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
 
 int runVolume(const VolumeOptions& vo) {
   const SilhouettesOptions& options = vo.contour;
+  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}}, {"--report", options.report, {}}},
+                                        {options.model, options.scene});
+      code != kExitOk)
+    return code;
   // --clip-box: six numbers, lo < hi, checked before reading; containing the model, after.
   std::optional<Box> clip;
   if (!vo.clipBox.empty()) {
@@ -157,6 +162,7 @@ int runVolume(const VolumeOptions& vo) {
     return kExitOutput;
   }
   const double writeMs = msSince(t0);
+  const int code = castProblems.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
     if (clip) report["clip_box"] = {clip->lo.x, clip->lo.y, clip->lo.z, clip->hi.x, clip->hi.y, clip->hi.z};
@@ -165,13 +171,14 @@ int runVolume(const VolumeOptions& vo) {
     report["cast_problems"] = castProblems;
     report["lights"] = lightsJson;
     report["timing_ms"] = {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", castMs}, {"write", writeMs}};
-    if (const int code = writeReport(options, report); code != kExitOk) return code;
+    if (const int failed = writeReport(options, report, code); failed != kExitOk) return failed;
   }
-  int code = reportPartial(job, options);
-  for (const std::string& p : castProblems) {
-    reportError(p);
-    code = kExitPartial;
-  }
+  reportWritten(options, job, options.output,
+                counted(static_cast<size_t>(faceIndex), "shadow surface") + " of " + counted(groups.size(), "light") +
+                    (vo.withModel ? " and the model" : ""));
+  if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
+  reportPartial(job, options);
+  for (const std::string& p : castProblems) reportError(p);
   return code;
 }
 

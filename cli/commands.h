@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "shadowvol/silhouette.h"
+
 namespace sv::cli {
 
 /// Exit codes of every subcommand (documented in main.cpp).
@@ -32,6 +34,13 @@ void reportError(const std::string& message);
 using ErrorSink = std::function<void(const std::string& line)>;
 /// Set the sink (empty: back to stderr).
 void setErrorSink(ErrorSink sink);
+
+/// "shadowvol 0.1.0 (OpenCASCADE 7.6.3)": the project's and OpenCASCADE's versions.
+std::string versionText();
+
+/// Print "shadowvol: <line>" on stderr: the summary of an output written. Nothing when an
+/// error sink is set (a caller such as the Python module returns its results as values).
+void reportInfo(const std::string& line);
 
 /// The whole command line without the program name, e.g. {"volume", "m.step", "--light",
 /// "dir:0,0,-1", "-o", "v.step"}: parsed and run as `shadowvol` does; returns the exit code.
@@ -60,12 +69,18 @@ struct SilhouettesOptions {
   std::string scene;                ///< scene preset; its lights are used when no --light is given
   double faceTimeout = 60;          ///< seconds per face before it is reported unfinished (0 = none)
   double timeout = 0;               ///< seconds for the whole command; faces unfinished then are reported (0 = none)
+  long maxPatches = SilhouetteOptions{}.maxPatches;  ///< --max-patches: the solver's work bound per face
+  bool quiet = false;               ///< -q: no summary lines on success (errors and warnings still)
+  std::vector<std::string> commandLine;  ///< the whole command line, for the report (set by run)
+  std::string progressNoun = "light";    ///< what a light is called in progress lines ("direction" for access)
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);
 /// The options both contour commands take (model, --light, -o, --tol, --report, --threads,
 /// --face-timeout, --scene).
 void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::string& outputHelp);
+/// --max-patches and -q, which every computing command takes (addContourOptions adds them).
+void addLimitAndQuietOptions(CLI::App& cmd, SilhouettesOptions& options);
 
 /// `shadowvol volume MODEL.step --light SPEC [--light SPEC ...] -o OUT.step [--tol T]
 /// [--report R.json] [--with-model] ...`: the shadow surfaces of every light (ruled B-spline

@@ -54,6 +54,22 @@ bool parseVector3(const std::string& text, glm::dvec3& out, std::string& error) 
          parseNumber(text.substr(c2 + 1), "Z", out.z, error);
 }
 
+bool parseTaggedVector(const std::string& text, const std::string& tag, glm::dvec3& out, std::string& error) {
+  const std::string t = trim(text);
+  const auto colon = t.find(':');
+  if (colon == std::string::npos) return parseVector3(t, out, error);
+  const std::string given = trim(t.substr(0, colon));
+  if (given != tag) {
+    if (given == "dir" || given == "point")
+      error = tag == "dir" ? "a position, not a direction: write X,Y,Z or dir:X,Y,Z"
+                           : "a direction, not a position: write X,Y,Z or point:X,Y,Z";
+    else
+      error = "expected X,Y,Z or " + tag + ":X,Y,Z";
+    return false;
+  }
+  return parseVector3(t.substr(colon + 1), out, error);
+}
+
 LightSpecResult parseLightSpec(const std::string& text) {
   LightSpecResult r;
   r.spec.text = trim(text);

@@ -32,4 +32,9 @@ LightSpecResult parseLightSpec(const std::string& text);
 /// Parse "X,Y,Z" (three finite decimal numbers). On failure returns false and sets error.
 bool parseVector3(const std::string& text, glm::dvec3& out, std::string& error);
 
+/// Parse "X,Y,Z" or, in the light syntax, "dir:X,Y,Z" (tag "dir": a direction) or
+/// "point:X,Y,Z" (tag "point": a position): the tag is optional, the other tag is an error
+/// ("a position, not a direction: ..."). The vector is returned as written (not normalised).
+bool parseTaggedVector(const std::string& text, const std::string& tag, glm::dvec3& out, std::string& error);
+
 }  // namespace sv::cli

@@ -20,6 +20,7 @@
 #include <iostream>
 #include <mutex>
 
+#include "cli_help.h"
 #include "commands.h"
 
 namespace sv::cli {
@@ -46,9 +47,17 @@ void reportError(const std::string& message) {
     std::cerr << line << '\n';
 }
 
+std::string versionText() { return std::string("shadowvol ") + SV_VERSION + " (OpenCASCADE " + SV_OCCT_VERSION + ")"; }
+
+void reportInfo(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(gSinkMutex);
+  if (!gSink) std::cerr << "shadowvol: " << line << '\n';
+}
+
 int run(const std::vector<std::string>& args) {
   CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", versionText());
 
   // Subcommands.
   InfoOptions info;
@@ -62,13 +71,20 @@ int run(const std::vector<std::string>& args) {
   AccessCommandOptions access;
   CLI::App* accessCommand = addAccessCommand(app, access);
 
+  addHelpFooters(app);
+  // The command line in the reports.
+  std::vector<std::string> commandLine{"shadowvol"};
+  commandLine.insert(commandLine.end(), args.begin(), args.end());
+  for (SilhouettesOptions* o : {&silhouettes, &volume.contour, &render.contour, &access.contour}) o->commandLine = commandLine;
+
+  if (const int code = preParse(app, args); code >= 0) return code;
   try {
     // CLI11 takes the arguments last first.
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    reportError(std::string(e.what()) + " (see shadowvol --help)");
+    reportError(parseErrorMessage(app, args, e));
     return kExitUsage;
   }
   if (*infoCommand) return runInfo(info);

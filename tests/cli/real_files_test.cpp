@@ -70,13 +70,13 @@ TEST(CliRealFiles, EveryFileThroughInfoSilhouettesAndRender) {
     EXPECT_EQ(infoJson.code, info.code) << infoJson.err;
     if (infoJson.code != 3) EXPECT_NO_THROW((void)nlohmann::json::parse(infoJson.out));
     // silhouettes, a directional and a point light.
-    const Outcome s = runShadowvol("silhouettes " + quoted(f.string()) + " --light dir:-0.3,-0.5,-0.8 --light point:1000,800,1200" +
+    const Outcome s = runShadowvol("silhouettes " + quoted(f.string()) + " -q --light dir:-0.3,-0.5,-0.8 --light point:1000,800,1200" +
                                    limits + " -o " + quoted(step) + " --report " + quoted(json));
     expectResultOrClearError(s, f, {step, json});
     if (s.code != 3) EXPECT_EQ(nlohmann::json::parse(slurp(json))["lights"].size(), 2u);
     for (const std::string& p : {step, json}) fs::remove(p);
     // render, small, with its shadow volumes computed.
-    const Outcome r = runShadowvol("render " + quoted(f.string()) + " --light dir:-0.3,-0.5,-0.8 --size 96x64" + limits + " -o " +
+    const Outcome r = runShadowvol("render " + quoted(f.string()) + " -q --light dir:-0.3,-0.5,-0.8 --size 96x64" + limits + " -o " +
                                    quoted(png) + " --report " + quoted(json));
     expectResultOrClearError(r, f, {png, json});
     if (r.code != 3) EXPECT_EQ(slurp(png).substr(1, 3), "PNG");

@@ -35,10 +35,11 @@ void expectOneLine(const Outcome& r, const std::string& prefix) {
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
 }
 
-// Remove every "timing_ms" member, recursively.
+// Remove every "timing_ms" member, recursively, and the command line (which names the outputs).
 void dropTiming(nlohmann::json& j) {
   if (j.is_object()) {
     j.erase("timing_ms");
+    j.erase("command_line");
     for (auto& [k, v] : j.items()) dropTiming(v);
   } else if (j.is_array()) {
     for (auto& v : j) dropTiming(v);
@@ -62,7 +63,7 @@ Solved solve(const std::string& args, const std::string& stem) {
   fs::remove(step);
   fs::remove(json);
   Solved s;
-  s.outcome = run("silhouettes " + q(kTorusSphere) + " " + args + " -o " + q(step) + " --report " + q(json));
+  s.outcome = run("silhouettes " + q(kTorusSphere) + " " + args + " -q -o " + q(step) + " --report " + q(json));
   if (s.outcome.code == 0) s.report = nlohmann::json::parse(slurp(json));
   return s;
 }

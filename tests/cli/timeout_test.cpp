@@ -1,8 +1,9 @@
 /// \file timeout_test.cpp
 /// `--timeout SECONDS` of the computing commands (silhouettes, volume, render): when it runs
 /// out while solving, the faces not finished are reported as such (the report gives the
-/// reason), the rest completes, the outputs are written and the exit code is 4; while reading,
-/// the command stops with exit code 6 and writes nothing; a budget large enough changes nothing.
+/// reason), the rest completes, the outputs are written and the exit code is 4 (report status
+/// "partial", "timeout_ran_out" true); while reading, the command stops with exit code 6 and
+/// writes no output, only the report (status "timed_out"); a budget large enough changes nothing.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -47,6 +48,9 @@ TEST(CliTimeout, RunsOutWhileSolvingThenReportsTheFacesAndWritesTheRest) {
     ASSERT_TRUE(fs::exists(result));
     ASSERT_TRUE(fs::exists(json));
     const nlohmann::json j = nlohmann::json::parse(slurp(json));
+    EXPECT_EQ(j["status"], "partial");
+    EXPECT_EQ(j["exit_code"], 4);
+    EXPECT_EQ(j["timeout_ran_out"], true);
     if (command == "render") continue;  // its report has no per-face list
     ASSERT_EQ(j["lights"].size(), static_cast<size_t>(kLights));
     int stopped = 0, sharedEdges = 0;
@@ -63,26 +67,30 @@ TEST(CliTimeout, RunsOutWhileSolvingThenReportsTheFacesAndWritesTheRest) {
 }
 
 /// A budget that runs out while the model is still being read: OpenCASCADE cannot be
-/// interrupted, so the command ends there, exit code 6, nothing written.
+/// interrupted, so the command ends there, exit code 6, no output written; the report says so.
 TEST(CliTimeout, RunsOutWhileReadingThenStopsWithNothingWritten) {
   for (const std::string command : {"silhouettes", "volume", "render"}) {
     SCOPED_TRACE(command);
-    const std::string result = out("tr_" + command + ".out"), json = out("tr_" + command + ".json");
+    const std::string result = out("tr_" + command + (command == "render" ? ".png" : ".step")), json = out("tr_" + command + ".json");
     fs::remove(result);
     fs::remove(json);
     const Outcome o = runShadowvol(command + " " + quoted(kTorusSphere) + " --scene " + quoted(kTorusScene) +
                                    " --timeout 1e-6 -o " + quoted(result) + " --report " + quoted(json));
     EXPECT_EQ(o.code, 6) << o.err;
-    EXPECT_EQ(o.err, "shadowvol: " + kTorusSphere + ": --timeout 1e-06 s ran out while reading the model; nothing written\n");
+    EXPECT_EQ(o.err, "shadowvol: " + kTorusSphere + ": --timeout 1e-06 s ran out while reading the model; no output written\n");
     EXPECT_FALSE(fs::exists(result));
-    EXPECT_FALSE(fs::exists(json));
+    ASSERT_TRUE(fs::exists(json));
+    const nlohmann::json j = nlohmann::json::parse(slurp(json));
+    EXPECT_EQ(j["status"], "timed_out");
+    EXPECT_EQ(j["exit_code"], 6);
+    EXPECT_EQ(j["outputs_written"], false);
   }
 }
 
 TEST(CliTimeout, ALargeBudgetChangesNothing) {
   const std::string args = "silhouettes " + quoted(kTorusSphere) + " --scene " + quoted(kTorusScene);
   ASSERT_EQ(runShadowvol(args + " -o " + quoted(out("plain.step"))).code, 0);
-  const Outcome o = runShadowvol(args + " --timeout 600 -o " + quoted(out("budget.step")));
+  const Outcome o = runShadowvol(args + " -q --timeout 600 -o " + quoted(out("budget.step")));
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_TRUE(o.err.empty()) << o.err;
   EXPECT_EQ(stepDataSection(out("plain.step")), stepDataSection(out("budget.step")));

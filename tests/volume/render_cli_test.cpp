@@ -31,7 +31,7 @@ std::pair<int, int> pngSize(const std::string& path) {
 
 TEST(CliRender, SceneToPngWithMaskAndReport) {
   fs::remove(out("r.png"));
-  const Outcome o = runShadowvol("render " + quoted(kTorusSphere) + " --scene " + quoted(kTorusScene) + " --size 240x168 -o " +
+  const Outcome o = runShadowvol("render " + quoted(kTorusSphere) + " --scene " + quoted(kTorusScene) + " --size 240x168 -q -o " +
                                  quoted(out("r.png")) + " --shadow-mask " + quoted(out("m.png")) + " --report " + quoted(out("r.json")));
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_TRUE(o.err.empty()) << o.err;

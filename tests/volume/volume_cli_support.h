@@ -66,10 +66,11 @@ inline void expectVolumeFile(const std::string& path, const nlohmann::json& surf
   EXPECT_EQ(i, static_cast<int>(surfaces.size()) + modelFaces);
 }
 
-/// The report without its timings (which differ run to run).
+/// The report without its timings (which differ run to run) and its command line.
 inline void dropTimings(nlohmann::json& j) {
   if (j.is_object()) {
     j.erase("timing_ms");
+    j.erase("command_line");
     for (auto& [k, v] : j.items()) dropTimings(v);
   } else if (j.is_array()) {
     for (auto& v : j) dropTimings(v);

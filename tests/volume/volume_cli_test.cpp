@@ -40,7 +40,7 @@ Volume volume(const std::string& model, const std::string& args, const std::stri
   fs::remove(step);
   fs::remove(json);
   Volume v;
-  v.outcome = runShadowvol("volume " + quoted(model) + " " + args + " -o " + quoted(step) + " --report " + quoted(json));
+  v.outcome = runShadowvol("volume " + quoted(model) + " " + args + " -q -o " + quoted(step) + " --report " + quoted(json));
   if (fs::exists(json)) v.report = nlohmann::json::parse(slurp(json));
   return v;
 }
