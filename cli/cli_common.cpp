@@ -126,6 +126,24 @@ struct Progress {
   }
 };
 
+/// The reasons of the faces not finished, for the user: the faces the timeout stopped say so
+/// (the solver only knows it was cancelled), and every limit a reason names gets the option
+/// that sets it (told by the face's own statistics).
+void explainUnfinished(ContourJob& job, const SilhouettesOptions& options, bool timedOut) {
+  for (LightRun& run : job.runs)
+    for (FaceSilhouettes& f : run.result.interior.faces) {
+      if (f.finished) continue;
+      if (timedOut && f.message.find("cancel") != std::string::npos) {
+        f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
+        job.timedOut = true;
+      } else if (f.stats.patchesVisited > options.maxPatches) {
+        f.message += "; --max-patches raises the bound";
+      } else if (options.faceTimeout > 0 && f.stats.millis >= options.faceTimeout * 1000) {
+        f.message += "; --face-timeout " + formatNumber(options.faceTimeout) + " s ran out (raise it, 0 = no limit)";
+      }
+    }
+}
+
 }  // namespace
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -299,22 +317,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
     return kExitInterrupted;
   }
-  // Faces the timeout stopped say so (the solver only knows it was cancelled).
-  if (gTimedOut.load())
-    for (LightRun& run : job.runs)
-      for (FaceSilhouettes& f : run.result.interior.faces)
-        if (!f.finished && f.message.find("cancel") != std::string::npos) {
-          f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
-          job.timedOut = true;
-        }
-  // Every limit a reason names gets the option that sets it (from the face's own statistics).
-  for (LightRun& run : job.runs)
-    for (FaceSilhouettes& f : run.result.interior.faces) {
-      if (f.finished) continue;
-      if (f.stats.patchesVisited > options.maxPatches) f.message += "; --max-patches raises the bound";
-      else if (options.faceTimeout > 0 && f.stats.millis >= options.faceTimeout * 1000)
-        f.message += "; --face-timeout " + formatNumber(options.faceTimeout) + " s ran out (raise it, 0 = no limit)";
-    }
+  explainUnfinished(job, options, gTimedOut.load());
   return kExitOk;
 }
 

@@ -296,6 +296,21 @@ nlohmann::json timingReport(const std::vector<Evaluation>& evals, const ContourJ
           {"trace", traceMs},   {"split", splitMs},        {"classify", classifyMs}};
 }
 
+/// Every evaluation; Ctrl-C stops them and writes nothing (false after reporting it).
+bool evaluateAll(std::vector<Evaluation>& evals, const std::vector<std::vector<size_t>>& sets, const ContourJob& job,
+                 const SilhouettesOptions& options, bool mould, double draftAngle) {
+  const InterruptScope sigint;
+  for (size_t e = 0; e < sets.size() && !sigint.interrupted(); ++e) {
+    evals[e].runs = sets[e];
+    evaluate(evals[e], job, options, mould, draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "",
+             sigint.flag());
+  }
+  if (!sigint.interrupted()) return true;
+  reportError(options.model + ": interrupted; no output written");
+  writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
+  return false;
+}
+
 /// OUT.step, the parting lines and the report (all or none), the problems on stderr; the exit code.
 int writeOutputs(const SilhouettesOptions& options, bool solids, const std::string& partingPath, const ContourJob& job,
                  const AccessResult& R, const std::vector<occ::PieceFace>& pieces,
@@ -483,21 +498,8 @@ int runAccess(const AccessCommandOptions& ao) {
     return kExitInput;
   }
   // Each evaluation exactly; the given one is written, or the least undercut (ties: earlier).
-  // Ctrl-C stops the evaluation and writes nothing.
   std::vector<Evaluation> evals(sets.size());
-  {
-    const InterruptScope sigint;
-    for (size_t e = 0; e < sets.size() && !sigint.interrupted(); ++e) {
-      evals[e].runs = sets[e];
-      evaluate(evals[e], job, options, mould, ao.draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "",
-               sigint.flag());
-    }
-    if (sigint.interrupted()) {
-      reportError(options.model + ": interrupted; no output written");
-      writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
-      return kExitInterrupted;
-    }
-  }
+  if (!evaluateAll(evals, sets, job, options, mould, ao.draftAngle)) return kExitInterrupted;
   size_t best = 0;
   for (size_t e = 1; e < evals.size(); ++e)
     if (evals[e].undercutArea < evals[best].undercutArea) best = e;

@@ -85,6 +85,29 @@ bool parseSize(const std::string& s, int& w, int& h) {
   return true;
 }
 
+/// The image and the mask are PNG files, none of the outputs an input.
+int checkRenderOutputs(const RenderCommandOptions& o) {
+  return checkOutputFiles({{"-o", o.contour.output, {OutputFormat::Png}},
+                           {"--shadow-mask", o.shadowMask, {OutputFormat::Png}},
+                           {"--report", o.contour.report, {}}},
+                          {o.contour.model, o.contour.scene, o.volumes});
+}
+
+/// The summary lines of the image, the mask and the report.
+void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, const render::Image& img, size_t lights,
+                         const render::RenderStats& stats, int code) {
+  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
+  reportWritten(o.contour, job, o.contour.output,
+                size + " image, " + counted(lights, "light") + ", " +
+                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
+  if (!o.shadowMask.empty()) {
+    size_t shadowed = 0;
+    for (const auto m : img.shadowMask) shadowed += m ? 1 : 0;
+    reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
+  }
+  if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
+}
+
 }  // namespace
 
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
@@ -106,12 +129,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
 
 int runRender(const RenderCommandOptions& o) {
   const SilhouettesOptions& options = o.contour;
-  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Png}},
-                                         {"--shadow-mask", o.shadowMask, {OutputFormat::Png}},
-                                         {"--report", options.report, {}}},
-                                        {options.model, options.scene, o.volumes});
-      code != kExitOk)
-    return code;
+  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
   // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
   Scene scene;
   if (!options.scene.empty()) {
@@ -288,16 +306,7 @@ int runRender(const RenderCommandOptions& o) {
       return failed;
     }
   }
-  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
-  reportWritten(options, job, options.output,
-                size + " image, " + counted(lights.size(), "light") + ", " +
-                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
-  if (!o.shadowMask.empty()) {
-    size_t shadowed = 0;
-    for (const auto m : img.shadowMask) shadowed += m ? 1 : 0;
-    reportWritten(options, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
-  }
-  if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
+  reportRenderWritten(o, job, img, lights.size(), stats, code);
   if (computeVolumes) reportPartial(job, options);
   for (const std::string& p : problems) reportError(options.model + ": " + p);
   return code;

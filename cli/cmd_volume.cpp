@@ -30,6 +30,24 @@ std::string surfaceName(int light, const Contour& c, const Model& model) {
   return s;
 }
 
+/// --clip-box X0,Y0,Z0,X1,Y1,Z1 (empty: none). False after reporting a malformed box.
+bool parseClipBox(const std::string& text, std::optional<Box>& clip) {
+  if (text.empty()) return true;
+  const auto comma = text.find(',', text.find(',', text.find(',') + 1) + 1);
+  glm::dvec3 lo, hi;
+  std::string error;
+  if (comma == std::string::npos || !parseVector3(text.substr(0, comma), lo, error) || !parseVector3(text.substr(comma + 1), hi, error)) {
+    reportError("--clip-box '" + text + "': " + (error.empty() ? "expected six numbers X0,Y0,Z0,X1,Y1,Z1" : error));
+    return false;
+  }
+  if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) {
+    reportError("--clip-box '" + text + "': each minimum must be below its maximum");
+    return false;
+  }
+  clip = Box{lo, hi};
+  return true;
+}
+
 }  // namespace
 
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
@@ -49,21 +67,7 @@ int runVolume(const VolumeOptions& vo) {
     return code;
   // --clip-box: six numbers, lo < hi, checked before reading; containing the model, after.
   std::optional<Box> clip;
-  if (!vo.clipBox.empty()) {
-    const auto comma = vo.clipBox.find(',', vo.clipBox.find(',', vo.clipBox.find(',') + 1) + 1);
-    glm::dvec3 lo, hi;
-    std::string error;
-    if (comma == std::string::npos || !parseVector3(vo.clipBox.substr(0, comma), lo, error) ||
-        !parseVector3(vo.clipBox.substr(comma + 1), hi, error)) {
-      reportError("--clip-box '" + vo.clipBox + "': " + (error.empty() ? "expected six numbers X0,Y0,Z0,X1,Y1,Z1" : error));
-      return kExitUsage;
-    }
-    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) {
-      reportError("--clip-box '" + vo.clipBox + "': each minimum must be below its maximum");
-      return kExitUsage;
-    }
-    clip = Box{lo, hi};
-  }
+  if (!parseClipBox(vo.clipBox, clip)) return kExitUsage;
   auto checkClip = [&](const Model& m) {
     if (clip && !(clip->contains(m.box.lo, kClipContainsRel * m.box.diagonal()) &&
                   clip->contains(m.box.hi, kClipContainsRel * m.box.diagonal()))) {

@@ -14,15 +14,15 @@
 
 namespace sv::cli {
 
-/// Exit codes of every subcommand (documented in main.cpp).
+/// Exit codes of every subcommand (documented in run.cpp).
 enum ExitCode : int {
   kExitOk = 0,       ///< success
   kExitUsage = 2,    ///< bad command line
   kExitInput = 3,    ///< the input file is missing, unreadable, not STEP, truncated, has no shape/faces
   kExitPartial = 4,  ///< the model was read but some faces were not converted (or not finished)
   kExitOutput = 5,   ///< an output file could not be written (e.g. its folder is missing)
-  kExitTimeout = 6,  ///< --timeout ran out while the model was still being read (nothing written)
-  kExitInterrupted = 130,  ///< stopped by SIGINT before anything was written
+  kExitTimeout = 6,  ///< --timeout ran out while the model was still being read (no output; only the report)
+  kExitInterrupted = 130,  ///< stopped by SIGINT before any output was written (only the report)
 };
 
 /// Print "shadowvol: <message>" as one line on stderr (line breaks in message become spaces),

@@ -13,9 +13,11 @@
 ///      the solver could not finish a face or a contour could not be cast (outputs are written, the faces are listed in the report)
 ///   5  an output file could not be written (missing folder, write or rename failure); nothing
 ///      is left at the output path
-///   6  --timeout ran out while the model was still being read (nothing written; a timeout
+///   6  --timeout ran out while the model was still being read (no output written; a timeout
 ///      during the solving gives 4, with the faces not finished reported)
-/// 130  interrupted (SIGINT) before the outputs were written
+/// 130  interrupted (SIGINT) before the outputs were written (no output written)
+/// With --report, the report is written with 0 and 4 (beside the outputs) and with 6 and 130
+/// (alone); its "status" is ok, partial, timed_out, cancelled respectively (statusOf).
 /// Errors go to stderr as one line "shadowvol: <file>: <reason>" (or to the error sink).
 #include <iostream>
 #include <mutex>

@@ -2,7 +2,8 @@
 # the one-line error messages. Inputs are generated with the bridge's STEP writer (no OCCT here)
 # or taken from samples/.
 add_executable(cli_tests info_test.cpp silhouettes_test.cpp bad_input_test.cpp timeout_test.cpp
-                         output_files_test.cpp render_volumes_test.cpp report_status_test.cpp cli_help_test.cpp summary_test.cpp)
+                         output_files_test.cpp render_volumes_test.cpp report_status_test.cpp cli_help_test.cpp summary_test.cpp
+                         direction_syntax_test.cpp)
 target_link_libraries(cli_tests PRIVATE sv::occ sv::core nlohmann_json::nlohmann_json GTest::gtest_main sv_warnings)
 target_compile_definitions(cli_tests PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadowvol>"
                                              SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"

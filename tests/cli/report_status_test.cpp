@@ -125,6 +125,32 @@ TEST(CliReportStatus, CancelledAndExit130) {
   }
 }
 
+/// The length unit of the report: coordinates are millimetres whatever the file declares. The
+/// sample in metres (its SI_UNIT(.MILLI.,.METRE.) made SI_UNIT($,.METRE.)) has a diagonal a
+/// thousand times the sample's.
+TEST(CliReportStatus, LengthUnitIsTheMillimetre) {
+  std::string text = slurp(kTorusSphere);
+  const std::string mm = "SI_UNIT(.MILLI.,.METRE.)", m = "SI_UNIT($,.METRE.)";
+  int replaced = 0;
+  for (size_t p; (p = text.find(mm)) != std::string::npos; ++replaced) text.replace(p, mm.size(), m);
+  ASSERT_GT(replaced, 0);
+  const std::string metres = at("in_metres.step");
+  writeFile(metres, text);
+  double diagonal[2] = {0, 0};
+  int k = 0;
+  for (const std::string& model : {kTorusSphere, metres}) {
+    const std::string json = at("unit.json");
+    fs::remove(json);
+    const Outcome o = runShadowvol("silhouettes " + quoted(model) + " --light dir:-1,-0.3,-0.5 --tol 1e-4 -q -o " + quoted(at("unit.step")) +
+                                   " --report " + quoted(json));
+    ASSERT_EQ(o.code, 0) << o.err;
+    const nlohmann::json j = nlohmann::json::parse(slurp(json));
+    EXPECT_EQ(j["length_unit"], "mm");
+    diagonal[k++] = j["diagonal"].get<double>();
+  }
+  EXPECT_NEAR(diagonal[1], 1000 * diagonal[0], 1e-9 * diagonal[1]);
+}
+
 TEST(CliReportStatus, NoReportWithoutAResult) {
   const CommandRun r = outputsOf("volume");
   struct Case {
