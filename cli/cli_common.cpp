@@ -36,10 +36,47 @@ constexpr const char* kLengthUnit = "mm";
 /// Ctrl-C sets gInterrupted, --timeout running out sets gTimedOut; either sets gStop, the flag
 /// the solver polls (faces stop at their next check, faces not started are skipped).
 std::atomic<bool> gInterrupted{false}, gTimedOut{false}, gStop{false};
+/// The first Ctrl-C stops at the next check (the command then says "interrupted"); a second
+/// one, e.g. while OpenCASCADE is still reading, ends the process at once.
 extern "C" void onSigint(int) {
-  gInterrupted.store(true);
+  if (gInterrupted.exchange(true)) {
+    static const char kMessage[] = "shadowvol: interrupted twice; stopped at once, no output written\n";
+    (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    std::_Exit(kExitInterrupted);
+  }
   gStop.store(true);
 }
+
+/// While alive (the model being read), Ctrl-C ends the process at once through `stop` (exit
+/// 130): OpenCASCADE's handlers, installed while it reads (occ_bridge/src/occt_signals.h), would
+/// swallow SIGINT, so it is blocked on this thread (and on the threads started meanwhile, which
+/// inherit the mask) and taken by sigtimedwait on a thread of its own.
+class ReadingInterrupt {
+ public:
+  explicit ReadingInterrupt(std::function<void()> stop) : stop_(std::move(stop)) {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
+    thread_ = std::thread([this] {
+      const timespec poll{0, 50'000'000};
+      while (!done_.load())
+        if (sigtimedwait(&set_, nullptr, &poll) == SIGINT) stop_();
+    });
+  }
+  ~ReadingInterrupt() {
+    done_.store(true);
+    thread_.join();
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  ReadingInterrupt(const ReadingInterrupt&) = delete;
+  ReadingInterrupt& operator=(const ReadingInterrupt&) = delete;
+
+ private:
+  std::function<void()> stop_;
+  sigset_t set_, previous_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
 
 /// Sets gTimedOut and gStop once `seconds` have passed (from construction), unless destroyed
 /// first; 0 = never. If the model is still being read then (OpenCASCADE cannot be
@@ -47,11 +84,15 @@ extern "C" void onSigint(int) {
 /// process at once with kExitTimeout: nothing has been written yet.
 class Watchdog {
  public:
-  /// `beforeExit` runs on the watchdog's thread just before it ends the process (the report).
-  Watchdog(double seconds, const std::string& model, std::function<void(const std::string&)> beforeExit = {})
+  /// `beforeExit(code, message)` runs just before the process is ended (the report).
+  Watchdog(double seconds, const std::string& model, std::function<void(int, const std::string&)> beforeExit = {})
       : seconds_(seconds), model_(model), beforeExit_(std::move(beforeExit)) {
     if (seconds <= 0) return;
     thread_ = std::thread([this] {
+      sigset_t sigint;  // Ctrl-C is for the other threads (ReadingInterrupt, onSigint)
+      sigemptyset(&sigint);
+      sigaddset(&sigint, SIGINT);
+      pthread_sigmask(SIG_BLOCK, &sigint, nullptr);
       std::unique_lock<std::mutex> lock(mutex_);
       if (!wake_.wait_until(lock, deadline_, [this] { return disarmed_; })) {
         gTimedOut.store(true);
@@ -59,7 +100,7 @@ class Watchdog {
         int reading = kReading;
         if (phase_.compare_exchange_strong(reading, kExpired)) {
           reportError(readingMessage());
-          if (beforeExit_) beforeExit_(readingMessage());
+          if (beforeExit_) beforeExit_(kExitTimeout, readingMessage());
           std::_Exit(kExitTimeout);
         }
       }
@@ -70,7 +111,17 @@ class Watchdog {
   template <class F>
   bool read(F&& read) {
     phase_.store(kReading);
-    read();
+    {
+      const ReadingInterrupt sigint([this] {
+        int reading = kReading;
+        if (!phase_.compare_exchange_strong(reading, kExpired)) return;  // the timeout is ending the process
+        const std::string message = model_ + ": interrupted while reading the model; no output written";
+        reportError(message);
+        if (beforeExit_) beforeExit_(kExitInterrupted, message);
+        std::_Exit(kExitInterrupted);
+      });
+      read();
+    }
     int reading = kReading;
     if (!phase_.compare_exchange_strong(reading, kAfter))
       for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // the watchdog is ending the process
@@ -95,7 +146,7 @@ class Watchdog {
   static constexpr int kBefore = 0, kReading = 1, kAfter = 2, kExpired = 3;
   const double seconds_;
   const std::string model_;
-  const std::function<void(const std::string&)> beforeExit_;
+  const std::function<void(int, const std::string&)> beforeExit_;
   const std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds_));
   std::atomic<int> phase_{kBefore};
@@ -252,7 +303,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   gTimedOut.store(false);
   gStop.store(false);
   Watchdog watchdog(options.timeout, options.model,
-                    [&options](const std::string& message) { writeStopReport(options, kExitTimeout, message); });
+                    [&options](int code, const std::string& message) { writeStopReport(options, code, message); });
 
   // Read the model; a partial model is still processed.
   // Point lights are placed against the model while it is read: one inside a solid or on the
@@ -267,6 +318,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     return kExitTimeout;
   }
   job.readMs = msSince(t0);
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   if (!occ::hasModel(job.read.status)) {
     reportError(job.read.message);
     return kExitInput;
@@ -286,8 +338,6 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
 
   // Every light; Ctrl-C stops at the next face and writes nothing; --timeout stops the faces
   // not finished, the edge contours of every light still complete.
-  gInterrupted.store(false);
-  auto previous = std::signal(SIGINT, onSigint);
   const Progress progress;
   t0 = std::chrono::steady_clock::now();
   for (size_t li = 0; li < job.lights.size() && !gInterrupted.load(); ++li) {
@@ -311,12 +361,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   }
   job.solveMs = msSince(t0);
   progress.clear();
-  std::signal(SIGINT, previous);
-  if (gInterrupted.load()) {
-    reportError(options.model + ": interrupted; no output written");
-    writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
-    return kExitInterrupted;
-  }
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   explainUnfinished(job, options, gTimedOut.load());
   return kExitOk;
 }
@@ -430,7 +475,14 @@ InterruptScope::InterruptScope() {
 
 InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
 
-const std::atomic<bool>* InterruptScope::flag() const { return &gInterrupted; }
+const std::atomic<bool>* interruptFlag() { return &gInterrupted; }
+
+int stopIfInterrupted(const SilhouettesOptions& options) {
+  if (!gInterrupted.load()) return kExitOk;
+  reportError(options.model + ": interrupted; no output written");
+  writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
+  return kExitInterrupted;
+}
 
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
   const Model& model = job.read.model;

@@ -97,19 +97,26 @@ void reportWritten(const SilhouettesOptions& options, const ContourJob& job, con
 /// significant digits).
 std::string shortSpec(const Light& light);
 
-/// Ctrl-C handled while it lives (for stages after runContourJob, e.g. access's evaluation):
-/// flag() is set by SIGINT, to be passed as the algorithms' cancel flag.
+/// Ctrl-C for one command: while it lives (run() holds one around every computing command),
+/// SIGINT sets interruptFlag() — the solver's and access's cancel flag, checked after reading,
+/// after solving and before the outputs are written — and a second SIGINT ends the process at
+/// once (exit 130). The previous handler is restored at the end (the Python module's caller).
 class InterruptScope {
  public:
   InterruptScope();
   ~InterruptScope();
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;
-  const std::atomic<bool>* flag() const;
-  bool interrupted() const { return flag()->load(); }
 
  private:
   void (*previous_)(int);
 };
+
+/// Set by Ctrl-C (see InterruptScope); for the algorithms' `cancel`.
+const std::atomic<bool>* interruptFlag();
+
+/// After Ctrl-C: "<model>: interrupted; no output written", the stop report, kExitInterrupted;
+/// else kExitOk.
+int stopIfInterrupted(const SilhouettesOptions& options);
 
 }  // namespace sv::cli

@@ -299,22 +299,19 @@ nlohmann::json timingReport(const std::vector<Evaluation>& evals, const ContourJ
 /// Every evaluation; Ctrl-C stops them and writes nothing (false after reporting it).
 bool evaluateAll(std::vector<Evaluation>& evals, const std::vector<std::vector<size_t>>& sets, const ContourJob& job,
                  const SilhouettesOptions& options, bool mould, double draftAngle) {
-  const InterruptScope sigint;
-  for (size_t e = 0; e < sets.size() && !sigint.interrupted(); ++e) {
+  for (size_t e = 0; e < sets.size() && !interruptFlag()->load(); ++e) {
     evals[e].runs = sets[e];
     evaluate(evals[e], job, options, mould, draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "",
-             sigint.flag());
+             interruptFlag());
   }
-  if (!sigint.interrupted()) return true;
-  reportError(options.model + ": interrupted; no output written");
-  writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
-  return false;
+  return stopIfInterrupted(options) == kExitOk;
 }
 
 /// OUT.step, the parting lines and the report (all or none), the problems on stderr; the exit code.
 int writeOutputs(const SilhouettesOptions& options, bool solids, const std::string& partingPath, const ContourJob& job,
                  const AccessResult& R, const std::vector<occ::PieceFace>& pieces,
                  const std::vector<occ::CurveGroup>& curveGroups, nlohmann::json& report) {
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   std::error_code ec;
   std::vector<std::string> warnings = R.problems, writeWarnings;
   warnings.insert(warnings.end(), R.warnings.begin(), R.warnings.end());
@@ -457,19 +454,14 @@ int runAccess(const AccessCommandOptions& ao) {
     if (!ao.search) return static_cast<int>(kExitOk);
     const auto t0 = std::chrono::steady_clock::now();
     const RayCaster rc(model);
-    const InterruptScope sigint;
     PullSearchOptions so;
     so.threads = options.threads;
-    so.cancel = sigint.flag();
+    so.cancel = interruptFlag();
     so.progress = terminalProgress("");
     search = searchPullDirections(model, rc, so);
     clearProgress();
     searchMs = msSince(t0);
-    if (sigint.interrupted()) {
-      reportError(options.model + ": interrupted; no output written");
-      writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
-      return static_cast<int>(kExitInterrupted);
-    }
+    if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
     std::vector<glm::dvec3> picked = given;
     for (const PullCandidate& c : search.ranked) {
       if (static_cast<int>(picked.size()) >= static_cast<int>(given.size()) + kExactCandidates) break;

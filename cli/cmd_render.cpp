@@ -267,6 +267,7 @@ int runRender(const RenderCommandOptions& o) {
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
   const double renderMs = msSince(t0);
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   std::string problem = render::writePng(options.output, img.width, img.height, img.rgb);
   if (!problem.empty()) {
     reportError(options.output + ": " + problem);
@@ -282,7 +283,8 @@ int runRender(const RenderCommandOptions& o) {
       return kExitOutput;
     }
   }
-  const int code = problems.empty() ? (computeVolumes ? partialCode(job) : kExitOk) : kExitPartial;
+  // Partial also with --volumes when faces of the model were not converted (they are not drawn).
+  const int code = problems.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
     report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
@@ -307,7 +309,7 @@ int runRender(const RenderCommandOptions& o) {
     }
   }
   reportRenderWritten(o, job, img, lights.size(), stats, code);
-  if (computeVolumes) reportPartial(job, options);
+  reportPartial(job, options);
   for (const std::string& p : problems) reportError(options.model + ": " + p);
   return code;
 }

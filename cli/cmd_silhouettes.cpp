@@ -126,6 +126,7 @@ int runSilhouettes(const SilhouettesOptions& options) {
   const double diagonal = model.box.diagonal();
 
   // Write the curves, then the report (each through a temporary file and a rename).
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   auto t0 = std::chrono::steady_clock::now();
   std::vector<occ::CurveGroup> groups;
   for (size_t li = 0; li < job.runs.size(); ++li) groups.push_back(curveGroup(job.runs[li], static_cast<int>(li), model));

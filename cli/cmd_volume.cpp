@@ -158,6 +158,7 @@ int runVolume(const VolumeOptions& vo) {
   }
   const double castMs = msSince(t0);
 
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   t0 = std::chrono::steady_clock::now();
   const occ::WriteResult written =
       occ::writeSurfacesStep(options.output, groups, vo.withModel ? options.model : std::string());

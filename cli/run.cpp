@@ -22,6 +22,7 @@
 #include <iostream>
 #include <mutex>
 
+#include "cli_common.h"
 #include "cli_help.h"
 #include "commands.h"
 
@@ -90,6 +91,7 @@ int run(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (*infoCommand) return runInfo(info);
+  const InterruptScope sigint;  // Ctrl-C for the computing commands (cli_common.h)
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
   if (*volumeCommand) return runVolume(volume);
   if (*renderCommand) return runRender(render);

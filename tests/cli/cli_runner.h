@@ -54,7 +54,16 @@ inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 inline void writeFile(const std::string& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
-/// Outcome of `shadowvol <args...>` (no shell) sent SIGINT (as Ctrl-C does) after `seconds`.
+/// True once the process `pid` catches SIGINT (its handler is installed: /proc/PID/status, SigCgt).
+inline bool catchesSigint(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
+  return false;
+}
+
+/// Outcome of `shadowvol <args...>` (no shell) sent SIGINT (as Ctrl-C does) `seconds` after it
+/// has installed its handler (at most 20 s of waiting for that).
 inline Outcome runShadowvolInterrupted(const std::vector<std::string>& args, double seconds) {
   const std::string out = cliFolder() + "/stdout_int.txt", err = cliFolder() + "/stderr_int.txt";
   Outcome r;
@@ -70,6 +79,7 @@ inline Outcome runShadowvolInterrupted(const std::vector<std::string>& args, dou
     ::execv(SHADOWVOL_EXE, argv.data());
     ::_exit(127);
   }
+  for (int k = 0; k < 2000 && !catchesSigint(pid); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   ::kill(pid, SIGINT);
   int status = 0;

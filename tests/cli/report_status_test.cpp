@@ -112,16 +112,33 @@ TEST(CliReportStatus, TimedOutAndExitSix) {
 /// take many seconds, the reading a fraction of one): exit 130, "interrupted" on stderr, no
 /// output, the report's status cancelled.
 TEST(CliReportStatus, CancelledAndExit130) {
-  for (const std::string c : {"silhouettes", "render"}) {
+  // One command (3 s each): the others solve through the same runContourJob.
+  for (const std::string c : {"volume"}) {
     const CommandRun r = outputsOf(c);
     clear(r);
     std::vector<std::string> args{c, kTeapotMug, "--threads", "1", "--tol", "1e-9", "-o", r.outputs[0], "--report", r.report};
-    if (c == "render") args.insert(args.end(), {"--size", "40x28"});
     for (int k = 0; k < 50; ++k) args.insert(args.end(), {"--light", "dir:" + std::to_string(-0.2 - 0.02 * k) + ",-0.5,-0.8"});
     const Outcome o = runShadowvolInterrupted(args, 3.0);
     const nlohmann::json j = expectStatus(r, o, 130, "cancelled");
     EXPECT_EQ(o.err, "shadowvol: " + kTeapotMug + ": interrupted; no output written\n");
     EXPECT_EQ(j["outputs_written"], false);
+  }
+}
+
+/// Ctrl-C while OpenCASCADE reads the model (0.2 s after the command's start; the teapot and the
+/// mug take 0.7 s to read, more under the sanitizers): the command ends at once, exit 130, the
+/// report says cancelled. (OpenCASCADE's own handlers, installed while it reads, used to
+/// swallow it: the command then ran to the end.)
+TEST(CliReportStatus, CancelledWhileReading) {
+  for (const std::string c : {"volume", "access"}) {
+    const CommandRun r = outputsOf(c);
+    clear(r);
+    std::vector<std::string> args{c, kTeapotMug, "-o", r.outputs[0], "--report", r.report};
+    if (c == "access") args.insert(args.end(), {"--dir", "0,0,-1"});
+    else args.insert(args.end(), {"--light", "dir:0,0,-1"});
+    const Outcome o = runShadowvolInterrupted(args, 0.2);
+    const nlohmann::json j = expectStatus(r, o, 130, "cancelled");
+    EXPECT_EQ(o.err, "shadowvol: " + kTeapotMug + ": interrupted while reading the model; no output written\n");
   }
 }
 
