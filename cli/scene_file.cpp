@@ -63,7 +63,7 @@ SceneResult parseScene(const std::string& text, const std::string& name) {
       s.lights.push_back(l.spec);
     } else if (key == "eye" || key == "target" || key == "up") {
       glm::dvec3 v{0.0};
-      if (!parseVector3(value, v, error)) return fail("'" + value + "': " + error);
+      if (!parseTaggedVector(value, key == "up" ? "dir" : "point", v, error)) return fail("'" + value + "': " + error);
       if (key == "eye") s.eye = v;
       if (key == "target") s.target = v;
       if (key == "up") {

@@ -1,7 +1,8 @@
 /// \file direction_syntax_test.cpp
 /// The light syntax wherever a direction or a position is given: `--dir dir:X,Y,Z`, `--eye` and
-/// `--target point:X,Y,Z`, `--up dir:X,Y,Z` mean the same as the bare X,Y,Z (the same output,
-/// byte for byte); a position where a direction is expected, or the reverse, is refused.
+/// `--target point:X,Y,Z`, `--up dir:X,Y,Z` (and the scene file's eye, target and up) mean the
+/// same as the bare X,Y,Z (the same output, byte for byte); a position where a direction is
+/// expected, or the reverse, is refused.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,6 +28,13 @@ TEST(CliDirectionSyntax, TaggedAndBareVectorsGiveTheSameOutput) {
   ASSERT_EQ(tagged.code, 0) << tagged.err;
   EXPECT_FALSE(slurp(at("ds_bare.png")).empty());
   EXPECT_TRUE(slurp(at("ds_bare.png")) == slurp(at("ds_tag.png")));
+
+  // The same camera from a scene file, tagged.
+  writeFile(at("ds_tag.scene"), "light = dir:-1,-0.3,-0.5\neye = point:9,-7,6\ntarget = point:0,0,0\nup = dir:0,0,1\n");
+  const Outcome scene = runShadowvol("render " + quoted(kTorusSphere) + " --scene " + quoted(at("ds_tag.scene")) +
+                                     " --size 48x32 -q -o " + quoted(at("ds_scene.png")));
+  ASSERT_EQ(scene.code, 0) << scene.err;
+  EXPECT_TRUE(slurp(at("ds_bare.png")) == slurp(at("ds_scene.png")));
 
   const std::string access = "access " + quoted(kUndercut) + " -q ";
   ASSERT_EQ(runShadowvol(access + "--dir 0,0,-1 -o " + quoted(at("ds_bare.step"))).code, 0);
