@@ -36,10 +36,12 @@ constexpr const char* kLengthUnit = "mm";
 /// Ctrl-C sets gInterrupted, --timeout running out sets gTimedOut; either sets gStop, the flag
 /// the solver polls (faces stop at their next check, faces not started are skipped).
 std::atomic<bool> gInterrupted{false}, gTimedOut{false}, gStop{false};
+/// A second Ctrl-C ends the process (the executable only: InterruptScope(standalone)).
+std::atomic<bool> gSecondEnds{false};
 /// The first Ctrl-C stops at the next check (the command then says "interrupted"); a second
 /// one, e.g. while OpenCASCADE is still reading, ends the process at once.
 extern "C" void onSigint(int) {
-  if (gInterrupted.exchange(true)) {
+  if (gInterrupted.exchange(true) && gSecondEnds.load()) {
     static const char kMessage[] = "shadowvol: interrupted twice; stopped at once, no output written\n";
     (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
     std::_Exit(kExitInterrupted);
@@ -85,8 +87,9 @@ class ReadingInterrupt {
 class Watchdog {
  public:
   /// `beforeExit(code, message)` runs just before the process is ended (the report).
-  Watchdog(double seconds, const std::string& model, std::function<void(int, const std::string&)> beforeExit = {})
-      : seconds_(seconds), model_(model), beforeExit_(std::move(beforeExit)) {
+  /// `standalone`: Ctrl-C while reading ends the process (ReadingInterrupt).
+  Watchdog(double seconds, const std::string& model, bool standalone, std::function<void(int, const std::string&)> beforeExit = {})
+      : seconds_(seconds), model_(model), standalone_(standalone), beforeExit_(std::move(beforeExit)) {
     if (seconds <= 0) return;
     thread_ = std::thread([this] {
       sigset_t sigint;  // Ctrl-C is for the other threads (ReadingInterrupt, onSigint)
@@ -111,7 +114,9 @@ class Watchdog {
   template <class F>
   bool read(F&& read) {
     phase_.store(kReading);
-    {
+    if (!standalone_) {
+      read();
+    } else {
       const ReadingInterrupt sigint([this] {
         int reading = kReading;
         if (!phase_.compare_exchange_strong(reading, kExpired)) return;  // the timeout is ending the process
@@ -146,6 +151,7 @@ class Watchdog {
   static constexpr int kBefore = 0, kReading = 1, kAfter = 2, kExpired = 3;
   const double seconds_;
   const std::string model_;
+  const bool standalone_;
   const std::function<void(int, const std::string&)> beforeExit_;
   const std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds_));
@@ -302,7 +308,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   // stopped, the solving after it starts stopped then).
   gTimedOut.store(false);
   gStop.store(false);
-  Watchdog watchdog(options.timeout, options.model,
+  Watchdog watchdog(options.timeout, options.model, options.standalone,
                     [&options](int code, const std::string& message) { writeStopReport(options, code, message); });
 
   // Read the model; a partial model is still processed.
@@ -468,8 +474,9 @@ std::string shortSpec(const Light& light) {
   return b;
 }
 
-InterruptScope::InterruptScope() {
+InterruptScope::InterruptScope(bool standalone) {
   gInterrupted.store(false);
+  gSecondEnds.store(standalone);
   previous_ = std::signal(SIGINT, onSigint);
 }
 

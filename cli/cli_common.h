@@ -100,10 +100,11 @@ std::string shortSpec(const Light& light);
 /// Ctrl-C for one command: while it lives (run() holds one around every computing command),
 /// SIGINT sets interruptFlag() — the solver's and access's cancel flag, checked after reading,
 /// after solving and before the outputs are written — and a second SIGINT ends the process at
-/// once (exit 130). The previous handler is restored at the end (the Python module's caller).
+/// once (exit 130) when `standalone`. The previous handler is restored at the end (the Python
+/// module's caller's).
 class InterruptScope {
  public:
-  InterruptScope();
+  explicit InterruptScope(bool standalone);
   ~InterruptScope();
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;

@@ -46,7 +46,10 @@ void reportInfo(const std::string& line);
 /// "dir:0,0,-1", "-o", "v.step"}: parsed and run as `shadowvol` does; returns the exit code.
 /// Not reentrant: the commands share process-wide state (Ctrl-C and --timeout flags), one call
 /// at a time. --timeout that runs out while the model is being read ends the process (exit 6).
-int run(const std::vector<std::string>& args);
+/// `standalone` (the executable): Ctrl-C while the model is read, or a second Ctrl-C, also ends
+/// the process at once (exit 130). Otherwise (the Python module) Ctrl-C only makes the command
+/// return 130 at its next check, and is lost while OpenCASCADE reads (its handlers take it).
+int run(const std::vector<std::string>& args, bool standalone = false);
 
 /// `shadowvol info MODEL.step [--json]`: summary of a STEP model as the project reads it.
 struct InfoOptions {
@@ -73,6 +76,7 @@ struct SilhouettesOptions {
   bool quiet = false;               ///< -q: no summary lines on success (errors and warnings still)
   std::vector<std::string> commandLine;  ///< the whole command line, for the report (set by run)
   std::string progressNoun = "light";    ///< what a light is called in progress lines ("direction" for access)
+  bool standalone = false;               ///< run(args, true): Ctrl-C may end the process (see run)
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);

@@ -6,5 +6,5 @@
 #include "commands.h"
 
 int main(int argc, char** argv) {
-  return sv::cli::run(std::vector<std::string>(argv + 1, argv + argc));
+  return sv::cli::run(std::vector<std::string>(argv + 1, argv + argc), /*standalone=*/true);
 }

@@ -57,7 +57,7 @@ void reportInfo(const std::string& line) {
   if (!gSink) std::cerr << "shadowvol: " << line << '\n';
 }
 
-int run(const std::vector<std::string>& args) {
+int run(const std::vector<std::string>& args, bool standalone) {
   CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
   app.require_subcommand(1);
   app.set_version_flag("--version", versionText());
@@ -78,7 +78,10 @@ int run(const std::vector<std::string>& args) {
   // The command line in the reports.
   std::vector<std::string> commandLine{"shadowvol"};
   commandLine.insert(commandLine.end(), args.begin(), args.end());
-  for (SilhouettesOptions* o : {&silhouettes, &volume.contour, &render.contour, &access.contour}) o->commandLine = commandLine;
+  for (SilhouettesOptions* o : {&silhouettes, &volume.contour, &render.contour, &access.contour}) {
+    o->commandLine = commandLine;
+    o->standalone = standalone;
+  }
 
   if (const int code = preParse(app, args); code >= 0) return code;
   try {
@@ -91,7 +94,7 @@ int run(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   if (*infoCommand) return runInfo(info);
-  const InterruptScope sigint;  // Ctrl-C for the computing commands (cli_common.h)
+  const InterruptScope sigint(standalone);  // Ctrl-C for the computing commands (cli_common.h)
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
   if (*volumeCommand) return runVolume(volume);
   if (*renderCommand) return runRender(render);
