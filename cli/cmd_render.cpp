@@ -8,13 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "cli_common.h"
-#include "occ_bridge/brep_exchange.h"
 #include "output_files.h"
 #include "render/renderer.h"
 #include "scene_file.h"
@@ -46,25 +47,37 @@ std::string specList(const std::vector<std::string>& specs) {
   return "[" + s + "]";
 }
 
-/// --volumes against the lights: the file's compounds are named "light N SPEC" by `shadowvol
-/// volume`, one per light in order. The same lights in the same order, or a usage error naming
-/// both lists (returns kExitUsage after reporting; kExitInput when the file cannot be read).
-int checkVolumeLights(const std::string& volumes, const std::vector<LightSpec>& lights) {
-  const occ::StepAsBrep file = occ::readStepAsBrep(volumes);
-  if (!occ::hasModel(file.status)) {
-    reportError(file.message);
-    return kExitInput;
+/// The lights a `shadowvol volume` file was computed for: the names of its compounds, "light N
+/// SPEC" in order, which the STEP file holds as PRODUCT('light N SPEC', ...) (XCAF writes a
+/// label's name as its product's). Read from the text: reading the shapes through OpenCASCADE
+/// twice took seconds on a file of a thousand surfaces. Other products (the model of
+/// --with-model) are skipped; an unreadable file gives no light (readStep reports it next).
+std::vector<std::pair<int, std::string>> volumeFileLights(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string key = "PRODUCT('light ";
+  std::vector<std::pair<int, std::string>> lights;
+  for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    const size_t begin = at + key.size(), end = text.find('\'', begin);
+    const size_t space = text.find(' ', begin);
+    if (end == std::string::npos || space == std::string::npos || space > end) continue;
+    const std::string number = text.substr(begin, space - begin);
+    if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos || number.size() > 6) continue;
+    lights.emplace_back(std::stoi(number), text.substr(space + 1, end - space - 1));
   }
-  const std::regex re(R"(^light (\d+) (.+)$)");
+  return lights;
+}
+
+/// --volumes against the lights: the same lights in the same order (volumeFileLights), or a
+/// usage error naming both lists (returns kExitUsage after reporting).
+int checkVolumeLights(const std::string& volumes, const std::vector<LightSpec>& lights) {
   std::vector<std::string> fileSpecs;
   bool same = true;
-  for (const occ::BrepShape& shape : file.shapes) {
-    std::smatch m;
-    if (!std::regex_match(shape.name, m, re)) continue;  // e.g. the model of --with-model
+  for (const auto& [n, spec] : volumeFileLights(volumes)) {
     const size_t k = fileSpecs.size();
-    fileSpecs.push_back(m[2].str());
-    const LightSpecResult l = parseLightSpec(m[2].str());
-    same = same && std::stoul(m[1]) == k + 1 && l.ok && k < lights.size() && sameLight(l.spec.light, lights[k].light);
+    fileSpecs.push_back(spec);
+    const LightSpecResult l = parseLightSpec(spec);
+    same = same && n == static_cast<int>(k) + 1 && l.ok && k < lights.size() && sameLight(l.spec.light, lights[k].light);
   }
   if (fileSpecs.empty()) return kExitOk;  // no light compounds: the face names are checked when read
   if (same && fileSpecs.size() == lights.size()) return kExitOk;
