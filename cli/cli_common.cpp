@@ -29,14 +29,56 @@ constexpr double kMinCliTol = 1e-10;
 constexpr double kMaxCliTol = 1e-3;
 /// Largest --timeout accepted (seconds; about 30 years).
 constexpr double kMaxTimeout = 1e9;
+/// The unit of every model coordinate: the bridge reads through STEPControl with OpenCASCADE's
+/// default "xstep.cascade.unit" (millimetre), which converts the file's own length unit.
+constexpr const char* kLengthUnit = "mm";
 
 /// Ctrl-C sets gInterrupted, --timeout running out sets gTimedOut; either sets gStop, the flag
 /// the solver polls (faces stop at their next check, faces not started are skipped).
 std::atomic<bool> gInterrupted{false}, gTimedOut{false}, gStop{false};
+/// A second Ctrl-C ends the process (the executable only: InterruptScope(standalone)).
+std::atomic<bool> gSecondEnds{false};
+/// The first Ctrl-C stops at the next check (the command then says "interrupted"); a second
+/// one, e.g. while OpenCASCADE is still reading, ends the process at once.
 extern "C" void onSigint(int) {
-  gInterrupted.store(true);
+  if (gInterrupted.exchange(true) && gSecondEnds.load()) {
+    static const char kMessage[] = "shadowvol: interrupted twice; stopped at once, no output written\n";
+    (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    std::_Exit(kExitInterrupted);
+  }
   gStop.store(true);
 }
+
+/// While alive (the model being read), Ctrl-C ends the process at once through `stop` (exit
+/// 130): OpenCASCADE's handlers, installed while it reads (occ_bridge/src/occt_signals.h), would
+/// swallow SIGINT, so it is blocked on this thread (and on the threads started meanwhile, which
+/// inherit the mask) and taken by sigtimedwait on a thread of its own.
+class ReadingInterrupt {
+ public:
+  explicit ReadingInterrupt(std::function<void()> stop) : stop_(std::move(stop)) {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
+    thread_ = std::thread([this] {
+      const timespec poll{0, 50'000'000};
+      while (!done_.load())
+        if (sigtimedwait(&set_, nullptr, &poll) == SIGINT) stop_();
+    });
+  }
+  ~ReadingInterrupt() {
+    done_.store(true);
+    thread_.join();
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  ReadingInterrupt(const ReadingInterrupt&) = delete;
+  ReadingInterrupt& operator=(const ReadingInterrupt&) = delete;
+
+ private:
+  std::function<void()> stop_;
+  sigset_t set_, previous_;
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
 
 /// Sets gTimedOut and gStop once `seconds` have passed (from construction), unless destroyed
 /// first; 0 = never. If the model is still being read then (OpenCASCADE cannot be
@@ -44,9 +86,16 @@ extern "C" void onSigint(int) {
 /// process at once with kExitTimeout: nothing has been written yet.
 class Watchdog {
  public:
-  Watchdog(double seconds, const std::string& model) : seconds_(seconds), model_(model) {
+  /// `beforeExit(code, message)` runs just before the process is ended (the report).
+  /// `standalone`: Ctrl-C while reading ends the process (ReadingInterrupt).
+  Watchdog(double seconds, const std::string& model, bool standalone, std::function<void(int, const std::string&)> beforeExit = {})
+      : seconds_(seconds), model_(model), standalone_(standalone), beforeExit_(std::move(beforeExit)) {
     if (seconds <= 0) return;
     thread_ = std::thread([this] {
+      sigset_t sigint;  // Ctrl-C is for the other threads (ReadingInterrupt, onSigint)
+      sigemptyset(&sigint);
+      sigaddset(&sigint, SIGINT);
+      pthread_sigmask(SIG_BLOCK, &sigint, nullptr);
       std::unique_lock<std::mutex> lock(mutex_);
       if (!wake_.wait_until(lock, deadline_, [this] { return disarmed_; })) {
         gTimedOut.store(true);
@@ -54,6 +103,7 @@ class Watchdog {
         int reading = kReading;
         if (phase_.compare_exchange_strong(reading, kExpired)) {
           reportError(readingMessage());
+          if (beforeExit_) beforeExit_(kExitTimeout, readingMessage());
           std::_Exit(kExitTimeout);
         }
       }
@@ -64,14 +114,26 @@ class Watchdog {
   template <class F>
   bool read(F&& read) {
     phase_.store(kReading);
-    read();
+    if (!standalone_) {
+      read();
+    } else {
+      const ReadingInterrupt sigint([this] {
+        int reading = kReading;
+        if (!phase_.compare_exchange_strong(reading, kExpired)) return;  // the timeout is ending the process
+        const std::string message = model_ + ": interrupted while reading the model; no output written";
+        reportError(message);
+        if (beforeExit_) beforeExit_(kExitInterrupted, message);
+        std::_Exit(kExitInterrupted);
+      });
+      read();
+    }
     int reading = kReading;
     if (!phase_.compare_exchange_strong(reading, kAfter))
       for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // the watchdog is ending the process
     return !(seconds_ > 0 && std::chrono::steady_clock::now() >= deadline_);
   }
   std::string readingMessage() const {
-    return model_ + ": --timeout " + formatNumber(seconds_) + " s ran out while reading the model; nothing written";
+    return model_ + ": --timeout " + formatNumber(seconds_) + " s ran out while reading the model; no output written";
   }
   ~Watchdog() {
     if (!thread_.joinable()) return;
@@ -89,6 +151,8 @@ class Watchdog {
   static constexpr int kBefore = 0, kReading = 1, kAfter = 2, kExpired = 3;
   const double seconds_;
   const std::string model_;
+  const bool standalone_;
+  const std::function<void(int, const std::string&)> beforeExit_;
   const std::chrono::steady_clock::time_point deadline_ =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds_));
   std::atomic<int> phase_{kBefore};
@@ -107,9 +171,9 @@ fs::path folderOf(const std::string& path) {
 /// Progress on stderr, only for a terminal: one line rewritten in place.
 struct Progress {
   bool enabled = ::isatty(STDERR_FILENO) == 1;
-  void show(int light, int lights, const std::string& spec, int done, int total) const {
+  void show(const std::string& noun, int light, int lights, const std::string& spec, int done, int total) const {
     if (!enabled) return;
-    std::fprintf(stderr, "\rshadowvol: light %d/%d %s: face %d/%d", light, lights, spec.c_str(), done, total);
+    std::fprintf(stderr, "\r\033[Kshadowvol: %s %d/%d %s: face %d/%d", noun.c_str(), light, lights, spec.c_str(), done, total);
     std::fflush(stderr);
   }
   void clear() const {
@@ -118,6 +182,24 @@ struct Progress {
     std::fflush(stderr);
   }
 };
+
+/// The reasons of the faces not finished, for the user: the faces the timeout stopped say so
+/// (the solver only knows it was cancelled), and every limit a reason names gets the option
+/// that sets it (told by the face's own statistics).
+void explainUnfinished(ContourJob& job, const SilhouettesOptions& options, bool timedOut) {
+  for (LightRun& run : job.runs)
+    for (FaceSilhouettes& f : run.result.interior.faces) {
+      if (f.finished) continue;
+      if (timedOut && f.message.find("cancel") != std::string::npos) {
+        f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
+        job.timedOut = true;
+      } else if (f.stats.patchesVisited > options.maxPatches) {
+        f.message += "; --max-patches raises the bound";
+      } else if (options.faceTimeout > 0 && f.stats.millis >= options.faceTimeout * 1000) {
+        f.message += "; --face-timeout " + formatNumber(options.faceTimeout) + " s ran out (raise it, 0 = no limit)";
+      }
+    }
+}
 
 }  // namespace
 
@@ -161,6 +243,8 @@ std::string formatNumber(double v) {
   return buf;
 }
 
+std::string counted(size_t n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
 int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
                   const std::function<int(const Model&)>& afterRead, bool solve) {
   // Check the arguments before reading anything.
@@ -174,6 +258,10 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   }
   if (!(options.faceTimeout >= 0) || !std::isfinite(options.faceTimeout)) {
     reportError("--face-timeout " + std::to_string(options.faceTimeout) + ": must be a number of seconds >= 0");
+    return kExitUsage;
+  }
+  if (options.maxPatches < 1) {
+    reportError("--max-patches " + std::to_string(options.maxPatches) + ": must be 1 or more (the subdivided patches one face may take)");
     return kExitUsage;
   }
   if (!(options.timeout >= 0 && options.timeout <= kMaxTimeout)) {
@@ -220,7 +308,8 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   // stopped, the solving after it starts stopped then).
   gTimedOut.store(false);
   gStop.store(false);
-  Watchdog watchdog(options.timeout, options.model);
+  Watchdog watchdog(options.timeout, options.model, options.standalone,
+                    [&options](int code, const std::string& message) { writeStopReport(options, code, message); });
 
   // Read the model; a partial model is still processed.
   // Point lights are placed against the model while it is read: one inside a solid or on the
@@ -231,9 +320,11 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
   if (!watchdog.read([&] { job.read = occ::readStep(options.model, readOptions); })) {
     reportError(watchdog.readingMessage());
+    writeStopReport(options, kExitTimeout, watchdog.readingMessage());
     return kExitTimeout;
   }
   job.readMs = msSince(t0);
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   if (!occ::hasModel(job.read.status)) {
     reportError(job.read.message);
     return kExitInput;
@@ -253,8 +344,6 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
 
   // Every light; Ctrl-C stops at the next face and writes nothing; --timeout stops the faces
   // not finished, the edge contours of every light still complete.
-  gInterrupted.store(false);
-  auto previous = std::signal(SIGINT, onSigint);
   const Progress progress;
   t0 = std::chrono::steady_clock::now();
   for (size_t li = 0; li < job.lights.size() && !gInterrupted.load(); ++li) {
@@ -265,10 +354,11 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     opt.interior.threads = options.threads;
     opt.interior.cancel = &gStop;
     const int lightNo = static_cast<int>(li) + 1, lightCount = static_cast<int>(job.lights.size());
-    const std::string& spec = job.lights[li].text;
+    opt.interior.face.maxPatches = options.maxPatches;
+    const std::string spec = shortSpec(job.lights[li].light);
     if (progress.enabled)
-      opt.interior.progress = [&progress, lightNo, lightCount, &spec](int done, int total) {
-        progress.show(lightNo, lightCount, spec, done, total);
+      opt.interior.progress = [&progress, &options, lightNo, lightCount, &spec](int done, int total) {
+        progress.show(options.progressNoun, lightNo, lightCount, spec, done, total);
       };
     const auto tl = std::chrono::steady_clock::now();
     LightRun run{job.lights[li], modelContours(model, job.lights[li].light, opt), 0};
@@ -277,19 +367,8 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   }
   job.solveMs = msSince(t0);
   progress.clear();
-  std::signal(SIGINT, previous);
-  if (gInterrupted.load()) {
-    reportError(options.model + ": interrupted; nothing written");
-    return kExitInterrupted;
-  }
-  // Faces the timeout stopped say so (the solver only knows it was cancelled).
-  if (gTimedOut.load())
-    for (LightRun& run : job.runs)
-      for (FaceSilhouettes& f : run.result.interior.faces)
-        if (!f.finished && f.message.find("cancel") != std::string::npos) {
-          f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
-          job.timedOut = true;
-        }
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
+  explainUnfinished(job, options, gTimedOut.load());
   return kExitOk;
 }
 
@@ -334,20 +413,82 @@ nlohmann::json reportHead(const ContourJob& job, const SilhouettesOptions& optio
   const Model& model = job.read.model;
   nlohmann::json notConverted = nlohmann::json::array();
   for (const FaceProblem& p : model.problems) notConverted.push_back({{"face", p.face + 1}, {"reason", p.reason}});
-  return {{"model", options.model},
-          {"status", occ::toString(job.read.status)},
+  return {{"version", versionText()},
+          {"command_line", options.commandLine},
+          {"model", options.model},
+          {"length_unit", kLengthUnit},
+          {"read_status", occ::toString(job.read.status)},
+          {"timeout_ran_out", job.timedOut},
           {"faces", model.faces.size() + model.problems.size()},
           {"faces_not_converted", notConverted},
           {"tolerance", options.tol},
           {"diagonal", model.box.diagonal()}};
 }
 
-int writeReport(const SilhouettesOptions& options, const nlohmann::json& report) {
+const char* statusOf(int exitCode) {
+  switch (exitCode) {
+    case kExitOk: return "ok";
+    case kExitPartial: return "partial";
+    case kExitTimeout: return "timed_out";
+    case kExitInterrupted: return "cancelled";
+    default: return "failed";  // no report is written with any other code
+  }
+}
+
+int writeReport(const SilhouettesOptions& options, nlohmann::json& report, int exitCode) {
+  report["status"] = statusOf(exitCode);
+  report["exit_code"] = exitCode;
   const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
   if (problem.empty()) return kExitOk;
   std::remove(options.output.c_str());  // both outputs or neither
   reportError(options.report + ": " + problem);
   return kExitOutput;
+}
+
+void writeStopReport(const SilhouettesOptions& options, int exitCode, const std::string& message) {
+  if (options.report.empty()) return;
+  const nlohmann::json report = {{"version", versionText()},       {"command_line", options.commandLine},
+                                 {"model", options.model},         {"status", statusOf(exitCode)},
+                                 {"exit_code", exitCode},          {"message", message},
+                                 {"outputs_written", false}};
+  // Best effort: a report that cannot be written is no reason for another exit code.
+  (void)writeFileAtomically(options.report, report.dump(2) + "\n");
+}
+
+int partialCode(const ContourJob& job) {
+  bool partial = job.timedOut || job.read.status == occ::ReadStatus::Partial;
+  for (const LightRun& run : job.runs) partial = partial || !run.result.problems.empty() || run.result.interior.unfinishedFaces > 0;
+  return partial ? kExitPartial : kExitOk;
+}
+
+void reportWritten(const SilhouettesOptions& options, const ContourJob& job, const std::string& path, const std::string& what) {
+  if (options.quiet) return;
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.2f", msSince(job.start) / 1000);
+  reportInfo(path + ": " + what + " (" + seconds + " s)");
+}
+
+std::string shortSpec(const Light& light) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%s:%.3g,%.3g,%.3g", light.kind == Light::Kind::Point ? "point" : "dir", light.v.x, light.v.y, light.v.z);
+  return b;
+}
+
+InterruptScope::InterruptScope(bool standalone) {
+  gInterrupted.store(false);
+  gSecondEnds.store(standalone);
+  previous_ = std::signal(SIGINT, onSigint);
+}
+
+InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
+
+const std::atomic<bool>* interruptFlag() { return &gInterrupted; }
+
+int stopIfInterrupted(const SilhouettesOptions& options) {
+  if (!gInterrupted.load()) return kExitOk;
+  reportError(options.model + ": interrupted; no output written");
+  writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
+  return kExitInterrupted;
 }
 
 int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
@@ -362,24 +503,33 @@ int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
     reportError(job.read.message);
     code = kExitPartial;
   }
+  // "light 2 dir:-0.3,-0.5,-0.8" as given; a direction of access (computed) with few digits.
+  auto label = [&](size_t li) {
+    const LightRun& run = job.runs[li];
+    return options.progressNoun + " " + std::to_string(li + 1) + " " +
+           (options.progressNoun == "light" ? run.spec.text : shortSpec(run.spec.light));
+  };
   for (size_t li = 0; li < job.runs.size(); ++li) {
     const auto& problems = job.runs[li].result.problems;
     if (!problems.empty()) {
-      reportError(options.model + ": light " + std::to_string(li + 1) + " " + job.runs[li].spec.text + ": " +
-                  std::to_string(problems.size()) + " contour problem(s), first: " + problems.front() +
+      reportError(options.model + ": " + label(li) + ": " + std::to_string(problems.size()) + " contour problem(s), first: " + problems.front() +
                   (options.report.empty() ? "" : " (listed in the report)"));
       code = kExitPartial;
     }
     const int n = job.runs[li].result.interior.unfinishedFaces;
     if (n == 0) continue;
     int first = -1;
+    std::string why;
     for (size_t i = 0; i < job.runs[li].result.interior.faces.size() && first < 0; ++i)
-      if (!job.runs[li].result.interior.faces[i].finished) first = model.faces[i].sourceIndex + 1;
-    reportError(options.model + ": light " + std::to_string(li + 1) + " " + job.runs[li].spec.text + ": " +
-                std::to_string(n) + " face(s) not finished, first face " + std::to_string(first) +
+      if (!job.runs[li].result.interior.faces[i].finished) {
+        first = model.faces[i].sourceIndex + 1;
+        why = job.runs[li].result.interior.faces[i].message;
+      }
+    reportError(options.model + ": " + label(li) + ": " + std::to_string(n) + " face(s) not finished, first face " + std::to_string(first) + ": " + why +
                 (options.report.empty() ? "" : " (listed in the report)"));
     code = kExitPartial;
   }
+  if (code != partialCode(job)) reportError("internal error: the exit code and the report's status disagree");
   return code;
 }
 

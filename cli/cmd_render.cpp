@@ -4,15 +4,19 @@
 /// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--report R.json]`: the model drawn by
 /// render::renderScene with hard shadows from its shadow volumes — computed here
 /// (sv::modelContours + sv::castContour) or read from a `shadowvol volume` file.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "cli_common.h"
+#include "output_files.h"
 #include "render/renderer.h"
 #include "scene_file.h"
 #include "shadowvol/casting.h"
@@ -27,6 +31,63 @@ constexpr double kMinFov = 0.0, kMaxFov = 180.0;
 constexpr double kMinPixelTol = 0.05, kMaxPixelTol = 8.0;
 /// Smallest shadow map accepted (texels per side).
 constexpr int kMinShadowMap = 16;
+/// Two lights are the same when their unit directions (or positions, relative to the larger
+/// of 1 and their distance from the origin) differ by at most this.
+constexpr double kSameLightRel = 1e-9;
+
+bool sameLight(const Light& a, const Light& b) {
+  if (a.kind != b.kind) return false;
+  const double scale = a.kind == Light::Kind::Point ? std::max(1.0, glm::length(a.v)) : 1.0;
+  return glm::length(a.v - b.v) <= kSameLightRel * scale;
+}
+
+std::string specList(const std::vector<std::string>& specs) {
+  std::string s;
+  for (const std::string& t : specs) s += (s.empty() ? "" : ", ") + t;
+  return "[" + s + "]";
+}
+
+/// The lights a `shadowvol volume` file was computed for: the names of its compounds, "light N
+/// SPEC" in order, which the STEP file holds as PRODUCT('light N SPEC', ...) (XCAF writes a
+/// label's name as its product's). Read from the text: reading the shapes through OpenCASCADE
+/// twice took seconds on a file of a thousand surfaces. Other products (the model of
+/// --with-model) are skipped; an unreadable file gives no light (readStep reports it next).
+std::vector<std::pair<int, std::string>> volumeFileLights(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string key = "PRODUCT('light ";
+  std::vector<std::pair<int, std::string>> lights;
+  for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    const size_t begin = at + key.size(), end = text.find('\'', begin);
+    const size_t space = text.find(' ', begin);
+    if (end == std::string::npos || space == std::string::npos || space > end) continue;
+    const std::string number = text.substr(begin, space - begin);
+    if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos || number.size() > 6) continue;
+    lights.emplace_back(std::stoi(number), text.substr(space + 1, end - space - 1));
+  }
+  return lights;
+}
+
+/// --volumes against the lights: the same lights in the same order (volumeFileLights), or a
+/// usage error naming both lists (returns kExitUsage after reporting).
+int checkVolumeLights(const std::string& volumes, const std::vector<LightSpec>& lights) {
+  std::vector<std::string> fileSpecs;
+  bool same = true;
+  for (const auto& [n, spec] : volumeFileLights(volumes)) {
+    const size_t k = fileSpecs.size();
+    fileSpecs.push_back(spec);
+    const LightSpecResult l = parseLightSpec(spec);
+    same = same && n == static_cast<int>(k) + 1 && l.ok && k < lights.size() && sameLight(l.spec.light, lights[k].light);
+  }
+  if (fileSpecs.empty()) return kExitOk;  // no light compounds: the face names are checked when read
+  if (same && fileSpecs.size() == lights.size()) return kExitOk;
+  std::vector<std::string> given;
+  for (const LightSpec& l : lights) given.push_back(l.text);
+  reportError("--volumes " + volumes + ": its shadow surfaces are for the lights " + specList(fileSpecs) +
+              ", the lights given are " + specList(given) +
+              "; give the same lights in the same order, or compute the volumes again with `shadowvol volume`");
+  return kExitUsage;
+}
 
 bool parseSize(const std::string& s, int& w, int& h) {
   const std::regex re(R"(\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*)");
@@ -37,14 +98,37 @@ bool parseSize(const std::string& s, int& w, int& h) {
   return true;
 }
 
+/// The image and the mask are PNG files, none of the outputs an input.
+int checkRenderOutputs(const RenderCommandOptions& o) {
+  return checkOutputFiles({{"-o", o.contour.output, {OutputFormat::Png}},
+                           {"--shadow-mask", o.shadowMask, {OutputFormat::Png}},
+                           {"--report", o.contour.report, {}}},
+                          {o.contour.model, o.contour.scene, o.volumes});
+}
+
+/// The summary lines of the image, the mask and the report.
+void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, const render::Image& img, size_t lights,
+                         const render::RenderStats& stats, int code) {
+  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
+  reportWritten(o.contour, job, o.contour.output,
+                size + " image, " + counted(lights, "light") + ", " +
+                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
+  if (!o.shadowMask.empty()) {
+    size_t shadowed = 0;
+    for (const auto m : img.shadowMask) shadowed += m ? 1 : 0;
+    reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
+  }
+  if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
+}
+
 }  // namespace
 
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
   CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
   addContourOptions(*cmd, o.contour, "Output PNG image");
-  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z (with --target; default: the scene's, else framed automatically)");
-  cmd->add_option("--target", o.target, "Point the camera looks at X,Y,Z");
-  cmd->add_option("--up", o.up, "Up direction X,Y,Z (default 0,0,1)");
+  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z or point:X,Y,Z (with --target; default: the scene's, else framed automatically)");
+  cmd->add_option("--target", o.target, "Point the camera looks at: X,Y,Z or point:X,Y,Z");
+  cmd->add_option("--up", o.up, "Up direction X,Y,Z or dir:X,Y,Z (default 0,0,1)");
   cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
   cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
   cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at least one light");
@@ -58,6 +142,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
 
 int runRender(const RenderCommandOptions& o) {
   const SilhouettesOptions& options = o.contour;
+  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
   // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
   Scene scene;
   if (!options.scene.empty()) {
@@ -74,9 +159,10 @@ int runRender(const RenderCommandOptions& o) {
   cam.width = scene.width;
   cam.height = scene.height;
   std::optional<glm::dvec3> eye = scene.eye, target = scene.target;
+  // --eye and --target are positions (X,Y,Z or point:X,Y,Z), --up a direction (X,Y,Z or dir:X,Y,Z).
   auto vector = [&](const std::string& flag, const std::string& text, glm::dvec3& v) {
     std::string error;
-    if (parseVector3(text, v, error)) return true;
+    if (parseTaggedVector(text, flag == "--up" ? "dir" : "point", v, error)) return true;
     reportError(flag + " '" + text + "': " + error);
     return false;
   };
@@ -134,7 +220,9 @@ int runRender(const RenderCommandOptions& o) {
   ContourJob job;
   std::vector<std::string> outputs{options.output, o.shadowMask, options.report};
   // Lights and outputs are checked, the model read, and its contours computed when needed.
-  if (const int code = runContourJob(options, outputs, job, {}, computeVolumes); code != kExitOk) return code;
+  const bool readVolumes = !o.noShadows && !o.volumes.empty() && o.shadowMap == 0;
+  auto checkVolumes = [&](const Model&) { return readVolumes ? checkVolumeLights(o.volumes, job.lights) : static_cast<int>(kExitOk); };
+  if (const int code = runContourJob(options, outputs, job, checkVolumes, computeVolumes); code != kExitOk) return code;
   const Model& model = job.read.model;
   if (eye) {
     cam.eye = *eye;
@@ -192,6 +280,7 @@ int runRender(const RenderCommandOptions& o) {
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
   const double renderMs = msSince(t0);
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   std::string problem = render::writePng(options.output, img.width, img.height, img.rgb);
   if (!problem.empty()) {
     reportError(options.output + ": " + problem);
@@ -207,6 +296,8 @@ int runRender(const RenderCommandOptions& o) {
       return kExitOutput;
     }
   }
+  // Partial also with --volumes when faces of the model were not converted (they are not drawn).
+  const int code = problems.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
     report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
@@ -225,16 +316,14 @@ int runRender(const RenderCommandOptions& o) {
     report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
                            {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
                            {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
-    if (const int code = writeReport(options, report); code != kExitOk) {
+    if (const int failed = writeReport(options, report, code); failed != kExitOk) {
       std::remove(o.shadowMask.c_str());
-      return code;
+      return failed;
     }
   }
-  int code = computeVolumes ? reportPartial(job, options) : kExitOk;
-  for (const std::string& p : problems) {
-    reportError(options.model + ": " + p);
-    code = kExitPartial;
-  }
+  reportRenderWritten(o, job, img, lights.size(), stats, code);
+  reportPartial(job, options);
+  for (const std::string& p : problems) reportError(options.model + ": " + p);
   return code;
 }
 

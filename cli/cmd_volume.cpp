@@ -14,6 +14,7 @@
 
 #include "cli_common.h"
 #include "occ_bridge/step_writer.h"
+#include "output_files.h"
 #include "shadowvol/casting.h"
 
 namespace sv::cli {
@@ -29,6 +30,24 @@ std::string surfaceName(int light, const Contour& c, const Model& model) {
   return s;
 }
 
+/// --clip-box X0,Y0,Z0,X1,Y1,Z1 (empty: none). False after reporting a malformed box.
+bool parseClipBox(const std::string& text, std::optional<Box>& clip) {
+  if (text.empty()) return true;
+  const auto comma = text.find(',', text.find(',', text.find(',') + 1) + 1);
+  glm::dvec3 lo, hi;
+  std::string error;
+  if (comma == std::string::npos || !parseVector3(text.substr(0, comma), lo, error) || !parseVector3(text.substr(comma + 1), hi, error)) {
+    reportError("--clip-box '" + text + "': " + (error.empty() ? "expected six numbers X0,Y0,Z0,X1,Y1,Z1" : error));
+    return false;
+  }
+  if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) {
+    reportError("--clip-box '" + text + "': each minimum must be below its maximum");
+    return false;
+  }
+  clip = Box{lo, hi};
+  return true;
+}
+
 }  // namespace
 
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
@@ -42,23 +61,13 @@ CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
 
 int runVolume(const VolumeOptions& vo) {
   const SilhouettesOptions& options = vo.contour;
+  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}}, {"--report", options.report, {}}},
+                                        {options.model, options.scene});
+      code != kExitOk)
+    return code;
   // --clip-box: six numbers, lo < hi, checked before reading; containing the model, after.
   std::optional<Box> clip;
-  if (!vo.clipBox.empty()) {
-    const auto comma = vo.clipBox.find(',', vo.clipBox.find(',', vo.clipBox.find(',') + 1) + 1);
-    glm::dvec3 lo, hi;
-    std::string error;
-    if (comma == std::string::npos || !parseVector3(vo.clipBox.substr(0, comma), lo, error) ||
-        !parseVector3(vo.clipBox.substr(comma + 1), hi, error)) {
-      reportError("--clip-box '" + vo.clipBox + "': " + (error.empty() ? "expected six numbers X0,Y0,Z0,X1,Y1,Z1" : error));
-      return kExitUsage;
-    }
-    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) {
-      reportError("--clip-box '" + vo.clipBox + "': each minimum must be below its maximum");
-      return kExitUsage;
-    }
-    clip = Box{lo, hi};
-  }
+  if (!parseClipBox(vo.clipBox, clip)) return kExitUsage;
   auto checkClip = [&](const Model& m) {
     if (clip && !(clip->contains(m.box.lo, kClipContainsRel * m.box.diagonal()) &&
                   clip->contains(m.box.hi, kClipContainsRel * m.box.diagonal()))) {
@@ -149,6 +158,7 @@ int runVolume(const VolumeOptions& vo) {
   }
   const double castMs = msSince(t0);
 
+  if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   t0 = std::chrono::steady_clock::now();
   const occ::WriteResult written =
       occ::writeSurfacesStep(options.output, groups, vo.withModel ? options.model : std::string());
@@ -157,6 +167,7 @@ int runVolume(const VolumeOptions& vo) {
     return kExitOutput;
   }
   const double writeMs = msSince(t0);
+  const int code = castProblems.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
     if (clip) report["clip_box"] = {clip->lo.x, clip->lo.y, clip->lo.z, clip->hi.x, clip->hi.y, clip->hi.z};
@@ -165,13 +176,14 @@ int runVolume(const VolumeOptions& vo) {
     report["cast_problems"] = castProblems;
     report["lights"] = lightsJson;
     report["timing_ms"] = {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", castMs}, {"write", writeMs}};
-    if (const int code = writeReport(options, report); code != kExitOk) return code;
+    if (const int failed = writeReport(options, report, code); failed != kExitOk) return failed;
   }
-  int code = reportPartial(job, options);
-  for (const std::string& p : castProblems) {
-    reportError(p);
-    code = kExitPartial;
-  }
+  reportWritten(options, job, options.output,
+                counted(static_cast<size_t>(faceIndex), "shadow surface") + " of " + counted(groups.size(), "light") +
+                    (vo.withModel ? " and the model" : ""));
+  if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
+  reportPartial(job, options);
+  for (const std::string& p : castProblems) reportError(p);
   return code;
 }
 

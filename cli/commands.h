@@ -10,17 +10,19 @@
 #include <string>
 #include <vector>
 
+#include "shadowvol/silhouette.h"
+
 namespace sv::cli {
 
-/// Exit codes of every subcommand (documented in main.cpp).
+/// Exit codes of every subcommand (documented in run.cpp).
 enum ExitCode : int {
   kExitOk = 0,       ///< success
   kExitUsage = 2,    ///< bad command line
   kExitInput = 3,    ///< the input file is missing, unreadable, not STEP, truncated, has no shape/faces
   kExitPartial = 4,  ///< the model was read but some faces were not converted (or not finished)
   kExitOutput = 5,   ///< an output file could not be written (e.g. its folder is missing)
-  kExitTimeout = 6,  ///< --timeout ran out while the model was still being read (nothing written)
-  kExitInterrupted = 130,  ///< stopped by SIGINT before anything was written
+  kExitTimeout = 6,  ///< --timeout ran out while the model was still being read (no output; only the report)
+  kExitInterrupted = 130,  ///< stopped by SIGINT before any output was written (only the report)
 };
 
 /// Print "shadowvol: <message>" as one line on stderr (line breaks in message become spaces),
@@ -33,11 +35,21 @@ using ErrorSink = std::function<void(const std::string& line)>;
 /// Set the sink (empty: back to stderr).
 void setErrorSink(ErrorSink sink);
 
+/// "shadowvol 0.1.0 (OpenCASCADE 7.6.3)": the project's and OpenCASCADE's versions.
+std::string versionText();
+
+/// Print "shadowvol: <line>" on stderr: the summary of an output written. Nothing when an
+/// error sink is set (a caller such as the Python module returns its results as values).
+void reportInfo(const std::string& line);
+
 /// The whole command line without the program name, e.g. {"volume", "m.step", "--light",
 /// "dir:0,0,-1", "-o", "v.step"}: parsed and run as `shadowvol` does; returns the exit code.
 /// Not reentrant: the commands share process-wide state (Ctrl-C and --timeout flags), one call
 /// at a time. --timeout that runs out while the model is being read ends the process (exit 6).
-int run(const std::vector<std::string>& args);
+/// `standalone` (the executable): Ctrl-C while the model is read, or a second Ctrl-C, also ends
+/// the process at once (exit 130). Otherwise (the Python module) Ctrl-C only makes the command
+/// return 130 at its next check, and is lost while OpenCASCADE reads (its handlers take it).
+int run(const std::vector<std::string>& args, bool standalone = false);
 
 /// `shadowvol info MODEL.step [--json]`: summary of a STEP model as the project reads it.
 struct InfoOptions {
@@ -60,12 +72,19 @@ struct SilhouettesOptions {
   std::string scene;                ///< scene preset; its lights are used when no --light is given
   double faceTimeout = 60;          ///< seconds per face before it is reported unfinished (0 = none)
   double timeout = 0;               ///< seconds for the whole command; faces unfinished then are reported (0 = none)
+  long maxPatches = SilhouetteOptions{}.maxPatches;  ///< --max-patches: the solver's work bound per face
+  bool quiet = false;               ///< -q: no summary lines on success (errors and warnings still)
+  std::vector<std::string> commandLine;  ///< the whole command line, for the report (set by run)
+  std::string progressNoun = "light";    ///< what a light is called in progress lines ("direction" for access)
+  bool standalone = false;               ///< run(args, true): Ctrl-C may end the process (see run)
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);
 /// The options both contour commands take (model, --light, -o, --tol, --report, --threads,
 /// --face-timeout, --scene).
 void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::string& outputHelp);
+/// --max-patches and -q, which every computing command takes (addContourOptions adds them).
+void addLimitAndQuietOptions(CLI::App& cmd, SilhouettesOptions& options);
 
 /// `shadowvol volume MODEL.step --light SPEC [--light SPEC ...] -o OUT.step [--tol T]
 /// [--report R.json] [--with-model] ...`: the shadow surfaces of every light (ruled B-spline

@@ -13,13 +13,17 @@
 ///      the solver could not finish a face or a contour could not be cast (outputs are written, the faces are listed in the report)
 ///   5  an output file could not be written (missing folder, write or rename failure); nothing
 ///      is left at the output path
-///   6  --timeout ran out while the model was still being read (nothing written; a timeout
+///   6  --timeout ran out while the model was still being read (no output written; a timeout
 ///      during the solving gives 4, with the faces not finished reported)
-/// 130  interrupted (SIGINT) before the outputs were written
+/// 130  interrupted (SIGINT) before the outputs were written (no output written)
+/// With --report, the report is written with 0 and 4 (beside the outputs) and with 6 and 130
+/// (alone); its "status" is ok, partial, timed_out, cancelled respectively (statusOf).
 /// Errors go to stderr as one line "shadowvol: <file>: <reason>" (or to the error sink).
 #include <iostream>
 #include <mutex>
 
+#include "cli_common.h"
+#include "cli_help.h"
 #include "commands.h"
 
 namespace sv::cli {
@@ -46,9 +50,17 @@ void reportError(const std::string& message) {
     std::cerr << line << '\n';
 }
 
-int run(const std::vector<std::string>& args) {
+std::string versionText() { return std::string("shadowvol ") + SV_VERSION + " (OpenCASCADE " + SV_OCCT_VERSION + ")"; }
+
+void reportInfo(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(gSinkMutex);
+  if (!gSink) std::cerr << "shadowvol: " << line << '\n';
+}
+
+int run(const std::vector<std::string>& args, bool standalone) {
   CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", versionText());
 
   // Subcommands.
   InfoOptions info;
@@ -62,16 +74,27 @@ int run(const std::vector<std::string>& args) {
   AccessCommandOptions access;
   CLI::App* accessCommand = addAccessCommand(app, access);
 
+  addHelpFooters(app);
+  // The command line in the reports.
+  std::vector<std::string> commandLine{"shadowvol"};
+  commandLine.insert(commandLine.end(), args.begin(), args.end());
+  for (SilhouettesOptions* o : {&silhouettes, &volume.contour, &render.contour, &access.contour}) {
+    o->commandLine = commandLine;
+    o->standalone = standalone;
+  }
+
+  if (const int code = preParse(app, args); code >= 0) return code;
   try {
     // CLI11 takes the arguments last first.
     std::vector<std::string> reversed(args.rbegin(), args.rend());
     app.parse(reversed);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    reportError(std::string(e.what()) + " (see shadowvol --help)");
+    reportError(parseErrorMessage(app, args, e));
     return kExitUsage;
   }
   if (*infoCommand) return runInfo(info);
+  const InterruptScope sigint(standalone);  // Ctrl-C for the computing commands (cli_common.h)
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
   if (*volumeCommand) return runVolume(volume);
   if (*renderCommand) return runRender(render);
