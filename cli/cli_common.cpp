@@ -227,6 +227,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   // faces has no meaningful shadow volume (usage error).
   auto t0 = std::chrono::steady_clock::now();
   occ::ReadOptions readOptions;
+  readOptions.threads = options.threads;
   for (const LightSpec& l : job.lights)
     if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
   if (!watchdog.read([&] { job.read = occ::readStep(options.model, readOptions); })) {

@@ -1,5 +1,5 @@
 /// \file cmd_info.cpp
-/// `shadowvol info MODEL.step [--json]`: what the project makes of a STEP file.
+/// `shadowvol info MODEL.step [--json] [--threads N]`: what the project makes of a STEP file.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -91,8 +91,9 @@ void printText(const occ::ReadResult& r, const Summary& s) {
               << fmt("%.6g", m.box.lo.z) << "] .. [" << fmt("%.6g", m.box.hi.x) << ", " << fmt("%.6g", m.box.hi.y)
               << ", " << fmt("%.6g", m.box.hi.z) << "], diagonal " << fmt("%.6g", m.box.diagonal()) << "\n";
   }
-  std::cout << "time:        read " << fmt("%.1f", r.readMs) << " ms, convert " << fmt("%.1f", r.convertMs)
-            << " ms\n";
+  std::cout << "time:        read " << fmt("%.1f", r.readMs) << " ms (parse " << fmt("%.1f", r.parseMs)
+            << ", transfer " << fmt("%.1f", r.transferMs) << ", heal " << fmt("%.1f", r.healMs) << "), convert "
+            << fmt("%.1f", r.convertMs) << " ms\n";
   for (const FaceProblem& p : m.problems)
     std::cout << "problem:     face " << p.face + 1 << " (0-based " << p.face << "): " << p.reason << "\n";
 }
@@ -119,7 +120,11 @@ void printJson(const occ::ReadResult& r, const Summary& s) {
     j["box"] = {{"lo", {m.box.lo.x, m.box.lo.y, m.box.lo.z}},
                 {"hi", {m.box.hi.x, m.box.hi.y, m.box.hi.z}},
                 {"diagonal", m.box.diagonal()}};
-  j["timeMs"] = {{"read", r.readMs}, {"convert", r.convertMs}};
+  j["timeMs"] = {{"read", r.readMs},
+                 {"parse", r.parseMs},
+                 {"transfer", r.transferMs},
+                 {"heal", r.healMs},
+                 {"convert", r.convertMs}};
   nlohmann::json problems = nlohmann::json::array();
   for (const FaceProblem& p : m.problems) problems.push_back({{"face", p.face}, {"reason", p.reason}});
   j["problems"] = problems;
@@ -132,11 +137,18 @@ CLI::App* addInfoCommand(CLI::App& app, InfoOptions& options) {
   CLI::App* cmd = app.add_subcommand("info", "Summarise a STEP model: faces, B-spline degrees, edges, box");
   cmd->add_option("model", options.model, "STEP file (AP203/AP214/AP242)")->required();
   cmd->add_flag("--json", options.json, "Print the summary as JSON");
+  cmd->add_option("--threads", options.threads, "Threads converting the faces (default: all hardware threads)");
   return cmd;
 }
 
 int runInfo(const InfoOptions& options) {
-  const occ::ReadResult r = occ::readStep(options.model);
+  if (options.threads < 0) {
+    reportError("--threads " + std::to_string(options.threads) + ": must be 1 or more (0 = all hardware threads)");
+    return kExitUsage;
+  }
+  occ::ReadOptions readOptions;
+  readOptions.threads = options.threads;
+  const occ::ReadResult r = occ::readStep(options.model, readOptions);
   if (!occ::hasModel(r.status)) {
     reportError(r.message);
     return kExitInput;

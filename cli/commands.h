@@ -43,6 +43,7 @@ int run(const std::vector<std::string>& args);
 struct InfoOptions {
   std::string model;  ///< path of the STEP file
   bool json = false;  ///< print JSON instead of text
+  int threads = 0;    ///< threads converting the faces (0 = all hardware threads)
 };
 CLI::App* addInfoCommand(CLI::App& app, InfoOptions& options);
 int runInfo(const InfoOptions& options);

@@ -6,6 +6,7 @@ add_library(sv_occ
   src/geom_conversion.cpp
   src/step_loading.cpp
   src/shape_conversion.cpp
+  src/pcurve_fit.cpp
   src/step_reader.cpp
   src/step_writer.cpp
   src/piece_writer.cpp

@@ -102,6 +102,12 @@ Handle(Geom2d_BSplineCurve) clampedBSpline(const Handle(Geom2d_Curve)& c, double
   return b;
 }
 
+Handle(Geom2d_BSplineCurve) exactBSpline(const Handle(Geom2d_Curve)& c, double t0, double t1) {
+  Handle(Geom2d_BSplineCurve) b = Geom2dConvert::CurveToBSplineCurve(new Geom2d_TrimmedCurve(c, t0, t1));
+  clampEnds(b);
+  return b;
+}
+
 Handle(Geom_BSplineCurve) clampedBSpline(const Handle(Geom_Curve)& c, double t0, double t1) {
   // Conics too go through the default (Convert_TgtThetaOver2) conversion: exact, on [t0, t1],
   // the conic's parameter at the knots. Convert_Polynomial would give a curve on [0, 1] whose

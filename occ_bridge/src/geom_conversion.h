@@ -35,6 +35,12 @@ Handle(Geom_BSplineSurface) clampedBSpline(const Handle(Geom_Surface)& s);
 Handle(Geom2d_BSplineCurve) clampedBSpline(const Handle(Geom2d_Curve)& c, double t0, double t1);
 Handle(Geom_BSplineCurve) clampedBSpline(const Handle(Geom_Curve)& c, double t0, double t1);
 
+/// The pcurve restricted to [t0, t1] as a clamped B-spline by the default conversion for every
+/// basis, conics included (Convert_TgtThetaOver2, exact, on [t0, t1]) — the conversion the 3D
+/// curves get, so that a conic pcurve on a plane stays same-parameter with its converted 3D
+/// conic (the plane maps the 2D conic's poles onto the 3D conic's, weights equal).
+Handle(Geom2d_BSplineCurve) exactBSpline(const Handle(Geom2d_Curve)& c, double t0, double t1);
+
 /// OpenCASCADE → project (1-based → 0-based, Cartesian + weight → homogeneous).
 /// Preconditions: non-periodic input (use clampedBSpline first).
 BSplineSurface toSv(const Handle(Geom_BSplineSurface)& s);

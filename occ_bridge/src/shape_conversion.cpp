@@ -13,12 +13,18 @@
 #include <Precision.hxx>
 #include <ShapeConstruct_ProjectCurveOnSurface.hxx>
 #include <Geom2d_BSplineCurve.hxx>
+#include <Geom2d_Circle.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Geom_Curve.hxx>
+#include <Geom_TrimmedCurve.hxx>
+#include <Geom2d_TrimmedCurve.hxx>
 #include <Geom_RectangularTrimmedSurface.hxx>
+#include <Geom_Circle.hxx>
 #include <Geom_ConicalSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
+#include <Geom_BezierSurface.hxx>
 #include <Geom_ElementarySurface.hxx>
+#include <Geom_Plane.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
@@ -38,6 +44,8 @@
 #include "geom_conversion.h"
 #include "glm_occt.h"
 #include "occt_guard.h"
+#include "pcurve_fit.h"
+#include "shadowvol/parallel_for.h"
 #include "shadowvol/validation.h"
 
 namespace sv::occ::detail {
@@ -58,6 +66,15 @@ constexpr double kReoriginAgreement = 1e-9;
 /// A periodic direction whose uv extent is within this fraction of the period of a full
 /// period is treated as exactly one period.
 constexpr double kFullPeriodSlack = 1e-9;
+
+/// A direct conversion's pcurve fitted to its 3D curve's B-spline parameter (pcurve_fit.h)
+/// meets the exact reparameterised pcurve within this fraction of the face's size.
+constexpr double kPcurveFitRelative = 1e-10;
+
+/// A direct conversion keeps (converts exactly) an original pcurve within this fraction of the
+/// face's size of its 3D curve; one further off is replaced by the fitted foot points of the
+/// 3D curve (directPcurve).
+constexpr double kKeepGapRelative = 1e-8;
 
 /// Samples of the same-parameter checks below (evenly spaced, ends included).
 constexpr int kGapSamples = 16;
@@ -91,15 +108,79 @@ double sameParameterGap(const Handle(Geom_Curve)& C, const Handle(Geom2d_Curve)&
 
 // The gap a co-edge may have after conversion: that of the original co-edge (edge `original`
 // with the orientation of `converted` on the FORWARD original face), grown by kGapGrowth.
-double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, const TopoDS_Face& originalFace,
-                  double faceSize) {
+// The same-parameter gap of the original co-edge (edge `original` with `orientation` on the
+// FORWARD original face), measured; 0 without a 3D curve or pcurve.
+double originalGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, const TopoDS_Face& originalFace) {
   const TopoDS_Edge e = TopoDS::Edge(original.Oriented(orientation));
-  double gap = BRep_Tool::Tolerance(e);
   double t0, t1, a, b;
   const Handle(Geom_Curve) C = BRep_Tool::Curve(e, t0, t1);
   const Handle(Geom2d_Curve) p = BRep_Tool::CurveOnSurface(e, originalFace, a, b);
-  if (!C.IsNull() && !p.IsNull()) gap = std::max(gap, sameParameterGap(C, p, BRep_Tool::Surface(originalFace), t0, t1));
-  return std::max(kGapGrowth * gap + Precision::Confusion(), kConvertedGapRelative * faceSize);
+  return C.IsNull() || p.IsNull() ? 0.0 : sameParameterGap(C, p, BRep_Tool::Surface(originalFace), t0, t1);
+}
+
+// The gap a co-edge may have after conversion: that of the original co-edge (or the edge's
+// tolerance, whichever is larger), grown by kGapGrowth, floored by kConvertedGapRelative of
+// the face's size. A direct conversion (convertFaceDirect) keeps the original pcurve up to an
+// exact conversion or a fit within kPcurveFitRelative of the face's size (or projects the 3D
+// curve, see directPcurve): its allowance is the measured gap grown by kGapGrowth plus that
+// fit, without the tolerance or the floor (a pcurve off its curve's parameter stays well
+// inside those).
+double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, const TopoDS_Face& originalFace,
+                  double faceSize, bool direct) {
+  const double gap = originalGap(original, orientation, originalFace);
+  if (direct) return kGapGrowth * gap + Precision::Confusion() + kPcurveFitRelative * faceSize;
+  const double tolerance = BRep_Tool::Tolerance(TopoDS::Edge(original.Oriented(orientation)));
+  return std::max(kGapGrowth * std::max(gap, tolerance) + Precision::Confusion(), kConvertedGapRelative * faceSize);
+}
+
+// The pcurve of a direct face's co-edge (convertFaceDirect: `p` on [a, b] is the original
+// pcurve) on the model's range [t0, t1], same-parameter with the model's 3D curve c3 (null for
+// degenerate edges) converted from the original `curve`. Exact conversions where both keep
+// their parameter, or for a conic pcurve on a plane under a 3D conic of its kind (the same
+// conversion on both sides, which the plane maps pole for pole); else the fit of p∘ψ
+// (pcurve_fit.h). When the original co-edge's gap `gap` exceeds kKeepGapRelative of the face's
+// size, the fit is of the foot points of c3 on the surface instead (found from p∘ψ), as
+// NurbsConvert re-projects such pcurves. Null with `why` set when none of these applies.
+Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(Geom_Curve)& curve,
+                                         const Handle(Geom_BSplineCurve)& c3, const Handle(Geom2d_Curve)& p, double a,
+                                         double b, double t0, double t1, double gap, std::string& why) {
+  const ParameterKind k3 = curve.IsNull() ? ParameterKind::Kept : parameterKind(curve);
+  const ParameterKind k2 = parameterKind(p);
+  if (k3 == ParameterKind::Other || k2 == ParameterKind::Other || (k3 == ParameterKind::Conic && c3.IsNull())) {
+    why = "an edge's curve or pcurve is neither a line, conic, B-spline nor Bezier curve";
+    return Handle(Geom2d_BSplineCurve)();
+  }
+  auto basis = [](Handle(Geom2d_Curve) c) {
+    while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
+    return c;
+  };
+  Handle(Geom_Curve) basis3 = curve;
+  while (auto t = Handle(Geom_TrimmedCurve)::DownCast(basis3)) basis3 = t->BasisCurve();
+  const bool sameConic = k3 == ParameterKind::Conic && k2 == ParameterKind::Conic &&
+                         basis(p)->IsKind(STANDARD_TYPE(Geom2d_Circle)) == basis3->IsKind(STANDARD_TYPE(Geom_Circle));
+  const bool project = !c3.IsNull() && gap > kKeepGapRelative * cf.size;
+  if (!project &&
+      ((k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) || (cf.originalType == SurfaceType::Plane && sameConic))) {
+    Handle(Geom2d_BSplineCurve) pc = exactBSpline(p, a, b);
+    if (pc.IsNull()) why = "a pcurve could not be converted to a B-spline";
+    return pc;
+  }
+  // q(t) = p(a + (ψ(t) − t0)(b − a)/(t1 − t0)), ψ the conic's parameter of c3(t) (else t);
+  // projecting, the foot point of c3(t) on the original surface found from there.
+  const Handle(Geom_Surface) original = BRep_Tool::Surface(cf.converted);
+  auto exact = [&](double t) {
+    const double psi = k3 == ParameterKind::Conic ? conicParameter(curve, c3, t) : t;
+    const gp_Pnt2d q = p->Value(a + (psi - t0) * (b - a) / (t1 - t0));
+    return project ? footPoint(original, c3->Value(t), q) : q;
+  };
+  std::vector<double> breaks{t0};
+  if (!c3.IsNull())
+    for (int i = 1; i <= c3->NbKnots(); ++i)
+      if (c3->Knot(i) > t0 && c3->Knot(i) < t1) breaks.push_back(c3->Knot(i));
+  breaks.push_back(t1);
+  Handle(Geom2d_BSplineCurve) pc = fittedPcurve(exact, breaks, cf.surface, kPcurveFitRelative * cf.size);
+  if (pc.IsNull()) why = "a pcurve following its conic's B-spline parameter could not be fitted";
+  return pc;
 }
 
 // Co-edges of a wire in traversal order: BRepTools_WireExplorer when it visits every edge of
@@ -157,6 +238,37 @@ Handle(Geom2d_BSplineCurve) projectedPcurve(int method, const Handle(Geom_Curve)
   return raw.IsNull() ? Handle(Geom2d_BSplineCurve)() : clampedBSpline(raw, t0, t1);
 }
 
+/// The ways a face is converted, in the order convertShape tries them.
+enum class Method { Direct, NurbsConvert, Projection };
+
+std::string methodName(Method m) {
+  switch (m) {
+    case Method::Direct: return "direct";
+    case Method::NurbsConvert: return "NurbsConvert";
+    case Method::Projection: return "fallback";
+  }
+  return "?";
+}
+
+/// A face and its co-edges built aside (convertShape): loop entries index `coedges`, CoEdge::face
+/// is unset; commit rebases both.
+struct FaceBuild {
+  Face face;
+  std::vector<CoEdge> coedges;
+  std::vector<std::pair<int, Edge>> edgeCurves;  ///< edges this build took its own 3D curve for
+  std::string error;                             ///< why the face failed; empty on success
+};
+
+bool sameCurve(const Curve3& a, const Curve3& b) {
+  return a.degree == b.degree && a.rational == b.rational && a.knots == b.knots && a.poles == b.poles;
+}
+
+// Same range and same 3D curve (or both without), bit for bit.
+bool sameEdgeCurve(const Edge& a, const Edge& b) {
+  if (a.t0 != b.t0 || a.t1 != b.t1 || a.curve.has_value() != b.curve.has_value()) return false;
+  return !a.curve || sameCurve(*a.curve, *b.curve);
+}
+
 }  // namespace
 
 SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
@@ -173,6 +285,62 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
     case GeomAbs_OffsetSurface: return SurfaceType::Offset;
     default: return SurfaceType::Other;
   }
+}
+
+bool convertsDirectly(const TopoDS_Face& face) {
+  TopLoc_Location loc;
+  const Handle(Geom_Surface) s = BRep_Tool::Surface(face, loc);
+  if (s.IsNull()) return false;
+  const Handle(Standard_Type) t = s->DynamicType();
+  return t == STANDARD_TYPE(Geom_BSplineSurface) || t == STANDARD_TYPE(Geom_BezierSurface) ||
+         t == STANDARD_TYPE(Geom_Plane);
+}
+
+ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
+  ConvertedFace cf;
+  cf.original = face;
+  std::string error;
+  const bool ok = guarded(
+      [&] {
+        if (!convertsDirectly(face)) {
+          error = "the face's surface is not a B-spline, Bezier or plane surface";
+          return;
+        }
+        cf.originalType = surfaceTypeOf(face);
+        const TopoDS_Face fwd = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
+        const Handle(Geom_Surface) s = BRep_Tool::Surface(fwd);
+        // A B-spline or Bezier surface is kept (unwrapped and clamped); a plane is trimmed to
+        // the face's uv bounds and converted, an affine map of (u, v) itself — exactly what
+        // BRepTools_NurbsConvertModification::NewSurface makes of either.
+        Handle(Geom_Surface) basis = s;
+        if (s->IsKind(STANDARD_TYPE(Geom_Plane))) {
+          double u0, u1, v0, v1;
+          BRepTools::UVBounds(fwd, u0, u1, v0, v1);
+          basis = new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1);
+        }
+        cf.periodU = s->IsUPeriodic() ? s->UPeriod() : 0.0;
+        cf.periodV = s->IsVPeriodic() ? s->VPeriod() : 0.0;
+        cf.surface = clampedBSpline(basis);
+        if (cf.surface.IsNull()) {
+          error = "the surface could not be converted to a B-spline";
+          return;
+        }
+        Bnd_Box faceBox;
+        BRepBndLib::Add(fwd, faceBox, false);
+        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
+        TopTools_IndexedMapOfShape edges;
+        TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
+        for (int i = 1; i <= edges.Extent(); ++i) cf.origin.Bind(edges(i), edges(i));
+        cf.converted = fwd;
+        cf.reversed = face.Orientation() == TopAbs_REVERSED;
+        cf.direct = true;
+      },
+      error);
+  if (!ok || !error.empty()) {
+    cf.error = error.empty() ? "conversion failed" : error;
+    cf.surface.Nullify();
+  }
+  return cf;
 }
 
 // An elementary surface (cylinder, cone, sphere, torus) rotated about its axis so that its u
@@ -348,7 +516,7 @@ ConvertedFace convertFace(const TopoDS_Face& face) {
   return cf;
 }
 
-Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox) {
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads) {
   Model m;
   std::string error;
 
@@ -417,15 +585,17 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
       error);
   std::vector<bool> edgeHasCurve(m.edges.size(), false);
 
-  // Convert one face and commit it with its co-edges, or record why it failed.
-  auto processFace = [&](int index, const ConvertedFace& cf) {
-    // Build the face and its co-edges aside; commit only if the whole face succeeds.
-    Face face;
-    std::vector<CoEdge> coedges;
-    std::vector<std::pair<int, Edge>> edgeCurves;  // edges seen first here: index, range and curve
-    const int faceIndex = static_cast<int>(m.faces.size());
-    const int coedgeBase = static_cast<int>(m.coedges.size());
-    std::string faceError;
+  // Build one face with its co-edges aside (FaceBuild; committed only if the whole face
+  // succeeds). With `alone`, the face takes its own 3D curve for every edge (as if it were the
+  // first face of each: nothing of the model is read, so builds run in parallel); else edges
+  // an earlier face committed keep that face's curve.
+  auto buildFace = [&](int index, const ConvertedFace& cf, bool alone) {
+    FaceBuild out;
+    Face& face = out.face;
+    std::vector<CoEdge>& coedges = out.coedges;
+    std::vector<std::pair<int, Edge>>& edgeCurves = out.edgeCurves;
+    std::string& faceError = out.error;
+    std::string guardError;
     const TopoDS_Face originalFwd = TopoDS::Face(cf.original.Oriented(TopAbs_FORWARD));
     const bool ok = guarded(
         [&] {
@@ -475,7 +645,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
               // The 3D curve and range: the model's, else this face's (recorded for the edge).
               double t0 = 0, t1 = 0;
               const Curve3* known = nullptr;
-              if (edgeHasCurve[edgeIndex]) {
+              if (!alone && edgeHasCurve[edgeIndex]) {
                 t0 = m.edges[edgeIndex].t0, t1 = m.edges[edgeIndex].t1;
                 if (m.edges[edgeIndex].curve) known = &*m.edges[edgeIndex].curve;
               } else {
@@ -515,15 +685,24 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
                 faceError = "an edge has no pcurve on the face";
                 return;
               }
+              if (cf.direct) {
+                double f = 0, l = 0;
+                const Handle(Geom_Curve) curve = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
+                const double gap = originalGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd);
+                pc = directPcurve(cf, curve, Handle(Geom_BSplineCurve)::DownCast(c3), c2, a, b, t0, t1, gap, faceError);
+                if (pc.IsNull()) return;
+              }
               if (!cf.byProjection) {
-                pc = clampedBSpline(c2, a, b);
+                if (!cf.direct) pc = clampedBSpline(c2, a, b);
                 if (pc.IsNull()) {
                   faceError = "a pcurve could not be converted to a B-spline";
                   return;
                 }
+                // (A direct face's fitted pcurve is on [t0, t1] already, its exact ones on [a, b].)
+                const double pa = cf.direct ? pc->FirstParameter() : a, pb = cf.direct ? pc->LastParameter() : b;
                 const double range = std::abs(t1 - t0);
-                if (std::abs(a - t0) > kRangeMismatch * range || std::abs(b - t1) > kRangeMismatch * range)
-                  remapRange(pc, a, b, t0, t1);
+                if (std::abs(pa - t0) > kRangeMismatch * range || std::abs(pb - t1) > kRangeMismatch * range)
+                  remapRange(pc, pa, pb, t0, t1);
                 shiftIntoPeriod(pc, cf.periodU, cf.periodV, u0, u1, v0, v1);
               }
 
@@ -531,8 +710,14 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
               // cylinders whose face straddles the B-spline's seam), and the fallback makes
               // every pcurve by projecting the 3D curve onto the clamped surface.
               if (!c3.IsNull()) {
-                const double allowed = allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size);
+                const double allowed =
+                    allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size, cf.direct);
                 double gap = pc.IsNull() ? 2 * allowed + 1 : sameParameterGap(c3, pc, cf.surface, t0, t1);
+                if (gap > allowed && cf.direct) {
+                  faceError = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
+                              " from its 3D curve (allowed " + std::to_string(allowed) + ")";
+                  return;
+                }
                 if (gap > allowed && (!seam || cf.byProjection)) {
                   for (int method = 0; method < kProjectionMethods && gap > allowed; ++method) {
                     const Handle(Geom2d_BSplineCurve) projected = projectedPcurve(method, c3, t0, t1, cf.surface);
@@ -567,89 +752,114 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
 
               CoEdge ce;
               ce.edge = edgeIndex;
-              ce.face = faceIndex;
               ce.pcurve = toSv(pc);
               if (const std::string bad = curveProblem(ce.pcurve); !bad.empty()) {
                 faceError = "a converted pcurve is not usable: " + bad;
                 return;
               }
               ce.reversed = e.Orientation() == TopAbs_REVERSED;
-              loop.coedges.push_back(coedgeBase + static_cast<int>(coedges.size()));
+              loop.coedges.push_back(static_cast<int>(coedges.size()));  // rebased at commit
               coedges.push_back(std::move(ce));
             }
             face.loops.push_back(std::move(loop));
           }
         },
-        error);
-    if (!ok || !faceError.empty()) {
-      m.problems.push_back({index, faceError.empty() ? error : faceError});
-      return;
-    }
-    // Commit.
-    for (auto& [k, ed] : edgeCurves) {
+        guardError);
+    if (!ok && faceError.empty()) faceError = guardError.empty() ? "conversion failed" : guardError;
+    return out;
+  };
+
+  // Commit a face built without error: its edges' curves, its co-edges, the face.
+  auto commit = [&](FaceBuild&& b) {
+    const int faceIndex = static_cast<int>(m.faces.size());
+    const int coedgeBase = static_cast<int>(m.coedges.size());
+    for (auto& [k, ed] : b.edgeCurves) {
+      if (edgeHasCurve[k]) continue;  // an earlier face's, equal (see fitsModel)
       m.edges[k].t0 = ed.t0;
       m.edges[k].t1 = ed.t1;
       m.edges[k].curve = std::move(ed.curve);
       edgeHasCurve[k] = true;
     }
-    for (CoEdge& ce : coedges) {
+    for (Loop& loop : b.face.loops)
+      for (int& c : loop.coedges) c += coedgeBase;
+    for (CoEdge& ce : b.coedges) {
+      ce.face = faceIndex;
       m.edges[ce.edge].coedges.push_back(static_cast<int>(m.coedges.size()));
       m.coedges.push_back(std::move(ce));
     }
-    m.faces.push_back(std::move(face));
+    m.faces.push_back(std::move(b.face));
+  };
+  // True when a face built `alone` is what a build against the model would give: every edge it
+  // took its own curve for is either new or committed with the same range and curve.
+  auto fitsModel = [&](const FaceBuild& b) {
+    for (const auto& [k, ed] : b.edgeCurves)
+      if (edgeHasCurve[k] && !sameEdgeCurve(m.edges[k], ed)) return false;
+    return true;
+  };
+  // Build against the model and commit; the error ("" on success).
+  auto processFace = [&](int index, const ConvertedFace& cf) {
+    FaceBuild b = buildFace(index, cf, false);
+    if (b.error.empty()) commit(std::move(b));
+    return b.error;
+  };
+  auto convertWith = [&](Method method, const TopoDS_Face& f) {
+    return method == Method::Direct ? convertFaceDirect(f)
+           : method == Method::NurbsConvert ? convertFace(f)
+                                            : convertFaceByProjection(f);
   };
 
-  // Faces NurbsConvert handled first; those it spoilt are retried with the projection
-  // fallback afterwards, so that they project the 3D curves their neighbours already fixed.
-  // Faces whose seam NurbsConvert is known to misplace skip it (it is slow on them, ~3 times
-  // the fallback) and go to the fallback directly, with NurbsConvert as their retry.
-  std::vector<std::pair<int, std::string>> deferred;  // index, NurbsConvert's error ("": not tried)
-  for (int index = 0; index < static_cast<int>(faces.size()); ++index) {
-    bool misplaced = false;
-    guarded([&] { misplaced = nurbsConvertMisplacesSeam(faces[index]); }, error);
-    if (misplaced) {
-      deferred.emplace_back(index, std::string());
-      continue;
+  // Step 1, in parallel: each face's first method (Direct for B-spline, Bézier and plane faces;
+  // the projection fallback for faces whose seam NurbsConvert is known to misplace — it is slow
+  // on them, ~3 times the fallback; else NurbsConvert), converted and built alone.
+  const int n = static_cast<int>(faces.size());
+  std::vector<Method> firstMethod(n, Method::NurbsConvert);
+  std::vector<ConvertedFace> converted(n);
+  std::vector<FaceBuild> built(n);
+  parallelFor(n, threads, [&](int i) {
+    std::string ignored;
+    guarded(
+        [&] {
+          firstMethod[i] = convertsDirectly(faces[i])          ? Method::Direct
+                           : nurbsConvertMisplacesSeam(faces[i]) ? Method::Projection
+                                                                 : Method::NurbsConvert;
+        },
+        ignored);
+    converted[i] = convertWith(firstMethod[i], faces[i]);
+    if (converted[i].error.empty()) built[i] = buildFace(i, converted[i], true);
+  });
+
+  // Step 2, in explorer order: commit each build that fits the model, else rebuild it against
+  // the model. Faces whose method failed are retried after all others (step 3), so that they
+  // meet the 3D curves their neighbours already fixed.
+  std::vector<std::pair<int, std::string>> deferred;  // index, the first method's error
+  for (int index = 0; index < n; ++index) {
+    std::string faceError = converted[index].error;
+    if (faceError.empty()) {
+      if (built[index].error.empty() && fitsModel(built[index]))
+        commit(std::move(built[index]));
+      else
+        faceError = processFace(index, converted[index]);
+    } else if (firstMethod[index] == Method::NurbsConvert) {
+      m.problems.push_back({index, faceError});  // NurbsConvert itself failed: not retried
+      faceError.clear();
     }
-    const ConvertedFace cf = convertFace(faces[index]);
-    if (!cf.error.empty()) {
-      m.problems.push_back({index, cf.error});
-      continue;
-    }
-    const size_t before = m.problems.size();
-    processFace(index, cf);
-    if (m.problems.size() > before) {
-      deferred.emplace_back(index, m.problems.back().reason);
-      m.problems.pop_back();
-    }
+    if (!faceError.empty()) deferred.emplace_back(index, methodName(firstMethod[index]) + ": " + faceError);
+    built[index] = FaceBuild();
+    converted[index] = ConvertedFace();
   }
+
+  // Step 3: the other methods in turn (NurbsConvert, then the projection fallback).
   for (const auto& [index, firstError] : deferred) {
-    std::string fallbackError;
-    const ConvertedFace cf = convertFaceByProjection(faces[index]);
-    if (cf.error.empty()) {
-      const size_t before = m.problems.size();
-      processFace(index, cf);
-      if (m.problems.size() == before) continue;
-      fallbackError = m.problems.back().reason;
-      m.problems.pop_back();
-    } else {
-      fallbackError = cf.error;
+    std::string errors = firstError;
+    bool done = false;
+    for (Method method : {Method::NurbsConvert, Method::Projection}) {
+      if (method == firstMethod[index] || done) continue;
+      const ConvertedFace cf = convertWith(method, faces[index]);
+      const std::string e = cf.error.empty() ? processFace(index, cf) : cf.error;
+      done = e.empty();
+      if (!done) errors += "; " + methodName(method) + ": " + e;
     }
-    if (firstError.empty()) {
-      // Sent here without NurbsConvert: try it after all.
-      const ConvertedFace nc = convertFace(faces[index]);
-      std::string nurbsError = nc.error;
-      if (nurbsError.empty()) {
-        const size_t before = m.problems.size();
-        processFace(index, nc);
-        if (m.problems.size() == before) continue;
-        nurbsError = m.problems.back().reason;
-        m.problems.pop_back();
-      }
-      m.problems.push_back({index, "fallback: " + fallbackError + "; NurbsConvert: " + nurbsError});
-    } else {
-      m.problems.push_back({index, firstError + "; fallback: " + fallbackError});
-    }
+    if (!done) m.problems.push_back({index, errors});
   }
 
   // Back to explorer order (faces and problems).

@@ -25,6 +25,7 @@ struct ConvertedFace {
   TopTools_DataMapOfShapeShape origin;   ///< converted edge → original edge (IsSame keys)
   SurfaceType originalType = SurfaceType::Other;
   bool byProjection = false;             ///< fallback: `converted` is the original face, pcurves are projected
+  bool direct = false;                   ///< convertFaceDirect: `converted` is the original face, pcurves converted exactly
   UVBox originalBox{};                   ///< with byProjection: the original surface's uv box of the face
   double size = 0;                       ///< diagonal of the face's box (scale of its tolerances)
   std::string error;                     ///< why the conversion failed; empty on success
@@ -38,6 +39,19 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face);
 /// Never throws; failures are in ConvertedFace::error.
 ConvertedFace convertFace(const TopoDS_Face& face);
 
+/// True when the face's own surface is a B-spline, Bezier or plane surface: convertFaceDirect
+/// then converts it without BRepBuilderAPI_NurbsConvert.
+bool convertsDirectly(const TopoDS_Face& face);
+
+/// The direct conversion (ConvertedFace::direct) of a face convertsDirectly accepts: the
+/// surface is the face's own (B-spline or Bezier: kept, only periodic or unclamped knots
+/// converted; plane: trimmed to the face's uv bounds, whose B-spline is an affine map of the
+/// plane's (u, v)), so the face's pcurves stay valid and are converted exactly (exactBSpline)
+/// by convertShape. The same surface as convertFace's (NurbsConvert keeps B-spline and Bezier
+/// surfaces and converts a plane the same way) without its re-approximated pcurves and
+/// tolerance checks. Never throws; failures are in ConvertedFace::error.
+ConvertedFace convertFaceDirect(const TopoDS_Face& face);
+
 /// The fallback conversion (byProjection): the original surface trimmed to the face's uv box
 /// (periodic elementary surfaces re-origined so that the box starts at u = 0, which keeps the
 /// B-spline's seam on the face's), converted by GeomConvert; convertShape projects the 3D
@@ -45,13 +59,19 @@ ConvertedFace convertFace(const TopoDS_Face& face);
 ConvertedFace convertFaceByProjection(const TopoDS_Face& face);
 
 /// Convert every face of the shape in TopExp_Explorer(shape, TopAbs_FACE) order (faces that
-/// fail go to Model::problems; a face whose converted pcurves miss their 3D curves is retried
-/// with convertFaceByProjection after all others). OCCT 7.6's NurbsConvert does this on
+/// fail go to Model::problems). B-spline, Bezier and plane faces go through convertFaceDirect,
+/// the others through convertFace; a face whose method fails or whose pcurves miss their 3D
+/// curves is retried after all others with the remaining methods (convertFace, then
+/// convertFaceByProjection). OCCT 7.6's NurbsConvert does this on
 /// cylinders and cones spanning a full period from u0 off the period's origin (GeomConvert
 /// segments the periodic B-spline at u0 in B-spline parameter, not angle, moving its seam off
 /// the face's): such faces go to convertFaceByProjection directly, with convertFace as their
 /// retry. Edges come from TopExp::MapShapesAndAncestors(shape, EDGE, FACE) (Model::edges[i] is
 /// the map's (i+1)-th key); also solid and shell counts and the bounding box. Never throws.
-Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox);
+///
+/// Faces are converted and built on up to `threads` threads (0 = all hardware threads), each
+/// on its own, then committed in explorer order; a face whose edges an earlier face committed
+/// with other 3D curves is rebuilt against them, so the model is the same for every thread count.
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads = 1);
 
 }  // namespace sv::occ::detail

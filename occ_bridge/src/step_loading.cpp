@@ -350,7 +350,10 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
         reader.SetLayerMode(false);
         readStatus = reader.ReadFile(path.c_str());
         if (readStatus == IFSelect_RetDone) broken = brokenStructure(reader.Reader().Model());
+        out.parseMs = msSince(t0);
+        const auto tTransfer = std::chrono::steady_clock::now();
         if (readStatus == IFSelect_RetDone && broken.empty()) transferred = reader.Transfer(doc);
+        out.transferMs = msSince(tTransfer);
       },
       error);
   auto closeDoc = [&] {
@@ -378,7 +381,8 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
     return out;
   }
 
-  // Collect the free shapes and the attributes of their faces.
+  // Collect the free shapes and the attributes of their faces (part of the transfer's time).
+  const auto tCollect = std::chrono::steady_clock::now();
   TopoDS_Shape shape;
   AttributeCollector collector{Handle(XCAFDoc_ShapeTool)(), Handle(XCAFDoc_ColorTool)()};
   const bool collected = guarded(
@@ -423,7 +427,10 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
     return out;
   }
 
+  out.transferMs += msSince(tCollect);
+
   // Heal; attributes follow the faces through the healing history.
+  const auto tHeal = std::chrono::steady_clock::now();
   FaceAttributeMap attributes = attributesOf(shape, collector);
   if (options.heal) {
     TopoDS_Shape healed;
@@ -459,6 +466,7 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   out.shape = shape;
   out.attributes = std::move(attributes);
   out.status = ReadStatus::Ok;
+  out.healMs = msSince(tHeal);
   out.readMs = msSince(t0);
   return out;
 }

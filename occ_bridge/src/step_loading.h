@@ -34,6 +34,7 @@ struct LoadedStep {
   std::vector<TopoDS_Shape> roots;
   std::vector<std::string> rootNames;
   double readMs = 0;
+  double parseMs = 0, transferMs = 0, healMs = 0;  ///< the stages of readMs (ReadResult)
 };
 
 /// Check that path is a readable, complete ISO-10303-21 file (header and trailer) without

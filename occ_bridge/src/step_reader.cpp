@@ -36,6 +36,9 @@ ReadResult readStep(const std::string& path, const ReadOptions& options) {
   // Read, transfer and heal.
   detail::LoadedStep loaded = detail::loadStep(path, options);
   r.readMs = loaded.readMs;
+  r.parseMs = loaded.parseMs;
+  r.transferMs = loaded.transferMs;
+  r.healMs = loaded.healMs;
   if (loaded.status != ReadStatus::Ok) {
     r.status = loaded.status;
     r.message = loaded.message;
@@ -44,7 +47,7 @@ ReadResult readStep(const std::string& path, const ReadOptions& options) {
 
   // Convert to the project's model.
   const auto t0 = std::chrono::steady_clock::now();
-  Model model = detail::convertShape(loaded.shape, loaded.attributes, options.optimalBox);
+  Model model = detail::convertShape(loaded.shape, loaded.attributes, options.optimalBox, options.threads);
   r.convertMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   model.source = path;
   const size_t total = model.faces.size() + model.problems.size();

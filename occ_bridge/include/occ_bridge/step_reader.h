@@ -40,6 +40,8 @@ struct ReadOptions {
   std::vector<glm::dvec3> probes;
   /// "On the faces" means within this fraction of the bounding-box diagonal (default 1e-7).
   double probeOnRel = 1e-7;
+  /// Threads converting the faces (0 = all hardware threads); the model is the same for any.
+  int threads = 0;
 };
 
 /// Where a probe point lies with respect to the shape read.
@@ -53,6 +55,9 @@ struct ReadResult {
   Model model;
   double readMs = 0;     ///< parsing, transfer and healing, in milliseconds
   double convertMs = 0;  ///< conversion to the project's model, in milliseconds
+  /// The stages of readMs: the file's text checked and parsed (STEPCAFControl_Reader::ReadFile),
+  /// transferred to shapes with their names and colours, healed (ShapeFix_Shape); milliseconds.
+  double parseMs = 0, transferMs = 0, healMs = 0;
   std::vector<Placement> probes;  ///< one per ReadOptions::probes (with a model only)
 
   bool ok() const { return status == ReadStatus::Ok; }
