@@ -13,7 +13,7 @@
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <Geom_Curve.hxx>
-#include <Geom_Surface.hxx>
+#include <GeomAdaptor_Surface.hxx>
 
 #include <functional>
 #include <vector>
@@ -35,11 +35,16 @@ ParameterKind parameterKind(const Handle(Geom2d_Curve)& c);
 /// guarded().
 double conicParameter(const Handle(Geom_Curve)& conic, const Handle(Geom_BSplineCurve)& converted, double t);
 
+/// The t in [t0, t1] where conicParameter(conic, converted, t) = psi (ψ is increasing and
+/// close to t), by safeguarded secant steps. Callers run this inside guarded().
+double inverseConicParameter(const Handle(Geom_Curve)& conic, const Handle(Geom_BSplineCurve)& converted, double psi,
+                             double t0, double t1);
+
 /// The point of `surface` nearest P, by Gauss-Newton from `guess` (a nearby point: the
-/// original pcurve's), clamped to the surface's bounds in its non-periodic directions; the
-/// foot points of a sloppy pcurve's 3D curve (BRepLib's same-parameter repair in its simplest,
-/// local form). Callers run this inside guarded().
-gp_Pnt2d footPoint(const Handle(Geom_Surface)& surface, const gp_Pnt& P, const gp_Pnt2d& guess);
+/// original pcurve's), clamped to the surface's bounds in its non-periodic directions: the foot
+/// points of a 3D curve its file pcurve strays from (what BRepLib's same-parameter repair
+/// approximates). Callers run this inside guarded().
+gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp_Pnt2d& guess);
 
 /// The pcurve q(t) = exact(t) on [t0, t1] as a cubic B-spline interpolating exact() at
 /// uniformly spaced parameters within each interval between consecutive `breaks` (sorted,

@@ -2,8 +2,11 @@
 #include "shape_conversion.h"
 
 #include <BRepAdaptor_Surface.hxx>
+#include <GeomAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepBuilderAPI_NurbsConvert.hxx>
+#include <BRep_Builder.hxx>
+#include <TopoDS_Compound.hxx>
 #include <BRepTools.hxx>
 #include <BRepTools_WireExplorer.hxx>
 #include <BRep_Tool.hxx>
@@ -11,9 +14,14 @@
 #include <Bnd_Box2d.hxx>
 #include <GeomProjLib.hxx>
 #include <Precision.hxx>
+#include <ElSLib.hxx>
+#include <TColgp_Array1OfPnt2d.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
 #include <ShapeConstruct_ProjectCurveOnSurface.hxx>
 #include <Geom2d_BSplineCurve.hxx>
 #include <Geom2d_Circle.hxx>
+#include <Geom2d_Line.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_TrimmedCurve.hxx>
@@ -38,6 +46,9 @@
 #include <gp_Vec2d.hxx>
 
 #include <algorithm>
+#include <functional>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <vector>
 
@@ -71,10 +82,18 @@ constexpr double kFullPeriodSlack = 1e-9;
 /// meets the exact reparameterised pcurve within this fraction of the face's size.
 constexpr double kPcurveFitRelative = 1e-10;
 
-/// A direct conversion keeps (converts exactly) an original pcurve within this fraction of the
-/// face's size of its 3D curve; one further off is replaced by the fitted foot points of the
-/// 3D curve (directPcurve).
+/// A direct conversion keeps the file's pcurves within this fraction of the face's size of
+/// their 3D curves (measured as sameParameterGap does); a pcurve further off is replaced by the
+/// foot points of its 3D curve fitted within kProjectionFitRelative of the face's size, as
+/// NurbsConvert re-approximates such pcurves (BRepLib's same-parameter repair): the model then
+/// meets its 3D curves as closely as OpenCASCADE's own conversion does.
 constexpr double kKeepGapRelative = 1e-8;
+constexpr double kProjectionFitRelative = 3e-8;
+/// Samples and bisections of addKnotCrossings.
+constexpr int kCrossingSamples = 64;
+constexpr int kCrossingBisections = 40;
+/// Breaks of a fitted pcurve closer than this fraction of its range are merged.
+constexpr double kBreakMerge = 1e-9;
 
 /// Samples of the same-parameter checks below (evenly spaced, ends included).
 constexpr int kGapSamples = 16;
@@ -121,8 +140,8 @@ double originalGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, 
 // The gap a co-edge may have after conversion: that of the original co-edge (or the edge's
 // tolerance, whichever is larger), grown by kGapGrowth, floored by kConvertedGapRelative of
 // the face's size. A direct conversion (convertFaceDirect) keeps the original pcurve up to an
-// exact conversion or a fit within kPcurveFitRelative of the face's size (or projects the 3D
-// curve, see directPcurve): its allowance is the measured gap grown by kGapGrowth plus that
+// exact conversion or a fit within kPcurveFitRelative of the face's size, or replaces it by a
+// closer one (directPcurve): its allowance is the measured gap grown by kGapGrowth plus that
 // fit, without the tolerance or the floor (a pcurve off its curve's parameter stays well
 // inside those).
 double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, const TopoDS_Face& originalFace,
@@ -133,14 +152,70 @@ double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, c
   return std::max(kGapGrowth * std::max(gap, tolerance) + Precision::Confusion(), kConvertedGapRelative * faceSize);
 }
 
+// Where the pcurve `along` (the original one, whose 3D curve keeps its parameter) crosses the
+// knot lines of `surface` in its non-periodic directions, added to `breaks`: the foot points of
+// the 3D curve cross them close by, and a fit of them through a knot line (where the surface's
+// higher derivatives jump) converges fast only with a break there. Found by sign changes
+// between kCrossingSamples samples and bisection.
+void addKnotCrossings(const Handle(Geom_BSplineSurface)& surface, const Handle(Geom_Surface)& original,
+                      const std::function<gp_Pnt2d(double)>& along, double t0, double t1, std::vector<double>& breaks) {
+  std::vector<gp_Pnt2d> q(kCrossingSamples + 1);
+  for (int i = 0; i <= kCrossingSamples; ++i) q[i] = along(t0 + (t1 - t0) * i / kCrossingSamples);
+  for (int dir = 0; dir < 2; ++dir) {
+    if (dir == 0 ? original->IsUPeriodic() : original->IsVPeriodic()) continue;
+    const int nk = dir == 0 ? surface->NbUKnots() : surface->NbVKnots();
+    for (int k = 2; k < nk; ++k) {
+      const double knot = dir == 0 ? surface->UKnot(k) : surface->VKnot(k);
+      for (int i = 0; i < kCrossingSamples; ++i) {
+        const double c0 = q[i].Coord(dir + 1) - knot, c1 = q[i + 1].Coord(dir + 1) - knot;
+        if ((c0 < 0) == (c1 < 0) || c0 == 0) continue;
+        double lo = t0 + (t1 - t0) * i / kCrossingSamples, hi = t0 + (t1 - t0) * (i + 1) / kCrossingSamples;
+        for (int it = 0; it < kCrossingBisections; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          ((along(mid).Coord(dir + 1) - knot < 0) == (c0 < 0) ? lo : hi) = mid;
+        }
+        breaks.push_back(0.5 * (lo + hi));
+      }
+    }
+  }
+}
+
+// The pcurve of c3 on the plane of a plane face: c3's own poles in the plane's (u, v) (the
+// plane's parameterisation is an orthonormal affine map, so a rational B-spline projects to one
+// with the same knots and weights): same-parameter with c3 by construction, and the orthogonal
+// projection NurbsConvert's ProjLib_ComputeApprox makes of a 3D curve on a plane.
+Handle(Geom2d_BSplineCurve) planePcurve(const gp_Pln& plane, const Handle(Geom_BSplineCurve)& c3) {
+  const int n = c3->NbPoles();
+  TColgp_Array1OfPnt2d poles(1, n);
+  TColStd_Array1OfReal weights(1, n);
+  for (int i = 1; i <= n; ++i) {
+    double u = 0, v = 0;
+    ElSLib::Parameters(plane, c3->Pole(i), u, v);
+    poles.SetValue(i, gp_Pnt2d(u, v));
+    weights.SetValue(i, c3->Weight(i));
+  }
+  TColStd_Array1OfReal knots(1, c3->NbKnots());
+  TColStd_Array1OfInteger mults(1, c3->NbKnots());
+  c3->Knots(knots);
+  c3->Multiplicities(mults);
+  if (c3->IsRational()) return new Geom2d_BSplineCurve(poles, weights, knots, mults, c3->Degree());
+  return new Geom2d_BSplineCurve(poles, knots, mults, c3->Degree());
+}
+
 // The pcurve of a direct face's co-edge (convertFaceDirect: `p` on [a, b] is the original
 // pcurve) on the model's range [t0, t1], same-parameter with the model's 3D curve c3 (null for
-// degenerate edges) converted from the original `curve`. Exact conversions where both keep
-// their parameter, or for a conic pcurve on a plane under a 3D conic of its kind (the same
-// conversion on both sides, which the plane maps pole for pole); else the fit of p∘ψ
-// (pcurve_fit.h). When the original co-edge's gap `gap` exceeds kKeepGapRelative of the face's
-// size, the fit is of the foot points of c3 on the surface instead (found from p∘ψ), as
-// NurbsConvert re-projects such pcurves. Null with `why` set when none of these applies.
+// degenerate edges) converted from the original `curve`, made as NurbsConvert makes it but
+// exactly where it can be:
+// - on a plane, c3 projected (planePcurve);
+// - when the original co-edge's gap `gap` exceeds kKeepGapRelative of the face's size, the fit
+//   (pcurve_fit.h) of the foot points of c3 on the surface (found from p∘ψ below), breaking
+//   where p crosses the surface's knot lines (NurbsConvert re-approximates such pcurves);
+// - under a 3D curve that keeps its parameter (or none), a line, B-spline or Bezier pcurve
+//   converted exactly (NurbsConvert copies those);
+// - else the fit of p∘ψ, ψ the conic's parameter of c3 (identity for a 3D curve that keeps
+//   its parameter).
+// Null with `why` set when none of these applies or the fit fails (the face then goes through
+// NurbsConvert).
 Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(Geom_Curve)& curve,
                                          const Handle(Geom_BSplineCurve)& c3, const Handle(Geom2d_Curve)& p, double a,
                                          double b, double t0, double t1, double gap, std::string& why) {
@@ -150,36 +225,44 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
     why = "an edge's curve or pcurve is neither a line, conic, B-spline nor Bezier curve";
     return Handle(Geom2d_BSplineCurve)();
   }
-  auto basis = [](Handle(Geom2d_Curve) c) {
-    while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(c)) c = t->BasisCurve();
-    return c;
-  };
-  Handle(Geom_Curve) basis3 = curve;
-  while (auto t = Handle(Geom_TrimmedCurve)::DownCast(basis3)) basis3 = t->BasisCurve();
-  const bool sameConic = k3 == ParameterKind::Conic && k2 == ParameterKind::Conic &&
-                         basis(p)->IsKind(STANDARD_TYPE(Geom2d_Circle)) == basis3->IsKind(STANDARD_TYPE(Geom_Circle));
+  const Handle(Geom_Surface) original = BRep_Tool::Surface(cf.converted);
+  if (const auto plane = Handle(Geom_Plane)::DownCast(original); !plane.IsNull() && !c3.IsNull())
+    return planePcurve(plane->Pln(), c3);
+  Handle(Geom2d_Curve) basis = p;
+  while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(basis)) basis = t->BasisCurve();
   const bool project = !c3.IsNull() && gap > kKeepGapRelative * cf.size;
-  if (!project &&
-      ((k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) || (cf.originalType == SurfaceType::Plane && sameConic))) {
+  if (!project && k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) {
     Handle(Geom2d_BSplineCurve) pc = exactBSpline(p, a, b);
     if (pc.IsNull()) why = "a pcurve could not be converted to a B-spline";
     return pc;
   }
-  // q(t) = p(a + (ψ(t) − t0)(b − a)/(t1 − t0)), ψ the conic's parameter of c3(t) (else t);
-  // projecting, the foot point of c3(t) on the original surface found from there.
-  const Handle(Geom_Surface) original = BRep_Tool::Surface(cf.converted);
-  auto exact = [&](double t) {
+  // q(t) = p(a + (ψ(t) − t0)(b − a)/(t1 − t0)), or the foot point of c3(t) found from there.
+  const GeomAdaptor_Surface onOriginal(original);
+  auto along = [&](double t) {
     const double psi = k3 == ParameterKind::Conic ? conicParameter(curve, c3, t) : t;
-    const gp_Pnt2d q = p->Value(a + (psi - t0) * (b - a) / (t1 - t0));
-    return project ? footPoint(original, c3->Value(t), q) : q;
+    return p->Value(a + (psi - t0) * (b - a) / (t1 - t0));
   };
-  std::vector<double> breaks{t0};
+  auto exact = [&](double t) { return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t); };
+  // Breaks where q's smoothness changes: the knots of c3, and where ψ reaches a knot of p.
+  std::vector<double> breaks{t0, t1};
   if (!c3.IsNull())
-    for (int i = 1; i <= c3->NbKnots(); ++i)
-      if (c3->Knot(i) > t0 && c3->Knot(i) < t1) breaks.push_back(c3->Knot(i));
-  breaks.push_back(t1);
-  Handle(Geom2d_BSplineCurve) pc = fittedPcurve(exact, breaks, cf.surface, kPcurveFitRelative * cf.size);
-  if (pc.IsNull()) why = "a pcurve following its conic's B-spline parameter could not be fitted";
+    for (int i = 1; i <= c3->NbKnots(); ++i) breaks.push_back(c3->Knot(i));
+  if (const auto pb = Handle(Geom2d_BSplineCurve)::DownCast(basis); !pb.IsNull())
+    for (int i = 1; i <= pb->NbKnots(); ++i) {
+      const double target = t0 + (pb->Knot(i) - a) * (t1 - t0) / (b - a);  // in ψ's range
+      if (!(target > t0 && target < t1)) continue;
+      breaks.push_back(k3 == ParameterKind::Conic ? inverseConicParameter(curve, c3, target, t0, t1) : target);
+    }
+  if (project) addKnotCrossings(cf.surface, original, along, t0, t1, breaks);
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [&](double x) { return x < t0 || x > t1; }), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end(),
+                           [&](double x, double y) { return y - x <= kBreakMerge * (t1 - t0); }),
+               breaks.end());
+  breaks.back() = t1;
+  Handle(Geom2d_BSplineCurve) pc =
+      fittedPcurve(exact, breaks, cf.surface, (project ? kProjectionFitRelative : kPcurveFitRelative) * cf.size);
+  if (pc.IsNull()) why = "a pcurve following its 3D curve's B-spline parameter could not be fitted";
   return pc;
 }
 
@@ -815,7 +898,11 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   std::vector<Method> firstMethod(n, Method::NurbsConvert);
   std::vector<ConvertedFace> converted(n);
   std::vector<FaceBuild> built(n);
+  std::vector<Bnd_Box> faceBoxes(n);
+  std::vector<char> boxed1(n, 0);  // faceBoxes[i] made
   parallelFor(n, threads, [&](int i) {
+    std::string boxError;
+    if (optimalBox) boxed1[i] = guarded([&] { BRepBndLib::AddOptimal(faces[i], faceBoxes[i], false, false); }, boxError);
     std::string ignored;
     guarded(
         [&] {
@@ -881,9 +968,30 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   std::stable_sort(m.problems.begin(), m.problems.end(),
                    [](const FaceProblem& x, const FaceProblem& y) { return x.face < y.face; });
 
-  // Bounding box: tight when AddOptimal works, else the classic one.
+  // Bounding box: tight when AddOptimal works (BRepBndLib::AddOptimal(shape) without
+  // triangulation or tolerances, assembled from the faces' boxes of step 1 and the edges and
+  // vertices outside faces), else the classic one.
   Bnd_Box box;
-  bool boxed = optimalBox && guarded([&] { BRepBndLib::AddOptimal(shape, box, false, false); }, error);
+  bool boxed = optimalBox && std::all_of(boxed1.begin(), boxed1.end(), [](char b) { return b != 0; });
+  if (boxed) {
+    for (const Bnd_Box& b : faceBoxes)
+      if (!b.IsVoid()) {
+        double x0, y0, z0, x1, y1, z1;
+        b.Get(x0, y0, z0, x1, y1, z1);
+        box.Update(x0, y0, z0, x1, y1, z1);
+      }
+    boxed = guarded(
+        [&] {
+          TopoDS_Compound loose;
+          BRep_Builder builder;
+          builder.MakeCompound(loose);
+          bool any = false;
+          for (TopExp_Explorer ex(shape, TopAbs_EDGE, TopAbs_FACE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
+          for (TopExp_Explorer ex(shape, TopAbs_VERTEX, TopAbs_EDGE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
+          if (any) BRepBndLib::AddOptimal(loose, box, false, false);
+        },
+        error);
+  }
   if (!boxed || box.IsVoid()) {
     box.SetVoid();
     guarded([&] { BRepBndLib::Add(shape, box, false); }, error);
