@@ -599,7 +599,8 @@ ConvertedFace convertFace(const TopoDS_Face& face) {
   return cf;
 }
 
-Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads) {
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads,
+                   bool direct) {
   Model m;
   std::string error;
 
@@ -906,7 +907,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
     std::string ignored;
     guarded(
         [&] {
-          firstMethod[i] = convertsDirectly(faces[i])          ? Method::Direct
+          firstMethod[i] = direct && convertsDirectly(faces[i]) ? Method::Direct
                            : nurbsConvertMisplacesSeam(faces[i]) ? Method::Projection
                                                                  : Method::NurbsConvert;
         },

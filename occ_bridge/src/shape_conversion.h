@@ -72,6 +72,9 @@ ConvertedFace convertFaceByProjection(const TopoDS_Face& face);
 /// Faces are converted and built on up to `threads` threads (0 = all hardware threads), each
 /// on its own, then committed in explorer order; a face whose edges an earlier face committed
 /// with other 3D curves is rebuilt against them, so the model is the same for every thread count.
-Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads = 1);
+/// `direct` false: no face goes through convertFaceDirect (the conversion before it, which the
+/// tests compare it with).
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads = 1,
+                   bool direct = true);
 
 }  // namespace sv::occ::detail

@@ -10,6 +10,7 @@ add_executable(occ_bridge_tests
   no_occt_in_public_headers_test.cpp
   samples_read_test.cpp
   piece_writer_test.cpp
+  conversion_paths_test.cpp
 )
 target_include_directories(occ_bridge_tests PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
 target_include_directories(occ_bridge_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})

@@ -1,0 +1,203 @@
+/// \file conversion_paths_test.cpp
+/// The conversion of issue #17 on the samples and the real parts (the real parts skipped
+/// visibly when ../shared is absent):
+/// - the model is the same, bit for bit, for 1, 2 and 3 conversion threads;
+/// - the direct conversion (B-spline, Bezier and plane faces without NurbsConvert) against the
+///   NurbsConvert conversion it replaced (convertShape(…, direct = false)), face by face: the
+///   same faces, orientations and loops; each surface against OpenCASCADE's evaluation of the
+///   face's own surface (BRep_Tool::Surface, an independent oracle) to 1e-12 of the diagonal;
+///   each trim no further from the file's edge curve (GeomAPI_ProjectPointOnCurve) than the
+///   NurbsConvert conversion's trim, within kEdgeAgreement of the diagonal.
+#include <BRep_Tool.hxx>
+#include <GeomAPI_ProjectPointOnCurve.hxx>
+#include <Geom_Curve.hxx>
+#include <Geom_Surface.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "glm_occt.h"
+#include "occ_bridge/step_reader.h"
+#include "shape_conversion.h"
+#include "step_loading.h"
+#include "test_support.h"
+
+namespace sv::test {
+namespace {
+
+/// Surfaces of directly converted faces meet OpenCASCADE's evaluation of the face's own surface
+/// within this fraction of the box diagonal.
+constexpr double kSameSurface = 1e-12;
+/// Samples per face (surfaces) and per co-edge (trims).
+constexpr int kSurfaceSamples = 25;
+constexpr int kTrimSamples = 16;
+
+std::vector<std::string> stepFiles() {
+  std::vector<std::string> out;
+  for (const char* name : {"pawn.step", "part_draft.step", "part_undercut.step", "torus_sphere.step", "teapot_mug.step"})
+    out.push_back(std::string(SV_SOURCE_DIR) + "/samples/" + name);
+  if (std::filesystem::is_directory(SV_SHARED_STEP_DIR))
+    for (const auto& e : std::filesystem::directory_iterator(SV_SHARED_STEP_DIR)) {
+      const std::string ext = e.path().extension().string();
+      if (ext == ".step" || ext == ".stp") out.push_back(e.path().string());
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+template <class V>
+bool sameVec(const V& a, const V& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof a[0]) == 0);
+}
+template <class C>
+bool sameCurve(const C& a, const C& b) {
+  return a.degree == b.degree && a.rational == b.rational && sameVec(a.knots, b.knots) && sameVec(a.poles, b.poles);
+}
+
+// The first difference between two models (every field, doubles bit for bit), or "".
+std::string firstDifference(const Model& a, const Model& b) {
+  std::ostringstream d;
+  if (a.faces.size() != b.faces.size() || a.edges.size() != b.edges.size() || a.coedges.size() != b.coedges.size() ||
+      a.problems.size() != b.problems.size())
+    return "counts of faces, edges, co-edges or problems";
+  if (a.solidCount != b.solidCount || a.shellCount != b.shellCount) return "solid or shell counts";
+  for (int k = 0; k < 3; ++k)
+    if (!same(a.box.lo[k], b.box.lo[k]) || !same(a.box.hi[k], b.box.hi[k])) return "box";
+  for (size_t i = 0; i < a.faces.size(); ++i) {
+    const Face &x = a.faces[i], &y = b.faces[i];
+    const BSplineSurface &S = x.surface, &T = y.surface;
+    bool ok = x.sourceIndex == y.sourceIndex && x.reversed == y.reversed && x.originalType == y.originalType &&
+              x.solid == y.solid && x.name == y.name && x.color == y.color && x.loops.size() == y.loops.size() &&
+              S.degreeU == T.degreeU && S.degreeV == T.degreeV && S.nu == T.nu && S.nv == T.nv &&
+              S.rational == T.rational && sameVec(S.knotsU, T.knotsU) && sameVec(S.knotsV, T.knotsV) &&
+              sameVec(S.poles, T.poles);
+    for (size_t l = 0; ok && l < x.loops.size(); ++l)
+      ok = x.loops[l].outer == y.loops[l].outer && x.loops[l].coedges == y.loops[l].coedges;
+    if (!ok) return (d << "face " << i, d.str());
+  }
+  for (size_t i = 0; i < a.edges.size(); ++i) {
+    const Edge &x = a.edges[i], &y = b.edges[i];
+    if (x.kind != y.kind || !same(x.t0, y.t0) || !same(x.t1, y.t1) || !same(x.tolerance, y.tolerance) ||
+        x.coedges != y.coedges || x.curve.has_value() != y.curve.has_value() ||
+        (x.curve && !sameCurve(*x.curve, *y.curve)))
+      return (d << "edge " << i, d.str());
+  }
+  for (size_t i = 0; i < a.coedges.size(); ++i) {
+    const CoEdge &x = a.coedges[i], &y = b.coedges[i];
+    if (x.edge != y.edge || x.face != y.face || x.reversed != y.reversed || !sameCurve(x.pcurve, y.pcurve))
+      return (d << "co-edge " << i, d.str());
+  }
+  for (size_t i = 0; i < a.problems.size(); ++i)
+    if (a.problems[i].face != b.problems[i].face || a.problems[i].reason != b.problems[i].reason)
+      return (d << "problem " << i, d.str());
+  return {};
+}
+
+TEST(ConversionPaths, TheModelIsTheSameForEveryThreadCount) {
+  int files = 0;
+  for (const std::string& path : stepFiles()) {
+    SCOPED_TRACE(path);
+    occ::ReadOptions one, two, three;
+    one.threads = 1, two.threads = 2, three.threads = 3;
+    const occ::ReadResult r1 = occ::readStep(path, one);
+    if (!occ::hasModel(r1.status)) continue;  // e.g. bug29241.stp: no shape
+    ++files;
+    const occ::ReadResult r2 = occ::readStep(path, two), r3 = occ::readStep(path, three);
+    ASSERT_EQ(r2.status, r1.status);
+    ASSERT_EQ(r3.status, r1.status);
+    EXPECT_EQ(firstDifference(r1.model, r2.model), "") << "1 and 2 threads";
+    EXPECT_EQ(firstDifference(r1.model, r3.model), "") << "1 and 3 threads";
+  }
+  EXPECT_GE(files, 5);
+  if (!std::filesystem::is_directory(SV_SHARED_STEP_DIR))
+    std::cout << "[          ] SKIPPED the real parts: " << SV_SHARED_STEP_DIR << " is absent\n";
+}
+
+// The largest distance from the model's trim points S(q(t)) of the co-edges of `edge` to the
+// file's 3D curve of that edge (GeomAPI_ProjectPointOnCurve); 0 without a 3D curve.
+double trimDistance(const Model& m, int edge, const Handle(Geom_Curve)& original, double f, double l) {
+  if (original.IsNull()) return 0;
+  const Edge& e = m.edges[edge];
+  double worst = 0;
+  for (int c : e.coedges) {
+    const CoEdge& ce = m.coedges[c];
+    for (int k = 0; k <= kTrimSamples; ++k) {
+      const glm::dvec2 uv = ce.pcurve.eval(e.t0 + (e.t1 - e.t0) * k / kTrimSamples);
+      GeomAPI_ProjectPointOnCurve proj(occ::detail::toPnt(m.faces[ce.face].surface.eval(uv.x, uv.y)), original, f, l);
+      if (proj.NbPoints() > 0) worst = std::max(worst, proj.LowerDistance());
+    }
+  }
+  return worst;
+}
+
+TEST(ConversionPaths, DirectFacesAgreeWithOcctAndWithNurbsConvert) {
+  int direct = 0;
+  for (const std::string& path : stepFiles()) {
+    SCOPED_TRACE(path);
+    const occ::detail::LoadedStep loaded = occ::detail::loadStep(path, {});
+    if (loaded.status != occ::ReadStatus::Ok) continue;
+    const Model now = occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1, true);
+    const Model before = occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1, false);
+    ASSERT_EQ(now.faces.size(), before.faces.size());
+    ASSERT_EQ(now.edges.size(), before.edges.size());
+    std::vector<TopoDS_Face> faces;
+    for (TopExp_Explorer ex(loaded.shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
+    const double diag = now.box.diagonal();
+    std::mt19937 rng(17u);
+    for (size_t i = 0; i < now.faces.size(); ++i) {
+      const Face &x = now.faces[i], &y = before.faces[i];
+      SCOPED_TRACE("face " + std::to_string(x.sourceIndex));
+      ASSERT_EQ(x.sourceIndex, y.sourceIndex);
+      EXPECT_EQ(x.reversed, y.reversed);
+      ASSERT_EQ(x.loops.size(), y.loops.size());
+      for (size_t l = 0; l < x.loops.size(); ++l) {
+        ASSERT_EQ(x.loops[l].coedges.size(), y.loops[l].coedges.size());
+        for (size_t c = 0; c < x.loops[l].coedges.size(); ++c) {
+          const CoEdge &p = now.coedges[x.loops[l].coedges[c]], &q = before.coedges[y.loops[l].coedges[c]];
+          EXPECT_EQ(p.edge, q.edge);
+          EXPECT_EQ(p.reversed, q.reversed);
+        }
+      }
+      // The surface against the face's own (same parameterisation for the faces converted
+      // directly: B-spline, Bezier, plane).
+      const TopoDS_Face& face = faces[x.sourceIndex];
+      if (!occ::detail::convertsDirectly(face)) continue;
+      ++direct;
+      const Handle(Geom_Surface) own = BRep_Tool::Surface(face);
+      std::uniform_real_distribution<double> U(x.surface.u0(), x.surface.u1()), V(x.surface.v0(), x.surface.v1());
+      double worst = 0;
+      for (int k = 0; k < kSurfaceSamples; ++k) {
+        const double u = U(rng), v = V(rng);
+        worst = std::max(worst, glm::length(x.surface.eval(u, v) - occ::detail::toGlm(own->Value(u, v))));
+      }
+      EXPECT_LE(worst, kSameSurface * diag);
+    }
+    // Trims: no further from the file's edge curves than NurbsConvert's.
+    TopTools_IndexedDataMapOfShapeListOfShape edgeFaces;
+    TopExp::MapShapesAndAncestors(loaded.shape, TopAbs_EDGE, TopAbs_FACE, edgeFaces);
+    int worse = 0;
+    for (int k = 1; k <= edgeFaces.Extent(); ++k) {
+      double f, l;
+      const Handle(Geom_Curve) C = BRep_Tool::Curve(TopoDS::Edge(edgeFaces.FindKey(k)), f, l);
+      const double a = trimDistance(now, k - 1, C, f, l), b = trimDistance(before, k - 1, C, f, l);
+      if (a > b + kEdgeAgreement * diag && worse++ < 5)
+        ADD_FAILURE() << "edge " << k - 1 << ": trim " << a << " from the file's curve, NurbsConvert's " << b;
+    }
+    EXPECT_EQ(worse, 0);
+  }
+  EXPECT_GT(direct, 0);
+}
+
+}  // namespace
+}  // namespace sv::test
