@@ -157,6 +157,26 @@ AccessRun runAccess(const std::string& path, const glm::dvec3& dir, const std::s
   return x;
 }
 
+/// OpenCASCADE's area of a shape's faces (BRepGProp at 1e-10) and the spread of its quadrature:
+/// Σ |area at 1e-10 − area at 1e-12| over the faces. On patches with collapsed edges (the
+/// teapot's lid and spout) its stated error is 1e-10 while the two precisions differ by 1e-3 of
+/// a face — and a 1e-5 BRepMesh of those faces agrees with the report's areas, not with it — so
+/// the spread is the oracle's own uncertainty in the check of the written total.
+struct QuadratureArea {
+  double area = 0, spread = 0;
+};
+QuadratureArea quadratureArea(const TopoDS_Shape& shape) {
+  QuadratureArea q;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    GProp_GProps coarse, fine;
+    BRepGProp::SurfaceProperties(ex.Current(), coarse, 1e-10);
+    BRepGProp::SurfaceProperties(ex.Current(), fine, 1e-12);
+    q.area += coarse.Mass();
+    q.spread += std::abs(coarse.Mass() - fine.Mass());
+  }
+  return q;
+}
+
 /// Every face's pieces against the face's area (kAreaSumRel), OUT.step valid and covering the total.
 void checkPiecesAndOutput(const AccessRun& x, const std::string& tag, double uncertainty) {
   for (const auto& f : x.r["faces"]) {
@@ -170,13 +190,10 @@ void checkPiecesAndOutput(const AccessRun& x, const std::string& tag, double unc
   reader.TransferRoots();
   const TopoDS_Shape written = reader.OneShape();
   EXPECT_TRUE(BRepCheck_Analyzer(written).IsValid()) << tag << ": OUT.step not valid under BRepCheck_Analyzer";
-  double total = 0;
-  for (TopExp_Explorer ex(written, TopAbs_FACE); ex.More(); ex.Next()) {
-    GProp_GProps g;
-    BRepGProp::SurfaceProperties(ex.Current(), g, 1e-10);
-    total += g.Mass();
-  }
-  EXPECT_NEAR(total, x.r["total_area"].get<double>(), kAreaSumRel * x.r["total_area"].get<double>() + uncertainty) << tag;
+  const QuadratureArea total = quadratureArea(written);
+  EXPECT_NEAR(total.area, x.r["total_area"].get<double>(),
+              kAreaSumRel * x.r["total_area"].get<double>() + uncertainty + total.spread)
+      << tag;
 }
 
 struct Check {
@@ -250,6 +267,18 @@ TEST(Access, PartFromTheSide) { checkAgainstOracle(SV_SAMPLES_DIR "/part_draft.s
 TEST(Access, PawnStandingOnItsSlab) { checkAgainstOracle(SV_SAMPLES_DIR "/pawn.step", {0.3, 0.5, -0.8}, "pawn"); }
 
 TEST(Access, TorusSphere) { checkAgainstOracle(SV_SAMPLES_DIR "/torus_sphere.step", {0.3, 0.5, -0.8}, "torus_sphere"); }
+
+/// The teapot along +x and +z (regression, issue #16): along +x two copies of one contour lying
+/// on a trim left a zero-width sliver (an unorientable piece of face 40), along +z a traced run
+/// extended to its contour's end through the air pinched a region (face 27); both wrote invalid
+/// pieces (exit 4). Every face against the mesh oracle, OUT.step valid.
+TEST(Access, TeapotAlongPlusXAndPlusZ) {
+  PartOracle part(SV_SAMPLES_DIR "/teapot_mug.step");
+  for (const glm::dvec3 d : {glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1)}) {
+    const Check c = checkAgainstOracle(SV_SAMPLES_DIR "/teapot_mug.step", d, "teapot_axis", &part);
+    EXPECT_EQ(c.run.err.find("not valid"), std::string::npos) << c.run.err;
+  }
+}
 
 TEST(Access, MouldOfThePartWithUndercut) {
   const std::string out = folder() + "/mould.step", rep = folder() + "/mould.json";

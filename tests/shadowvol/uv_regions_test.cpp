@@ -193,6 +193,25 @@ TEST(UvRegions, ACutAlongTheBoundaryIsThatBoundary) {
   }
 }
 
+TEST(UvRegions, TwoCopiesOfACutAlongTheBoundaryJoinedAtTheirOwnVertices) {
+  const Model m = faceModel(tiltedPlane());
+  // One closed polyline whose bottom side runs along the face's bottom edge, given twice: once
+  // on the edge, once 1e-9 inside it and with its bottom side split at other vertices (as a
+  // silhouette and a shadow trace of one curve come out). The trim is cut at the vertices of
+  // both copies, so neither copy's bottom edge is one trim edge: still two regions, no
+  // zero-width sliver between the copies and the trim.
+  const UvRegions r = splitFaceUv(
+      m, 0,
+      {{polyline({{0.25, 0.5}, {0.25, 0.0}, {0.4, 0.0}, {0.75, 0.0}, {0.75, 0.5}, {0.25, 0.5}}), 0},
+       {polyline({{0.25, 0.5}, {0.25, 1e-9}, {0.6, 1e-9}, {0.75, 1e-9}, {0.75, 0.5}, {0.25, 0.5}}), 1}});
+  ASSERT_EQ(r.regions.size(), 2u);
+  commonChecks(r, kJ);
+  const UvRegion* box = regionWith(r, {0.5, 0.25});
+  EXPECT_NEAR(box->area, kJ * 0.25, 1e-8);
+  EXPECT_GT(box->clearance, 0.2);
+  for (const UvRegion& g : r.regions) EXPECT_GT(g.area, 0.2 * kJ);
+}
+
 TEST(UvRegions, DanglingCutsAreDropped) {
   const Model m = faceModel(tiltedPlane());
   const UvRegions free = splitFaceUv(m, 0, {{line({0.5, 0.5}, {0.7, 0.6}), 0}});
