@@ -51,3 +51,9 @@ target_compile_definitions(sv_ray_bench PRIVATE
 add_executable(sv_contap_read contap_read.cpp)
 target_include_directories(sv_contap_read SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(sv_contap_read PRIVATE ${SV_BENCH_OCCT_LIBS})
+# The oracle of `access --search` (issue #16): the undercut of N Fibonacci pull directions one by
+# one, by the tests' mesh oracle, against the direction the search chose.
+add_executable(sv_search_oracle search_oracle.cpp ${CMAKE_SOURCE_DIR}/tests/access/mesh_oracle.cpp)
+target_include_directories(sv_search_oracle SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(sv_search_oracle PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests/access)
+target_link_libraries(sv_search_oracle PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} nlohmann_json::nlohmann_json sv_warnings)

@@ -79,6 +79,10 @@ constexpr long long kNodeCellReach = 2;
 /// A cut's end that meets nothing within the tolerance is joined to a curve within this many
 /// tolerances (snapLooseEnds).
 constexpr double kEndSnapFactor = 20;
+/// A bounded face of the graph whose box is at most this many tolerances on its longer side is
+/// below the resolution of the cuts (traced runs are placed to 10 tolerances, fitted to half
+/// that) and is merged into a neighbour (dropSlivers).
+constexpr double kSliverTolFactor = 40;
 /// Bisection steps for seam crossings (the parameter is halved each time).
 constexpr int kSeamBisections = 80;
 
@@ -351,6 +355,7 @@ class Arrangement {
     events_.push_back({src, t, srcs_[src].at(t)});
     return static_cast<int>(events_.size()) - 1;
   }
+  bool dropSlivers(const std::vector<int>& cycleOf, const std::vector<std::vector<int>>& cycles);
   std::vector<P2> halfPoly(int h) const {
     std::vector<P2> p = edges_[h / 2].poly;
     if (h % 2) std::reverse(p.begin(), p.end());
@@ -598,12 +603,20 @@ void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
     double t;
     P2 p;
   };
+  // An end whose own cut meets another curve within the reach of it (a crossing found
+  // already) runs past that crossing: a spur, dropped later as dangling. Snapped, it closed a
+  // triangle of the reach's size with the crossing (the pawn's shadow on its slab under
+  // (0.3, 0.5, −0.8): traced runs overshoot each other's ends by their fit tolerance).
+  auto overshoots = [&](int src, double t, const P2& p) {
+    return std::any_of(events_.begin(), events_.end(),
+                       [&](const Event& e) { return e.src == src && e.t != t && glm::length(e.p - p) <= reach; });
+  };
   std::vector<End> loose;
   for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
     const Source& A = srcs_[sa];
     if (A.isTrim()) continue;
-    if (!joinedEnd[2 * sa]) loose.push_back({sa, A.ta, A.pts.front()});
-    if (!joinedEnd[2 * sa + 1]) loose.push_back({sa, A.tb, A.pts.back()});
+    if (!joinedEnd[2 * sa] && !overshoots(sa, A.ta, A.pts.front())) loose.push_back({sa, A.ta, A.pts.front()});
+    if (!joinedEnd[2 * sa + 1] && !overshoots(sa, A.tb, A.pts.back())) loose.push_back({sa, A.tb, A.pts.back()});
   }
   std::vector<bool> paired(loose.size(), false);
   for (size_t a = 0; a < loose.size(); ++a)
@@ -881,6 +894,42 @@ bool Arrangement::traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<
       edges_[e].dangling = true;
       any = true;
     }
+  return any || dropSlivers(cycleOf, cycles);
+}
+
+bool Arrangement::dropSlivers(const std::vector<int>& cycleOf, const std::vector<std::vector<int>>& cycles) {
+  // A bounded face (counter-clockwise) smaller than kSliverTolFactor tolerances across, with a
+  // cut edge shared with another face: that edge goes (the shortest such), the two faces are
+  // one, and what it leaves dangling goes in the next pass. Such faces are where traced runs
+  // nearly coincide or overshoot each other by their own accuracy (the pawn's body under
+  // (−0.6, 0.2, −0.75): two runs crossing twice within 3e-4); their fitted curves cross each
+  // other, and the piece is not a valid face.
+  bool any = false;
+  for (const std::vector<int>& cyc : cycles) {
+    std::vector<P2> ring;
+    for (int h : cyc) {
+      const std::vector<P2> poly = halfPoly(h);
+      ring.insert(ring.end(), poly.begin(), poly.end());
+    }
+    P2 lo(INFINITY), hi(-INFINITY);
+    for (const P2& q : ring) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    double area2 = 0;  // shoelace of the closed ring, about its box corner (rounding)
+    for (size_t i = 0; i < ring.size(); ++i) area2 += cross2(ring[i] - lo, ring[(i + 1) % ring.size()] - lo);
+    if (!(area2 > 0) || std::max(hi.x - lo.x, hi.y - lo.y) > kSliverTolFactor * tol_) continue;
+    int drop = -1;
+    double shortest = INFINITY;
+    for (int h : cyc) {
+      const GraphEdge& g = edges_[h / 2];
+      if (!g.alive || srcs_[g.src].isTrim() || cycleOf[h ^ 1] == cycleOf[h]) continue;
+      const std::vector<P2> poly = halfPoly(h);
+      double len = 0;
+      for (size_t i = 0; i + 1 < poly.size(); ++i) len += glm::length(poly[i + 1] - poly[i]);
+      if (len < shortest) shortest = len, drop = h / 2;
+    }
+    if (drop < 0) continue;
+    edges_[drop].alive = false;
+    any = true;
+  }
   return any;
 }
 

@@ -11,17 +11,16 @@ add_dependencies(access_tests shadowvol)
 # The sample parts: 6-15 s each in Release, minutes under the sanitizers (label "slow": the
 # sanitizer pass runs the sphere, the box, the exact box / cylinder / sphere cases, --search and
 # the bad input, which go through the same code).
-set(SV_ACCESS_SLOW "Access.Part*:Access.TorusSphere:Access.Mould*:AccessExact.PartUndercut*")
+set(SV_ACCESS_SLOW "Access.Part*:Access.Pawn*:Access.TorusSphere:Access.Teapot*:Access.Mould*:AccessExact.PartUndercut*")
 # Real parts of ../shared/data/step (label "real", the Release pass): three against the oracle
 # (issue #7's acceptance), every file through `access` (a result or a clear error).
 set(SV_ACCESS_REAL "AccessReal.T20Data:AccessFiles.*")
 # Issue #16's acceptance sweep (label "sweep", run by `ctest -L sweep`, not by scripts/test.sh:
 # it takes about an hour on 2 cores): every sample and real part for the six axis directions and
 # three oblique ones against the mesh oracle, and the two oracles compared (AccessOracles).
-# Also there until they pass (issue #16, docs/access_sweep.md): the pawn on its slab (face 8,
-# 0.52 % off), mambo_s34 (face 10: a lit sliver missed) and wrenchnut (face 6 back-facing where
-# 9.5 % is lit) along (0.3, 0.5, -0.8).
-set(SV_ACCESS_SWEEP "AccessSweep.*:AccessOracles.*:Access.Pawn*:AccessReal.MamboS34:AccessReal.Wrenchnut")
+# Also there until they pass (issue #16, docs/access_sweep.md): mambo_s34 (face 10: a lit sliver
+# missed) and wrenchnut (face 6 back-facing where 9.5 % is lit) along (0.3, 0.5, -0.8).
+set(SV_ACCESS_SWEEP "AccessSweep.*:AccessOracles.*:AccessReal.MamboS34:AccessReal.Wrenchnut")
 gtest_discover_tests(access_tests TEST_FILTER "-${SV_ACCESS_REAL}:${SV_ACCESS_SLOW}:${SV_ACCESS_SWEEP}" TEST_PREFIX "access." PROPERTIES TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(access_tests TEST_FILTER "${SV_ACCESS_SLOW}" TEST_PREFIX "access." PROPERTIES LABELS "slow" TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(access_tests TEST_FILTER "${SV_ACCESS_REAL}" TEST_PREFIX "access." PROPERTIES LABELS "real" TIMEOUT 1800 DISCOVERY_TIMEOUT 60)

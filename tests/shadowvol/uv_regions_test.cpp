@@ -341,6 +341,35 @@ TEST(UvRegions, FourArmsEndingShortOfTheirCrossing) {
     EXPECT_NEAR(regionWith(r, q)->area, 0.25 * kJ, 1e-6 * kJ) << q.x << "," << q.y;
 }
 
+TEST(UvRegions, AnEndRunningPastACrossingIsASpur) {
+  // A traced run overshoots the curve it ends on by about its own accuracy (here 12 uv
+  // tolerances, within the loose-end reach): it crosses that curve, and the bit past the
+  // crossing is a spur — not a loose end to snap onto the curve, which closed a triangle of
+  // that size with the crossing (the pawn's shadow on its slab under (0.3, 0.5, −0.8)).
+  const Model m = faceModel(tiltedPlane());
+  const UvRegions r = splitFaceUv(m, 0, {{line({-0.1, 0.5}, {1.1, 0.5}), 0}, {line({-0.1, 0.3}, {0.5, 0.5 + 4e-7}), 1}});
+  ASSERT_EQ(r.regions.size(), 3u);
+  commonChecks(r, kJ);
+  EXPECT_NEAR(regionWith(r, {0.5, 0.75})->area, 0.5 * kJ, 1e-6 * kJ);
+  // Above the run (y = 1/3 + x/3), below the line, 0 < x < 1/2: 1/12 − 1/24.
+  EXPECT_NEAR(regionWith(r, {0.3, 0.45})->area, kJ / 24, 1e-6 * kJ);
+  for (const UvRegion& g : r.regions) EXPECT_GT(g.area, 0.01 * kJ);
+}
+
+TEST(UvRegions, ACutCrossingAnotherTwiceWithinTheTolerancesIsOneWithIt) {
+  // A run that crosses another twice within a few dozen tolerances (two traced runs nearly
+  // coincident: the pawn's body under (−0.6, 0.2, −0.75)) bounds a triangle below the cuts'
+  // resolution, whose fitted curves cross each other: no such region, its neighbours one.
+  const Model m = faceModel(tiltedPlane());
+  const UvRegions r = splitFaceUv(m, 0, {{line({-0.1, 0.5}, {1.1, 0.5}), 0},
+                                         {polyline({{0.3, -0.1}, {0.5, 0.5 + 4e-7}, {0.7, -0.1}}), 1}});
+  ASSERT_EQ(r.regions.size(), 4u);  // above the line; left of, inside and right of the V
+  commonChecks(r, kJ);
+  EXPECT_NEAR(regionWith(r, {0.5, 0.75})->area, 0.5 * kJ, 1e-6 * kJ);
+  EXPECT_NEAR(regionWith(r, {0.5, 0.1})->area, kJ / 12, 1e-6 * kJ);  // the V below the line: (1/3)·(1/2)/2
+  for (const UvRegion& g : r.regions) EXPECT_GT(g.area, 0.05 * kJ);
+}
+
 TEST(UvRegions, PolylineCutOf500Points) {
   const Model m = faceModel(tiltedPlane());
   std::vector<P2> p;
