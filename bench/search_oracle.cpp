@@ -6,8 +6,9 @@
 // direction `access --search` chose (read from its report) evaluated by the same oracle.
 //
 // A point is undercut for (d, −d) when it faces one of them and is hidden from it along the
-// pull; the two facings are disjoint, so a face's undercut area is A·(1 − a(d) − a(−d)), a(·)
-// its accessible fraction. The search passes when its direction's undercut is within
+// pull (an edge-on point, n·d = 0, is zero draft, not undercut); the two facings are disjoint,
+// so a face's undercut area is A·(f(d) − a(d) + f(−d) − a(−d)), f(·) the fraction of its samples
+// facing the direction and a(·) the accessible fraction, both on the same weighted samples. The search passes when its direction's undercut is within
 // `--bar` (default 1 %) of the part's area of the least undercut over the N directions.
 //
 // Usage: sv_search_oracle PART.step SEARCH_REPORT.json [--directions N] [--grid G] [--bar F]
@@ -34,15 +35,25 @@ struct Undercut {
   double area = 0, total = 0;
 };
 
-/// Undercut of (d, −d) by the oracle: Σ_f A_f (1 − a_f(d) − a_f(−d)), A_f from the samples' weights.
-Undercut undercutOf(sv::test::MeshOracle& mesh, const std::vector<double>& faceArea, const glm::dvec3& d, int grid) {
+/// Undercut of (d, −d) by the oracle: Σ_f A_f (f_f(d) − a_f(d) + f_f(−d) − a_f(−d)), A_f from
+/// the samples' weights.
+Undercut undercutOf(sv::test::FaceSampler& sampler, sv::test::MeshOracle& mesh, const std::vector<double>& faceArea,
+                    const glm::dvec3& d, int grid) {
   const glm::dvec3 u = glm::normalize(d);
   const std::vector<sv::test::OracleFace> plus = mesh.run(gp_Dir(u.x, u.y, u.z), grid, grid, 1.0);
   const std::vector<sv::test::OracleFace> minus = mesh.run(gp_Dir(-u.x, -u.y, -u.z), grid, grid, 1.0);
   Undercut c;
   for (size_t f = 0; f < faceArea.size(); ++f) {
     c.total += faceArea[f];
-    c.area += faceArea[f] * std::max(0.0, 1.0 - plus[f].fraction - minus[f].fraction);
+    if (!(faceArea[f] > 0)) continue;
+    double facePlus = 0, faceMinus = 0;
+    for (const sv::test::FaceSample& s : sampler.samples(f, grid).samples) {
+      const double nd = s.n.X() * u.x + s.n.Y() * u.y + s.n.Z() * u.z;
+      if (nd < -sv::test::kFacing) facePlus += s.w;
+      else if (nd > sv::test::kFacing) faceMinus += s.w;
+    }
+    const double hidden = facePlus / faceArea[f] - plus[f].fraction + faceMinus / faceArea[f] - minus[f].fraction;
+    c.area += faceArea[f] * std::max(0.0, hidden);
   }
   return c;
 }
@@ -102,12 +113,12 @@ int main(int argc, char** argv) {
   best.area = INFINITY;
   glm::dvec3 bestDir(0, 0, 1);
   for (size_t k = 0; k < dirs.size(); ++k) {
-    const Undercut c = undercutOf(mesh, faceArea, dirs[k], grid);
+    const Undercut c = undercutOf(sampler, mesh, faceArea, dirs[k], grid);
     if (c.area < best.area) best = c, bestDir = dirs[k];
     if (k % 500 == 499) std::fprintf(stderr, "  %zu / %zu directions (%.0f s)\n", k + 1, dirs.size(), seconds(t0));
   }
   // Step 2: the search's own direction by the same oracle.
-  const Undercut mine = undercutOf(mesh, faceArea, chosen, grid);
+  const Undercut mine = undercutOf(sampler, mesh, faceArea, chosen, grid);
   const double gap = (mine.area - best.area) / best.total;
   std::printf("%s: oracle best (%.4f,%.4f,%.4f) undercut %.5f; search (%.4f,%.4f,%.4f) undercut %.5f; gap %+.5f of the "
               "area: %s (%d directions, grid %d, %.0f s)\n",

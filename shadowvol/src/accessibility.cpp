@@ -137,10 +137,15 @@ class ContourTracer {
   long rays = 0;
 
   std::vector<Run> trace() {
-    // A silhouette whose shadow side is outside its face (against the face's normal: the
-    // surface bends over its ruling, Eq. 10) sends its rulings into the material: both sides
-    // of them are in shadow next to it, so it bounds no lit region.
-    if (c_.kind == ContourKind::Silhouette && c_.againstFaceNormal) return {};
+    // A silhouette of a solid's face whose shadow side is outside the face (against the face's
+    // normal: the surface bends over its ruling, Eq. 10) sends its rulings into the material:
+    // both sides of them are in shadow next to it, so it bounds no lit region. A sheet (a shell
+    // outside any solid, a loose face) has no material behind it: the ruling runs through air
+    // and bounds what it shadows (the Utah teapot's lip and body rings under a pull straight
+    // down: the teapot's shadow on the slab was not traced).
+    const bool inSolid = c_.sourceFace >= 0 && m_.faces[c_.sourceFace].solid >= 0 &&
+                         m_.faces[c_.sourceFace].solid < m_.solidCount;
+    if (c_.kind == ContourKind::Silhouette && c_.againstFaceNormal && inSolid) return {};
     // Initial samples along the contour's parameter.
     const double t0 = c_.xyz.firstParam(), t1 = c_.xyz.lastParam();
     const int n = std::clamp(static_cast<int>(std::ceil(c_.length / (kSampleStepRel * diag_))), kMinSamples, kMaxSamples);

@@ -83,6 +83,9 @@ constexpr double kEndSnapFactor = 20;
 /// below the resolution of the cuts (traced runs are placed to 10 tolerances, fitted to half
 /// that) and is merged into a neighbour (dropSlivers).
 constexpr double kSliverTolFactor = 40;
+/// …and a face of either orientation whose mean width (2·area / perimeter) is at most this many
+/// tolerances, however long: two runs of one shadow boundary side by side.
+constexpr double kThinTolFactor = 10;
 /// Bisection steps for seam crossings (the parameter is halved each time).
 constexpr int kSeamBisections = 80;
 
@@ -898,8 +901,9 @@ bool Arrangement::traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<
 }
 
 bool Arrangement::dropSlivers(const std::vector<int>& cycleOf, const std::vector<std::vector<int>>& cycles) {
-  // A bounded face (counter-clockwise) smaller than kSliverTolFactor tolerances across, with a
-  // cut edge shared with another face: that edge goes (the shortest such), the two faces are
+  // A bounded face (counter-clockwise) smaller than kSliverTolFactor tolerances across, or a
+  // face thinner than kThinTolFactor tolerances on average (either orientation: the runs of a
+  // thin wedge may cross, turning its ring), with a cut edge shared with another face: that edge goes (the shortest such), the two faces are
   // one, and what it leaves dangling goes in the next pass. Such faces are where traced runs
   // nearly coincide or overshoot each other by their own accuracy (the pawn's body under
   // (−0.6, 0.2, −0.75): two runs crossing twice within 3e-4); their fitted curves cross each
@@ -915,7 +919,11 @@ bool Arrangement::dropSlivers(const std::vector<int>& cycleOf, const std::vector
     for (const P2& q : ring) lo = glm::min(lo, q), hi = glm::max(hi, q);
     double area2 = 0;  // shoelace of the closed ring, about its box corner (rounding)
     for (size_t i = 0; i < ring.size(); ++i) area2 += cross2(ring[i] - lo, ring[(i + 1) % ring.size()] - lo);
-    if (!(area2 > 0) || std::max(hi.x - lo.x, hi.y - lo.y) > kSliverTolFactor * tol_) continue;
+    double perimeter = 0;
+    for (size_t i = 0; i < ring.size(); ++i) perimeter += glm::length(ring[(i + 1) % ring.size()] - ring[i]);
+    const bool small = area2 > 0 && std::max(hi.x - lo.x, hi.y - lo.y) <= kSliverTolFactor * tol_;
+    const bool thin = std::abs(area2) <= kThinTolFactor * tol_ * perimeter;
+    if (!small && !thin) continue;
     int drop = -1;
     double shortest = INFINITY;
     for (int h : cyc) {

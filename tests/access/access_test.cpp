@@ -26,6 +26,9 @@
 #include <BRepGProp.hxx>
 #include <BRepLProp_SLProps.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
+#include <BRep_Builder.hxx>
+#include <TopoDS_Compound.hxx>
+#include <gp_Ax2.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
@@ -718,6 +721,41 @@ TEST(AccessExact, TorusAcrossItsAxis) {
         << "direction " << d.x << "," << d.y << "," << d.z;
     checkPiecesAndOutput(x, "exact_torus", 0);
   }
+}
+
+/// A sheet over a slab: a dome (a sphere's surface from 30° below its equator to its pole, r = 1
+/// centred at height 2, no solid, its normal turned inwards as a sheet's may be) pulled along
+/// −z. Its equator is a
+/// silhouette whose shadow side is against the face's normal; a solid's such silhouette sends
+/// its rulings into the material, a sheet's through the air — they cast the dome's disc, πr²,
+/// on the slab's top (2L)², which was left whole (the Utah teapot's lip and body under the same
+/// pull).
+TEST(AccessExact, ASheetDomeShadowsTheSlabUnderIt) {
+  const double r = 1, h = 2, L = 3;
+  const TopoDS_Shape half = BRepPrimAPI_MakeSphere(gp_Ax2(gp_Pnt(0, 0, h), gp_Dir(0, 0, 1)), r, -M_PI / 6, M_PI / 2).Shape();
+  TopoDS_Face dome;
+  for (TopExp_Explorer ex(half, TopAbs_FACE); ex.More(); ex.Next()) {
+    BRepAdaptor_Surface s(TopoDS::Face(ex.Current()));
+    if (s.GetType() == GeomAbs_Sphere) dome = TopoDS::Face(ex.Current());
+  }
+  ASSERT_FALSE(dome.IsNull());
+  TopoDS_Compound scene;
+  BRep_Builder b;
+  b.MakeCompound(scene);
+  b.Add(scene, dome.Reversed());
+  b.Add(scene, BRepPrimAPI_MakeBox(gp_Pnt(-L, -L, -1), gp_Pnt(L, L, 0)).Shape());
+  const std::string p = writeShape(scene, "sheet_dome");
+  const AccessRun x = runAccess(p, {0, 0, -1}, "sheet_dome");
+  ASSERT_EQ(x.code, 0) << x.err;
+  ASSERT_TRUE(x.ok);
+  double top = -1;  // the slab's top: of the two faces of area (2L)², the accessible one
+  for (const auto& f : x.r["faces"])
+    if (std::abs(f["area"].get<double>() - 4 * L * L) < 1e-9 * L * L) top = std::max(top, f["accessible_area"].get<double>());
+  // The disc's rim is a traced run: within 1e-5 of the diagonal of the true circle (README), so
+  // the area within its length times that.
+  const double traced = 2 * M_PI * r * 1e-5 * x.r["diagonal"].get<double>();
+  EXPECT_NEAR(top, 4 * L * L - M_PI * r * r, traced);
+  checkPiecesAndOutput(x, "sheet_dome", 0);
 }
 
 /// Draft analysis at A = 10° on a sphere pulled along −z: the isocline |n̂·d̂| = sin A is the
