@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 
 #include "shadowvol/curve_fit.h"
 #include "shadowvol/parallel_for.h"
@@ -69,9 +70,6 @@ using tol::kLiftRel;
 constexpr double kPointRunRel = 1e-7;
 /// Points of a traced run closer than this (uv, relative to the face's domain) are one.
 constexpr double kSamePointUvRel = 1e-14;
-/// A run is extended to its contour's end only if the chord between them lies on the face,
-/// checked at this many − 1 interior points.
-constexpr int kChordChecks = 4;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -119,6 +117,10 @@ struct Run {
   bool fromStart = false, toEnd = false;  ///< its first point is the contour's first sample, its last the last
   double extent = 0;  ///< largest distance (model units) of a point from the first
   glm::dvec3 first{0.0};
+  /// The contour's end point in the face's (u, v), where it lies on the face, before the first
+  /// point (start) and after the last (end): put there by applyExtensions unless the step to it
+  /// crosses another run.
+  std::optional<glm::dvec2> extendStart, extendEnd;
 };
 
 /// Traces the first front-facing hits of one contour's rulings (the shadow boundary it casts).
@@ -240,8 +242,8 @@ class ContourTracer {
     interval(mid, b, depth + 1);
   }
 
-  /// Put the contour's point C(t) at the start (or end) of run r when it lies on r's face,
-  /// within the polyline tolerance, near r's first (last) point.
+  /// Note the contour's point C(t) for the start (or end) of run r when it lies on r's face,
+  /// within the polyline tolerance, near r's first (last) point (applyExtensions).
   void extendToContour(Run& r, double t, bool atStart) {
     const glm::dvec3 X = c_.xyz.eval(t);
     glm::dvec2 uv = atStart ? r.uv.front() : r.uv.back();
@@ -251,18 +253,7 @@ class ContourTracer {
     if (closed(r.face, 0)) uv.x += (S.u1() - S.u0()) * std::round((near.x - uv.x) / (S.u1() - S.u0()));
     if (closed(r.face, 1)) uv.y += (S.v1() - S.v0()) * std::round((near.y - uv.y) / (S.v1() - S.v0()));
     if (glm::length(uv - near) <= kSamePointUvRel * std::max(S.u1() - S.u0(), S.v1() - S.v0())) return;
-    // Only along the face: the run's end is the hit of a ruling that grazes the face into the
-    // contour there (the chord between them lies on the face). A ruling that crosses the air
-    // before it lands leaves its contour's point off the trace (teapot_mug along +z: the
-    // extension crossed another trace and left a pinched region no writer can orient).
-    const glm::dvec3 E = evalWrapped(S, near.x, near.y);
-    for (int k = 1; k < kChordChecks; ++k) {
-      const double f = static_cast<double>(k) / kChordChecks;
-      glm::dvec2 q = near + f * (uv - near);
-      if (!footOnSurface(S, E + f * (X - E), q, polyTol_)) return;
-    }
-    if (atStart) r.uv.insert(r.uv.begin(), uv);
-    else r.uv.push_back(uv);
+    (atStart ? r.extendStart : r.extendEnd) = uv;
   }
 
   /// Add a sample to the current run (a new run when the face changes); none ends the run.
@@ -367,6 +358,38 @@ Curve2 fitRun(const BSplineSurface& S, const std::vector<glm::dvec2>& uv, double
     if (ok) return c;
   }
   return polyline(uv);
+}
+
+bool segmentsCross(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, const glm::dvec2& d) {
+  auto side = [](const glm::dvec2& p, const glm::dvec2& q, const glm::dvec2& r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double d1 = side(c, d, a), d2 = side(c, d, b), d3 = side(a, b, c), d4 = side(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+/// A run reaching an end of its contour where the contour lies on the run's face (a rim's
+/// rulings meeting its own curved face, tangentially at the end) ends on the contour: the hit
+/// runs into the origin there, where rays graze and roots are ill-conditioned. Not when the
+/// step from the run's last point to the contour crosses another run on the face: the ruling
+/// crossed the air before it landed, and the contour's point is off the trace (teapot_mug along
+/// +z: the extension crossed another trace and pinched a region no writer can orient).
+void applyExtensions(std::vector<std::pair<Run*, int>>& runs) {
+  auto crossesOther = [&](const Run* self, const glm::dvec2& a, const glm::dvec2& b) {
+    for (const auto& [o, dir] : runs) {
+      if (o == self) continue;
+      for (size_t i = 0; i + 1 < o->uv.size(); ++i)
+        if (segmentsCross(a, b, o->uv[i], o->uv[i + 1])) return true;
+    }
+    return false;
+  };
+  std::vector<std::pair<Run*, glm::dvec2>> starts, ends;
+  for (const auto& [r, dir] : runs) {
+    if (r->extendStart && !crossesOther(r, *r->extendStart, r->uv.front())) starts.push_back({r, *r->extendStart});
+    if (r->extendEnd && !crossesOther(r, r->uv.back(), *r->extendEnd)) ends.push_back({r, *r->extendEnd});
+  }
+  for (auto& [r, uv] : starts) r->uv.insert(r->uv.begin(), uv);
+  for (auto& [r, uv] : ends) r->uv.push_back(uv);
 }
 
 /// Ends of different runs of one face within `tol` (model units) of each other, and of one
@@ -529,6 +552,7 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
     for (Run& r : runs[j]) byFace[r.face].push_back({&r, static_cast<int>(jobs[j].dir)});
   }
   for (int f = 0; f < nf; ++f) {
+    applyExtensions(byFace[f]);
     joinRunEnds(model.faces[f].surface, byFace[f], kJoinFactor * polyTol);
     for (const auto& [r, dir] : byFace[f]) {
       cuts[f].push_back({fitRun(model.faces[f].surface, r->uv, fitTol, polyTol), dir});
