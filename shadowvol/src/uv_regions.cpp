@@ -79,6 +79,9 @@ constexpr long long kNodeCellReach = 2;
 /// A cut's end that meets nothing within the tolerance is joined to a curve within this many
 /// tolerances (snapLooseEnds).
 constexpr double kEndSnapFactor = 20;
+/// The speed that converts an edge's tolerance into (u, v) is at least this fraction of the
+/// surface's largest (near a collapsed edge the slower speed vanishes).
+constexpr double kSlowSpeedFloor = 1e-2;
 /// A bounded face of the graph whose box is at most this many tolerances on its longer side is
 /// below the resolution of the cuts (traced runs are placed to 10 tolerances, fitted to half
 /// that) and is merged into a neighbour (dropSlivers).
@@ -628,21 +631,37 @@ void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
         unions_.emplace_back(addEvent(loose[a].src, loose[a].t), addEvent(loose[b].src, loose[b].t));
         paired[a] = paired[b] = true;
       }
+  // A trim is met within its edge's own tolerance too: a file's pcurve may stray from its face
+  // by that much (wrenchnut.stp: a side's pcurve 3e-3 outside the surface's domain, where the
+  // silhouette ends), so the reach onto it grows by the tolerance in (u, v).
+  // (The tolerance in (u, v) by the slower of the surface's two speeds at the end: along the
+  // other the step is shorter still.)
+  double slow = 0;
+  auto reachOf = [&](const Source& B) {
+    if (B.kind != UvStretch::Source::Trim || !(slow > 0)) return reach;
+    return reach + model_.edges[model_.coedges[B.index].edge].tolerance / slow;
+  };
+  const double fastest = maxSpeed(S_);
   for (size_t a = 0; a < loose.size(); ++a) {
     if (paired[a]) continue;
+    {
+      const SurfaceDerivs D = S_.derivs(std::clamp(loose[a].p.x, S_.u0(), S_.u1()), std::clamp(loose[a].p.y, S_.v0(), S_.v1()));
+      slow = std::max(std::min(glm::length(D.Su), glm::length(D.Sv)), kSlowSpeedFloor * fastest);
+    }
     int bestSrc = -1, bestSeg = -1;
-    double best = INFINITY;
+    double best = INFINITY;  // distance beyond the curve's reach
     for (int sb = 0; sb < static_cast<int>(srcs_.size()); ++sb) {
       if (sb == loose[a].src) continue;
       const Source& B = srcs_[sb];
+      const double r = reachOf(B);
       for (int k = 0; k + 1 < static_cast<int>(B.pts.size()); ++k) {
-        const double d = segDist(loose[a].p, B.pts[k], B.pts[k + 1]) - B.chord[k];
+        const double d = segDist(loose[a].p, B.pts[k], B.pts[k + 1]) - B.chord[k] - r;
         if (d < best) best = d, bestSrc = sb, bestSeg = k;
       }
     }
-    if (bestSrc < 0 || best > reach) continue;
+    if (bestSrc < 0 || best > 0) continue;
     const auto [t, d] = project(srcs_[bestSrc], bestSeg, loose[a].p);
-    if (d <= reach) unions_.emplace_back(addEvent(loose[a].src, loose[a].t), addEvent(bestSrc, t));
+    if (d <= reachOf(srcs_[bestSrc])) unions_.emplace_back(addEvent(loose[a].src, loose[a].t), addEvent(bestSrc, t));
   }
 }
 

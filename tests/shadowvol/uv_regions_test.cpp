@@ -370,6 +370,22 @@ TEST(UvRegions, ACutCrossingAnotherTwiceWithinTheTolerancesIsOneWithIt) {
   for (const UvRegion& g : r.regions) EXPECT_GT(g.area, 0.05 * kJ);
 }
 
+TEST(UvRegions, ACutEndingWhereTheFaceEndsMeetsATrimStrayingByItsTolerance) {
+  // A file's pcurve may lie outside its surface's domain by its edge's tolerance (wrenchnut.stp:
+  // a side 3e-3 out): a silhouette ends on the domain boundary u = 1, short of that trim by more
+  // than the loose-end reach but within the edge's tolerance — it still ends there.
+  const double out = 2e-6;  // uv: 4.5e-6 model units along u (|Su| = √5), 63 uv tolerances
+  Model m;
+  m.faces.push_back({});
+  m.faces[0].surface = tiltedPlane();
+  addLoop(m, 0, rectangle(0, 1 + out, 0, 1), true);
+  m.edges[1].tolerance = 1e-5;  // the right side's
+  const UvRegions r = splitFaceUv(m, 0, {{line({-0.1, 0.5}, {1.0, 0.5}), 0}});
+  ASSERT_EQ(r.regions.size(), 2u);
+  EXPECT_EQ(r.cutsDangling, 0);
+  EXPECT_NEAR(regionWith(r, {0.5, 0.25})->area, 0.5 * kJ * (1 + out), 1e-6 * kJ);
+}
+
 TEST(UvRegions, PolylineCutOf500Points) {
   const Model m = faceModel(tiltedPlane());
   std::vector<P2> p;
