@@ -51,3 +51,9 @@ target_compile_definitions(sv_ray_bench PRIVATE
 add_executable(sv_contap_read contap_read.cpp)
 target_include_directories(sv_contap_read SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(sv_contap_read PRIVATE ${SV_BENCH_OCCT_LIBS})
+# Reading speed (issue #17): OpenCASCADE's bare STEPCAFControl_Reader read and transfer beside
+# the project's read and conversion (before and after the direct conversion, 1 and N threads).
+add_executable(sv_read_bench read_bench.cpp)
+target_include_directories(sv_read_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(sv_read_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
+target_link_libraries(sv_read_bench PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} sv_warnings)

@@ -7,6 +7,7 @@ add_library(sv_occ
   src/step_loading.cpp
   src/shape_conversion.cpp
   src/pcurve_fit.cpp
+  src/elementary_reparam.cpp
   src/step_reader.cpp
   src/step_writer.cpp
   src/piece_writer.cpp

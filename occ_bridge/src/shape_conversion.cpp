@@ -33,6 +33,10 @@
 #include <Geom_BezierSurface.hxx>
 #include <Geom_ElementarySurface.hxx>
 #include <Geom_Plane.hxx>
+#include <Geom_SphericalSurface.hxx>
+#include <Geom_ToroidalSurface.hxx>
+#include <GeomConvert.hxx>
+#include <BSplCLib.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
@@ -89,6 +93,9 @@ constexpr double kPcurveFitRelative = 1e-10;
 /// meets its 3D curves as closely as OpenCASCADE's own conversion does.
 constexpr double kKeepGapRelative = 1e-8;
 constexpr double kProjectionFitRelative = 3e-8;
+/// σ of a directly converted elementary face (elementary_reparam.h) reproduces its surface
+/// within this fraction of the face's size.
+constexpr double kReparamAgreement = 1e-12;
 /// Samples and bisections of addKnotCrossings.
 constexpr int kCrossingSamples = 64;
 constexpr int kCrossingBisections = 40;
@@ -153,19 +160,27 @@ double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, c
 }
 
 // Where the pcurve `along` (the original one, whose 3D curve keeps its parameter) crosses the
-// knot lines of `surface` in its non-periodic directions, added to `breaks`: the foot points of
-// the 3D curve cross them close by, and a fit of them through a knot line (where the surface's
-// higher derivatives jump) converges fast only with a break there. Found by sign changes
-// between kCrossingSamples samples and bisection.
-void addKnotCrossings(const Handle(Geom_BSplineSurface)& surface, const Handle(Geom_Surface)& original,
-                      const std::function<gp_Pnt2d(double)>& along, double t0, double t1, std::vector<double>& breaks) {
+// interior knot lines knotsU, knotsV (in along's parameters; directions in which `original`, if
+// given, is periodic skipped), added to `breaks`: a fit through a knot line — where the
+// surface's higher derivatives jump, or σ changes span — converges fast only with a break
+// there (the foot points of a 3D curve cross the surface's knot lines close by). Found by sign
+// changes between kCrossingSamples samples and bisection.
+std::vector<double> knotsOf(const Handle(Geom_BSplineSurface)& s, bool inU) {
+  std::vector<double> out;
+  for (int i = 1; i <= (inU ? s->NbUKnots() : s->NbVKnots()); ++i) out.push_back(inU ? s->UKnot(i) : s->VKnot(i));
+  return out;
+}
+
+void addKnotCrossings(const std::vector<double>& knotsU, const std::vector<double>& knotsV,
+                      const Handle(Geom_Surface)& original, const std::function<gp_Pnt2d(double)>& along, double t0,
+                      double t1, std::vector<double>& breaks) {
   std::vector<gp_Pnt2d> q(kCrossingSamples + 1);
   for (int i = 0; i <= kCrossingSamples; ++i) q[i] = along(t0 + (t1 - t0) * i / kCrossingSamples);
   for (int dir = 0; dir < 2; ++dir) {
-    if (dir == 0 ? original->IsUPeriodic() : original->IsVPeriodic()) continue;
-    const int nk = dir == 0 ? surface->NbUKnots() : surface->NbVKnots();
-    for (int k = 2; k < nk; ++k) {
-      const double knot = dir == 0 ? surface->UKnot(k) : surface->VKnot(k);
+    if (!original.IsNull() && (dir == 0 ? original->IsUPeriodic() : original->IsVPeriodic())) continue;
+    const std::vector<double>& knots = dir == 0 ? knotsU : knotsV;
+    for (size_t k = 1; k + 1 < knots.size(); ++k) {
+      const double knot = knots[k];
       for (int i = 0; i < kCrossingSamples; ++i) {
         const double c0 = q[i].Coord(dir + 1) - knot, c1 = q[i + 1].Coord(dir + 1) - knot;
         if ((c0 < 0) == (c1 < 0) || c0 == 0) continue;
@@ -231,7 +246,11 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
   Handle(Geom2d_Curve) basis = p;
   while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(basis)) basis = t->BasisCurve();
   const bool project = !c3.IsNull() && gap > kKeepGapRelative * cf.size;
-  if (!project && k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) {
+  if (project && cf.reparam) {
+    why = "a pcurve of the file strays from its 3D curve on an elementary surface (NurbsConvert re-approximates it)";
+    return Handle(Geom2d_BSplineCurve)();
+  }
+  if (!project && !cf.reparam && k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) {
     Handle(Geom2d_BSplineCurve) pc = exactBSpline(p, a, b);
     if (pc.IsNull()) why = "a pcurve could not be converted to a B-spline";
     return pc;
@@ -242,7 +261,10 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
     const double psi = k3 == ParameterKind::Conic ? conicParameter(curve, c3, t) : t;
     return p->Value(a + (psi - t0) * (b - a) / (t1 - t0));
   };
-  auto exact = [&](double t) { return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t); };
+  auto exact = [&](double t) {
+    if (cf.reparam) return cf.reparam->map(along(t));
+    return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t);
+  };
   // Breaks where q's smoothness changes: the knots of c3, and where ψ reaches a knot of p.
   std::vector<double> breaks{t0, t1};
   if (!c3.IsNull())
@@ -253,7 +275,8 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
       if (!(target > t0 && target < t1)) continue;
       breaks.push_back(k3 == ParameterKind::Conic ? inverseConicParameter(curve, c3, target, t0, t1) : target);
     }
-  if (project) addKnotCrossings(cf.surface, original, along, t0, t1, breaks);
+  if (project) addKnotCrossings(knotsOf(cf.surface, true), knotsOf(cf.surface, false), original, along, t0, t1, breaks);
+  if (cf.reparam) addKnotCrossings(cf.reparam->breaks(0), cf.reparam->breaks(1), Handle(Geom_Surface)(), along, t0, t1, breaks);
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [&](double x) { return x < t0 || x > t1; }), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end(),
@@ -370,13 +393,67 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
   }
 }
 
+bool nurbsConvertMisplacesSeam(const TopoDS_Face& face);
+
+namespace {
+
+bool isElementary(const Handle(Geom_Surface)& s) {
+  return s->IsKind(STANDARD_TYPE(Geom_CylindricalSurface)) || s->IsKind(STANDARD_TYPE(Geom_ConicalSurface)) ||
+         s->IsKind(STANDARD_TYPE(Geom_SphericalSurface)) || s->IsKind(STANDARD_TYPE(Geom_ToroidalSurface));
+}
+
+void changeBounds(const Handle(Geom_BSplineSurface)& s, bool inU, double a, double b) {
+  TColStd_Array1OfReal k(1, inU ? s->NbUKnots() : s->NbVKnots());
+  inU ? s->UKnots(k) : s->VKnots(k);
+  BSplCLib::Reparametrize(a, b, k);
+  inU ? s->SetUKnots(k) : s->SetVKnots(k);
+}
+
+// The B-spline BRepTools_NurbsConvertModification::NewSurface makes of the face's elementary
+// surface, step for step (OCCT 7.6): the surface trimmed to the face's uv bounds (snapped to
+// the surface's own within a tenth of the face's tolerance, one period at most), converted by
+// GeomConvert, its knots mapped back onto the bounds where the conversion moved them; in model
+// space (the face's location applied).
+Handle(Geom_BSplineSurface) nurbsConvertSurface(const TopoDS_Face& F) {
+  TopLoc_Location L;
+  const Handle(Geom_Surface) S = BRep_Tool::Surface(F, L);
+  double curvU1, curvU2, curvV1, curvV2, surfU1, surfU2, surfV1, surfV2, UTol, VTol;
+  BRepTools::UVBounds(F, curvU1, curvU2, curvV1, curvV2);
+  const double Tol = BRep_Tool::Tolerance(F), TolPar = 0.1 * Tol;
+  double U1 = curvU1, U2 = curvU2, V1 = curvV1, V2 = curvV2;
+  S->Bounds(surfU1, surfU2, surfV1, surfV2);
+  if (std::abs(U1 - surfU1) <= TolPar) U1 = surfU1;
+  if (std::abs(U2 - surfU2) <= TolPar) U2 = surfU2;
+  if (std::abs(V1 - surfV1) <= TolPar) V1 = surfV1;
+  if (std::abs(V2 - surfV2) <= TolPar) V2 = surfV2;
+  if (!S->IsUPeriodic()) U1 = std::max(surfU1, curvU1), U2 = std::min(surfU2, curvU2);
+  if (!S->IsVPeriodic()) V1 = std::max(surfV1, curvV1), V2 = std::min(surfV2, curvV2);
+  if (S->IsUPeriodic() && U2 - U1 > S->UPeriod()) U2 = U1 + S->UPeriod();
+  if (S->IsVPeriodic() && V2 - V1 > S->VPeriod()) V2 = V1 + S->VPeriod();
+  Handle(Geom_Surface) SS = S;
+  if (std::abs(surfU1 - U1) > Tol || std::abs(surfU2 - U2) > Tol || std::abs(surfV1 - V1) > Tol ||
+      std::abs(surfV2 - V2) > Tol)
+    SS = new Geom_RectangularTrimmedSurface(S, U1, U2, V1, V2);
+  SS->Bounds(surfU1, surfU2, surfV1, surfV2);
+  Handle(Geom_BSplineSurface) BS = GeomConvert::SurfaceToBSplineSurface(SS);
+  if (BS.IsNull()) return BS;
+  BS->Resolution(Tol, UTol, VTol);
+  if (std::abs(curvU1 - surfU1) > UTol && !BS->IsUPeriodic()) changeBounds(BS, true, U1, U2);
+  if (std::abs(curvV1 - surfV1) > VTol && !BS->IsVPeriodic()) changeBounds(BS, false, V1, V2);
+  if (!L.IsIdentity()) BS = Handle(Geom_BSplineSurface)::DownCast(BS->Transformed(L.Transformation()));
+  return BS;
+}
+
+}  // namespace
+
 bool convertsDirectly(const TopoDS_Face& face) {
   TopLoc_Location loc;
   const Handle(Geom_Surface) s = BRep_Tool::Surface(face, loc);
   if (s.IsNull()) return false;
   const Handle(Standard_Type) t = s->DynamicType();
-  return t == STANDARD_TYPE(Geom_BSplineSurface) || t == STANDARD_TYPE(Geom_BezierSurface) ||
-         t == STANDARD_TYPE(Geom_Plane);
+  if (t == STANDARD_TYPE(Geom_BSplineSurface) || t == STANDARD_TYPE(Geom_BezierSurface) || t == STANDARD_TYPE(Geom_Plane))
+    return true;
+  return isElementary(s) && !nurbsConvertMisplacesSeam(face);
 }
 
 ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
@@ -386,31 +463,47 @@ ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
   const bool ok = guarded(
       [&] {
         if (!convertsDirectly(face)) {
-          error = "the face's surface is not a B-spline, Bezier or plane surface";
+          error = "the face's surface is not one convertFaceDirect converts";
           return;
         }
         cf.originalType = surfaceTypeOf(face);
         const TopoDS_Face fwd = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
         const Handle(Geom_Surface) s = BRep_Tool::Surface(fwd);
+        Bnd_Box faceBox;
+        BRepBndLib::Add(fwd, faceBox, false);
+        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
         // A B-spline or Bezier surface is kept (unwrapped and clamped); a plane is trimmed to
         // the face's uv bounds and converted, an affine map of (u, v) itself — exactly what
-        // BRepTools_NurbsConvertModification::NewSurface makes of either.
+        // BRepTools_NurbsConvertModification::NewSurface makes of either. An elementary
+        // surface: NewSurface's B-spline and the map of (u, v) onto it.
         Handle(Geom_Surface) basis = s;
+        double u0, u1, v0, v1;
         if (s->IsKind(STANDARD_TYPE(Geom_Plane))) {
-          double u0, u1, v0, v1;
           BRepTools::UVBounds(fwd, u0, u1, v0, v1);
           basis = new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1);
+        } else if (isElementary(s)) {
+          basis = nurbsConvertSurface(fwd);
+          if (basis.IsNull()) {
+            error = "the elementary surface could not be converted to a B-spline";
+            return;
+          }
         }
-        cf.periodU = s->IsUPeriodic() ? s->UPeriod() : 0.0;
-        cf.periodV = s->IsVPeriodic() ? s->VPeriod() : 0.0;
         cf.surface = clampedBSpline(basis);
         if (cf.surface.IsNull()) {
           error = "the surface could not be converted to a B-spline";
           return;
         }
-        Bnd_Box faceBox;
-        BRepBndLib::Add(fwd, faceBox, false);
-        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
+        if (isElementary(s)) {
+          BRepTools::UVBounds(fwd, u0, u1, v0, v1);
+          cf.reparam = ElementaryReparam::make(s, cf.surface, u0, u1, v0, v1, kReparamAgreement * cf.size);
+          if (!cf.reparam) {
+            error = "the elementary surface's B-spline is not the expected arcs";
+            return;
+          }
+        } else {
+          cf.periodU = s->IsUPeriodic() ? s->UPeriod() : 0.0;
+          cf.periodV = s->IsVPeriodic() ? s->VPeriod() : 0.0;
+        }
         TopTools_IndexedMapOfShape edges;
         TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
         for (int i = 1; i <= edges.Extent(); ++i) cf.origin.Bind(edges(i), edges(i));
@@ -600,7 +693,7 @@ ConvertedFace convertFace(const TopoDS_Face& face) {
 }
 
 Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads,
-                   bool direct) {
+                   bool direct, std::vector<std::string>* methods) {
   Model m;
   std::string error;
 
@@ -920,6 +1013,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   // the model. Faces whose method failed are retried after all others (step 3), so that they
   // meet the 3D curves their neighbours already fixed.
   std::vector<std::pair<int, std::string>> deferred;  // index, the first method's error
+  if (methods) methods->assign(n, std::string());
   for (int index = 0; index < n; ++index) {
     std::string faceError = converted[index].error;
     if (faceError.empty()) {
@@ -927,6 +1021,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
         commit(std::move(built[index]));
       else
         faceError = processFace(index, converted[index]);
+      if (faceError.empty() && methods) (*methods)[index] = methodName(firstMethod[index]);
     } else if (firstMethod[index] == Method::NurbsConvert) {
       m.problems.push_back({index, faceError});  // NurbsConvert itself failed: not retried
       faceError.clear();
@@ -945,6 +1040,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
       const ConvertedFace cf = convertWith(method, faces[index]);
       const std::string e = cf.error.empty() ? processFace(index, cf) : cf.error;
       done = e.empty();
+      if (done && methods) (*methods)[index] = methodName(method);
       if (!done) errors += "; " + methodName(method) + ": " + e;
     }
     if (!done) m.problems.push_back({index, errors});

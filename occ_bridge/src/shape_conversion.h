@@ -7,9 +7,12 @@
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "shadowvol/model.h"
+#include "elementary_reparam.h"
 #include "geom_conversion.h"
 #include "step_loading.h"
 
@@ -26,6 +29,8 @@ struct ConvertedFace {
   SurfaceType originalType = SurfaceType::Other;
   bool byProjection = false;             ///< fallback: `converted` is the original face, pcurves are projected
   bool direct = false;                   ///< convertFaceDirect: `converted` is the original face, pcurves converted exactly
+  /// convertFaceDirect of an elementary surface: the original (u, v) → the B-spline's.
+  std::shared_ptr<const ElementaryReparam> reparam;
   UVBox originalBox{};                   ///< with byProjection: the original surface's uv box of the face
   double size = 0;                       ///< diagonal of the face's box (scale of its tolerances)
   std::string error;                     ///< why the conversion failed; empty on success
@@ -39,8 +44,9 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face);
 /// Never throws; failures are in ConvertedFace::error.
 ConvertedFace convertFace(const TopoDS_Face& face);
 
-/// True when the face's own surface is a B-spline, Bezier or plane surface: convertFaceDirect
-/// then converts it without BRepBuilderAPI_NurbsConvert.
+/// True when the face's own surface is a B-spline, Bezier or plane surface, or a cylinder, cone,
+/// sphere or torus whose seam NurbsConvert does not misplace: convertFaceDirect then converts it
+/// without BRepBuilderAPI_NurbsConvert.
 bool convertsDirectly(const TopoDS_Face& face);
 
 /// The direct conversion (ConvertedFace::direct) of a face convertsDirectly accepts: the
@@ -49,7 +55,10 @@ bool convertsDirectly(const TopoDS_Face& face);
 /// plane's (u, v)), so the face's pcurves stay valid and are converted exactly (exactBSpline)
 /// by convertShape. The same surface as convertFace's (NurbsConvert keeps B-spline and Bezier
 /// surfaces and converts a plane the same way) without its re-approximated pcurves and
-/// tolerance checks. Never throws; failures are in ConvertedFace::error.
+/// tolerance checks. An elementary surface becomes the B-spline NurbsConvert makes of it
+/// (BRepTools_NurbsConvertModification::NewSurface, step for step), with the exact map of the
+/// face's (u, v) onto it (ConvertedFace::reparam) through which convertShape fits its pcurves.
+/// Never throws; failures are in ConvertedFace::error.
 ConvertedFace convertFaceDirect(const TopoDS_Face& face);
 
 /// The fallback conversion (byProjection): the original surface trimmed to the face's uv box
@@ -73,8 +82,9 @@ ConvertedFace convertFaceByProjection(const TopoDS_Face& face);
 /// on its own, then committed in explorer order; a face whose edges an earlier face committed
 /// with other 3D curves is rebuilt against them, so the model is the same for every thread count.
 /// `direct` false: no face goes through convertFaceDirect (the conversion before it, which the
-/// tests compare it with).
+/// tests compare it with). `methods`, if given, receives per explorer face the method that made
+/// it ("direct", "NurbsConvert", "fallback"; "" for a face in Model::problems).
 Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads = 1,
-                   bool direct = true);
+                   bool direct = true, std::vector<std::string>* methods = nullptr);
 
 }  // namespace sv::occ::detail

@@ -2,13 +2,21 @@
 /// The conversion of issue #17 on the samples and the real parts (the real parts skipped
 /// visibly when ../shared is absent):
 /// - the model is the same, bit for bit, for 1, 2 and 3 conversion threads;
-/// - the direct conversion (B-spline, Bezier and plane faces without NurbsConvert) against the
-///   NurbsConvert conversion it replaced (convertShape(…, direct = false)), face by face: the
-///   same faces, orientations and loops; each surface against OpenCASCADE's evaluation of the
-///   face's own surface (BRep_Tool::Surface, an independent oracle) to 1e-12 of the diagonal;
+/// - σ of the elementary faces (the face's (u, v) → its B-spline's) against OpenCASCADE's
+///   evaluation of both surfaces;
+/// - the direct conversion (B-spline, Bezier, plane, cylinder, cone, sphere and torus faces
+///   without NurbsConvert) against the NurbsConvert conversion it replaced
+///   (convertShape(…, direct = false)), face by face: the same faces, orientations and loops;
+///   each surface against OpenCASCADE's evaluation of the face's own surface (BRep_Tool::Surface,
+///   an independent oracle) to 1e-12 of the diagonal — at the same (u, v), or for the elementary
+///   surfaces at the point's own parameters (ElSLib) and against NurbsConvert's B-spline at the
+///   same (u, v);
 ///   each trim no further from the file's edge curve (GeomAPI_ProjectPointOnCurve) than the
 ///   NurbsConvert conversion's trim, within kEdgeAgreement of the diagonal.
+#include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
+#include <ElSLib.hxx>
+#include <GeomAdaptor_Surface.hxx>
 #include <GeomAPI_ProjectPointOnCurve.hxx>
 #include <Geom_Curve.hxx>
 #include <Geom_Surface.hxx>
@@ -41,6 +49,8 @@ constexpr double kSameSurface = 1e-12;
 /// Samples per face (surfaces) and per co-edge (trims).
 constexpr int kSurfaceSamples = 25;
 constexpr int kTrimSamples = 16;
+/// Random points per face at which σ is checked.
+constexpr int kReparamSamples = 200;
 
 std::vector<std::string> stepFiles() {
   std::vector<std::string> out;
@@ -141,13 +151,69 @@ double trimDistance(const Model& m, int edge, const Handle(Geom_Curve)& original
   return worst;
 }
 
-TEST(ConversionPaths, DirectFacesAgreeWithOcctAndWithNurbsConvert) {
-  int direct = 0;
+bool isElementary(const Handle(Geom_Surface)& s) {
+  const GeomAbs_SurfaceType t = GeomAdaptor_Surface(s).GetType();
+  return t == GeomAbs_Cylinder || t == GeomAbs_Cone || t == GeomAbs_Sphere || t == GeomAbs_Torus;
+}
+
+// The point of the elementary surface `s` at the parameters of P (ElSLib::Parameters): P itself
+// when P is on s.
+gp_Pnt onOwn(const Handle(Geom_Surface)& s, const glm::dvec3& p) {
+  const GeomAdaptor_Surface a(s);
+  const gp_Pnt P = occ::detail::toPnt(p);
+  double u = 0, v = 0;
+  switch (a.GetType()) {
+    case GeomAbs_Cylinder: ElSLib::Parameters(a.Cylinder(), P, u, v); break;
+    case GeomAbs_Cone: ElSLib::Parameters(a.Cone(), P, u, v); break;
+    case GeomAbs_Sphere: ElSLib::Parameters(a.Sphere(), P, u, v); break;
+    default: ElSLib::Parameters(a.Torus(), P, u, v); break;
+  }
+  return s->Value(u, v);
+}
+
+// σ (elementary_reparam.h) of every directly converted cylinder, cone, sphere and torus face:
+// the converted B-spline at σ(u, v) against OpenCASCADE's evaluation of the face's own surface
+// at (u, v), at random points of the face's uv bounds (σ's own check uses a 5 × 5 grid).
+TEST(ConversionPaths, ElementaryReparamMapsTheFaceOntoItsBSpline) {
+  int checked = 0;
+  std::mt19937 rng(29u);
   for (const std::string& path : stepFiles()) {
     SCOPED_TRACE(path);
     const occ::detail::LoadedStep loaded = occ::detail::loadStep(path, {});
     if (loaded.status != occ::ReadStatus::Ok) continue;
-    const Model now = occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1, true);
+    int index = 0;
+    for (TopExp_Explorer ex(loaded.shape, TopAbs_FACE); ex.More(); ex.Next(), ++index) {
+      const TopoDS_Face face = TopoDS::Face(ex.Current());
+      const Handle(Geom_Surface) own = BRep_Tool::Surface(face);
+      if (own.IsNull() || !isElementary(own) || !occ::detail::convertsDirectly(face)) continue;
+      SCOPED_TRACE("face " + std::to_string(index));
+      const occ::detail::ConvertedFace cf = occ::detail::convertFaceDirect(face);
+      ASSERT_EQ(cf.error, "");
+      ASSERT_TRUE(cf.reparam);
+      ++checked;
+      double u0, u1, v0, v1;
+      BRepTools::UVBounds(face, u0, u1, v0, v1);
+      std::uniform_real_distribution<double> U(u0, u1), V(v0, v1);
+      double worst = 0;
+      for (int k = 0; k < kReparamSamples; ++k) {
+        const double u = U(rng), v = V(rng);
+        const gp_Pnt2d st = cf.reparam->map(gp_Pnt2d(u, v));
+        worst = std::max(worst, cf.surface->Value(st.X(), st.Y()).Distance(own->Value(u, v)));
+      }
+      EXPECT_LE(worst, kSameSurface * cf.size);
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(ConversionPaths, DirectFacesAgreeWithOcctAndWithNurbsConvert) {
+  int direct = 0, elementaryFaces = 0, elementaryDirect = 0;
+  for (const std::string& path : stepFiles()) {
+    SCOPED_TRACE(path);
+    const occ::detail::LoadedStep loaded = occ::detail::loadStep(path, {});
+    if (loaded.status != occ::ReadStatus::Ok) continue;
+    std::vector<std::string> methods;
+    const Model now = occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1, true, &methods);
     const Model before = occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1, false);
     ASSERT_EQ(now.faces.size(), before.faces.size());
     ASSERT_EQ(now.edges.size(), before.edges.size());
@@ -169,19 +235,29 @@ TEST(ConversionPaths, DirectFacesAgreeWithOcctAndWithNurbsConvert) {
           EXPECT_EQ(p.reversed, q.reversed);
         }
       }
-      // The surface against the face's own (same parameterisation for the faces converted
-      // directly: B-spline, Bezier, plane).
+      // The surface against the face's own: at the same (u, v) for the faces whose surface
+      // keeps its parameterisation (B-spline, Bezier, plane); for a cylinder, cone, sphere or
+      // torus, each point's distance to the face's own surface at the point's own parameters
+      // (ElSLib, closed form) and the point against NurbsConvert's surface at the same (u, v).
       const TopoDS_Face& face = faces[x.sourceIndex];
       if (!occ::detail::convertsDirectly(face)) continue;
       ++direct;
       const Handle(Geom_Surface) own = BRep_Tool::Surface(face);
+      const bool elementary = isElementary(own);
+      if (elementary) {
+        ++elementaryFaces;
+        elementaryDirect += methods[x.sourceIndex] == "direct" ? 1 : 0;
+      }
       std::uniform_real_distribution<double> U(x.surface.u0(), x.surface.u1()), V(x.surface.v0(), x.surface.v1());
-      double worst = 0;
+      double worst = 0, worstBefore = 0;
       for (int k = 0; k < kSurfaceSamples; ++k) {
         const double u = U(rng), v = V(rng);
-        worst = std::max(worst, glm::length(x.surface.eval(u, v) - occ::detail::toGlm(own->Value(u, v))));
+        const glm::dvec3 p = x.surface.eval(u, v);
+        worst = std::max(worst, glm::length(p - occ::detail::toGlm(elementary ? onOwn(own, p) : own->Value(u, v))));
+        if (elementary) worstBefore = std::max(worstBefore, glm::length(p - y.surface.eval(u, v)));
       }
-      EXPECT_LE(worst, kSameSurface * diag);
+      EXPECT_LE(worst, kSameSurface * diag) << (elementary ? "off the face's own surface" : "");
+      EXPECT_LE(worstBefore, kSameSurface * diag) << "NurbsConvert's surface differs";
     }
     // Trims: no further from the file's edge curves than NurbsConvert's.
     TopTools_IndexedDataMapOfShapeListOfShape edgeFaces;
@@ -197,6 +273,8 @@ TEST(ConversionPaths, DirectFacesAgreeWithOcctAndWithNurbsConvert) {
     EXPECT_EQ(worse, 0);
   }
   EXPECT_GT(direct, 0);
+  std::cout << "[          ] " << elementaryDirect << " of " << elementaryFaces << " elementary faces converted directly\n";
+  EXPECT_GT(elementaryFaces, 0);
 }
 
 }  // namespace

@@ -1,0 +1,154 @@
+/// \file read_bench.cpp
+/// Reading speed (issue #17): per STEP file, side by side in one run,
+/// - OpenCASCADE's bare read: STEPCAFControl_Reader::ReadFile + Transfer into an XCAF document
+///   (what contap_read.cpp times with STEPControl_Reader, here with names and colours as the
+///   project reads them);
+/// - the project's read (sv::occ::readStep's stages: parse, transfer, heal) and conversion, on
+///   one thread, by the conversion it has now and by the NurbsConvert conversion it replaced
+///   (convertShape(…, direct = false)), and the conversion on `threads` threads.
+/// Each is run `repeats` times and the least time kept (wall clock; the CPU time of the
+/// process for the one-thread runs too, which the other load of a shared machine disturbs
+/// less). Prints a Markdown table and writes CSV rows.
+/// Usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] FILE.step...
+#include <STEPCAFControl_Reader.hxx>
+#include <TDocStd_Document.hxx>
+#include <XCAFApp_Application.hxx>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "occ_bridge/step_reader.h"
+#include "quiet_messages.h"
+#include "shape_conversion.h"
+#include "step_loading.h"
+
+namespace {
+
+double wallMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double cpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+/// Least wall and CPU time of `repeats` runs of f.
+struct Timing {
+  double wall = std::numeric_limits<double>::infinity(), cpu = std::numeric_limits<double>::infinity();
+};
+template <class F>
+Timing best(int repeats, F&& f) {
+  Timing t;
+  for (int r = 0; r < repeats; ++r) {
+    const double w0 = wallMs(), c0 = cpuMs();
+    f();
+    t.wall = std::min(t.wall, wallMs() - w0);
+    t.cpu = std::min(t.cpu, cpuMs() - c0);
+  }
+  return t;
+}
+
+// OpenCASCADE's bare read and transfer of the file into an XCAF document.
+bool bareRead(const std::string& path) {
+  Handle(TDocStd_Document) doc;
+  const Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
+  app->NewDocument("MDTV-XCAF", doc);
+  STEPCAFControl_Reader reader;
+  reader.SetColorMode(true);
+  reader.SetNameMode(true);
+  reader.SetLayerMode(false);
+  const bool ok = reader.ReadFile(path.c_str()) == IFSelect_RetDone && reader.Transfer(doc);
+  app->Close(doc);
+  return ok;
+}
+
+struct Row {
+  std::string file;
+  int faces = 0;
+  Timing bare, readNow;              ///< bare OCCT; the project's readStep (read + convert, 1 thread)
+  double parse = 0, transfer = 0, heal = 0;  ///< the stages of the best readStep run (wall)
+  Timing before, now, nowThreads;    ///< the conversion alone: NurbsConvert, direct (1 thread), direct (N)
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 3, threads = 2;
+  std::string csv;
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeats" && i + 1 < argc)
+      repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--threads" && i + 1 < argc)
+      threads = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--csv" && i + 1 < argc)
+      csv = argv[++i];
+    else
+      files.push_back(a);
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] FILE.step...\n");
+    return 2;
+  }
+  const sv::occ::detail::QuietMessages quiet(Message_Alarm);
+  std::vector<Row> rows;
+  for (const std::string& path : files) {
+    Row row;
+    row.file = std::filesystem::path(path).filename().string();
+    bool ok = true;
+    row.bare = best(repeats, [&] { ok = bareRead(path) && ok; });
+    sv::occ::ReadOptions one;
+    one.threads = 1;
+    sv::occ::ReadResult r;
+    double bestTotal = std::numeric_limits<double>::infinity();
+    row.readNow = best(repeats, [&] {
+      sv::occ::ReadResult x = sv::occ::readStep(path, one);
+      if (x.readMs + x.convertMs < bestTotal) bestTotal = x.readMs + x.convertMs, r = std::move(x);
+    });
+    if (!ok || !sv::occ::hasModel(r.status)) {
+      std::fprintf(stderr, "%s: skipped (%s)\n", path.c_str(), r.message.c_str());
+      continue;
+    }
+    row.faces = static_cast<int>(r.model.faces.size());
+    row.parse = r.parseMs, row.transfer = r.transferMs, row.heal = r.healMs;
+    const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, {});
+    auto convert = [&](int n, bool direct) {
+      return best(repeats, [&] { sv::occ::detail::convertShape(loaded.shape, loaded.attributes, true, n, direct); });
+    };
+    row.before = convert(1, false);
+    row.now = convert(1, true);
+    row.nowThreads = convert(threads, true);
+    rows.push_back(row);
+    std::fprintf(stderr, "%s done\n", row.file.c_str());
+  }
+
+  std::printf("| file | faces | OCCT read+transfer (ms) | parse | transfer | heal | convert before | convert now | "
+              "convert now, %d threads | read+convert now (ms) | ratio to OCCT, wall | ratio, CPU |\n",
+              threads);
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& w : rows)
+    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", w.file.c_str(),
+                w.faces, w.bare.wall, w.parse, w.transfer, w.heal, w.before.wall, w.now.wall, w.nowThreads.wall,
+                w.readNow.wall, w.readNow.wall / w.bare.wall, w.readNow.cpu / w.bare.cpu);
+  if (!csv.empty()) {
+    std::ofstream out(csv);
+    out << "file,faces,occt_wall_ms,occt_cpu_ms,parse_ms,transfer_ms,heal_ms,convert_before_ms,convert_now_ms,"
+           "convert_now_threads_ms,threads,read_convert_wall_ms,read_convert_cpu_ms,ratio_wall,ratio_cpu\n";
+    for (const Row& w : rows)
+      out << w.file << ',' << w.faces << ',' << w.bare.wall << ',' << w.bare.cpu << ',' << w.parse << ',' << w.transfer
+          << ',' << w.heal << ',' << w.before.wall << ',' << w.now.wall << ',' << w.nowThreads.wall << ',' << threads
+          << ',' << w.readNow.wall << ',' << w.readNow.cpu << ',' << w.readNow.wall / w.bare.wall << ','
+          << w.readNow.cpu / w.bare.cpu << '\n';
+  }
+  return 0;
+}
