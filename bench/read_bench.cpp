@@ -9,7 +9,9 @@
 /// Each is run `repeats` times and the least time kept (wall clock; the CPU time of the
 /// process for the one-thread runs too, which the other load of a shared machine disturbs
 /// less). Prints a Markdown table and writes CSV rows.
-/// Usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] FILE.step...
+/// --read-only: the project's readStep alone (for profiling it: perf record sv_read_bench
+/// --read-only FILE).
+/// Usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] [--read-only] FILE.step...
 #include <STEPCAFControl_Reader.hxx>
 #include <TDocStd_Document.hxx>
 #include <XCAFApp_Application.hxx>
@@ -83,6 +85,7 @@ struct Row {
 
 int main(int argc, char** argv) {
   int repeats = 3, threads = 2;
+  bool readOnly = false;
   std::string csv;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
@@ -91,13 +94,15 @@ int main(int argc, char** argv) {
       repeats = std::max(1, std::atoi(argv[++i]));
     else if (a == "--threads" && i + 1 < argc)
       threads = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--read-only")
+      readOnly = true;
     else if (a == "--csv" && i + 1 < argc)
       csv = argv[++i];
     else
       files.push_back(a);
   }
   if (files.empty()) {
-    std::fprintf(stderr, "usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] FILE.step...\n");
+    std::fprintf(stderr, "usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] [--read-only] FILE.step...\n");
     return 2;
   }
   const sv::occ::detail::QuietMessages quiet(Message_Alarm);
@@ -106,7 +111,7 @@ int main(int argc, char** argv) {
     Row row;
     row.file = std::filesystem::path(path).filename().string();
     bool ok = true;
-    row.bare = best(repeats, [&] { ok = bareRead(path) && ok; });
+    if (!readOnly) row.bare = best(repeats, [&] { ok = bareRead(path) && ok; });
     sv::occ::ReadOptions one;
     one.threads = 1;
     sv::occ::ReadResult r;
@@ -121,6 +126,11 @@ int main(int argc, char** argv) {
     }
     row.faces = static_cast<int>(r.model.faces.size());
     row.parse = r.parseMs, row.transfer = r.transferMs, row.heal = r.healMs;
+    if (readOnly) {
+      std::printf("%s: readStep %.0f ms (parse %.0f, transfer %.0f, heal %.0f, convert %.0f)\n", row.file.c_str(),
+                  row.readNow.wall, r.parseMs, r.transferMs, r.healMs, r.convertMs);
+      continue;
+    }
     const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, {});
     auto convert = [&](int n, bool direct) {
       return best(repeats, [&] { sv::occ::detail::convertShape(loaded.shape, loaded.attributes, true, n, direct); });

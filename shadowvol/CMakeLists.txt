@@ -21,6 +21,7 @@ add_library(sv_core
   src/uv_regions.cpp
   src/accessibility.cpp
   src/pull_search.cpp
+  src/surface_box.cpp
 )
 add_library(sv::core ALIAS sv_core)
 target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -19,7 +19,9 @@
 #include <Geom_Line.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <TColStd_HArray1OfReal.hxx>
+#include <TColgp_Array1OfPnt2d.hxx>
 #include <TColgp_HArray1OfPnt2d.hxx>
+#include <TColStd_Array1OfInteger.hxx>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +34,8 @@ constexpr int kFirstSamples = 4;
 constexpr int kMaxRefinements = 6;
 /// fittedPcurve stops refining when a doubling divides its error by less than this.
 constexpr double kMinGain = 3;
+/// Degree of the interpolants (Geom2dAPI_Interpolate: cubic).
+constexpr int kFitDegree = 3;
 
 /// Interpolation points closer than this (in uv) count as coincident (Geom2dAPI_Interpolate).
 constexpr double kCoincidentUV = 1e-14;
@@ -140,37 +144,35 @@ double inverseConicParameter(const Handle(Geom_Curve)& conic, const Handle(Geom_
   return t;
 }
 
-Handle(Geom2d_BSplineCurve) fittedPcurve(const std::function<gp_Pnt2d(double)>& exact, const std::vector<double>& breaks,
-                                         const Handle(Geom_BSplineSurface)& bspline, double tolerance) {
-  if (breaks.size() < 2) return Handle(Geom2d_BSplineCurve)();
-  const GeomAdaptor_Surface surface(bspline);  // cached span evaluation
+namespace {
+
+// exact() on [a, b] interpolated by a cubic B-spline through n + 1 uniformly spaced samples
+// with one-sided end tangents, refined (n doubled) until the surface points of the interpolant
+// and of exact() at every midpoint between samples are within `tolerance`; null when
+// 2^kMaxRefinements doublings do not get there or a doubling no longer divides the error by
+// kMinGain (a kink or jump inside the interval: cubic interpolation gains 16).
+Handle(Geom2d_BSplineCurve) fittedInterval(const std::function<gp_Pnt2d(double)>& exact, double a, double b,
+                                           const GeomAdaptor_Surface& surface, double tolerance) {
   double previous = 0;
   for (int level = 0, n = kFirstSamples; level <= kMaxRefinements; ++level, n *= 2) {
-    // Samples: n per interval, the breaks themselves included once.
-    std::vector<double> ts;
-    for (size_t k = 0; k + 1 < breaks.size(); ++k)
-      for (int i = 0; i < n; ++i) ts.push_back(breaks[k] + (breaks[k + 1] - breaks[k]) * i / n);
-    ts.push_back(breaks.back());
-    const int count = static_cast<int>(ts.size());
-    Handle(TColgp_HArray1OfPnt2d) points = new TColgp_HArray1OfPnt2d(1, count);
-    Handle(TColStd_HArray1OfReal) params = new TColStd_HArray1OfReal(1, count);
-    for (int i = 0; i < count; ++i) {
-      points->SetValue(i + 1, exact(ts[i]));
-      params->SetValue(i + 1, ts[i]);
+    Handle(TColgp_HArray1OfPnt2d) points = new TColgp_HArray1OfPnt2d(1, n + 1);
+    Handle(TColStd_HArray1OfReal) params = new TColStd_HArray1OfReal(1, n + 1);
+    for (int i = 0; i <= n; ++i) {
+      const double t = i == n ? b : a + (b - a) * i / n;
+      points->SetValue(i + 1, exact(t));
+      params->SetValue(i + 1, t);
     }
+    const double h = (b - a) / n;
     Geom2dAPI_Interpolate interpolate(points, params, false, kCoincidentUV);
-    interpolate.Load(endTangent(exact, ts.front(), ts[1] - ts.front()), endTangent(exact, ts.back(), ts[count - 2] - ts.back()),
-                     false);
+    interpolate.Load(endTangent(exact, a, h), endTangent(exact, b, -h), false);
     interpolate.Perform();
     if (!interpolate.IsDone()) return Handle(Geom2d_BSplineCurve)();
     const Handle(Geom2d_BSplineCurve) fit = interpolate.Curve();
-    // Check between the samples, on the surface; give up when a refinement no longer divides
-    // the error by kMinGain (a kink or jump the breaks miss: cubic interpolation gains 16).
     double worst = 0;
-    for (int i = 0; i + 1 < count && worst <= tolerance * kMinGain * kMinGain; ++i) {
-      const double t = 0.5 * (ts[i] + ts[i + 1]);
-      const gp_Pnt2d a = fit->Value(t), b = exact(t);
-      worst = std::max(worst, surface.Value(a.X(), a.Y()).Distance(surface.Value(b.X(), b.Y())));
+    for (int i = 0; i < n && worst <= tolerance * kMinGain * kMinGain; ++i) {
+      const double t = a + (b - a) * (i + 0.5) / n;
+      const gp_Pnt2d p = fit->Value(t), q = exact(t);
+      worst = std::max(worst, surface.Value(p.X(), p.Y()).Distance(surface.Value(q.X(), q.Y())));
     }
     if (worst <= tolerance) return fit;
     if (level > 0 && worst * kMinGain > previous) return Handle(Geom2d_BSplineCurve)();
@@ -178,4 +180,34 @@ Handle(Geom2d_BSplineCurve) fittedPcurve(const std::function<gp_Pnt2d(double)>& 
   }
   return Handle(Geom2d_BSplineCurve)();
 }
+
+}  // namespace
+
+Handle(Geom2d_BSplineCurve) fittedPcurve(const std::function<gp_Pnt2d(double)>& exact, const std::vector<double>& breaks,
+                                         const Handle(Geom_BSplineSurface)& bspline, double tolerance) {
+  if (breaks.size() < 2) return Handle(Geom2d_BSplineCurve)();
+  const GeomAdaptor_Surface surface(bspline);  // cached span evaluation
+  // Each interval on its own; joined at the breaks with full multiplicity (C0), the shared
+  // pole being exact() at the break, which both neighbours interpolate.
+  std::vector<gp_Pnt2d> poles;
+  std::vector<double> knots;
+  std::vector<int> mults;
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    const Handle(Geom2d_BSplineCurve) piece = fittedInterval(exact, breaks[k], breaks[k + 1], surface, tolerance);
+    if (piece.IsNull()) return piece;
+    for (int i = k == 0 ? 1 : 2; i <= piece->NbPoles(); ++i) poles.push_back(piece->Pole(i));
+    for (int i = k == 0 ? 1 : 2; i <= piece->NbKnots(); ++i) {
+      knots.push_back(piece->Knot(i));
+      mults.push_back(piece->Multiplicity(i));
+    }
+    if (k + 2 < breaks.size()) mults.back() = piece->Degree();  // an interior break: C0
+  }
+  TColgp_Array1OfPnt2d P(1, static_cast<int>(poles.size()));
+  for (size_t i = 0; i < poles.size(); ++i) P.SetValue(static_cast<int>(i) + 1, poles[i]);
+  TColStd_Array1OfReal K(1, static_cast<int>(knots.size()));
+  TColStd_Array1OfInteger M(1, static_cast<int>(mults.size()));
+  for (size_t i = 0; i < knots.size(); ++i) K.SetValue(static_cast<int>(i) + 1, knots[i]), M.SetValue(static_cast<int>(i) + 1, mults[i]);
+  return new Geom2d_BSplineCurve(P, K, M, kFitDegree);
+}
+
 }  // namespace sv::occ::detail

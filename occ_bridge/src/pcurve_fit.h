@@ -46,11 +46,12 @@ double inverseConicParameter(const Handle(Geom_Curve)& conic, const Handle(Geom_
 /// approximates). Callers run this inside guarded().
 gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp_Pnt2d& guess);
 
-/// The pcurve q(t) = exact(t) on [t0, t1] as a cubic B-spline interpolating exact() at
-/// uniformly spaced parameters within each interval between consecutive `breaks` (sorted,
-/// t0 and t1 included), refined until, at every midpoint between samples, the surface points
-/// of the interpolant and of exact() are within `tolerance` of each other. Null when 2^kMaxRefinements
-/// samples per interval do not get there. Callers run this inside guarded().
+/// The pcurve q(t) = exact(t) on [t0, t1] as a cubic B-spline, C0 at the `breaks` (sorted, t0
+/// and t1 included; where q's smoothness may change): within each interval between
+/// consecutive breaks, the interpolant of exact() at uniformly spaced parameters, refined until,
+/// at every midpoint between samples, the surface points of the interpolant and of exact() are
+/// within `tolerance` of each other. Null when 2^kMaxRefinements doublings do not get there in
+/// some interval. Callers run this inside guarded().
 Handle(Geom2d_BSplineCurve) fittedPcurve(const std::function<gp_Pnt2d(double)>& exact, const std::vector<double>& breaks,
                                          const Handle(Geom_BSplineSurface)& surface, double tolerance);
 

@@ -61,6 +61,7 @@
 #include "occt_guard.h"
 #include "pcurve_fit.h"
 #include "shadowvol/parallel_for.h"
+#include "shadowvol/surface_box.h"
 #include "shadowvol/validation.h"
 
 namespace sv::occ::detail {
@@ -96,6 +97,9 @@ constexpr double kProjectionFitRelative = 3e-8;
 /// σ of a directly converted elementary face (elementary_reparam.h) reproduces its surface
 /// within this fraction of the face's size.
 constexpr double kReparamAgreement = 1e-12;
+/// The faces' boxes (sv::faceBox) are within this fraction of each face's pole-box diagonal
+/// of the surface's extremes.
+constexpr double kFaceBoxRelative = 1e-10;
 /// Samples and bisections of addKnotCrossings.
 constexpr int kCrossingSamples = 64;
 constexpr int kCrossingBisections = 40;
@@ -228,7 +232,9 @@ Handle(Geom2d_BSplineCurve) planePcurve(const gp_Pln& plane, const Handle(Geom_B
 // - under a 3D curve that keeps its parameter (or none), a line, B-spline or Bezier pcurve
 //   converted exactly (NurbsConvert copies those);
 // - else the fit of p∘ψ, ψ the conic's parameter of c3 (identity for a 3D curve that keeps
-//   its parameter).
+//   its parameter);
+// - on an elementary surface (cf.reparam), either of the last two mapped by σ, breaking where
+//   it crosses the angles of σ's pieces.
 // Null with `why` set when none of these applies or the fit fails (the face then goes through
 // NurbsConvert).
 Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(Geom_Curve)& curve,
@@ -246,10 +252,6 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
   Handle(Geom2d_Curve) basis = p;
   while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(basis)) basis = t->BasisCurve();
   const bool project = !c3.IsNull() && gap > kKeepGapRelative * cf.size;
-  if (project && cf.reparam) {
-    why = "a pcurve of the file strays from its 3D curve on an elementary surface (NurbsConvert re-approximates it)";
-    return Handle(Geom2d_BSplineCurve)();
-  }
   if (!project && !cf.reparam && k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) {
     Handle(Geom2d_BSplineCurve) pc = exactBSpline(p, a, b);
     if (pc.IsNull()) why = "a pcurve could not be converted to a B-spline";
@@ -261,10 +263,10 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
     const double psi = k3 == ParameterKind::Conic ? conicParameter(curve, c3, t) : t;
     return p->Value(a + (psi - t0) * (b - a) / (t1 - t0));
   };
-  auto exact = [&](double t) {
-    if (cf.reparam) return cf.reparam->map(along(t));
-    return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t);
-  };
+  // On the original surface: q, or the foot point of c3(t) found from there; on the
+  // converted one: that, or its image by σ (an elementary surface).
+  auto onFace = [&](double t) { return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t); };
+  auto exact = [&](double t) { return cf.reparam ? cf.reparam->map(onFace(t)) : onFace(t); };
   // Breaks where q's smoothness changes: the knots of c3, and where ψ reaches a knot of p.
   std::vector<double> breaks{t0, t1};
   if (!c3.IsNull())
@@ -275,8 +277,9 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
       if (!(target > t0 && target < t1)) continue;
       breaks.push_back(k3 == ParameterKind::Conic ? inverseConicParameter(curve, c3, target, t0, t1) : target);
     }
-  if (project) addKnotCrossings(knotsOf(cf.surface, true), knotsOf(cf.surface, false), original, along, t0, t1, breaks);
-  if (cf.reparam) addKnotCrossings(cf.reparam->breaks(0), cf.reparam->breaks(1), Handle(Geom_Surface)(), along, t0, t1, breaks);
+  if (project && !cf.reparam)
+    addKnotCrossings(knotsOf(cf.surface, true), knotsOf(cf.surface, false), original, along, t0, t1, breaks);
+  if (cf.reparam) addKnotCrossings(cf.reparam->breaks(0), cf.reparam->breaks(1), Handle(Geom_Surface)(), onFace, t0, t1, breaks);
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [&](double x) { return x < t0 || x > t1; }), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end(),
@@ -692,6 +695,94 @@ ConvertedFace convertFace(const TopoDS_Face& face) {
   return cf;
 }
 
+namespace {
+
+// True for the faces BRepBndLib::AddOptimal boxes by their edges (OCCT 7.6's CanUseEdges): each
+// coordinate is linear along the surface's rulings, so the face's extremes are on its edges —
+// planes, cylinders, cones, extrusions, B-spline and Bezier surfaces of degree 1 with one span
+// in a direction.
+bool boxedByEdges(const TopoDS_Face& face) {
+  const BRepAdaptor_Surface s(face, false);
+  switch (s.GetType()) {
+    case GeomAbs_Plane:
+    case GeomAbs_Cylinder:
+    case GeomAbs_Cone:
+    case GeomAbs_SurfaceOfExtrusion: return true;
+    case GeomAbs_BSplineSurface: {
+      const Handle(Geom_BSplineSurface) b = s.BSpline();
+      return (b->UDegree() == 1 && b->NbUKnots() == 2) || (b->VDegree() == 1 && b->NbVKnots() == 2);
+    }
+    case GeomAbs_BezierSurface: {
+      const Handle(Geom_BezierSurface) b = s.Bezier();
+      return b->UDegree() == 1 || b->VDegree() == 1;
+    }
+    default: return false;
+  }
+}
+
+// The model's bounding box. optimalBox: tight — the faces' boxes in parallel, those bounded by
+// their edges (boxedByEdges) by AddOptimal, the others from their converted surfaces
+// (sv::faceBox: the box BRepBndLib::AddOptimal makes of the face over its uv bounds, within
+// kFaceBoxRelative, at a fraction of its cost); the faces in Model::problems and the edges and
+// vertices outside faces by AddOptimal. Else, or when AddOptimal fails, BRepBndLib::Add.
+Box modelBox(const Model& m, const TopoDS_Shape& shape, const std::vector<TopoDS_Face>& faces, bool optimalBox,
+             int threads, std::string& error) {
+  Box out;
+  if (optimalBox) {
+    std::vector<Box> boxes(m.faces.size());
+    std::vector<char> failed(m.faces.size(), 0);
+    parallelFor(static_cast<int>(m.faces.size()), threads, [&](int i) {
+      const TopoDS_Face& face = faces[m.faces[i].sourceIndex];
+      if (!boxedByEdges(face)) {
+        boxes[i] = faceBox(m, i, kFaceBoxRelative);
+        return;
+      }
+      Bnd_Box b;
+      std::string ignored;
+      failed[i] = !guarded([&] { BRepBndLib::AddOptimal(face, b, false, false); }, ignored) || b.IsVoid();
+      if (failed[i]) return;
+      double x0, y0, z0, x1, y1, z1;
+      b.Get(x0, y0, z0, x1, y1, z1);
+      boxes[i].add(glm::dvec3(x0, y0, z0));
+      boxes[i].add(glm::dvec3(x1, y1, z1));
+    });
+    for (const Box& b : boxes) out.add(b);
+    optimalBox = std::none_of(failed.begin(), failed.end(), [](char f) { return f != 0; });
+    Bnd_Box rest;
+    const bool boxed = guarded(
+        [&] {
+          TopoDS_Compound loose;
+          BRep_Builder builder;
+          builder.MakeCompound(loose);
+          bool any = false;
+          for (const FaceProblem& p : m.problems) builder.Add(loose, faces[p.face]), any = true;
+          for (TopExp_Explorer ex(shape, TopAbs_EDGE, TopAbs_FACE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
+          for (TopExp_Explorer ex(shape, TopAbs_VERTEX, TopAbs_EDGE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
+          if (any) BRepBndLib::AddOptimal(loose, rest, false, false);
+        },
+        error);
+    if (boxed && optimalBox && !rest.IsVoid()) {
+      double x0, y0, z0, x1, y1, z1;
+      rest.Get(x0, y0, z0, x1, y1, z1);
+      out.add(glm::dvec3(x0, y0, z0));
+      out.add(glm::dvec3(x1, y1, z1));
+    }
+    if (boxed && optimalBox && !out.empty()) return out;
+    out = Box();
+  }
+  Bnd_Box box;
+  guarded([&] { BRepBndLib::Add(shape, box, false); }, error);
+  if (!box.IsVoid()) {
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    out.add(glm::dvec3(x0, y0, z0));
+    out.add(glm::dvec3(x1, y1, z1));
+  }
+  return out;
+}
+
+}  // namespace
+
 Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads,
                    bool direct, std::vector<std::string>* methods) {
   Model m;
@@ -992,11 +1083,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   std::vector<Method> firstMethod(n, Method::NurbsConvert);
   std::vector<ConvertedFace> converted(n);
   std::vector<FaceBuild> built(n);
-  std::vector<Bnd_Box> faceBoxes(n);
-  std::vector<char> boxed1(n, 0);  // faceBoxes[i] made
   parallelFor(n, threads, [&](int i) {
-    std::string boxError;
-    if (optimalBox) boxed1[i] = guarded([&] { BRepBndLib::AddOptimal(faces[i], faceBoxes[i], false, false); }, boxError);
     std::string ignored;
     guarded(
         [&] {
@@ -1065,40 +1152,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   std::stable_sort(m.problems.begin(), m.problems.end(),
                    [](const FaceProblem& x, const FaceProblem& y) { return x.face < y.face; });
 
-  // Bounding box: tight when AddOptimal works (BRepBndLib::AddOptimal(shape) without
-  // triangulation or tolerances, assembled from the faces' boxes of step 1 and the edges and
-  // vertices outside faces), else the classic one.
-  Bnd_Box box;
-  bool boxed = optimalBox && std::all_of(boxed1.begin(), boxed1.end(), [](char b) { return b != 0; });
-  if (boxed) {
-    for (const Bnd_Box& b : faceBoxes)
-      if (!b.IsVoid()) {
-        double x0, y0, z0, x1, y1, z1;
-        b.Get(x0, y0, z0, x1, y1, z1);
-        box.Update(x0, y0, z0, x1, y1, z1);
-      }
-    boxed = guarded(
-        [&] {
-          TopoDS_Compound loose;
-          BRep_Builder builder;
-          builder.MakeCompound(loose);
-          bool any = false;
-          for (TopExp_Explorer ex(shape, TopAbs_EDGE, TopAbs_FACE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
-          for (TopExp_Explorer ex(shape, TopAbs_VERTEX, TopAbs_EDGE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
-          if (any) BRepBndLib::AddOptimal(loose, box, false, false);
-        },
-        error);
-  }
-  if (!boxed || box.IsVoid()) {
-    box.SetVoid();
-    guarded([&] { BRepBndLib::Add(shape, box, false); }, error);
-  }
-  if (!box.IsVoid()) {
-    double x0, y0, z0, x1, y1, z1;
-    box.Get(x0, y0, z0, x1, y1, z1);
-    m.box.add(glm::dvec3(x0, y0, z0));
-    m.box.add(glm::dvec3(x1, y1, z1));
-  }
+  m.box = modelBox(m, shape, faces, optimalBox, threads, error);
   return m;
 }
 

@@ -13,7 +13,10 @@
 ///   same (u, v);
 ///   each trim no further from the file's edge curve (GeomAPI_ProjectPointOnCurve) than the
 ///   NurbsConvert conversion's trim, within kEdgeAgreement of the diagonal.
+#include <BRepTopAdaptor_FClass2d.hxx>
+#include <Precision.hxx>
 #include <BRepTools.hxx>
+#include <Bnd_Box.hxx>
 #include <BRep_Tool.hxx>
 #include <ElSLib.hxx>
 #include <GeomAdaptor_Surface.hxx>
@@ -49,6 +52,14 @@ constexpr double kSameSurface = 1e-12;
 /// Samples per face (surfaces) and per co-edge (trims).
 constexpr int kSurfaceSamples = 25;
 constexpr int kTrimSamples = 16;
+/// Sampling of the box oracle (sampledBox): grid per face, points per edge; the model's box
+/// contains the samples within kBoxContains of the diagonal and exceeds them by at most
+/// kBoxSampling (what a kBoxGrid² grid can miss of a face's extreme, plus BRepBndLib's gap
+/// around the faces it boxes by their edges).
+constexpr int kBoxGrid = 100;
+constexpr int kBoxEdgeSamples = 100;
+constexpr double kBoxContains = 1e-9;
+constexpr double kBoxSampling = 1e-4;
 /// Random points per face at which σ is checked.
 constexpr int kReparamSamples = 200;
 
@@ -169,6 +180,64 @@ gp_Pnt onOwn(const Handle(Geom_Surface)& s, const glm::dvec3& p) {
     default: ElSLib::Parameters(a.Torus(), P, u, v); break;
   }
   return s->Value(u, v);
+}
+
+// The box of points of the shape's faces sampled by OpenCASCADE: each face's own surface on a
+// kBoxGrid² grid over its uv bounds — only the points inside the face
+// (BRepTopAdaptor_FClass2d) when `trimmed` — and kBoxEdgeSamples points of each edge's 3D curve.
+Bnd_Box sampledBox(const TopoDS_Shape& shape, bool trimmed) {
+  Bnd_Box box;
+  for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Face face = TopoDS::Face(ex.Current());
+    const Handle(Geom_Surface) S = BRep_Tool::Surface(face);
+    double u0, u1, v0, v1;
+    BRepTools::UVBounds(face, u0, u1, v0, v1);
+    BRepTopAdaptor_FClass2d inside(face, Precision::PConfusion());
+    for (int i = 0; i <= kBoxGrid; ++i)
+      for (int j = 0; j <= kBoxGrid; ++j) {
+        const gp_Pnt2d uv(u0 + (u1 - u0) * i / kBoxGrid, v0 + (v1 - v0) * j / kBoxGrid);
+        if (!trimmed || inside.Perform(uv) != TopAbs_OUT) box.Add(S->Value(uv.X(), uv.Y()));
+      }
+  }
+  for (TopExp_Explorer ex(shape, TopAbs_EDGE); ex.More(); ex.Next()) {
+    double f, l;
+    const Handle(Geom_Curve) C = BRep_Tool::Curve(TopoDS::Edge(ex.Current()), f, l);
+    if (C.IsNull()) continue;
+    for (int k = 0; k <= kBoxEdgeSamples; ++k) box.Add(C->Value(f + (l - f) * k / kBoxEdgeSamples));
+  }
+  return box;
+}
+
+// The model's box (each face's surface over its uv bounds, or its edges for ruled faces)
+// against boxes of the shape's sampled points (sampledBox): it contains the points of the
+// trimmed faces (within kBoxContains of the diagonal) and exceeds the box of the faces'
+// surfaces over their whole uv bounds by no more than the sampling misses (kBoxSampling).
+// (OpenCASCADE's own BRepBndLib::AddOptimal, the box before, fails the first on wrenchnut.stp:
+// its optimiser misses extremes of B-spline and sphere faces — over their uv bounds by up to
+// 4 % of the diagonal on ec_turbine-A.stp, t20_data.step and wrenchnut.stp.)
+TEST(ConversionPaths, TheBoxContainsTheFacesAndNoMore) {
+  int files = 0;
+  for (const std::string& path : stepFiles()) {
+    SCOPED_TRACE(path);
+    const occ::detail::LoadedStep loaded = occ::detail::loadStep(path, {});
+    if (loaded.status != occ::ReadStatus::Ok) continue;
+    ++files;
+    const Model m = occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1);
+    const Bnd_Box faces = sampledBox(loaded.shape, true), rectangles = sampledBox(loaded.shape, false);
+    ASSERT_FALSE(faces.IsVoid());
+    double lo[3], hi[3], LO[3], HI[3];
+    faces.Get(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    rectangles.Get(LO[0], LO[1], LO[2], HI[0], HI[1], HI[2]);
+    const double diag = m.box.diagonal();
+    for (int k = 0; k < 3; ++k) {
+      SCOPED_TRACE("coordinate " + std::to_string(k));
+      EXPECT_LE(m.box.lo[k], lo[k] + kBoxContains * diag);
+      EXPECT_GE(m.box.hi[k], hi[k] - kBoxContains * diag);
+      EXPECT_GE(m.box.lo[k], LO[k] - kBoxSampling * diag);
+      EXPECT_LE(m.box.hi[k], HI[k] + kBoxSampling * diag);
+    }
+  }
+  EXPECT_GE(files, 5);
 }
 
 // σ (elementary_reparam.h) of every directly converted cylinder, cone, sphere and torus face:
