@@ -127,8 +127,14 @@ int main(int argc, char** argv) {
     row.faces = static_cast<int>(r.model.faces.size());
     row.parse = r.parseMs, row.transfer = r.transferMs, row.heal = r.healMs;
     if (readOnly) {
-      std::printf("%s: readStep %.0f ms (parse %.0f, transfer %.0f, heal %.0f, convert %.0f)\n", row.file.c_str(),
-                  row.readNow.wall, r.parseMs, r.transferMs, r.healMs, r.convertMs);
+      const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, {});
+      std::vector<std::string> methods;
+      sv::occ::detail::convertShape(loaded.shape, loaded.attributes, true, 1, true, &methods);
+      const auto count = [&](const char* m) { return std::count(methods.begin(), methods.end(), std::string(m)); };
+      std::printf("%s: readStep %.0f ms (parse %.0f, transfer %.0f, heal %.0f, convert %.0f); faces direct %ld, "
+                  "NurbsConvert %ld, fallback %ld, failed %ld\n",
+                  row.file.c_str(), row.readNow.wall, r.parseMs, r.transferMs, r.healMs, r.convertMs, count("direct"),
+                  count("NurbsConvert"), count("fallback"), count(""));
       continue;
     }
     const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, {});

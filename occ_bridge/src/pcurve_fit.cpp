@@ -32,8 +32,10 @@ namespace {
 /// Samples per interval of the first interpolation, and how often fittedPcurve doubles them.
 constexpr int kFirstSamples = 4;
 constexpr int kMaxRefinements = 6;
-/// fittedPcurve stops refining when a doubling divides its error by less than this.
+/// fittedPcurve stops refining when a doubling divides its error by less than this, from
+/// the kGainFromLevel-th doubling on (the first ones may not resolve a wavy curve yet).
 constexpr double kMinGain = 3;
+constexpr int kGainFromLevel = 3;
 /// Degree of the interpolants (Geom2dAPI_Interpolate: cubic).
 constexpr int kFitDegree = 3;
 
@@ -44,6 +46,8 @@ constexpr double kCoincidentUV = 1e-14;
 /// or to 1 when unbounded) below which it stops.
 constexpr int kFootIterations = 12;
 constexpr double kFootStep = 1e-14;
+/// footPoint's clamp lets its point this far (relative to the range) outside the bounds.
+constexpr double kFootMargin = 1e-4;
 
 /// Iterations and final bracket (fraction of the range) of inverseConicParameter.
 constexpr int kInverseIterations = 60;
@@ -71,6 +75,11 @@ gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp
   const bool clampU = !surface.IsUPeriodic() && !Precision::IsInfinite(u0) && !Precision::IsInfinite(u1);
   const bool clampV = !surface.IsVPeriodic() && !Precision::IsInfinite(v0) && !Precision::IsInfinite(v1);
   const double su = clampU ? u1 - u0 : 1.0, sv = clampV ? v1 - v0 : 1.0;
+  // The bounds widened by kFootMargin, so that foot points of a curve running along the
+  // surface's boundary just outside it (as its file pcurve does) extrapolate smoothly rather
+  // than stop at the boundary: the clamp's kink would spoil their fit.
+  const double uLo = u0 - kFootMargin * su, uHi = u1 + kFootMargin * su;
+  const double vLo = v0 - kFootMargin * sv, vHi = v1 + kFootMargin * sv;
   double u = guess.X(), v = guess.Y();
   for (int k = 0; k < kFootIterations; ++k) {
     gp_Pnt S;
@@ -82,8 +91,8 @@ gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp
     const double gu = Su.Dot(r), gv = Sv.Dot(r);
     const double du = -(c * gu - b * gv) / det, dv = -(a * gv - b * gu) / det;
     u += du, v += dv;
-    if (clampU) u = std::clamp(u, u0, u1);
-    if (clampV) v = std::clamp(v, v0, v1);
+    if (clampU) u = std::clamp(u, uLo, uHi);
+    if (clampV) v = std::clamp(v, vLo, vHi);
     if (std::abs(du) <= kFootStep * su && std::abs(dv) <= kFootStep * sv) break;
   }
   return gp_Pnt2d(u, v);
@@ -149,8 +158,9 @@ namespace {
 // exact() on [a, b] interpolated by a cubic B-spline through n + 1 uniformly spaced samples
 // with one-sided end tangents, refined (n doubled) until the surface points of the interpolant
 // and of exact() at every midpoint between samples are within `tolerance`; null when
-// 2^kMaxRefinements doublings do not get there or a doubling no longer divides the error by
-// kMinGain (a kink or jump inside the interval: cubic interpolation gains 16).
+// 2^kMaxRefinements doublings do not get there or a doubling (from the kGainFromLevel-th on)
+// no longer divides the error by kMinGain (a kink or jump inside the interval: cubic
+// interpolation gains 16).
 Handle(Geom2d_BSplineCurve) fittedInterval(const std::function<gp_Pnt2d(double)>& exact, double a, double b,
                                            const GeomAdaptor_Surface& surface, double tolerance) {
   double previous = 0;
@@ -175,7 +185,7 @@ Handle(Geom2d_BSplineCurve) fittedInterval(const std::function<gp_Pnt2d(double)>
       worst = std::max(worst, surface.Value(p.X(), p.Y()).Distance(surface.Value(q.X(), q.Y())));
     }
     if (worst <= tolerance) return fit;
-    if (level > 0 && worst * kMinGain > previous) return Handle(Geom2d_BSplineCurve)();
+    if (level >= kGainFromLevel && worst * kMinGain > previous) return Handle(Geom2d_BSplineCurve)();
     previous = worst;
   }
   return Handle(Geom2d_BSplineCurve)();

@@ -41,7 +41,8 @@ double inverseConicParameter(const Handle(Geom_Curve)& conic, const Handle(Geom_
                              double t0, double t1);
 
 /// The point of `surface` nearest P, by Gauss-Newton from `guess` (a nearby point: the
-/// original pcurve's), clamped to the surface's bounds in its non-periodic directions: the foot
+/// original pcurve's), clamped to the surface's bounds (widened by a ten-thousandth of the range)
+/// in its non-periodic directions: the foot
 /// points of a 3D curve its file pcurve strays from (what BRepLib's same-parameter repair
 /// approximates). Callers run this inside guarded().
 gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp_Pnt2d& guess);
