@@ -13,6 +13,9 @@ namespace {
 
 /// Leaves (patches split off) at most per side of the box.
 constexpr int kMaxBoxLeaves = 4096;
+/// faceBox brackets the uv range of pcurves of at most this many knot spans (on their edge's
+/// range); longer ones (fitted pcurves, whose poles hug them) are bounded by those poles.
+constexpr int kBracketedSpans = 16;
 
 using Patch = BezierPatch<glm::dvec4>;
 
@@ -74,39 +77,59 @@ double extreme(const std::vector<Patch>& patches, int k, double sign, double tol
   return result;
 }
 
-// A lower bound of sign · x_k over the curve c, within `tolerance` of its least value (the
-// same branch and bound over its Bézier segments, split at their middle).
+// A lower bound of sign · x_k over the curve c, within `tolerance` of its least value: the same
+// branch and bound over its Bézier segments (homogeneous poles), split at their middle by de
+// Casteljau.
 double curveExtreme(const Curve2& c, int k, double sign, double tolerance) {
+  using Poles = std::vector<glm::dvec3>;
   auto value = [&](const glm::dvec3& h) { return sign * h[k] / h.z; };
-  auto bound = [&](const Curve2& s) {
+  auto bound = [&](const Poles& P) {
     double lo = std::numeric_limits<double>::infinity();
-    for (const glm::dvec3& h : s.poles) lo = std::min(lo, value(h));
+    for (const glm::dvec3& h : P) lo = std::min(lo, value(h));
     return lo;
   };
-  std::vector<std::pair<Curve2, double>> open;
+  std::vector<std::pair<Poles, double>> open;
   double best = std::numeric_limits<double>::infinity(), result = best;
-  for (Curve2& s : bezierSegments(c)) {
+  for (const Curve2& s : bezierSegments(c)) {
     best = std::min({best, value(s.poles.front()), value(s.poles.back())});
-    const double b = bound(s);
-    open.emplace_back(std::move(s), b);
+    open.emplace_back(s.poles, bound(s.poles));
   }
   int leaves = 0;
   while (!open.empty()) {
-    auto [s, b] = std::move(open.back());
+    auto [P, b] = std::move(open.back());
     open.pop_back();
     if (b >= best - tolerance || leaves >= kMaxBoxLeaves) {
       result = std::min(result, b);
       continue;
     }
     ++leaves;
-    auto halves = splitCurve(s, 0.5 * (s.firstParam() + s.lastParam()));
-    for (Curve2* h : {&halves.first, &halves.second}) {
-      best = std::min(best, value(h->poles.back()));
-      const double hb = bound(*h);
-      open.emplace_back(std::move(*h), hb);
+    const size_t n = P.size();
+    Poles L(n), R(n);
+    for (size_t r = 0; r < n; ++r) {
+      L[r] = P[0];
+      R[n - 1 - r] = P[n - 1 - r];
+      for (size_t i = 0; i + 1 < n - r; ++i) P[i] = 0.5 * (P[i] + P[i + 1]);
     }
+    best = std::min(best, value(R.front()));
+    const double bl = bound(L), br = bound(R);
+    open.emplace_back(std::move(L), bl);
+    open.emplace_back(std::move(R), br);
   }
   return result;
+}
+
+// The index i of the knot span [knots[i], knots[i+1]) of c holding t (i in [degree, n − 1]).
+int spanIndex(const Curve2& c, double t) {
+  const int n = c.poleCount();
+  const auto it = std::upper_bound(c.knots.begin() + c.degree + 1, c.knots.begin() + n, t);
+  return static_cast<int>(it - c.knots.begin()) - 1;
+}
+
+// Non-empty knot spans of c meeting [a, b].
+int spanCount(const Curve2& c, double a, double b) {
+  int count = 0;
+  for (int i = spanIndex(c, a); i < c.poleCount() && c.knots[i] < b; ++i) count += c.knots[i + 1] > c.knots[i] ? 1 : 0;
+  return count;
 }
 
 // The part of P over [u0, u1] × [v0, v1] (P overlaps it), by de Casteljau splits.
@@ -149,12 +172,22 @@ Box faceBox(const Model& m, int face, double relative) {
     for (int c : loop.coedges) {
       const CoEdge& ce = m.coedges[c];
       const Edge& e = m.edges[ce.edge];
-      Curve2 p = ce.pcurve;
+      const Curve2& p = ce.pcurve;
       const double a = std::max(e.t0, p.firstParam()), b = std::min(e.t1, p.lastParam());
-      if (a < b && (a > p.firstParam() || b < p.lastParam())) p = restrictCurve(p, a, b);
+      if (spanCount(p, a, b) > kBracketedSpans) {
+        // Many spans (a fitted pcurve): the poles of the spans over [a, b] hug the curve.
+        const int first = std::max(0, spanIndex(p, a) - p.degree), last = spanIndex(p, b);
+        for (int i = first; i <= last; ++i)
+          for (int k = 0; k < 2; ++k) {
+            const double x = p.poles[i][k] / p.poles[i].z;
+            lo[k] = std::min(lo[k], x), hi[k] = std::max(hi[k], x);
+          }
+        continue;
+      }
+      const Curve2 q = a < b && (a > p.firstParam() || b < p.lastParam()) ? restrictCurve(p, a, b) : p;
       for (int k = 0; k < 2; ++k) {
-        lo[k] = std::min(lo[k], curveExtreme(p, k, 1.0, uvTolerance));
-        hi[k] = std::max(hi[k], -curveExtreme(p, k, -1.0, uvTolerance));
+        lo[k] = std::min(lo[k], curveExtreme(q, k, 1.0, uvTolerance));
+        hi[k] = std::max(hi[k], -curveExtreme(q, k, -1.0, uvTolerance));
       }
     }
   return surfaceBox(f.surface, lo[0], hi[0], lo[1], hi[1], tolerance);

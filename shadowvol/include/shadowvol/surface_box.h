@@ -21,7 +21,8 @@ namespace sv {
 Box surfaceBox(const BSplineSurface& s, double u0, double u1, double v0, double v1, double tolerance);
 
 /// The box of a face: its surface over the (u, v) box of its co-edges' pcurves (each on its
-/// edge's range, bracketed the same way), clamped to the surface's domain (the whole domain
+/// edge's range, bracketed the same way; a pcurve of many knot spans bounded by the poles of
+/// its spans over that range, which hug it), clamped to the surface's domain (the whole domain
 /// for a face without co-edges) — the box BRepBndLib::AddOptimal makes of a face over its uv
 /// bounds (BRepTools::UVBounds), within `relative` of the face's pole-box diagonal.
 Box faceBox(const Model& m, int face, double relative);
