@@ -77,12 +77,16 @@ std::shared_ptr<const ElementaryReparam> ElementaryReparam::make(const Handle(Ge
       continue;
     }
     dir.period = (d == 0 ? original->IsUPeriodic() : original->IsVPeriodic()) ? 2 * M_PI : 0.0;
-    // Angles at the knots (near the knots themselves, which equal them up to a segmenting
-    // shift), and each span's Möbius map from the angle at its middle.
-    for (double s : dir.s) dir.theta.push_back(nearest(angleAt(d, s), s));
+    // Angles at the knots, unwrapped from the face's lower bound along the knots (a circular
+    // span's knot interval equals its angle up to a segmenting shift, and a re-origined
+    // B-spline starts at 0), and each span's Möbius map from the angle at its middle.
+    const double lower = d == 0 ? u0 : v0;
+    dir.theta.push_back(nearest(angleAt(d, dir.s.front()), lower));
+    for (size_t k = 1; k < dir.s.size(); ++k)
+      dir.theta.push_back(nearest(angleAt(d, dir.s[k]), dir.theta[k - 1] + (dir.s[k] - dir.s[k - 1])));
     for (size_t k = 0; k + 1 < dir.s.size(); ++k) {
       const double sm = 0.5 * (dir.s[k] + dir.s[k + 1]);
-      const double xm = std::tan(0.5 * (nearest(angleAt(d, sm), sm) - dir.theta[k]));
+      const double xm = std::tan(0.5 * (nearest(angleAt(d, sm), dir.theta[k] + (sm - dir.s[k])) - dir.theta[k]));
       const double xb = std::tan(0.5 * (dir.theta[k + 1] - dir.theta[k]));
       if (!(xb > 0) || xm == xb) return nullptr;
       const double r = (xb - 2 * xm) / (xm - xb);

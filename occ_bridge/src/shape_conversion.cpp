@@ -397,6 +397,7 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
 }
 
 bool nurbsConvertMisplacesSeam(const TopoDS_Face& face);
+Handle(Geom_BSplineSurface) trimmedBSpline(const TopoDS_Face& fwd, double size, UVBox& box);
 
 namespace {
 
@@ -456,7 +457,7 @@ bool convertsDirectly(const TopoDS_Face& face) {
   const Handle(Standard_Type) t = s->DynamicType();
   if (t == STANDARD_TYPE(Geom_BSplineSurface) || t == STANDARD_TYPE(Geom_BezierSurface) || t == STANDARD_TYPE(Geom_Plane))
     return true;
-  return isElementary(s) && !nurbsConvertMisplacesSeam(face);
+  return isElementary(s);
 }
 
 ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
@@ -485,7 +486,10 @@ ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
           BRepTools::UVBounds(fwd, u0, u1, v0, v1);
           basis = new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1);
         } else if (isElementary(s)) {
-          basis = nurbsConvertSurface(fwd);
+          // NurbsConvert's B-spline, or where NurbsConvert misplaces the seam the fallback's.
+          UVBox box{};
+          basis = nurbsConvertMisplacesSeam(fwd) ? Handle(Geom_Surface)(trimmedBSpline(fwd, cf.size, box))
+                                                 : Handle(Geom_Surface)(nurbsConvertSurface(fwd));
           if (basis.IsNull()) {
             error = "the elementary surface could not be converted to a B-spline";
             return;
@@ -561,22 +565,20 @@ bool nurbsConvertMisplacesSeam(const TopoDS_Face& face) {
   return u1 - u0 > P * (1 - kFullPeriodSlack) && std::abs(std::remainder(u0, P)) > kFullPeriodSlack * P;
 }
 
-// The fallback when NurbsConvert spoils a face: the original surface itself, trimmed to the
-// face's tight uv box (re-origined in u when it is periodic, see reoriginedU), converted by
-// GeomConvert; cf.converted is the original FORWARD face and its pcurves are made by
-// projection (convertShape, cf.byProjection). False if it fails.
-bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
+// The face's surface trimmed to its tight uv box (`box`; re-origined in u when it is periodic,
+// see reoriginedU), converted by GeomConvert and clamped; null if that fails.
+Handle(Geom_BSplineSurface) trimmedBSpline(const TopoDS_Face& fwd, double size, UVBox& box) {
   const Handle(Geom_Surface) s0 = BRep_Tool::Surface(fwd);
-  if (s0.IsNull()) return false;
+  if (s0.IsNull()) return Handle(Geom_BSplineSurface)();
   // Tight uv box from the original pcurves.
   Bnd_Box2d tight;
   for (TopExp_Explorer ex(fwd, TopAbs_EDGE); ex.More(); ex.Next()) {
     double a, b;
     const Handle(Geom2d_Curve) p = BRep_Tool::CurveOnSurface(TopoDS::Edge(ex.Current()), fwd, a, b);
-    if (p.IsNull()) return false;
+    if (p.IsNull()) return Handle(Geom_BSplineSurface)();
     for (int k = 0; k <= 4 * kGapSamples; ++k) tight.Add(p->Value(a + (b - a) * k / (4 * kGapSamples)));
   }
-  if (tight.IsVoid()) return false;
+  if (tight.IsVoid()) return Handle(Geom_BSplineSurface)();
   double u0, v0, u1, v1;
   tight.Get(u0, v0, u1, v1);
   double bu0, bu1, bv0, bv1;
@@ -602,11 +604,19 @@ bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
   Handle(Geom_Surface) basis = s0;
   double du = 0;
   if (s0->IsUPeriodic()) {
-    const Handle(Geom_Surface) r = reoriginedU(s0, u0, 0.5 * (v0 + v1), std::max(kReoriginAgreement * cf.size, Precision::Confusion()));
+    const Handle(Geom_Surface) r = reoriginedU(s0, u0, 0.5 * (v0 + v1), std::max(kReoriginAgreement * size, Precision::Confusion()));
     if (!r.IsNull()) basis = r, du = u0;
   }
-  Handle(Geom_BSplineSurface) b =
-      clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(basis, u0 - du, u1 - du, v0, v1)));
+  box = {u0, u1, v0, v1};
+  return clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(basis, u0 - du, u1 - du, v0, v1)));
+}
+
+// The fallback when NurbsConvert spoils a face: the original surface itself as trimmedBSpline
+// makes it; cf.converted is the original FORWARD face and its pcurves are made by projection
+// (convertShape, cf.byProjection). False if it fails.
+bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
+  UVBox box{};
+  const Handle(Geom_BSplineSurface) b = trimmedBSpline(fwd, cf.size, box);
   if (b.IsNull()) return false;
   TopTools_IndexedMapOfShape edges;
   TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
@@ -617,7 +627,7 @@ bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
   cf.surface = b;
   cf.periodU = cf.periodV = 0;
   cf.byProjection = true;
-  cf.originalBox = {u0, u1, v0, v1};
+  cf.originalBox = box;
   return true;
 }
 

@@ -45,8 +45,7 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face);
 ConvertedFace convertFace(const TopoDS_Face& face);
 
 /// True when the face's own surface is a B-spline, Bezier or plane surface, or a cylinder, cone,
-/// sphere or torus whose seam NurbsConvert does not misplace: convertFaceDirect then converts it
-/// without BRepBuilderAPI_NurbsConvert.
+/// sphere or torus: convertFaceDirect then converts it without BRepBuilderAPI_NurbsConvert.
 bool convertsDirectly(const TopoDS_Face& face);
 
 /// The direct conversion (ConvertedFace::direct) of a face convertsDirectly accepts: the
@@ -56,8 +55,10 @@ bool convertsDirectly(const TopoDS_Face& face);
 /// by convertShape. The same surface as convertFace's (NurbsConvert keeps B-spline and Bezier
 /// surfaces and converts a plane the same way) without its re-approximated pcurves and
 /// tolerance checks. An elementary surface becomes the B-spline NurbsConvert makes of it
-/// (BRepTools_NurbsConvertModification::NewSurface, step for step), with the exact map of the
-/// face's (u, v) onto it (ConvertedFace::reparam) through which convertShape fits its pcurves.
+/// (BRepTools_NurbsConvertModification::NewSurface, step for step) — or, where NurbsConvert
+/// misplaces the seam (a full-period cylinder or cone off the period's origin), the fallback's
+/// re-origined B-spline (convertFaceByProjection) — with the exact map of the face's (u, v) onto
+/// it (ConvertedFace::reparam) through which convertShape fits its pcurves.
 /// Never throws; failures are in ConvertedFace::error.
 ConvertedFace convertFaceDirect(const TopoDS_Face& face);
 
