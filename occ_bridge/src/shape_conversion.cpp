@@ -93,6 +93,9 @@ constexpr double kPcurveFitRelative = 1e-10;
 /// NurbsConvert re-approximates such pcurves (BRepLib's same-parameter repair): the model then
 /// meets its 3D curves as closely as OpenCASCADE's own conversion does.
 constexpr double kKeepGapRelative = 1e-8;
+/// A direct pcurve's fit may take this share of the slack allowedGap leaves beyond the file's
+/// gap ((kGapGrowth − 1)·gap + Precision::Confusion()) when that exceeds its stated tolerance.
+constexpr double kFitShareOfSlack = 0.5;
 constexpr double kProjectionFitRelative = 3e-8;
 /// σ of a directly converted elementary face (elementary_reparam.h) reproduces its surface
 /// within this fraction of the face's size.
@@ -286,8 +289,12 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
                            [&](double x, double y) { return y - x <= kBreakMerge * (t1 - t0); }),
                breaks.end());
   breaks.back() = t1;
-  Handle(Geom2d_BSplineCurve) pc =
-      fittedPcurve(exact, breaks, cf.surface, (project ? kProjectionFitRelative : kPcurveFitRelative) * cf.size);
+  // The fit's tolerance: its stated fraction of the face's size, or a share of what the
+  // check after it (allowedGap) tolerates beyond the file's own gap, if that is more.
+  const double slack = (kGapGrowth - 1) * gap + Precision::Confusion();
+  const double tolerance =
+      std::max((project ? kProjectionFitRelative : kPcurveFitRelative) * cf.size, kFitShareOfSlack * slack);
+  Handle(Geom2d_BSplineCurve) pc = fittedPcurve(exact, breaks, cf.surface, tolerance);
   if (pc.IsNull()) why = "a pcurve following its 3D curve's B-spline parameter could not be fitted";
   return pc;
 }
