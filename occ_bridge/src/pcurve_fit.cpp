@@ -53,7 +53,8 @@ constexpr double kFootMargin = 1e-4;
 constexpr int kInverseIterations = 60;
 constexpr double kInverseStep = 1e-15;
 
-/// The one-sided differences of endTangent step this fraction of the first sample spacing.
+/// The one-sided differences of endTangent step this fraction of the first sample spacing
+/// (kFirstSamples per interval).
 constexpr double kTangentStep = 1e-2;
 
 // exact'(t) from one side (h > 0: forward, h < 0: backward; |h| the sample spacing) by the
@@ -163,30 +164,43 @@ namespace {
 // interpolation gains 16).
 Handle(Geom2d_BSplineCurve) fittedInterval(const std::function<gp_Pnt2d(double)>& exact, double a, double b,
                                            const GeomAdaptor_Surface& surface, double tolerance) {
+  // exact() is evaluated once per parameter: a doubling's samples are the previous samples and
+  // midpoints; the end tangents are taken once, at the first spacing.
+  // (i / n first: the same double for i / n and 2i / 2n, so a doubling meets its samples.)
+  auto param = [&](int i, int n) { return i == n ? b : a + (b - a) * (static_cast<double>(i) / n); };
+  std::vector<gp_Pnt2d> values;
+  for (int i = 0; i <= kFirstSamples; ++i) values.push_back(exact(param(i, kFirstSamples)));
+  const double h0 = (b - a) / kFirstSamples;
+  const gp_Vec2d ta = endTangent(exact, a, h0), tb = endTangent(exact, b, -h0);
   double previous = 0;
   for (int level = 0, n = kFirstSamples; level <= kMaxRefinements; ++level, n *= 2) {
     Handle(TColgp_HArray1OfPnt2d) points = new TColgp_HArray1OfPnt2d(1, n + 1);
     Handle(TColStd_HArray1OfReal) params = new TColStd_HArray1OfReal(1, n + 1);
     for (int i = 0; i <= n; ++i) {
-      const double t = i == n ? b : a + (b - a) * i / n;
-      points->SetValue(i + 1, exact(t));
-      params->SetValue(i + 1, t);
+      points->SetValue(i + 1, values[i]);
+      params->SetValue(i + 1, param(i, n));
     }
-    const double h = (b - a) / n;
     Geom2dAPI_Interpolate interpolate(points, params, false, kCoincidentUV);
-    interpolate.Load(endTangent(exact, a, h), endTangent(exact, b, -h), false);
+    interpolate.Load(ta, tb, false);
     interpolate.Perform();
     if (!interpolate.IsDone()) return Handle(Geom2d_BSplineCurve)();
     const Handle(Geom2d_BSplineCurve) fit = interpolate.Curve();
+    // The midpoints (the next doubling's new samples), checked on the surface.
+    std::vector<gp_Pnt2d> next;
+    next.reserve(2 * n + 1);
     double worst = 0;
-    for (int i = 0; i < n && worst <= tolerance * kMinGain * kMinGain; ++i) {
-      const double t = a + (b - a) * (i + 0.5) / n;
+    for (int i = 0; i < n; ++i) {
+      const double t = param(2 * i + 1, 2 * n);
       const gp_Pnt2d p = fit->Value(t), q = exact(t);
       worst = std::max(worst, surface.Value(p.X(), p.Y()).Distance(surface.Value(q.X(), q.Y())));
+      next.push_back(values[i]);
+      next.push_back(q);
     }
+    next.push_back(values[n]);
     if (worst <= tolerance) return fit;
     if (level >= kGainFromLevel && worst * kMinGain > previous) return Handle(Geom2d_BSplineCurve)();
     previous = worst;
+    values = std::move(next);
   }
   return Handle(Geom2d_BSplineCurve)();
 }
