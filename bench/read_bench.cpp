@@ -8,10 +8,12 @@
 ///   (convertShape(…, direct = false)), and the conversion on `threads` threads.
 /// Each is run `repeats` times and the least time kept (wall clock; the CPU time of the
 /// process for the one-thread runs too, which the other load of a shared machine disturbs
-/// less). Prints a Markdown table and writes CSV rows.
+/// less). Prints a Markdown table and writes CSV rows; the last column leaves out the project's
+/// heal stage (ShapeFix_Shape after the transfer, which OpenCASCADE's bare read does not run).
 /// --read-only: the project's readStep alone (for profiling it: perf record sv_read_bench
 /// --read-only FILE).
 /// Usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] [--read-only] FILE.step...
+#include <Interface_Static.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <TDocStd_Document.hxx>
 #include <XCAFApp_Application.hxx>
@@ -64,6 +66,7 @@ bool bareRead(const std::string& path) {
   Handle(TDocStd_Document) doc;
   const Handle(XCAFApp_Application) app = XCAFApp_Application::GetApplication();
   app->NewDocument("MDTV-XCAF", doc);
+  Interface_Static::SetIVal("read.stepcaf.subshapes.name", 0);  // OCCT's default (readStep sets 1)
   STEPCAFControl_Reader reader;
   reader.SetColorMode(true);
   reader.SetNameMode(true);
@@ -149,13 +152,15 @@ int main(int argc, char** argv) {
   }
 
   std::printf("| file | faces | OCCT read+transfer (ms) | parse | transfer | heal | convert before | convert now | "
-              "convert now, %d threads | read+convert now (ms) | ratio to OCCT, wall | ratio, CPU |\n",
+              "convert now, %d threads | read+convert now (ms) | ratio to OCCT, wall | ratio, CPU | "
+              "ratio without the heal, wall |\n",
               threads);
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& w : rows)
-    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f |\n", w.file.c_str(),
-                w.faces, w.bare.wall, w.parse, w.transfer, w.heal, w.before.wall, w.now.wall, w.nowThreads.wall,
-                w.readNow.wall, w.readNow.wall / w.bare.wall, w.readNow.cpu / w.bare.cpu);
+    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f |\n",
+                w.file.c_str(), w.faces, w.bare.wall, w.parse, w.transfer, w.heal, w.before.wall, w.now.wall,
+                w.nowThreads.wall, w.readNow.wall, w.readNow.wall / w.bare.wall, w.readNow.cpu / w.bare.cpu,
+                (w.readNow.wall - w.heal) / w.bare.wall);
   if (!csv.empty()) {
     std::ofstream out(csv);
     out << "file,faces,occt_wall_ms,occt_cpu_ms,parse_ms,transfer_ms,heal_ms,convert_before_ms,convert_now_ms,"
