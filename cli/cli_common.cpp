@@ -245,6 +245,18 @@ std::string formatNumber(double v) {
 
 std::string counted(size_t n, const std::string& noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
 
+std::string cacheDirectory(const std::string& option) {
+  if (!option.empty()) return option;
+  const char* env = std::getenv("SHADOWVOL_CACHE");
+  return env != nullptr ? std::string(env) : std::string();
+}
+
+std::string cacheWarning(const std::string& model, const occ::ReadResult& r) {
+  if (r.cache == occ::CacheUse::Rebuilt) return model + ": model cache entry rebuilt: " + r.cacheNote;
+  if (r.cache == occ::CacheUse::Failed) return model + ": model cache entry not written: " + r.cacheNote;
+  return {};
+}
+
 int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
                   const std::function<int(const Model&)>& afterRead, bool solve) {
   // Check the arguments before reading anything.
@@ -317,6 +329,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   auto t0 = std::chrono::steady_clock::now();
   occ::ReadOptions readOptions;
   readOptions.threads = options.threads;
+  readOptions.cacheDir = cacheDirectory(options.cache);
   for (const LightSpec& l : job.lights)
     if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
   if (!watchdog.read([&] { job.read = occ::readStep(options.model, readOptions); })) {
@@ -325,6 +338,7 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
     return kExitTimeout;
   }
   job.readMs = msSince(t0);
+  if (const std::string note = cacheWarning(options.model, job.read); !note.empty()) reportInfo(note);
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   if (!occ::hasModel(job.read.status)) {
     reportError(job.read.message);

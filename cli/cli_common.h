@@ -91,6 +91,14 @@ int reportPartial(const ContourJob& job, const SilhouettesOptions& options);
 
 /// The summary of one output written: "shadowvol: <path>: <what> (<seconds since the
 /// command's start> s)" on stderr, unless -q.
+/// The model cache's directory for a command: `option` (--cache DIR), else the environment's
+/// SHADOWVOL_CACHE, else "" (no cache).
+std::string cacheDirectory(const std::string& option);
+
+/// What the model cache did for a read, as one line for stderr ("" when it was not used, hit,
+/// or stored a new entry): an entry rebuilt (stale or corrupt) or not written, and why.
+std::string cacheWarning(const std::string& model, const occ::ReadResult& r);
+
 void reportWritten(const SilhouettesOptions& options, const ContourJob& job, const std::string& path, const std::string& what);
 
 /// A short form of a light for progress lines and summaries: "dir:0.577,-0.577,0.577" (three

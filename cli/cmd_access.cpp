@@ -401,6 +401,9 @@ CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options) {
                 "Sew the pieces of each solid back into a shell (a solid when it closes); slower, the faces are loose otherwise");
   cmd->add_option("--tol", o.tol, "Tolerance of contours and cut lines relative to the diagonal, in [1e-10, 1e-3] (default 1e-6)");
   cmd->add_option("--threads", o.threads, "Worker threads of every stage (default: all hardware threads)");
+  cmd->add_option("--cache", o.cache,
+                  "Model cache directory: the converted model is kept there and reused while the file is unchanged "
+                  "(default: $SHADOWVOL_CACHE, else none)");
   cmd->add_option("--face-timeout", o.faceTimeout, "Seconds one face's silhouettes may take (default 60; 0 = no limit)");
   cmd->add_option("--timeout", o.timeout, "Seconds for reading and the contours (default 0 = no limit)");
   addLimitAndQuietOptions(*cmd, o);

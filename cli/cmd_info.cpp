@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_common.h"
 #include "commands.h"
 #include "occ_bridge/step_reader.h"
 #include "shadowvol/knots.h"
@@ -93,7 +94,8 @@ void printText(const occ::ReadResult& r, const Summary& s) {
   }
   std::cout << "time:        read " << fmt("%.1f", r.readMs) << " ms (parse " << fmt("%.1f", r.parseMs)
             << ", transfer " << fmt("%.1f", r.transferMs) << ", heal " << fmt("%.1f", r.healMs) << "), convert "
-            << fmt("%.1f", r.convertMs) << " ms\n";
+            << fmt("%.1f", r.convertMs) << " ms" << (r.cache == occ::CacheUse::Hit ? " (from the model cache)" : "")
+            << "\n";
   for (const FaceProblem& p : m.problems)
     std::cout << "problem:     face " << p.face + 1 << " (0-based " << p.face << "): " << p.reason << "\n";
 }
@@ -125,6 +127,7 @@ void printJson(const occ::ReadResult& r, const Summary& s) {
                  {"transfer", r.transferMs},
                  {"heal", r.healMs},
                  {"convert", r.convertMs}};
+  j["cache"] = occ::toString(r.cache);
   nlohmann::json problems = nlohmann::json::array();
   for (const FaceProblem& p : m.problems) problems.push_back({{"face", p.face}, {"reason", p.reason}});
   j["problems"] = problems;
@@ -138,6 +141,9 @@ CLI::App* addInfoCommand(CLI::App& app, InfoOptions& options) {
   cmd->add_option("model", options.model, "STEP file (AP203/AP214/AP242)")->required();
   cmd->add_flag("--json", options.json, "Print the summary as JSON");
   cmd->add_option("--threads", options.threads, "Threads converting the faces (default: all hardware threads)");
+  cmd->add_option("--cache", options.cache,
+                  "Model cache directory: the converted model is kept there and reused while the file is unchanged "
+                  "(default: $SHADOWVOL_CACHE, else none)");
   return cmd;
 }
 
@@ -148,7 +154,9 @@ int runInfo(const InfoOptions& options) {
   }
   occ::ReadOptions readOptions;
   readOptions.threads = options.threads;
+  readOptions.cacheDir = cacheDirectory(options.cache);
   const occ::ReadResult r = occ::readStep(options.model, readOptions);
+  if (const std::string note = cacheWarning(options.model, r); !note.empty()) reportInfo(note);
   if (!occ::hasModel(r.status)) {
     reportError(r.message);
     return kExitInput;

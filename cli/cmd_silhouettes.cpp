@@ -99,6 +99,9 @@ void addContourOptions(CLI::App& cmd, SilhouettesOptions& options, const std::st
                  "Distance tolerance relative to the model's bounding-box diagonal, in [1e-10, 1e-3] (default 1e-7)");
   cmd.add_option("--report", options.report, "Write a JSON report (curves or surfaces, face problems, stats and timing)");
   cmd.add_option("--threads", options.threads, "Worker threads (default: all hardware threads)");
+  cmd.add_option("--cache", options.cache,
+                 "Model cache directory: the converted model is kept there and reused while the file is unchanged "
+                 "(default: $SHADOWVOL_CACHE, else none)");
   cmd.add_option("--face-timeout", options.faceTimeout,
                  "Seconds one face may take before it is reported as not finished (default 60; 0 = no limit)");
   cmd.add_option("--timeout", options.timeout,

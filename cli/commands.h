@@ -56,6 +56,7 @@ struct InfoOptions {
   std::string model;  ///< path of the STEP file
   bool json = false;  ///< print JSON instead of text
   int threads = 0;    ///< threads converting the faces (0 = all hardware threads)
+  std::string cache;  ///< --cache DIR: the model cache (empty: SHADOWVOL_CACHE, else none)
 };
 CLI::App* addInfoCommand(CLI::App& app, InfoOptions& options);
 int runInfo(const InfoOptions& options);
@@ -70,6 +71,7 @@ struct SilhouettesOptions {
   double tol = 1e-7;                ///< relative to the model's bounding-box diagonal
   std::string report;               ///< R.json; empty = none
   int threads = 0;                  ///< 0 = all hardware threads
+  std::string cache;                ///< --cache DIR: the model cache (empty: SHADOWVOL_CACHE, else none)
   std::string scene;                ///< scene preset; its lights are used when no --light is given
   double faceTimeout = 60;          ///< seconds per face before it is reported unfinished (0 = none)
   double timeout = 0;               ///< seconds for the whole command; faces unfinished then are reported (0 = none)

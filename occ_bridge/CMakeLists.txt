@@ -8,6 +8,7 @@ add_library(sv_occ
   src/shape_conversion.cpp
   src/pcurve_fit.cpp
   src/elementary_reparam.cpp
+  src/model_cache.cpp
   src/step_reader.cpp
   src/step_writer.cpp
   src/piece_writer.cpp

@@ -22,6 +22,7 @@ add_library(sv_core
   src/accessibility.cpp
   src/pull_search.cpp
   src/surface_box.cpp
+  src/model_io.cpp
 )
 add_library(sv::core ALIAS sv_core)
 target_include_directories(sv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "model_cache.h"
 #include "occt_signals.h"
 #include "point_placement.h"
 #include "quiet_messages.h"
@@ -27,7 +28,20 @@ const char* toString(ReadStatus s) {
   return "?";
 }
 
-ReadResult readStep(const std::string& path, const ReadOptions& options) {
+const char* toString(CacheUse c) {
+  switch (c) {
+    case CacheUse::Off: return "off";
+    case CacheUse::Hit: return "hit";
+    case CacheUse::Stored: return "stored";
+    case CacheUse::Rebuilt: return "rebuilt";
+    case CacheUse::Failed: return "not written";
+  }
+  return "?";
+}
+
+namespace {
+
+ReadResult readStepFile(const std::string& path, const ReadOptions& options) {
   ReadResult r;
   // A crash inside OpenCASCADE becomes a reported failure (occt_signals.h); its own reports
   // (e.g. the parser's syntax errors) stay off stdout: the message says what matters.
@@ -80,6 +94,33 @@ ReadResult readStep(const std::string& path, const ReadOptions& options) {
   }
   r.model = std::move(model);
   r.probes = detail::placePoints(loaded.shape, options.probes, options.probeOnRel * r.model.box.diagonal());
+  return r;
+}
+
+}  // namespace
+
+ReadResult readStep(const std::string& path, const ReadOptions& options) {
+  if (options.cacheDir.empty() || !options.probes.empty()) return readStepFile(path, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  const detail::CacheEntry entry = detail::cacheEntry(path, options);
+  if (!entry.readable) return readStepFile(path, options);  // it reports what is wrong with the file
+  ReadResult cached;
+  std::string why;
+  if (detail::loadCached(entry, path, cached, why)) {
+    cached.cache = CacheUse::Hit;
+    cached.readMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return cached;
+  }
+  ReadResult r = readStepFile(path, options);
+  if (!hasModel(r.status)) return r;
+  std::string stored;
+  if (!detail::storeCached(entry, path, r, stored)) {
+    r.cache = CacheUse::Failed;
+    r.cacheNote = stored;
+  } else {
+    r.cache = why.empty() ? CacheUse::Stored : CacheUse::Rebuilt;
+    r.cacheNote = why;
+  }
   return r;
 }
 

@@ -124,3 +124,53 @@ TEST(CliUsage, Help) {
 }
 
 }  // namespace
+
+namespace {
+
+// --cache DIR (and SHADOWVOL_CACHE): a second `silhouettes` run on the same file reads its model
+// from the cache ("from the model cache" in `info`) and writes the same bytes (STEP data
+// section and report's curves) as a run without the cache; a corrupted entry is reported as
+// rebuilt and gives the same output again.
+TEST(CliCache, SameOutputsWithAndWithoutTheCacheAndACorruptEntryRebuilt) {
+  const std::string model = std::string(SV_SAMPLES_DIR) + "/part_undercut.step";
+  const std::string cache = folder() + "/model_cache";
+  fs::remove_all(cache);
+  const std::string light = " --light dir:0.2,0.1,-1 ";
+  auto silhouettes = [&](const std::string& out, const std::string& extra) {
+    const Outcome o = run("silhouettes " + quoted(model) + light + "-o " + quoted(out) + extra);
+    EXPECT_EQ(o.code, 0) << o.err;
+    return o;
+  };
+  const std::string plain = folder() + "/cache_plain.step";
+  silhouettes(plain, "");
+  const std::string data = sv::test::stepDataSection(plain);
+  ASSERT_FALSE(data.empty());
+  for (int k = 0; k < 2; ++k) {  // stored, then hit
+    const std::string out = folder() + "/cache_" + std::to_string(k) + ".step";
+    silhouettes(out, " --cache " + quoted(cache));
+    EXPECT_EQ(sv::test::stepDataSection(out), data) << "run " << k;
+  }
+  const Outcome info = run("info " + quoted(model) + " --cache " + quoted(cache));
+  EXPECT_NE(info.out.find("(from the model cache)"), std::string::npos) << info.out;
+  // SHADOWVOL_CACHE names the cache when --cache is not given; neither: no cache.
+  ::setenv("SHADOWVOL_CACHE", cache.c_str(), 1);
+  const Outcome env = run("info " + quoted(model));
+  ::unsetenv("SHADOWVOL_CACHE");
+  EXPECT_NE(env.out.find("(from the model cache)"), std::string::npos) << env.out;
+  const Outcome none = run("info " + quoted(model));
+  EXPECT_EQ(none.out.find("(from the model cache)"), std::string::npos) << none.out;
+  // Corrupt the entry: one byte flipped.
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path());
+  ASSERT_EQ(entries.size(), 1u);
+  std::string bytes = slurp(entries[0].string());
+  bytes[bytes.size() / 3] = static_cast<char>(bytes[bytes.size() / 3] ^ 0x11);
+  std::ofstream(entries[0], std::ios::binary | std::ios::trunc) << bytes;
+  const std::string rebuilt = folder() + "/cache_rebuilt.step";
+  const Outcome o = silhouettes(rebuilt, " --cache " + quoted(cache));
+  EXPECT_NE(o.err.find("model cache entry rebuilt: checksum mismatch"), std::string::npos) << o.err;
+  EXPECT_EQ(sv::test::stepDataSection(rebuilt), data);
+  fs::remove_all(cache);
+}
+
+}  // namespace

@@ -1,7 +1,8 @@
 /// \file conversion_paths_test.cpp
 /// The conversion of issue #17 on the samples and the real parts (the real parts skipped
 /// visibly when ../shared is absent):
-/// - the model is the same, bit for bit, for 1, 2 and 3 conversion threads;
+/// - the model is the same, bit for bit, for 1, 2 and 3 conversion threads, and from the model
+///   cache (whose corrupted, truncated and stale entries are rebuilt);
 /// - σ of the elementary faces (the face's (u, v) → its B-spline's) against OpenCASCADE's
 ///   evaluation of both surfaces;
 /// - the direct conversion (B-spline, Bezier, plane, cylinder, cone, sphere and torus faces
@@ -32,6 +33,10 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <unistd.h>
 #include <random>
 #include <sstream>
 #include <string>
@@ -40,6 +45,7 @@
 #include "glm_occt.h"
 #include "occ_bridge/step_reader.h"
 #include "shape_conversion.h"
+#include "model_cache.h"
 #include "step_loading.h"
 #include "test_support.h"
 
@@ -143,6 +149,67 @@ TEST(ConversionPaths, TheModelIsTheSameForEveryThreadCount) {
   EXPECT_GE(files, 5);
   if (!std::filesystem::is_directory(SV_SHARED_STEP_DIR))
     std::cout << "[          ] SKIPPED the real parts: " << SV_SHARED_STEP_DIR << " is absent\n";
+}
+
+// The model cache (ReadOptions::cacheDir): a second read of a file comes from the cache with the
+// same result (status, message, model bit for bit) as a read without it; an entry corrupted
+// (a byte flipped), truncated, or holding another file's model is detected and rebuilt.
+TEST(ConversionPaths, TheModelCacheGivesTheSameResultAndRebuildsBadEntries) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("sv_cache_test_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  occ::ReadOptions plain, cached;
+  plain.threads = cached.threads = 1;
+  cached.cacheDir = dir.string();
+  auto entryOf = [&](const std::string& path) { return occ::detail::cacheEntry(path, cached).file; };
+  auto expectSame = [&](const occ::ReadResult& a, const occ::ReadResult& b) {
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.message, b.message);
+    EXPECT_EQ(firstDifference(a.model, b.model), "");
+    EXPECT_EQ(a.model.source, b.model.source);
+  };
+  auto rewrite = [](const std::string& file, const std::function<void(std::string&)>& change) {
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    change(bytes);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  };
+  std::vector<std::string> files;
+  for (const std::string& path : stepFiles())
+    if (occ::hasModel(occ::readStep(path, plain).status)) files.push_back(path);
+  ASSERT_GE(files.size(), 2u);
+  for (const std::string& path : files) {
+    SCOPED_TRACE(path);
+    const occ::ReadResult truth = occ::readStep(path, plain);
+    const occ::ReadResult first = occ::readStep(path, cached);
+    EXPECT_EQ(first.cache, occ::CacheUse::Stored) << first.cacheNote;
+    expectSame(first, truth);
+    const occ::ReadResult hit = occ::readStep(path, cached);
+    EXPECT_EQ(hit.cache, occ::CacheUse::Hit);
+    expectSame(hit, truth);
+    // Corrupted: one byte of the model flipped.
+    rewrite(entryOf(path), [](std::string& b) { b[b.size() / 2] = static_cast<char>(b[b.size() / 2] ^ 0x5a); });
+    const occ::ReadResult flipped = occ::readStep(path, cached);
+    EXPECT_EQ(flipped.cache, occ::CacheUse::Rebuilt);
+    expectSame(flipped, truth);
+    EXPECT_EQ(occ::readStep(path, cached).cache, occ::CacheUse::Hit);
+    // Truncated.
+    rewrite(entryOf(path), [](std::string& b) { b.resize(b.size() - 7); });
+    const occ::ReadResult truncated = occ::readStep(path, cached);
+    EXPECT_EQ(truncated.cache, occ::CacheUse::Rebuilt);
+    expectSame(truncated, truth);
+  }
+  // Stale: another file's (valid) entry in this file's place.
+  std::filesystem::copy_file(entryOf(files[0]), entryOf(files[1]), std::filesystem::copy_options::overwrite_existing);
+  const occ::ReadResult stale = occ::readStep(files[1], cached);
+  EXPECT_EQ(stale.cache, occ::CacheUse::Rebuilt);
+  EXPECT_NE(stale.cacheNote.find("stale"), std::string::npos) << stale.cacheNote;
+  expectSame(stale, occ::readStep(files[1], plain));
+  // Probes bypass the cache.
+  occ::ReadOptions probing = cached;
+  probing.probes.push_back(glm::dvec3(0.0));
+  EXPECT_EQ(occ::readStep(files[0], probing).cache, occ::CacheUse::Off);
+  std::filesystem::remove_all(dir);
 }
 
 // The largest distance from the model's trim points S(q(t)) of the co-edges of `edge` to the

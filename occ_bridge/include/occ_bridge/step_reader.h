@@ -42,7 +42,24 @@ struct ReadOptions {
   double probeOnRel = 1e-7;
   /// Threads converting the faces (0 = all hardware threads); the model is the same for any.
   int threads = 0;
+  /// The model cache's directory (created when missing; empty = no cache): a result with a
+  /// model is stored there, keyed by the file's content (FNV-1a of its bytes), the conversion's
+  /// version and `heal` and `optimalBox`, and a later read of the same content skips STEP. An
+  /// entry that fails its checks (checksum, version, key, model) is rebuilt, never trusted.
+  /// Reads with probes bypass it (placing points needs OpenCASCADE's shape).
+  std::string cacheDir;
 };
+
+/// What readStep did with the model cache.
+enum class CacheUse {
+  Off,      ///< no cache directory, or probes given
+  Hit,      ///< the model came from the cache
+  Stored,   ///< read from STEP and stored (no entry before)
+  Rebuilt,  ///< the entry was stale or corrupt: read from STEP and stored again
+  Failed    ///< read from STEP; the entry could not be written (ReadResult::cacheNote says why)
+};
+/// "off", "hit", "stored", "rebuilt", "not written".
+const char* toString(CacheUse c);
 
 /// Where a probe point lies with respect to the shape read.
 enum class Placement { Outside, OnFaces, InsideSolid };
@@ -53,12 +70,14 @@ struct ReadResult {
   /// One line "<path>: <reason>" for every status but Ok; on Ok a short summary "<path>: N faces".
   std::string message;
   Model model;
-  double readMs = 0;     ///< parsing, transfer and healing, in milliseconds
+  double readMs = 0;     ///< parsing, transfer and healing (or reading the cache entry), in milliseconds
   double convertMs = 0;  ///< conversion to the project's model, in milliseconds
   /// The stages of readMs: the file's text checked and parsed (STEPCAFControl_Reader::ReadFile),
   /// transferred to shapes with their names and colours, healed (ShapeFix_Shape); milliseconds.
   double parseMs = 0, transferMs = 0, healMs = 0;
   std::vector<Placement> probes;  ///< one per ReadOptions::probes (with a model only)
+  CacheUse cache = CacheUse::Off;  ///< what the model cache did (ReadOptions::cacheDir)
+  std::string cacheNote;          ///< why an entry was rebuilt or not written; else empty
 
   bool ok() const { return status == ReadStatus::Ok; }
 };
