@@ -57,3 +57,9 @@ add_executable(sv_search_oracle search_oracle.cpp ${CMAKE_SOURCE_DIR}/tests/acce
 target_include_directories(sv_search_oracle SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_include_directories(sv_search_oracle PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests/access)
 target_link_libraries(sv_search_oracle PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} nlohmann_json::nlohmann_json sv_warnings)
+# Reading speed (issue #17): OpenCASCADE's bare STEPCAFControl_Reader read and transfer beside
+# the project's read and conversion (before and after the direct conversion, 1 and N threads).
+add_executable(sv_read_bench read_bench.cpp)
+target_include_directories(sv_read_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(sv_read_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
+target_link_libraries(sv_read_bench PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} sv_warnings)

@@ -19,7 +19,9 @@
 #include <Geom_Line.hxx>
 #include <Geom_TrimmedCurve.hxx>
 #include <TColStd_HArray1OfReal.hxx>
+#include <TColgp_Array1OfPnt2d.hxx>
 #include <TColgp_HArray1OfPnt2d.hxx>
+#include <TColStd_Array1OfInteger.hxx>
 
 #include <algorithm>
 #include <cmath>
@@ -30,8 +32,12 @@ namespace {
 /// Samples per interval of the first interpolation, and how often fittedPcurve doubles them.
 constexpr int kFirstSamples = 4;
 constexpr int kMaxRefinements = 6;
-/// fittedPcurve stops refining when a doubling divides its error by less than this.
+/// fittedPcurve stops refining when a doubling divides its error by less than this, from
+/// the kGainFromLevel-th doubling on (the first ones may not resolve a wavy curve yet).
 constexpr double kMinGain = 3;
+constexpr int kGainFromLevel = 3;
+/// Degree of the interpolants (Geom2dAPI_Interpolate: cubic).
+constexpr int kFitDegree = 3;
 
 /// Interpolation points closer than this (in uv) count as coincident (Geom2dAPI_Interpolate).
 constexpr double kCoincidentUV = 1e-14;
@@ -40,12 +46,15 @@ constexpr double kCoincidentUV = 1e-14;
 /// or to 1 when unbounded) below which it stops.
 constexpr int kFootIterations = 12;
 constexpr double kFootStep = 1e-14;
+/// footPoint's clamp lets its point this far (relative to the range) outside the bounds.
+constexpr double kFootMargin = 1e-4;
 
 /// Iterations and final bracket (fraction of the range) of inverseConicParameter.
 constexpr int kInverseIterations = 60;
 constexpr double kInverseStep = 1e-15;
 
-/// The one-sided differences of endTangent step this fraction of the first sample spacing.
+/// The one-sided differences of endTangent step this fraction of the first sample spacing
+/// (kFirstSamples per interval).
 constexpr double kTangentStep = 1e-2;
 
 // exact'(t) from one side (h > 0: forward, h < 0: backward; |h| the sample spacing) by the
@@ -67,6 +76,11 @@ gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp
   const bool clampU = !surface.IsUPeriodic() && !Precision::IsInfinite(u0) && !Precision::IsInfinite(u1);
   const bool clampV = !surface.IsVPeriodic() && !Precision::IsInfinite(v0) && !Precision::IsInfinite(v1);
   const double su = clampU ? u1 - u0 : 1.0, sv = clampV ? v1 - v0 : 1.0;
+  // The bounds widened by kFootMargin, so that foot points of a curve running along the
+  // surface's boundary just outside it (as its file pcurve does) extrapolate smoothly rather
+  // than stop at the boundary: the clamp's kink would spoil their fit.
+  const double uLo = u0 - kFootMargin * su, uHi = u1 + kFootMargin * su;
+  const double vLo = v0 - kFootMargin * sv, vHi = v1 + kFootMargin * sv;
   double u = guess.X(), v = guess.Y();
   for (int k = 0; k < kFootIterations; ++k) {
     gp_Pnt S;
@@ -78,8 +92,8 @@ gp_Pnt2d footPoint(const GeomAdaptor_Surface& surface, const gp_Pnt& P, const gp
     const double gu = Su.Dot(r), gv = Sv.Dot(r);
     const double du = -(c * gu - b * gv) / det, dv = -(a * gv - b * gu) / det;
     u += du, v += dv;
-    if (clampU) u = std::clamp(u, u0, u1);
-    if (clampV) v = std::clamp(v, v0, v1);
+    if (clampU) u = std::clamp(u, uLo, uHi);
+    if (clampV) v = std::clamp(v, vLo, vHi);
     if (std::abs(du) <= kFootStep * su && std::abs(dv) <= kFootStep * sv) break;
   }
   return gp_Pnt2d(u, v);
@@ -140,42 +154,84 @@ double inverseConicParameter(const Handle(Geom_Curve)& conic, const Handle(Geom_
   return t;
 }
 
+namespace {
+
+// exact() on [a, b] interpolated by a cubic B-spline through n + 1 uniformly spaced samples
+// with one-sided end tangents, refined (n doubled) until the surface points of the interpolant
+// and of exact() at every midpoint between samples are within `tolerance`; null when
+// 2^kMaxRefinements doublings do not get there or a doubling (from the kGainFromLevel-th on)
+// no longer divides the error by kMinGain (a kink or jump inside the interval: cubic
+// interpolation gains 16).
+Handle(Geom2d_BSplineCurve) fittedInterval(const std::function<gp_Pnt2d(double)>& exact, double a, double b,
+                                           const GeomAdaptor_Surface& surface, double tolerance) {
+  // exact() is evaluated once per parameter: a doubling's samples are the previous samples and
+  // midpoints; the end tangents are taken once, at the first spacing.
+  // (i / n first: the same double for i / n and 2i / 2n, so a doubling meets its samples.)
+  auto param = [&](int i, int n) { return i == n ? b : a + (b - a) * (static_cast<double>(i) / n); };
+  std::vector<gp_Pnt2d> values;
+  for (int i = 0; i <= kFirstSamples; ++i) values.push_back(exact(param(i, kFirstSamples)));
+  const double h0 = (b - a) / kFirstSamples;
+  const gp_Vec2d ta = endTangent(exact, a, h0), tb = endTangent(exact, b, -h0);
+  double previous = 0;
+  for (int level = 0, n = kFirstSamples; level <= kMaxRefinements; ++level, n *= 2) {
+    Handle(TColgp_HArray1OfPnt2d) points = new TColgp_HArray1OfPnt2d(1, n + 1);
+    Handle(TColStd_HArray1OfReal) params = new TColStd_HArray1OfReal(1, n + 1);
+    for (int i = 0; i <= n; ++i) {
+      points->SetValue(i + 1, values[i]);
+      params->SetValue(i + 1, param(i, n));
+    }
+    Geom2dAPI_Interpolate interpolate(points, params, false, kCoincidentUV);
+    interpolate.Load(ta, tb, false);
+    interpolate.Perform();
+    if (!interpolate.IsDone()) return Handle(Geom2d_BSplineCurve)();
+    const Handle(Geom2d_BSplineCurve) fit = interpolate.Curve();
+    // The midpoints (the next doubling's new samples), checked on the surface.
+    std::vector<gp_Pnt2d> next;
+    next.reserve(2 * n + 1);
+    double worst = 0;
+    for (int i = 0; i < n; ++i) {
+      const double t = param(2 * i + 1, 2 * n);
+      const gp_Pnt2d p = fit->Value(t), q = exact(t);
+      worst = std::max(worst, surface.Value(p.X(), p.Y()).Distance(surface.Value(q.X(), q.Y())));
+      next.push_back(values[i]);
+      next.push_back(q);
+    }
+    next.push_back(values[n]);
+    if (worst <= tolerance) return fit;
+    if (level >= kGainFromLevel && worst * kMinGain > previous) return Handle(Geom2d_BSplineCurve)();
+    previous = worst;
+    values = std::move(next);
+  }
+  return Handle(Geom2d_BSplineCurve)();
+}
+
+}  // namespace
+
 Handle(Geom2d_BSplineCurve) fittedPcurve(const std::function<gp_Pnt2d(double)>& exact, const std::vector<double>& breaks,
                                          const Handle(Geom_BSplineSurface)& bspline, double tolerance) {
   if (breaks.size() < 2) return Handle(Geom2d_BSplineCurve)();
   const GeomAdaptor_Surface surface(bspline);  // cached span evaluation
-  double previous = 0;
-  for (int level = 0, n = kFirstSamples; level <= kMaxRefinements; ++level, n *= 2) {
-    // Samples: n per interval, the breaks themselves included once.
-    std::vector<double> ts;
-    for (size_t k = 0; k + 1 < breaks.size(); ++k)
-      for (int i = 0; i < n; ++i) ts.push_back(breaks[k] + (breaks[k + 1] - breaks[k]) * i / n);
-    ts.push_back(breaks.back());
-    const int count = static_cast<int>(ts.size());
-    Handle(TColgp_HArray1OfPnt2d) points = new TColgp_HArray1OfPnt2d(1, count);
-    Handle(TColStd_HArray1OfReal) params = new TColStd_HArray1OfReal(1, count);
-    for (int i = 0; i < count; ++i) {
-      points->SetValue(i + 1, exact(ts[i]));
-      params->SetValue(i + 1, ts[i]);
+  // Each interval on its own; joined at the breaks with full multiplicity (C0), the shared
+  // pole being exact() at the break, which both neighbours interpolate.
+  std::vector<gp_Pnt2d> poles;
+  std::vector<double> knots;
+  std::vector<int> mults;
+  for (size_t k = 0; k + 1 < breaks.size(); ++k) {
+    const Handle(Geom2d_BSplineCurve) piece = fittedInterval(exact, breaks[k], breaks[k + 1], surface, tolerance);
+    if (piece.IsNull()) return piece;
+    for (int i = k == 0 ? 1 : 2; i <= piece->NbPoles(); ++i) poles.push_back(piece->Pole(i));
+    for (int i = k == 0 ? 1 : 2; i <= piece->NbKnots(); ++i) {
+      knots.push_back(piece->Knot(i));
+      mults.push_back(piece->Multiplicity(i));
     }
-    Geom2dAPI_Interpolate interpolate(points, params, false, kCoincidentUV);
-    interpolate.Load(endTangent(exact, ts.front(), ts[1] - ts.front()), endTangent(exact, ts.back(), ts[count - 2] - ts.back()),
-                     false);
-    interpolate.Perform();
-    if (!interpolate.IsDone()) return Handle(Geom2d_BSplineCurve)();
-    const Handle(Geom2d_BSplineCurve) fit = interpolate.Curve();
-    // Check between the samples, on the surface; give up when a refinement no longer divides
-    // the error by kMinGain (a kink or jump the breaks miss: cubic interpolation gains 16).
-    double worst = 0;
-    for (int i = 0; i + 1 < count && worst <= tolerance * kMinGain * kMinGain; ++i) {
-      const double t = 0.5 * (ts[i] + ts[i + 1]);
-      const gp_Pnt2d a = fit->Value(t), b = exact(t);
-      worst = std::max(worst, surface.Value(a.X(), a.Y()).Distance(surface.Value(b.X(), b.Y())));
-    }
-    if (worst <= tolerance) return fit;
-    if (level > 0 && worst * kMinGain > previous) return Handle(Geom2d_BSplineCurve)();
-    previous = worst;
+    if (k + 2 < breaks.size()) mults.back() = piece->Degree();  // an interior break: C0
   }
-  return Handle(Geom2d_BSplineCurve)();
+  TColgp_Array1OfPnt2d P(1, static_cast<int>(poles.size()));
+  for (size_t i = 0; i < poles.size(); ++i) P.SetValue(static_cast<int>(i) + 1, poles[i]);
+  TColStd_Array1OfReal K(1, static_cast<int>(knots.size()));
+  TColStd_Array1OfInteger M(1, static_cast<int>(mults.size()));
+  for (size_t i = 0; i < knots.size(); ++i) K.SetValue(static_cast<int>(i) + 1, knots[i]), M.SetValue(static_cast<int>(i) + 1, mults[i]);
+  return new Geom2d_BSplineCurve(P, K, M, kFitDegree);
 }
+
 }  // namespace sv::occ::detail

@@ -33,6 +33,10 @@
 #include <Geom_BezierSurface.hxx>
 #include <Geom_ElementarySurface.hxx>
 #include <Geom_Plane.hxx>
+#include <Geom_SphericalSurface.hxx>
+#include <Geom_ToroidalSurface.hxx>
+#include <GeomConvert.hxx>
+#include <BSplCLib.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
@@ -57,6 +61,7 @@
 #include "occt_guard.h"
 #include "pcurve_fit.h"
 #include "shadowvol/parallel_for.h"
+#include "shadowvol/surface_box.h"
 #include "shadowvol/validation.h"
 
 namespace sv::occ::detail {
@@ -88,7 +93,16 @@ constexpr double kPcurveFitRelative = 1e-10;
 /// NurbsConvert re-approximates such pcurves (BRepLib's same-parameter repair): the model then
 /// meets its 3D curves as closely as OpenCASCADE's own conversion does.
 constexpr double kKeepGapRelative = 1e-8;
+/// A direct pcurve's fit may take this share of the slack allowedGap leaves beyond the file's
+/// gap ((kGapGrowth − 1)·gap + Precision::Confusion()) when that exceeds its stated tolerance.
+constexpr double kFitShareOfSlack = 0.5;
 constexpr double kProjectionFitRelative = 3e-8;
+/// σ of a directly converted elementary face (elementary_reparam.h) reproduces its surface
+/// within this fraction of the face's size.
+constexpr double kReparamAgreement = 1e-12;
+/// The faces' boxes (sv::faceBox) are within this fraction of each face's pole-box diagonal
+/// of the surface's extremes.
+constexpr double kFaceBoxRelative = 1e-10;
 /// Samples and bisections of addKnotCrossings.
 constexpr int kCrossingSamples = 64;
 constexpr int kCrossingBisections = 40;
@@ -153,19 +167,27 @@ double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, c
 }
 
 // Where the pcurve `along` (the original one, whose 3D curve keeps its parameter) crosses the
-// knot lines of `surface` in its non-periodic directions, added to `breaks`: the foot points of
-// the 3D curve cross them close by, and a fit of them through a knot line (where the surface's
-// higher derivatives jump) converges fast only with a break there. Found by sign changes
-// between kCrossingSamples samples and bisection.
-void addKnotCrossings(const Handle(Geom_BSplineSurface)& surface, const Handle(Geom_Surface)& original,
-                      const std::function<gp_Pnt2d(double)>& along, double t0, double t1, std::vector<double>& breaks) {
+// interior knot lines knotsU, knotsV (in along's parameters; directions in which `original`, if
+// given, is periodic skipped), added to `breaks`: a fit through a knot line — where the
+// surface's higher derivatives jump, or σ changes span — converges fast only with a break
+// there (the foot points of a 3D curve cross the surface's knot lines close by). Found by sign
+// changes between kCrossingSamples samples and bisection.
+std::vector<double> knotsOf(const Handle(Geom_BSplineSurface)& s, bool inU) {
+  std::vector<double> out;
+  for (int i = 1; i <= (inU ? s->NbUKnots() : s->NbVKnots()); ++i) out.push_back(inU ? s->UKnot(i) : s->VKnot(i));
+  return out;
+}
+
+void addKnotCrossings(const std::vector<double>& knotsU, const std::vector<double>& knotsV,
+                      const Handle(Geom_Surface)& original, const std::function<gp_Pnt2d(double)>& along, double t0,
+                      double t1, std::vector<double>& breaks) {
   std::vector<gp_Pnt2d> q(kCrossingSamples + 1);
   for (int i = 0; i <= kCrossingSamples; ++i) q[i] = along(t0 + (t1 - t0) * i / kCrossingSamples);
   for (int dir = 0; dir < 2; ++dir) {
-    if (dir == 0 ? original->IsUPeriodic() : original->IsVPeriodic()) continue;
-    const int nk = dir == 0 ? surface->NbUKnots() : surface->NbVKnots();
-    for (int k = 2; k < nk; ++k) {
-      const double knot = dir == 0 ? surface->UKnot(k) : surface->VKnot(k);
+    if (!original.IsNull() && (dir == 0 ? original->IsUPeriodic() : original->IsVPeriodic())) continue;
+    const std::vector<double>& knots = dir == 0 ? knotsU : knotsV;
+    for (size_t k = 1; k + 1 < knots.size(); ++k) {
+      const double knot = knots[k];
       for (int i = 0; i < kCrossingSamples; ++i) {
         const double c0 = q[i].Coord(dir + 1) - knot, c1 = q[i + 1].Coord(dir + 1) - knot;
         if ((c0 < 0) == (c1 < 0) || c0 == 0) continue;
@@ -213,7 +235,9 @@ Handle(Geom2d_BSplineCurve) planePcurve(const gp_Pln& plane, const Handle(Geom_B
 // - under a 3D curve that keeps its parameter (or none), a line, B-spline or Bezier pcurve
 //   converted exactly (NurbsConvert copies those);
 // - else the fit of p∘ψ, ψ the conic's parameter of c3 (identity for a 3D curve that keeps
-//   its parameter).
+//   its parameter);
+// - on an elementary surface (cf.reparam), either of the last two mapped by σ, breaking where
+//   it crosses the angles of σ's pieces.
 // Null with `why` set when none of these applies or the fit fails (the face then goes through
 // NurbsConvert).
 Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(Geom_Curve)& curve,
@@ -231,7 +255,7 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
   Handle(Geom2d_Curve) basis = p;
   while (auto t = Handle(Geom2d_TrimmedCurve)::DownCast(basis)) basis = t->BasisCurve();
   const bool project = !c3.IsNull() && gap > kKeepGapRelative * cf.size;
-  if (!project && k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) {
+  if (!project && !cf.reparam && k3 == ParameterKind::Kept && k2 == ParameterKind::Kept) {
     Handle(Geom2d_BSplineCurve) pc = exactBSpline(p, a, b);
     if (pc.IsNull()) why = "a pcurve could not be converted to a B-spline";
     return pc;
@@ -242,7 +266,10 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
     const double psi = k3 == ParameterKind::Conic ? conicParameter(curve, c3, t) : t;
     return p->Value(a + (psi - t0) * (b - a) / (t1 - t0));
   };
-  auto exact = [&](double t) { return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t); };
+  // On the original surface: q, or the foot point of c3(t) found from there; on the
+  // converted one: that, or its image by σ (an elementary surface).
+  auto onFace = [&](double t) { return project ? footPoint(onOriginal, c3->Value(t), along(t)) : along(t); };
+  auto exact = [&](double t) { return cf.reparam ? cf.reparam->map(onFace(t)) : onFace(t); };
   // Breaks where q's smoothness changes: the knots of c3, and where ψ reaches a knot of p.
   std::vector<double> breaks{t0, t1};
   if (!c3.IsNull())
@@ -253,15 +280,21 @@ Handle(Geom2d_BSplineCurve) directPcurve(const ConvertedFace& cf, const Handle(G
       if (!(target > t0 && target < t1)) continue;
       breaks.push_back(k3 == ParameterKind::Conic ? inverseConicParameter(curve, c3, target, t0, t1) : target);
     }
-  if (project) addKnotCrossings(cf.surface, original, along, t0, t1, breaks);
+  if (project && !cf.reparam)
+    addKnotCrossings(knotsOf(cf.surface, true), knotsOf(cf.surface, false), original, along, t0, t1, breaks);
+  if (cf.reparam) addKnotCrossings(cf.reparam->breaks(0), cf.reparam->breaks(1), Handle(Geom_Surface)(), onFace, t0, t1, breaks);
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::remove_if(breaks.begin(), breaks.end(), [&](double x) { return x < t0 || x > t1; }), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end(),
                            [&](double x, double y) { return y - x <= kBreakMerge * (t1 - t0); }),
                breaks.end());
   breaks.back() = t1;
-  Handle(Geom2d_BSplineCurve) pc =
-      fittedPcurve(exact, breaks, cf.surface, (project ? kProjectionFitRelative : kPcurveFitRelative) * cf.size);
+  // The fit's tolerance: its stated fraction of the face's size, or a share of what the
+  // check after it (allowedGap) tolerates beyond the file's own gap, if that is more.
+  const double slack = (kGapGrowth - 1) * gap + Precision::Confusion();
+  const double tolerance =
+      std::max((project ? kProjectionFitRelative : kPcurveFitRelative) * cf.size, kFitShareOfSlack * slack);
+  Handle(Geom2d_BSplineCurve) pc = fittedPcurve(exact, breaks, cf.surface, tolerance);
   if (pc.IsNull()) why = "a pcurve following its 3D curve's B-spline parameter could not be fitted";
   return pc;
 }
@@ -370,13 +403,68 @@ SurfaceType surfaceTypeOf(const TopoDS_Face& face) {
   }
 }
 
+bool nurbsConvertMisplacesSeam(const TopoDS_Face& face);
+Handle(Geom_BSplineSurface) trimmedBSpline(const TopoDS_Face& fwd, double size, UVBox& box);
+
+namespace {
+
+bool isElementary(const Handle(Geom_Surface)& s) {
+  return s->IsKind(STANDARD_TYPE(Geom_CylindricalSurface)) || s->IsKind(STANDARD_TYPE(Geom_ConicalSurface)) ||
+         s->IsKind(STANDARD_TYPE(Geom_SphericalSurface)) || s->IsKind(STANDARD_TYPE(Geom_ToroidalSurface));
+}
+
+void changeBounds(const Handle(Geom_BSplineSurface)& s, bool inU, double a, double b) {
+  TColStd_Array1OfReal k(1, inU ? s->NbUKnots() : s->NbVKnots());
+  inU ? s->UKnots(k) : s->VKnots(k);
+  BSplCLib::Reparametrize(a, b, k);
+  inU ? s->SetUKnots(k) : s->SetVKnots(k);
+}
+
+// The B-spline BRepTools_NurbsConvertModification::NewSurface makes of the face's elementary
+// surface, step for step (OCCT 7.6): the surface trimmed to the face's uv bounds (snapped to
+// the surface's own within a tenth of the face's tolerance, one period at most), converted by
+// GeomConvert, its knots mapped back onto the bounds where the conversion moved them; in model
+// space (the face's location applied).
+Handle(Geom_BSplineSurface) nurbsConvertSurface(const TopoDS_Face& F) {
+  TopLoc_Location L;
+  const Handle(Geom_Surface) S = BRep_Tool::Surface(F, L);
+  double curvU1, curvU2, curvV1, curvV2, surfU1, surfU2, surfV1, surfV2, UTol, VTol;
+  BRepTools::UVBounds(F, curvU1, curvU2, curvV1, curvV2);
+  const double Tol = BRep_Tool::Tolerance(F), TolPar = 0.1 * Tol;
+  double U1 = curvU1, U2 = curvU2, V1 = curvV1, V2 = curvV2;
+  S->Bounds(surfU1, surfU2, surfV1, surfV2);
+  if (std::abs(U1 - surfU1) <= TolPar) U1 = surfU1;
+  if (std::abs(U2 - surfU2) <= TolPar) U2 = surfU2;
+  if (std::abs(V1 - surfV1) <= TolPar) V1 = surfV1;
+  if (std::abs(V2 - surfV2) <= TolPar) V2 = surfV2;
+  if (!S->IsUPeriodic()) U1 = std::max(surfU1, curvU1), U2 = std::min(surfU2, curvU2);
+  if (!S->IsVPeriodic()) V1 = std::max(surfV1, curvV1), V2 = std::min(surfV2, curvV2);
+  if (S->IsUPeriodic() && U2 - U1 > S->UPeriod()) U2 = U1 + S->UPeriod();
+  if (S->IsVPeriodic() && V2 - V1 > S->VPeriod()) V2 = V1 + S->VPeriod();
+  Handle(Geom_Surface) SS = S;
+  if (std::abs(surfU1 - U1) > Tol || std::abs(surfU2 - U2) > Tol || std::abs(surfV1 - V1) > Tol ||
+      std::abs(surfV2 - V2) > Tol)
+    SS = new Geom_RectangularTrimmedSurface(S, U1, U2, V1, V2);
+  SS->Bounds(surfU1, surfU2, surfV1, surfV2);
+  Handle(Geom_BSplineSurface) BS = GeomConvert::SurfaceToBSplineSurface(SS);
+  if (BS.IsNull()) return BS;
+  BS->Resolution(Tol, UTol, VTol);
+  if (std::abs(curvU1 - surfU1) > UTol && !BS->IsUPeriodic()) changeBounds(BS, true, U1, U2);
+  if (std::abs(curvV1 - surfV1) > VTol && !BS->IsVPeriodic()) changeBounds(BS, false, V1, V2);
+  if (!L.IsIdentity()) BS = Handle(Geom_BSplineSurface)::DownCast(BS->Transformed(L.Transformation()));
+  return BS;
+}
+
+}  // namespace
+
 bool convertsDirectly(const TopoDS_Face& face) {
   TopLoc_Location loc;
   const Handle(Geom_Surface) s = BRep_Tool::Surface(face, loc);
   if (s.IsNull()) return false;
   const Handle(Standard_Type) t = s->DynamicType();
-  return t == STANDARD_TYPE(Geom_BSplineSurface) || t == STANDARD_TYPE(Geom_BezierSurface) ||
-         t == STANDARD_TYPE(Geom_Plane);
+  if (t == STANDARD_TYPE(Geom_BSplineSurface) || t == STANDARD_TYPE(Geom_BezierSurface) || t == STANDARD_TYPE(Geom_Plane))
+    return true;
+  return isElementary(s);
 }
 
 ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
@@ -386,31 +474,50 @@ ConvertedFace convertFaceDirect(const TopoDS_Face& face) {
   const bool ok = guarded(
       [&] {
         if (!convertsDirectly(face)) {
-          error = "the face's surface is not a B-spline, Bezier or plane surface";
+          error = "the face's surface is not one convertFaceDirect converts";
           return;
         }
         cf.originalType = surfaceTypeOf(face);
         const TopoDS_Face fwd = TopoDS::Face(face.Oriented(TopAbs_FORWARD));
         const Handle(Geom_Surface) s = BRep_Tool::Surface(fwd);
+        Bnd_Box faceBox;
+        BRepBndLib::Add(fwd, faceBox, false);
+        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
         // A B-spline or Bezier surface is kept (unwrapped and clamped); a plane is trimmed to
         // the face's uv bounds and converted, an affine map of (u, v) itself — exactly what
-        // BRepTools_NurbsConvertModification::NewSurface makes of either.
+        // BRepTools_NurbsConvertModification::NewSurface makes of either. An elementary
+        // surface: NewSurface's B-spline and the map of (u, v) onto it.
         Handle(Geom_Surface) basis = s;
+        double u0, u1, v0, v1;
         if (s->IsKind(STANDARD_TYPE(Geom_Plane))) {
-          double u0, u1, v0, v1;
           BRepTools::UVBounds(fwd, u0, u1, v0, v1);
           basis = new Geom_RectangularTrimmedSurface(s, u0, u1, v0, v1);
+        } else if (isElementary(s)) {
+          // NurbsConvert's B-spline, or where NurbsConvert misplaces the seam the fallback's.
+          UVBox box{};
+          basis = nurbsConvertMisplacesSeam(fwd) ? Handle(Geom_Surface)(trimmedBSpline(fwd, cf.size, box))
+                                                 : Handle(Geom_Surface)(nurbsConvertSurface(fwd));
+          if (basis.IsNull()) {
+            error = "the elementary surface could not be converted to a B-spline";
+            return;
+          }
         }
-        cf.periodU = s->IsUPeriodic() ? s->UPeriod() : 0.0;
-        cf.periodV = s->IsVPeriodic() ? s->VPeriod() : 0.0;
         cf.surface = clampedBSpline(basis);
         if (cf.surface.IsNull()) {
           error = "the surface could not be converted to a B-spline";
           return;
         }
-        Bnd_Box faceBox;
-        BRepBndLib::Add(fwd, faceBox, false);
-        cf.size = faceBox.IsVoid() ? 0.0 : std::sqrt(faceBox.SquareExtent());
+        if (isElementary(s)) {
+          BRepTools::UVBounds(fwd, u0, u1, v0, v1);
+          cf.reparam = ElementaryReparam::make(s, cf.surface, u0, u1, v0, v1, kReparamAgreement * cf.size);
+          if (!cf.reparam) {
+            error = "the elementary surface's B-spline is not the expected arcs";
+            return;
+          }
+        } else {
+          cf.periodU = s->IsUPeriodic() ? s->UPeriod() : 0.0;
+          cf.periodV = s->IsVPeriodic() ? s->VPeriod() : 0.0;
+        }
         TopTools_IndexedMapOfShape edges;
         TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
         for (int i = 1; i <= edges.Extent(); ++i) cf.origin.Bind(edges(i), edges(i));
@@ -465,22 +572,20 @@ bool nurbsConvertMisplacesSeam(const TopoDS_Face& face) {
   return u1 - u0 > P * (1 - kFullPeriodSlack) && std::abs(std::remainder(u0, P)) > kFullPeriodSlack * P;
 }
 
-// The fallback when NurbsConvert spoils a face: the original surface itself, trimmed to the
-// face's tight uv box (re-origined in u when it is periodic, see reoriginedU), converted by
-// GeomConvert; cf.converted is the original FORWARD face and its pcurves are made by
-// projection (convertShape, cf.byProjection). False if it fails.
-bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
+// The face's surface trimmed to its tight uv box (`box`; re-origined in u when it is periodic,
+// see reoriginedU), converted by GeomConvert and clamped; null if that fails.
+Handle(Geom_BSplineSurface) trimmedBSpline(const TopoDS_Face& fwd, double size, UVBox& box) {
   const Handle(Geom_Surface) s0 = BRep_Tool::Surface(fwd);
-  if (s0.IsNull()) return false;
+  if (s0.IsNull()) return Handle(Geom_BSplineSurface)();
   // Tight uv box from the original pcurves.
   Bnd_Box2d tight;
   for (TopExp_Explorer ex(fwd, TopAbs_EDGE); ex.More(); ex.Next()) {
     double a, b;
     const Handle(Geom2d_Curve) p = BRep_Tool::CurveOnSurface(TopoDS::Edge(ex.Current()), fwd, a, b);
-    if (p.IsNull()) return false;
+    if (p.IsNull()) return Handle(Geom_BSplineSurface)();
     for (int k = 0; k <= 4 * kGapSamples; ++k) tight.Add(p->Value(a + (b - a) * k / (4 * kGapSamples)));
   }
-  if (tight.IsVoid()) return false;
+  if (tight.IsVoid()) return Handle(Geom_BSplineSurface)();
   double u0, v0, u1, v1;
   tight.Get(u0, v0, u1, v1);
   double bu0, bu1, bv0, bv1;
@@ -506,11 +611,19 @@ bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
   Handle(Geom_Surface) basis = s0;
   double du = 0;
   if (s0->IsUPeriodic()) {
-    const Handle(Geom_Surface) r = reoriginedU(s0, u0, 0.5 * (v0 + v1), std::max(kReoriginAgreement * cf.size, Precision::Confusion()));
+    const Handle(Geom_Surface) r = reoriginedU(s0, u0, 0.5 * (v0 + v1), std::max(kReoriginAgreement * size, Precision::Confusion()));
     if (!r.IsNull()) basis = r, du = u0;
   }
-  Handle(Geom_BSplineSurface) b =
-      clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(basis, u0 - du, u1 - du, v0, v1)));
+  box = {u0, u1, v0, v1};
+  return clampedBSpline(Handle(Geom_Surface)(new Geom_RectangularTrimmedSurface(basis, u0 - du, u1 - du, v0, v1)));
+}
+
+// The fallback when NurbsConvert spoils a face: the original surface itself as trimmedBSpline
+// makes it; cf.converted is the original FORWARD face and its pcurves are made by projection
+// (convertShape, cf.byProjection). False if it fails.
+bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
+  UVBox box{};
+  const Handle(Geom_BSplineSurface) b = trimmedBSpline(fwd, cf.size, box);
   if (b.IsNull()) return false;
   TopTools_IndexedMapOfShape edges;
   TopExp::MapShapes(fwd, TopAbs_EDGE, edges);
@@ -521,7 +634,7 @@ bool convertByProjectionInto(const TopoDS_Face& fwd, ConvertedFace& cf) {
   cf.surface = b;
   cf.periodU = cf.periodV = 0;
   cf.byProjection = true;
-  cf.originalBox = {u0, u1, v0, v1};
+  cf.originalBox = box;
   return true;
 }
 
@@ -599,8 +712,96 @@ ConvertedFace convertFace(const TopoDS_Face& face) {
   return cf;
 }
 
+namespace {
+
+// True for the faces BRepBndLib::AddOptimal boxes by their edges (OCCT 7.6's CanUseEdges): each
+// coordinate is linear along the surface's rulings, so the face's extremes are on its edges —
+// planes, cylinders, cones, extrusions, B-spline and Bezier surfaces of degree 1 with one span
+// in a direction.
+bool boxedByEdges(const TopoDS_Face& face) {
+  const BRepAdaptor_Surface s(face, false);
+  switch (s.GetType()) {
+    case GeomAbs_Plane:
+    case GeomAbs_Cylinder:
+    case GeomAbs_Cone:
+    case GeomAbs_SurfaceOfExtrusion: return true;
+    case GeomAbs_BSplineSurface: {
+      const Handle(Geom_BSplineSurface) b = s.BSpline();
+      return (b->UDegree() == 1 && b->NbUKnots() == 2) || (b->VDegree() == 1 && b->NbVKnots() == 2);
+    }
+    case GeomAbs_BezierSurface: {
+      const Handle(Geom_BezierSurface) b = s.Bezier();
+      return b->UDegree() == 1 || b->VDegree() == 1;
+    }
+    default: return false;
+  }
+}
+
+// The model's bounding box. optimalBox: tight — the faces' boxes in parallel, those bounded by
+// their edges (boxedByEdges) by AddOptimal, the others from their converted surfaces
+// (sv::faceBox: the box BRepBndLib::AddOptimal makes of the face over its uv bounds, within
+// kFaceBoxRelative, at a fraction of its cost); the faces in Model::problems and the edges and
+// vertices outside faces by AddOptimal. Else, or when AddOptimal fails, BRepBndLib::Add.
+Box modelBox(const Model& m, const TopoDS_Shape& shape, const std::vector<TopoDS_Face>& faces, bool optimalBox,
+             int threads, std::string& error) {
+  Box out;
+  if (optimalBox) {
+    std::vector<Box> boxes(m.faces.size());
+    std::vector<char> failed(m.faces.size(), 0);
+    parallelFor(static_cast<int>(m.faces.size()), threads, [&](int i) {
+      const TopoDS_Face& face = faces[m.faces[i].sourceIndex];
+      if (!boxedByEdges(face)) {
+        boxes[i] = faceBox(m, i, kFaceBoxRelative);
+        return;
+      }
+      Bnd_Box b;
+      std::string ignored;
+      failed[i] = !guarded([&] { BRepBndLib::AddOptimal(face, b, false, false); }, ignored) || b.IsVoid();
+      if (failed[i]) return;
+      double x0, y0, z0, x1, y1, z1;
+      b.Get(x0, y0, z0, x1, y1, z1);
+      boxes[i].add(glm::dvec3(x0, y0, z0));
+      boxes[i].add(glm::dvec3(x1, y1, z1));
+    });
+    for (const Box& b : boxes) out.add(b);
+    optimalBox = std::none_of(failed.begin(), failed.end(), [](char f) { return f != 0; });
+    Bnd_Box rest;
+    const bool boxed = guarded(
+        [&] {
+          TopoDS_Compound loose;
+          BRep_Builder builder;
+          builder.MakeCompound(loose);
+          bool any = false;
+          for (const FaceProblem& p : m.problems) builder.Add(loose, faces[p.face]), any = true;
+          for (TopExp_Explorer ex(shape, TopAbs_EDGE, TopAbs_FACE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
+          for (TopExp_Explorer ex(shape, TopAbs_VERTEX, TopAbs_EDGE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
+          if (any) BRepBndLib::AddOptimal(loose, rest, false, false);
+        },
+        error);
+    if (boxed && optimalBox && !rest.IsVoid()) {
+      double x0, y0, z0, x1, y1, z1;
+      rest.Get(x0, y0, z0, x1, y1, z1);
+      out.add(glm::dvec3(x0, y0, z0));
+      out.add(glm::dvec3(x1, y1, z1));
+    }
+    if (boxed && optimalBox && !out.empty()) return out;
+    out = Box();
+  }
+  Bnd_Box box;
+  guarded([&] { BRepBndLib::Add(shape, box, false); }, error);
+  if (!box.IsVoid()) {
+    double x0, y0, z0, x1, y1, z1;
+    box.Get(x0, y0, z0, x1, y1, z1);
+    out.add(glm::dvec3(x0, y0, z0));
+    out.add(glm::dvec3(x1, y1, z1));
+  }
+  return out;
+}
+
+}  // namespace
+
 Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads,
-                   bool direct) {
+                   bool direct, std::vector<std::string>* methods) {
   Model m;
   std::string error;
 
@@ -899,11 +1100,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   std::vector<Method> firstMethod(n, Method::NurbsConvert);
   std::vector<ConvertedFace> converted(n);
   std::vector<FaceBuild> built(n);
-  std::vector<Bnd_Box> faceBoxes(n);
-  std::vector<char> boxed1(n, 0);  // faceBoxes[i] made
   parallelFor(n, threads, [&](int i) {
-    std::string boxError;
-    if (optimalBox) boxed1[i] = guarded([&] { BRepBndLib::AddOptimal(faces[i], faceBoxes[i], false, false); }, boxError);
     std::string ignored;
     guarded(
         [&] {
@@ -920,6 +1117,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   // the model. Faces whose method failed are retried after all others (step 3), so that they
   // meet the 3D curves their neighbours already fixed.
   std::vector<std::pair<int, std::string>> deferred;  // index, the first method's error
+  if (methods) methods->assign(n, std::string());
   for (int index = 0; index < n; ++index) {
     std::string faceError = converted[index].error;
     if (faceError.empty()) {
@@ -927,6 +1125,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
         commit(std::move(built[index]));
       else
         faceError = processFace(index, converted[index]);
+      if (faceError.empty() && methods) (*methods)[index] = methodName(firstMethod[index]);
     } else if (firstMethod[index] == Method::NurbsConvert) {
       m.problems.push_back({index, faceError});  // NurbsConvert itself failed: not retried
       faceError.clear();
@@ -945,6 +1144,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
       const ConvertedFace cf = convertWith(method, faces[index]);
       const std::string e = cf.error.empty() ? processFace(index, cf) : cf.error;
       done = e.empty();
+      if (done && methods) (*methods)[index] = methodName(method);
       if (!done) errors += "; " + methodName(method) + ": " + e;
     }
     if (!done) m.problems.push_back({index, errors});
@@ -969,40 +1169,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   std::stable_sort(m.problems.begin(), m.problems.end(),
                    [](const FaceProblem& x, const FaceProblem& y) { return x.face < y.face; });
 
-  // Bounding box: tight when AddOptimal works (BRepBndLib::AddOptimal(shape) without
-  // triangulation or tolerances, assembled from the faces' boxes of step 1 and the edges and
-  // vertices outside faces), else the classic one.
-  Bnd_Box box;
-  bool boxed = optimalBox && std::all_of(boxed1.begin(), boxed1.end(), [](char b) { return b != 0; });
-  if (boxed) {
-    for (const Bnd_Box& b : faceBoxes)
-      if (!b.IsVoid()) {
-        double x0, y0, z0, x1, y1, z1;
-        b.Get(x0, y0, z0, x1, y1, z1);
-        box.Update(x0, y0, z0, x1, y1, z1);
-      }
-    boxed = guarded(
-        [&] {
-          TopoDS_Compound loose;
-          BRep_Builder builder;
-          builder.MakeCompound(loose);
-          bool any = false;
-          for (TopExp_Explorer ex(shape, TopAbs_EDGE, TopAbs_FACE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
-          for (TopExp_Explorer ex(shape, TopAbs_VERTEX, TopAbs_EDGE); ex.More(); ex.Next()) builder.Add(loose, ex.Current()), any = true;
-          if (any) BRepBndLib::AddOptimal(loose, box, false, false);
-        },
-        error);
-  }
-  if (!boxed || box.IsVoid()) {
-    box.SetVoid();
-    guarded([&] { BRepBndLib::Add(shape, box, false); }, error);
-  }
-  if (!box.IsVoid()) {
-    double x0, y0, z0, x1, y1, z1;
-    box.Get(x0, y0, z0, x1, y1, z1);
-    m.box.add(glm::dvec3(x0, y0, z0));
-    m.box.add(glm::dvec3(x1, y1, z1));
-  }
+  m.box = modelBox(m, shape, faces, optimalBox, threads, error);
   return m;
 }
 
