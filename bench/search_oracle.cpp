@@ -101,7 +101,10 @@ int main(int argc, char** argv) {
   }
   sv::test::FaceSampler sampler(loaded.shape, 12345u);
   sv::test::MeshOracle::Options mo;
-  mo.occtRetest = false;  // the bar is 1 % of the part: the mesh's ambiguous few are left to it
+  // The bar is 1 % of the part: the mesh's ambiguous few are left to it, not re-tested with
+  // OpenCASCADE's intersector (at ~3 ms a ray, the teapot's grazing samples took 3 s a direction).
+  mo.occtRetest = false;
+  mo.grazing = false;
   sv::test::MeshOracle mesh(sampler, mo);
   std::vector<double> faceArea(sampler.size(), 0.0);
   for (size_t f = 0; f < sampler.size(); ++f)
