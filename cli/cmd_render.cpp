@@ -115,7 +115,7 @@ void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, c
                     (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
   if (!o.shadowMask.empty()) {
     size_t shadowed = 0;
-    for (const auto m : img.shadowMask) shadowed += m ? 1 : 0;
+    for (size_t k = 0; k < img.mask.size(); ++k) shadowed += img.shadowed(k) ? 1 : 0;
     reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
   }
   if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));

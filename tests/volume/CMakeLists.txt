@@ -65,3 +65,26 @@ if(SV_BUILD_BENCH AND SV_POVRAY AND Python3_FOUND)
                    --sweep 1 ${SV_POVRAY_SWEEP_COUNT})
   set_tests_properties(stress.render.PovRayEyeInShadowSweep PROPERTIES LABELS "stress;povray" TIMEOUT 3600)
 endif()
+
+# Issue 18's volume orientation sweep: every sample and real part, seeded directional lights
+# (Fibonacci sphere) and point lights around and inside the box, every shadow face's
+# orientation against the OCCT ray oracle (shadow_oracle.h). Label "stress" (Release, last in
+# scripts/test.sh). CI runs a reduced deterministic set; -DSV_VOLUME_SWEEP_FULL=ON (or the
+# environment's SV_VOLUME_SWEEP_DIRS / SV_VOLUME_SWEEP_POINTS / SV_VOLUME_SWEEP_SEED at run
+# time) the full one: 64 directions and 16 point lights per file.
+option(SV_VOLUME_SWEEP_FULL "Full volume orientation sweep (64 directions + 16 point lights per file)" OFF)
+if(SV_VOLUME_SWEEP_FULL)
+  set(SV_VOLUME_SWEEP_DIRS 64)
+  set(SV_VOLUME_SWEEP_POINTS 16)
+else()
+  set(SV_VOLUME_SWEEP_DIRS 8)
+  set(SV_VOLUME_SWEEP_POINTS 2)
+endif()
+add_executable(volume_sweep_tests volume_orientation_sweep_test.cpp)
+target_include_directories(volume_sweep_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_link_libraries(volume_sweep_tests PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} GTest::gtest_main sv_warnings)
+target_compile_definitions(volume_sweep_tests PRIVATE SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
+                                                      SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}"
+                                                      SV_VOLUME_SWEEP_DIRS_DEFAULT=${SV_VOLUME_SWEEP_DIRS}
+                                                      SV_VOLUME_SWEEP_POINTS_DEFAULT=${SV_VOLUME_SWEEP_POINTS})
+gtest_discover_tests(volume_sweep_tests TEST_PREFIX "stress.volume." PROPERTIES LABELS "stress" TIMEOUT 7200 DISCOVERY_TIMEOUT 60)

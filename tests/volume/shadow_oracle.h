@@ -8,8 +8,10 @@
 #include <gp_Lin.hxx>
 
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "shadowvol/normal_field.h"
+#include "shadowvol/ray_caster.h"
 
 namespace sv::test {
 
@@ -40,6 +42,40 @@ class ShadowOracle {
  private:
   Light light_;
   IntCurvesFace_ShapeIntersector x_;
+};
+
+/// The same question answered by sv::RayCaster on the model (exact ray–patch roots by Bézier
+/// clipping; checked against OCCT in tests/occ_bridge/ray_caster_occt_test.cpp), which knows
+/// nothing of contours either. Used where rays run nearly tangent to a face: there OCCT's
+/// intersector misses the pair of close hits a ray makes just inside a silhouette (on the
+/// pawn, 1e-7 of the diagonal inside a silhouette of curvature 0.6: OCCT 4 hits on both sides,
+/// the ray caster 6 and 4).
+class ExactShadowOracle {
+ public:
+  ExactShadowOracle(const RayCaster& caster, const Light& light) : caster_(caster), light_(light) {}
+  /// True iff the ray from q toward the light (to infinity, or up to a point light) meets a face.
+  bool shadowed(const glm::dvec3& q) {
+    const bool directional = light_.kind == Light::Kind::Directional;
+    const glm::dvec3 d = directional ? -glm::normalize(light_.v) : light_.v - q;
+    last_ = caster_.hits(q, d, 0.0, directional ? kFar : 1.0);
+    hits_ = static_cast<int>(last_.size());
+    return hits_ > 0;
+  }
+  /// How many times the last ray met the faces.
+  int hits() const { return hits_; }
+  /// How many of the last ray's hits lie within r of c.
+  int hitsWithin(const glm::dvec3& c, double r) const {
+    int n = 0;
+    for (const RayHit& h : last_) n += glm::length(h.p - c) <= r ? 1 : 0;
+    return n;
+  }
+
+ private:
+  static constexpr double kFar = 1e30;
+  const RayCaster& caster_;
+  Light light_;
+  int hits_ = 0;
+  std::vector<RayHit> last_;
 };
 
 }  // namespace sv::test
