@@ -32,6 +32,12 @@ constexpr int kAlongPcurveSamples = 4096;
 constexpr double kAlongRel = 1e-6;
 /// Ends on an edge join within this multiple of the edge's own tolerance.
 constexpr double kEdgeTolFactor = 2.0;
+/// A shared edge is smooth where its faces' unit outward normals differ by less than this
+/// (the sine of the angle), tested at kSmoothSamples points of a piece: there a shared-edge
+/// piece is a silhouette crossing the edge (alignCrossingPieces). Design creases are far
+/// sharper; files' G1 edges agree to their modelling tolerance (2e-5 on ec_turbine-A).
+constexpr double kSmoothEdgeSine = 1e-3;
+constexpr int kSmoothSamples = 3;
 /// Chords measuring whether an edge piece is shorter than the tolerance.
 constexpr int kShortPieceSamples = 16;
 /// Edge pieces: the first-order measure (C' × V)·inward, relative to |C'|·|V|, decides nothing
@@ -75,6 +81,104 @@ double edgeSideMeasure(const Model& model, int coedge, const Curve3& c, double t
     }
   }
   return 0;
+}
+
+/// Which side of an edge piece's curve c (the edge's parameter, on [ta, tb]) the face of
+/// `coedge` lies on, seen from the light: edgeSideMeasure where it is largest among
+/// kOrientSamples points, a first-order decision anywhere on the piece preferred to one from
+/// the face's points inside the edge. `m` > 0: c's C' × V points into the face; 0: nothing
+/// decides. `normal` is the face's geometric normal at the deciding point.
+struct EdgeSide {
+  double m = 0;
+  bool secondOrder = true;
+  glm::dvec3 normal{0.0};
+};
+
+EdgeSide edgeSide(const Model& model, int coedge, const Curve3& c, double ta, double tb, const TrimRegion& trim,
+                  const Light& light) {
+  EdgeSide best;
+  const CoEdge& ce = model.coedges[coedge];
+  for (int j = 1; j <= kOrientSamples; ++j) {
+    const double t = ta + (tb - ta) * j / (kOrientSamples + 1);
+    bool second = false;
+    const double m = edgeSideMeasure(model, coedge, c, t, trim, light, second);
+    if (m == 0) continue;
+    if ((best.secondOrder && !second) || (second == best.secondOrder && std::abs(m) > std::abs(best.m))) {
+      best.m = m;
+      best.secondOrder = second;
+      const glm::dvec2 uv = ce.pcurve.eval(t);
+      best.normal = model.faces[ce.face].surface.normal(uv.x, uv.y);
+    }
+  }
+  return best;
+}
+
+/// The unit normal C'(t) × V of contour c's shadow surface at t (zero where it vanishes).
+glm::dvec3 shadowNormal(const Curve3& c, const Light& light, double t) {
+  const auto d = c.derivs(t, 1);
+  const glm::dvec3 m = glm::cross(d[1], lightDirectionAt(light, d[0]));
+  const double l = glm::length(m);
+  return l > 0 ? m / l : m;
+}
+
+/// True iff the two faces of shared-edge piece p have outward normals within kSmoothEdgeSine
+/// of each other at kSmoothSamples points of it (the edge is smooth there, G1 to that angle).
+bool smoothAcross(const Model& model, const EdgeContourPiece& p) {
+  for (int j = 1; j <= kSmoothSamples; ++j) {
+    const double t = p.ta + (p.tb - p.ta) * j / (kSmoothSamples + 1);
+    glm::dvec3 n[2];
+    for (int k = 0; k < 2; ++k) {
+      const CoEdge& ce = model.coedges[k == 0 ? p.coedge : p.otherCoedge];
+      const Face& f = model.faces[ce.face];
+      const glm::dvec2 uv = ce.pcurve.eval(t);
+      const glm::dvec3 m = f.surface.normal(std::clamp(uv.x, f.surface.u0(), f.surface.u1()),
+                                            std::clamp(uv.y, f.surface.v0(), f.surface.v1()));
+      const double l = glm::length(m);
+      if (!(l > 0)) return false;
+      n[k] = (f.reversed ? -1.0 : 1.0) * m / l;
+    }
+    if (glm::dot(n[0], n[1]) <= 0 || glm::length(glm::cross(n[0], n[1])) > kSmoothEdgeSine) return false;
+  }
+  return true;
+}
+
+/// Shared-edge pieces on a smooth edge (`crossings`, indices into cs; smoothAcross) are no
+/// fold of the edge: g < 0 there only where V·n is within the faces' normal mismatch of zero,
+/// i.e. on the stretch between where a silhouette reaches the edge on one face and where it
+/// leaves on the other (their fields change sign at slightly different points). The lit face's
+/// side of the piece is then that of the mismatch, which decides nothing beyond a distance of
+/// (mismatch)²/curvature — the faces' curvature decides (a dome split along a line, one half
+/// tilted by 1e-4: the side from the lit face was reversed, seen by rays at 1e-7..1e-5 off the
+/// 1e-4-long piece). The shadow side there is the silhouettes' own: the shadow surfaces meeting
+/// at each end are all nearly tangent to the faces, and their normals point the same way. Each
+/// end votes with the silhouette end nearest to it (within the larger of tolAbs and the edge's
+/// tolerance); the piece is reversed when its normal points against theirs.
+void alignCrossingPieces(std::vector<Contour>& cs, const std::vector<int>& crossings, const Model& model,
+                         const Light& light, double tolAbs) {
+  for (int k : crossings) {
+    Contour& c = cs[k];
+    const double tol = std::max(tolAbs, kEdgeTolFactor * model.edges[c.sourceEdge].tolerance);
+    int vote = 0;
+    for (const double tc : {c.xyz.firstParam(), c.xyz.lastParam()}) {
+      const glm::dvec3 p = c.xyz.eval(tc);
+      double nearest = tol, to = 0;
+      int with = -1;
+      for (size_t j = 0; j < cs.size(); ++j) {
+        if (cs[j].kind != ContourKind::Silhouette) continue;
+        for (const double te : {cs[j].xyz.firstParam(), cs[j].xyz.lastParam()}) {
+          const double d = glm::length(cs[j].xyz.eval(te) - p);
+          if (d <= nearest) nearest = d, with = static_cast<int>(j), to = te;
+        }
+      }
+      if (with < 0) continue;
+      const double agree = glm::dot(shadowNormal(c.xyz, light, tc), shadowNormal(cs[with].xyz, light, to));
+      vote += agree > 0 ? 1 : agree < 0 ? -1 : 0;
+    }
+    if (vote < 0) {
+      c.xyz = reverseCurve(c.xyz);
+      c.againstFaceNormal = !c.againstFaceNormal;
+    }
+  }
 }
 
 double curveLength(const Curve3& c, int n = 256) {
@@ -414,6 +518,7 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
 
   std::map<int, std::unique_ptr<TrimRegion>> trims;
   const double tolAbs = mo.face.tol * diag;
+  std::vector<int> crossings;  // shared-edge pieces whose faces straddle their shadow surface
   for (const EdgeContourPiece& p : ec.pieces) {
     try {
       const Edge& ed = model.edges[p.edge];
@@ -433,28 +538,19 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       c.ta = p.ta;
       c.tb = p.tb;
       c.xyz = restrictCurve(*ed.curve, p.ta, p.tb);
-      auto& trim = trims[c.sourceFace];
-      if (!trim) trim = std::make_unique<TrimRegion>(model.faces[c.sourceFace], model);
-      // The face lies on the side of its inward direction: that side is shadowed. Decide where
-      // the measure is largest among a few points (it vanishes where V runs along the edge);
-      // a first-order decision anywhere on the piece beats one from the face's points inside
-      // the edge (where the face runs along the light: edgeSideMeasure).
-      double best = 0;
-      bool bestSecond = true;
-      glm::dvec3 nrm(0.0);
-      for (int j = 1; j <= kOrientSamples; ++j) {
-        const double t = p.ta + (p.tb - p.ta) * j / (kOrientSamples + 1);
-        bool second = false;
-        const double m = edgeSideMeasure(model, p.coedge, c.xyz, t, *trim, light, second);
-        if (m == 0) continue;
-        if ((bestSecond && !second) || (second == bestSecond && std::abs(m) > std::abs(best))) {
-          best = m;
-          bestSecond = second;
-          const glm::dvec2 uv = model.coedges[p.coedge].pcurve.eval(t);
-          nrm = model.faces[c.sourceFace].surface.normal(uv.x, uv.y);
-        }
-      }
-      if (best > 0) c.xyz = reverseCurve(c.xyz);
+      auto trimOf = [&](int face) -> const TrimRegion& {
+        auto& trim = trims[face];
+        if (!trim) trim = std::make_unique<TrimRegion>(model.faces[face], model);
+        return *trim;
+      };
+      // The face lies on the side of its inward direction: that side is shadowed (edgeSide).
+      // Where the edge is smooth (the faces' normals agree within kSmoothEdgeSine), the piece
+      // is a silhouette's crossing of the edge, oriented after the silhouettes
+      // (alignCrossingPieces).
+      const EdgeSide side = edgeSide(model, p.coedge, c.xyz, p.ta, p.tb, trimOf(c.sourceFace), light);
+      if (p.shared && smoothAcross(model, p)) crossings.push_back(static_cast<int>(out.contours.size()));
+      const glm::dvec3 nrm = side.normal;
+      if (side.m > 0) c.xyz = reverseCurve(c.xyz);
       // The shadow normal is ±(C' × V); compare it with the source face's outward normal.
       const double tm = 0.5 * (c.xyz.firstParam() + c.xyz.lastParam());
       const auto d = c.xyz.derivs(tm, 1);
@@ -467,6 +563,9 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       out.problems.push_back("edge " + std::to_string(p.edge + 1) + ": its contour could not be built: " + e.what());
     }
   }
+
+  alignCrossingPieces(out.contours, crossings, model, light, tolAbs);
+  out.crossingPieces = static_cast<int>(crossings.size());
 
   out.loops = out.contours.empty() ? std::vector<ContourLoop>{} : chainLoops(out.contours, model, opt.loopTolRel * diag);
   out.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

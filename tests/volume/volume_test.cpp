@@ -12,6 +12,7 @@
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_Sewing.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <STEPControl_Reader.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -289,6 +290,70 @@ TEST(ShadowVolume, BoundaryWhereTheFaceRunsAlongTheLight) {
   const LightContours lc = modelContours(sc.model, light);
   EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
   expectOriented(sc, lc, light);
+}
+
+/// The dome z = −(x² + y²)/2 over [−1, 1] × [y0, y1] plus tau·y, as one Bézier patch of degree
+/// (2, 2) (poles by blossoming: the blossom of −x²/2 is −ab/2).
+Handle(Geom_BSplineSurface) domePatch(double y0, double y1, double tau) {
+  TColgp_Array2OfPnt P(1, 3, 1, 3);
+  const double xs[3][2] = {{-1, -1}, {-1, 1}, {1, 1}}, ys[3][2] = {{y0, y0}, {y0, y1}, {y1, y1}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double y = 0.5 * (ys[j][0] + ys[j][1]);
+      const double z = -0.5 * xs[i][0] * xs[i][1] - 0.5 * ys[j][0] * ys[j][1] + tau * y;
+      P.SetValue(i + 1, j + 1, gp_Pnt(0.5 * (xs[i][0] + xs[i][1]), y, z));
+    }
+  TColStd_Array1OfReal K(1, 2);
+  K(1) = 0;
+  K(2) = 1;
+  TColStd_Array1OfInteger M(1, 2);
+  M(1) = M(2) = 3;
+  return new Geom_BSplineSurface(P, K, K, M, M, 2, 2);
+}
+
+TEST(ShadowVolume, SilhouetteCrossingASmoothEdge) {
+  // Issue 18: a dome split along y = 0 into two faces, the half y > 0 tilted by tau across the
+  // edge (positions equal, normals 1e-4 apart, as a file's G1 edge), a light grazing it so
+  // that the silhouette crosses the edge: each face's field changes sign at its own point, and
+  // between the two the edge is a shared-edge piece about 1e-4 long. Its side came from the
+  // lit face's inward direction, i.e. from the tilt: with tau > 0 it was reversed (rays 1e-5 to
+  // 1e-7 off it crossed 2 sheets on its +N side, 0 on its −N side). The rays here are counted
+  // by sv::RayCaster (ExactShadowOracle) at offsets of 1/10 and 1/100 of the piece's length.
+  const Light light = Light::directional(glm::dvec3(1, 1, 0.3));
+  for (const double tau : {1e-4, -1e-4}) {
+    SCOPED_TRACE("tau " + std::to_string(tau));
+    BRepBuilderAPI_Sewing sewing(1e-7);
+    sewing.Add(BRepBuilderAPI_MakeFace(domePatch(-1, 0, 0), 1e-9));
+    sewing.Add(BRepBuilderAPI_MakeFace(domePatch(0, 1, tau), 1e-9));
+    sewing.Perform();
+    const Scene sc = sceneOf(sewing.SewedShape(), tau > 0 ? "dome_up" : "dome_down");
+    const LightContours lc = modelContours(sc.model, light);
+    const RayCaster caster(sc.model);
+    ExactShadowOracle oracle(caster, light);
+    const double diag = sc.model.box.diagonal();
+    int pieces = 0;
+    for (const Contour& c : lc.contours) {
+      if (c.kind != ContourKind::SharedEdge) continue;
+      ++pieces;
+      EXPECT_LT(c.length, 1e-3 * diag);
+      const CastResult cast = castContour(c.xyz, light, castLength(sc.model.box));
+      ASSERT_TRUE(cast.ok) << cast.message;
+      const BSplineSurface& S = cast.surface;
+      for (double ft : {0.25, 0.5, 0.75})
+        for (double rel : {0.1, 0.01}) {
+          const double t = S.u0() + ft * (S.u1() - S.u0());
+          const SurfaceDerivs D = S.derivs(t, 0.02 * diag / glm::length(S.eval(t, 1) - S.eval(t, 0)));
+          const glm::dvec3 N = glm::normalize(glm::cross(D.Su, D.Sv));
+          oracle.shadowed(D.S - rel * c.length * N);
+          const int in = oracle.hits();
+          oracle.shadowed(D.S + rel * c.length * N);
+          EXPECT_EQ(in - oracle.hits(), 2) << "at t " << ft << ", offset " << rel << " of the piece: " << in << " sheets inside, "
+                                           << oracle.hits() << " outside (against_face_normal " << c.againstFaceNormal << ")";
+        }
+    }
+    EXPECT_EQ(pieces, 1);
+    EXPECT_EQ(lc.crossingPieces, 1);
+  }
 }
 
 TEST(ShadowVolume, MugSilhouettesAlongTheBooleanEdge) {

@@ -19,6 +19,11 @@
 ///    that side (g < 0 puts V strictly between them), convex or concave; along a free boundary
 ///    (C' × V)·d = ±|C'|·V·n changes sign where the face turns from the light, so boundaries are
 ///    split at the sign changes of their face's field.
+///  - Shared-edge piece on a smooth edge (the faces' normals within 1e-3 of each other): it is
+///    the short stretch between where a silhouette reaches the edge on one face and leaves it on
+///    the other, and d's side is only that of the normals' mismatch; such a piece is oriented
+///    after the silhouettes meeting its ends (their shadow surfaces' normals and its own point
+///    the same way; LightContours::crossingPieces counts them).
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +79,9 @@ struct LightContours {
   int cuspSplits = 0;               ///< silhouettes split where c''·n changes sign
   int onEdgeDropped = 0;            ///< interior silhouettes lying along an edge (the edge's contour)
   int tinyEdgePiecesDropped = 0;    ///< edge pieces shorter than the tolerance (one point)
+  /// Shared-edge pieces where a silhouette crosses a smooth edge (the faces straddle the
+  /// piece's shadow surface to first order), oriented after the silhouettes meeting them.
+  int crossingPieces = 0;
   double millis = 0;
 };
 
