@@ -400,6 +400,7 @@ nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
             {"patches_pruned", t.patchesPruned},
             {"leaves", t.leaves},
             {"singular_boxes", t.singularBoxes},
+            {"patches_outside_trim", t.patchesOutsideTrim},
             {"newton_steps", t.newtonSteps},
             {"shared_edges", e.edgesShared},
             {"shared_edges_skipped", e.edgesSkipped},

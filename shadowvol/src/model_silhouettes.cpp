@@ -45,6 +45,7 @@ ModelSilhouettes modelSilhouettes(const Model& model, const Light& light, const 
     out.total.patchesPruned += f.stats.patchesPruned;
     out.total.leaves += f.stats.leaves;
     out.total.singularBoxes += f.stats.singularBoxes;
+    out.total.patchesOutsideTrim += f.stats.patchesOutsideTrim;
     out.total.newtonSteps += f.stats.newtonSteps;
     out.edgeOnFaces += f.edgeOn ? 1 : 0;
     out.unfinishedFaces += f.finished ? 0 : 1;

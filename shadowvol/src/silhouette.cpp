@@ -28,6 +28,9 @@ constexpr double kLinkLooseRel = 1e-5;
 /// Newton projection onto F = 0 stops at this step size, relative to the domain extent.
 constexpr double kProjectStepRel = 1e-15;
 constexpr int kProjectMaxIter = 30;
+/// Bézier patches farther than this (relative to the larger domain extent) outside the trims
+/// are not solved (see solve, step 1).
+constexpr double kOutsideTrimMarginRel = 1e-3;
 /// Bisections locating a trim crossing along a chain.
 constexpr int kTrimBisections = 60;
 /// Newton steps placing a trim crossing exactly on its pcurve, and how far (relative to the
@@ -807,9 +810,22 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
     fp.onDomainBoundary[3] = pc.side[3] && b == grid.spansV() - 1;
     return fp;
   };
+  // Patches wholly outside the face's trimmed domain (with a margin) hold none of its
+  // silhouettes — step 3 clips the curves to the trims — so they are not solved: a folded or
+  // collapsed stretch of the surface that the trims cut away (linkrods.step's faces 21, 23, 34,
+  // 36: v in 3.601..3.616, where Su and Sv turn nearly parallel) no longer uses up the work
+  // bound. Only where neither direction is periodic (the loops' polygons then share the grid's
+  // coordinates).
+  const bool skipOutside = trim && opt.clipToTrim && !trim->wholeDomain() && !c.closedU && !c.closedV;
+  const double skipMargin = kOutsideTrimMarginRel * std::max(c.du, c.dv);
   for (int a = 0; a < grid.spansU(); ++a)
     for (int b = 0; b < grid.spansV(); ++b) {
-      std::vector<Piece> todo{{grid.at(a, b), {true, true, true, true}}};
+      const BezierPatch<glm::dvec4>& P = grid.at(a, b);
+      if (skipOutside && trim->rectangleOutside({P.u0, P.v0}, {P.u1, P.v1}, skipMargin)) {
+        ++res.stats.patchesOutsideTrim;
+        continue;
+      }
+      std::vector<Piece> todo{{P, {true, true, true, true}}};
       while (!todo.empty()) {
         Piece pc = std::move(todo.back());
         todo.pop_back();

@@ -150,4 +150,33 @@ bool TrimRegion::inside(glm::dvec2 uv) const {
   return in;
 }
 
+bool TrimRegion::rectangleOutside(glm::dvec2 lo, glm::dvec2 hi, double margin) const {
+  if (whole_) return false;
+  lo -= glm::dvec2(margin + eps_);
+  hi += glm::dvec2(margin + eps_);
+  // A loop segment meets the rectangle when its part inside the slabs lo.x..hi.x and
+  // lo.y..hi.y is not empty (Liang–Barsky clipping of a + s·(b − a), s in [0, 1]).
+  auto meets = [&](glm::dvec2 a, glm::dvec2 b) {
+    double s0 = 0, s1 = 1;
+    const glm::dvec2 d = b - a;
+    for (int k = 0; k < 2; ++k) {
+      if (d[k] == 0) {
+        if (a[k] < lo[k] || a[k] > hi[k]) return false;
+        continue;
+      }
+      double e0 = (lo[k] - a[k]) / d[k], e1 = (hi[k] - a[k]) / d[k];
+      if (e0 > e1) std::swap(e0, e1);
+      s0 = std::max(s0, e0);
+      s1 = std::min(s1, e1);
+      if (s0 > s1) return false;
+    }
+    return true;
+  };
+  for (const auto& poly : polys_)
+    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+      if (meets(poly[j], poly[i])) return false;
+  // No loop meets it: the rectangle is wholly inside or wholly outside, as its centre is.
+  return !inside(0.5 * (lo + hi));
+}
+
 }  // namespace sv

@@ -61,5 +61,25 @@ TEST(VolumeRealFiles, EveryFileGivesAResultOrAClearError) {
   }
 }
 
+TEST(VolumeRealFiles, LinkrodsFacesWithFoldedBandsOutsideTheirTrimsFinish) {
+  // Issue 18: linkrods.step's faces 21, 23, 34 and 36 fold over in a thin band of v (3.601 to
+  // 3.616 on face 21: Su and Sv turn nearly parallel, the normal swings round) that their trims
+  // cut away; the subdivision spent its work bound (50,000 patches) there, and the four faces
+  // were reported unfinished for every light. The patches wholly outside the trims are no
+  // longer solved.
+  const fs::path file = fs::path(SV_SHARED_STEP_DIR) / "linkrods.step";
+  if (!fs::exists(file)) GTEST_SKIP() << "no " << file << " beside the project";
+  const std::string step = cliFolder() + "/linkrods.step", json = cliFolder() + "/linkrods.json";
+  const Outcome o = runShadowvol("volume " + quoted(file.string()) + " --light dir:-0.3,-0.5,-0.8 --light point:1000,800,1200 -o " +
+                                 quoted(step) + " --report " + quoted(json));
+  EXPECT_EQ(o.code, 0) << o.err;
+  ASSERT_TRUE(fs::exists(json)) << o.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  for (const auto& light : report["lights"]) {
+    EXPECT_TRUE(light["faces_unfinished"].empty()) << light["spec"] << ": " << light["faces_unfinished"].dump();
+    EXPECT_GT(light["stats"]["patches_outside_trim"].get<long>(), 0) << light["spec"];
+  }
+}
+
 }  // namespace
 }  // namespace sv::test

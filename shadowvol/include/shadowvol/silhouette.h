@@ -70,6 +70,7 @@ struct SilhouetteStats {
   long patchesPruned = 0;    ///< dropped because F has one sign on them
   long leaves = 0;           ///< patches traced as one simple piece each
   long singularBoxes = 0;    ///< unresolved tiny patches (crossings, isolated zeros)
+  long patchesOutsideTrim = 0;  ///< Bézier patches of the surface wholly outside the trims (not solved)
   long newtonSteps = 0;
   double millis = 0;
 };

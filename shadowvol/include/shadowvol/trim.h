@@ -23,6 +23,10 @@ class TrimRegion {
   /// Inside the trimmed domain (points within `eps` of a loop count as inside). (u, v) may
   /// be unwrapped past a periodic seam; it is wrapped into the domain first.
   bool inside(glm::dvec2 uv) const;
+  /// True iff the rectangle [lo, hi] (not wrapped) lies wholly outside the trimmed domain: no
+  /// loop polygon comes within `margin` of it and its centre is outside. False for the whole
+  /// domain.
+  bool rectangleOutside(glm::dvec2 lo, glm::dvec2 hi, double margin) const;
   const std::vector<std::vector<glm::dvec2>>& polygons() const { return polys_; }
   /// Per polygon vertex: the co-edge (index into Model::coedges) and pcurve parameter it was
   /// sampled at (parallel to polygons()).
