@@ -37,6 +37,11 @@ constexpr double kEdgeTolFactor = 2.0;
 /// piece is a silhouette crossing the edge (alignCrossingPieces). Design creases are far
 /// sharper; files' G1 edges agree to their modelling tolerance (2e-5 on ec_turbine-A).
 constexpr double kSmoothEdgeSine = 1e-3;
+/// A sharper shared edge is crossed the same way where the lit face's first-order fold lies
+/// within kHiddenFoldRel of the diagonal of the shadow surface (foldHidden), its curvature
+/// measured kCurvatureStepRel of the diagonal inside the edge.
+constexpr double kHiddenFoldRel = 1e-6;
+constexpr double kCurvatureStepRel = 1e-3;
 constexpr int kSmoothSamples = 3;
 /// Chords measuring whether an edge piece is shorter than the tolerance.
 constexpr int kShortPieceSamples = 16;
@@ -119,6 +124,34 @@ glm::dvec3 shadowNormal(const Curve3& c, const Light& light, double t) {
   const glm::dvec3 m = glm::cross(d[1], lightDirectionAt(light, d[0]));
   const double l = glm::length(m);
   return l > 0 ? m / l : m;
+}
+
+/// True iff the face of `coedge` folds back across the shadow surface of edge curve c within
+/// `widthAbs` of the edge at t: to first order the face leaves the edge at the angle θ (the unit
+/// side measure (Ĉ' × V̂)·d), and its curvature κ across the surface, measured kCurvatureStepRel
+/// of the diagonal inside, bends it back when κ·θ < 0 — after about 2|θ|/|κ| from the edge, i.e.
+/// within 2θ²/|κ| of the surface. Beyond that sliver the face lies on the other side, so its
+/// first-order side says nothing about the shadow.
+bool foldHidden(const Model& model, int coedge, const Curve3& c, double t, const TrimRegion& trim, const Light& light,
+                double diag, double widthAbs) {
+  const CoEdge& ce = model.coedges[coedge];
+  const BSplineSurface& s = model.faces[ce.face].surface;
+  const auto cd = c.derivs(t, 1);
+  const glm::dvec3 T = glm::normalize(cd[1]), V = glm::normalize(lightDirectionAt(light, cd[0]));
+  const glm::dvec3 across = glm::cross(T, V);
+  const double theta = glm::dot(across, inwardDirection(model, coedge, t, trim));
+  const glm::dvec2 uv = ce.pcurve.eval(t), duv = inwardDirectionUV(model, coedge, t, trim);
+  const glm::dvec2 at{std::clamp(uv.x, s.u0(), s.u1()), std::clamp(uv.y, s.v0(), s.v1())};
+  const SurfaceDerivs D = s.derivs(at.x, at.y);
+  const double speed = glm::length(D.Su * duv.x + D.Sv * duv.y);
+  if (!(speed > 0) || theta == 0) return false;
+  glm::dvec2 q = wrapIntoDomain(s, closedInU(s), closedInV(s), at + (kCurvatureStepRel * diag / speed) * duv);
+  q = {std::clamp(q.x, s.u0(), s.u1()), std::clamp(q.y, s.v0(), s.v1())};
+  const glm::dvec3 delta = s.eval(q.x, q.y) - D.S;
+  const double dist = glm::length(delta - glm::dot(delta, T) * T);
+  if (!(dist > 0)) return false;
+  const double kappa = 2 * (glm::dot(across, delta) - theta * dist) / (dist * dist);
+  return kappa * theta < 0 && 2 * theta * theta / std::abs(kappa) < widthAbs;
 }
 
 /// True iff the two faces of shared-edge piece p have outward normals within kSmoothEdgeSine
@@ -548,7 +581,10 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       // is a silhouette's crossing of the edge, oriented after the silhouettes
       // (alignCrossingPieces).
       const EdgeSide side = edgeSide(model, p.coedge, c.xyz, p.ta, p.tb, trimOf(c.sourceFace), light);
-      if (p.shared && smoothAcross(model, p)) crossings.push_back(static_cast<int>(out.contours.size()));
+      if (p.shared && (smoothAcross(model, p) ||
+                       foldHidden(model, p.coedge, c.xyz, 0.5 * (p.ta + p.tb), trimOf(c.sourceFace), light, diag,
+                                  kHiddenFoldRel * diag)))
+        crossings.push_back(static_cast<int>(out.contours.size()));
       const glm::dvec3 nrm = side.normal;
       if (side.m > 0) c.xyz = reverseCurve(c.xyz);
       // The shadow normal is ±(C' × V); compare it with the source face's outward normal.

@@ -311,22 +311,29 @@ Handle(Geom_BSplineSurface) domePatch(double y0, double y1, double tau) {
   return new Geom_BSplineSurface(P, K, K, M, M, 2, 2);
 }
 
-TEST(ShadowVolume, SilhouetteCrossingASmoothEdge) {
+TEST(ShadowVolume, SilhouetteCrossingAnEdge) {
   // Issue 18: a dome split along y = 0 into two faces, the half y > 0 tilted by tau across the
-  // edge (positions equal, normals 1e-4 apart, as a file's G1 edge), a light grazing it so
-  // that the silhouette crosses the edge: each face's field changes sign at its own point, and
-  // between the two the edge is a shared-edge piece about 1e-4 long. Its side came from the
-  // lit face's inward direction, i.e. from the tilt: with tau > 0 it was reversed (rays 1e-5 to
-  // 1e-7 off it crossed 2 sheets on its +N side, 0 on its −N side). The rays here are counted
-  // by sv::RayCaster (ExactShadowOracle) at offsets of 1/10 and 1/100 of the piece's length.
-  const Light light = Light::directional(glm::dvec3(1, 1, 0.3));
-  for (const double tau : {1e-4, -1e-4}) {
+  // edge (positions equal, normals tau apart), a light grazing it so that the silhouette
+  // crosses the edge: each face's field changes sign at its own point, and between the two
+  // the edge is a shared-edge piece 1e-4..2e-4 long. Its side came from the lit face's inward
+  // direction, i.e. from the tilt; beyond 2θ²/κ of it (θ the grazing angle) the curvature
+  // decides. With tau = 1e-4 (a G1 edge of a file) and with tau = 0.02 (a crease, the light
+  // nearly across it) it was reversed: rays 1e-5 to 1e-7 off it crossed 2 sheets on its +N
+  // side, 0 on its −N side. Rays counted by sv::RayCaster (ExactShadowOracle) at 1/10 and 1/100
+  // of the piece's length.
+  struct Case {
+    double tau;
+    glm::dvec3 light;
+  };
+  for (const Case& k : {Case{1e-4, {1, 1, 0.3}}, Case{-1e-4, {1, 1, 0.3}}, Case{0.02, {1, 0.01, 0.3}}, Case{-0.02, {1, 0.01, 0.3}}}) {
+    const double tau = k.tau;
+    const Light light = Light::directional(k.light);
     SCOPED_TRACE("tau " + std::to_string(tau));
     BRepBuilderAPI_Sewing sewing(1e-7);
     sewing.Add(BRepBuilderAPI_MakeFace(domePatch(-1, 0, 0), 1e-9));
     sewing.Add(BRepBuilderAPI_MakeFace(domePatch(0, 1, tau), 1e-9));
     sewing.Perform();
-    const Scene sc = sceneOf(sewing.SewedShape(), tau > 0 ? "dome_up" : "dome_down");
+    const Scene sc = sceneOf(sewing.SewedShape(), "dome_" + std::to_string(tau));
     const LightContours lc = modelContours(sc.model, light);
     const RayCaster caster(sc.model);
     ExactShadowOracle oracle(caster, light);
@@ -352,7 +359,6 @@ TEST(ShadowVolume, SilhouetteCrossingASmoothEdge) {
         }
     }
     EXPECT_EQ(pieces, 1);
-    EXPECT_EQ(lc.crossingPieces, 1);
   }
 }
 

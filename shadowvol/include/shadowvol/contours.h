@@ -19,11 +19,14 @@
 ///    that side (g < 0 puts V strictly between them), convex or concave; along a free boundary
 ///    (C' × V)·d = ±|C'|·V·n changes sign where the face turns from the light, so boundaries are
 ///    split at the sign changes of their face's field.
-///  - Shared-edge piece on a smooth edge (the faces' normals within 1e-3 of each other): it is
-///    the short stretch between where a silhouette reaches the edge on one face and leaves it on
-///    the other, and d's side is only that of the normals' mismatch; such a piece is oriented
-///    after the silhouettes meeting its ends (their shadow surfaces' normals and its own point
-///    the same way; LightContours::crossingPieces counts them).
+///  - Shared-edge piece where a silhouette crosses the edge — on a smooth edge (the faces'
+///    normals within 1e-3 of each other), or where the lit face leaves the edge at so small an
+///    angle θ to the light that its curvature κ folds it back across the shadow surface within
+///    2θ²/κ < 1e-6 of the diagonal: it is the short stretch between where the silhouette
+///    reaches the edge on one face and leaves it on the other, and d's side holds only in that
+///    sliver. Such a piece is oriented after the silhouettes meeting its ends (their shadow
+///    surfaces' normals and its own point the same way; LightContours::crossingPieces counts
+///    the pieces looked at).
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,8 +82,8 @@ struct LightContours {
   int cuspSplits = 0;               ///< silhouettes split where c''·n changes sign
   int onEdgeDropped = 0;            ///< interior silhouettes lying along an edge (the edge's contour)
   int tinyEdgePiecesDropped = 0;    ///< edge pieces shorter than the tolerance (one point)
-  /// Shared-edge pieces where a silhouette crosses a smooth edge (the faces straddle the
-  /// piece's shadow surface to first order), oriented after the silhouettes meeting them.
+  /// Shared-edge pieces where a silhouette crosses the edge (see above), oriented after the
+  /// silhouettes meeting them.
   int crossingPieces = 0;
   double millis = 0;
 };
