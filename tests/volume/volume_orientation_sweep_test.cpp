@@ -14,10 +14,13 @@
 /// its rulings and five offsets off it (1e-5 … 1e-9 of the diagonal, each at most a fiftieth of
 /// the piece's length and of its length seen from the light, so that a short piece's probes
 /// stay beside it). The two smallest offsets that decide give the probe's verdict (none when
-/// they disagree): a ray just
-/// inside a silhouette of curvature κ meets the face at ±sqrt(2·offset/κ) along the light, so
-/// larger offsets see the neighbouring pieces too (next to cusps the verdict changes with the
-/// offset; such probes are counted).
+/// they disagree): a ray just inside a silhouette of curvature κ meets the face at
+/// ±sqrt(2·offset/κ) along the light, so larger offsets see the neighbouring pieces too (next
+/// to cusps the verdict changes with the offset; such probes are counted as `mixed`). Known
+/// conflict: next to an edge piece where a silhouette crosses the edge, the lit face's
+/// first-order side holds only within 2θ²/κ of the shadow surface (θ the grazing angle), and
+/// shadowvol orients such a piece for what lies beyond; offsets below that sliver read it
+/// reversed (teapot_mug's spout joint, 2 faces of 7627 over the full sweep).
 ///
 /// Size: SV_VOLUME_SWEEP_DIRS directions and SV_VOLUME_SWEEP_POINTS point lights per file
 /// (environment; the defaults come from the build, see tests/volume/CMakeLists.txt), seed
