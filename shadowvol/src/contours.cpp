@@ -37,7 +37,7 @@ constexpr double kEdgeTolFactor = 2.0;
 /// piece is a silhouette crossing the edge (alignCrossingPieces). Design creases are far
 /// sharper; files' G1 edges agree to their modelling tolerance (2e-5 on ec_turbine-A).
 constexpr double kSmoothEdgeSine = 1e-3;
-/// A sharper shared edge is crossed the same way where either face's first-order fold lies
+/// A sharper shared edge is crossed the same way where the lit face's first-order fold lies
 /// within kHiddenFoldRel of the diagonal of the shadow surface (foldHidden), its curvature
 /// measured kCurvatureStepRel of the diagonal inside the edge.
 constexpr double kHiddenFoldRel = 1e-6;
@@ -581,9 +581,9 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       // is a silhouette's crossing of the edge, oriented after the silhouettes
       // (alignCrossingPieces).
       const EdgeSide side = edgeSide(model, p.coedge, c.xyz, p.ta, p.tb, trimOf(c.sourceFace), light);
-      const double tmid = 0.5 * (p.ta + p.tb), hidden = kHiddenFoldRel * diag;
-      if (p.shared && (smoothAcross(model, p) || foldHidden(model, p.coedge, c.xyz, tmid, trimOf(c.sourceFace), light, diag, hidden) ||
-                       foldHidden(model, p.otherCoedge, c.xyz, tmid, trimOf(c.otherFace), light, diag, hidden)))
+      if (p.shared && (smoothAcross(model, p) ||
+                       foldHidden(model, p.coedge, c.xyz, 0.5 * (p.ta + p.tb), trimOf(c.sourceFace), light, diag,
+                                  kHiddenFoldRel * diag)))
         crossings.push_back(static_cast<int>(out.contours.size()));
       const glm::dvec3 nrm = side.normal;
       if (side.m > 0) c.xyz = reverseCurve(c.xyz);

@@ -20,7 +20,7 @@
 ///    (C' × V)·d = ±|C'|·V·n changes sign where the face turns from the light, so boundaries are
 ///    split at the sign changes of their face's field.
 ///  - Shared-edge piece where a silhouette crosses the edge — on a smooth edge (the faces'
-///    normals within 1e-3 of each other), or where a face leaves the edge at so small an
+///    normals within 1e-3 of each other), or where the lit face leaves the edge at so small an
 ///    angle θ to the light that its curvature κ folds it back across the shadow surface within
 ///    2θ²/κ < 1e-6 of the diagonal: it is the short stretch between where the silhouette
 ///    reaches the edge on one face and leaves it on the other, and d's side holds only in that
