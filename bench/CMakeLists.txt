@@ -9,11 +9,11 @@ endif()
 
 add_executable(silhouette_bench silhouette_bench.cpp outline_oracle.cpp occt_outlines.cpp)
 target_include_directories(silhouette_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_include_directories(silhouette_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src)
+target_include_directories(silhouette_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(silhouette_bench PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_LIBS} sv_warnings)
 target_compile_definitions(silhouette_bench PRIVATE
   SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
-  SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+  SV_SHARED_STEP_DIR_DEFAULT="${SV_SHARED_STEP_DIR}")
 
 if(SV_BUILD_TESTS)
   # Smoke test: every benchmark once on small input (torus_sphere; the CLI-level part and the
@@ -41,11 +41,11 @@ target_link_libraries(sv_instance_step PRIVATE sv::occ sv::core ${SV_BENCH_OCCT_
 # The exact ray caster against IntCurvesFace_ShapeIntersector: first hits per second.
 add_executable(sv_ray_bench ray_bench.cpp)
 target_include_directories(sv_ray_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_include_directories(sv_ray_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests/occ_bridge)
+target_include_directories(sv_ray_bench PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/occ_bridge)
 target_link_libraries(sv_ray_bench PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} sv_warnings)
 target_compile_definitions(sv_ray_bench PRIVATE
   SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
-  SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+  SV_SHARED_STEP_DIR_DEFAULT="${SV_SHARED_STEP_DIR}")
 # The accessibility benchmark's baseline: read a STEP file and run Contap_Contour on every face
 # (bench/access_bench.py times it whole-process beside `shadowvol access`).
 add_executable(sv_contap_read contap_read.cpp)

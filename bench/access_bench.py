@@ -20,7 +20,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SAMPLES = ["part_undercut", "part_draft", "pawn", "torus_sphere", "teapot_mug"]
-SHARED = os.path.join(os.path.dirname(ROOT), "shared", "data", "step")
+# The real-part folder: $SV_SHARED_STEP_DIR, else ../shared/data/step beside the project (as the tests).
+SHARED = os.environ.get("SV_SHARED_STEP_DIR") or os.path.join(os.path.dirname(ROOT), "shared", "data", "step")
 DIRECTIONS = ["0,0,-1", "0.3,0.5,-0.8"]
 
 

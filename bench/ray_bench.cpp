@@ -29,6 +29,7 @@
 #include "occt_rays.h"
 #include "shadowvol/ray_caster.h"
 #include "shadowvol/trim.h"
+#include "shared_step_dir.h"
 #include "step_loading.h"
 
 namespace fs = std::filesystem;
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) {
     files = sv::test::stepFiles(SV_SAMPLES_DIR);
-    for (const auto& f : sv::test::stepFiles(SV_SHARED_STEP_DIR)) files.push_back(f);
+    for (const auto& f : sv::test::sharedStepFiles()) files.push_back(f);
   }
   if (contour) {
     contourBench(files, n);

@@ -32,7 +32,8 @@ import time
 
 HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SAMPLES = os.path.join(HERE, "samples")
-SHARED = os.path.join(os.path.dirname(HERE), "shared", "data", "step")
+# The real-part folder: $SV_SHARED_STEP_DIR, else ../shared/data/step beside the project (as the tests).
+SHARED = os.environ.get("SV_SHARED_STEP_DIR") or os.path.join(os.path.dirname(HERE), "shared", "data", "step")
 FIXED_LIGHT = "dir:-0.3,-0.5,-0.8"
 OK_CODES = (0, 4)  # 4 = partial (faces not finished are reported; the rest is done)
 

@@ -1,7 +1,7 @@
 /// \file silhouette_bench.cpp
 /// shadowvol's interior silhouettes (sv::faceSilhouettes) against OpenCASCADE's Contap_Contour,
 /// in the same run, on the same faces: every sample (samples/*.step) and every real part of
-/// SV_SHARED_STEP_DIR, for the light travelling along (−0.3, −0.5, −0.8) and, for torus_sphere,
+/// the real-part folder ($SV_SHARED_STEP_DIR, tests/shared_step_dir.h), for the light travelling along (−0.3, −0.5, −0.8) and, for torus_sphere,
 /// its preset light. Then a tolerance sweep 1e-2..1e-10 on the torus face of torus_sphere.
 ///
 ///   silhouette_bench [OUT_DIR] [--quick] [--reps N] [--face-timeout SECONDS] [--no-tradeoff]
@@ -86,6 +86,7 @@
 #include "shadowvol/edge_contours.h"
 #include "shadowvol/model.h"
 #include "shadowvol/silhouette.h"
+#include "shared_step_dir.h"
 
 namespace {
 
@@ -957,7 +958,7 @@ int main(int argc, char** argv) {
   for (const std::string& f : stepFiles(SV_SAMPLES_DIR))
     if (!args.quick || shortName(f) == "torus_sphere.step") files.push_back(f);
   if (!args.quick)
-    for (const std::string& f : stepFiles(SV_SHARED_STEP_DIR)) files.push_back(f);
+    for (const std::string& f : sv::test::sharedStepFiles()) files.push_back(f);
 
   const NamedLight fixed{"dir:-0.3,-0.5,-0.8", sv::Light::directional(glm::normalize(glm::dvec3(-0.3, -0.5, -0.8)))};
   const NamedLight preset{"dir:-1,-0.3,-0.5", sv::Light::directional(glm::normalize(glm::dvec3(-1, -0.3, -0.5)))};

@@ -1,12 +1,12 @@
 # `shadowvol access` against an oracle on area-weighted samples (a fine mesh of the part with a BVH
 # of our own, mesh_oracle.cpp; OCCT's ray intersector as its reference); output read back.
 add_executable(access_tests access_test.cpp mesh_oracle.cpp)
-target_include_directories(access_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/cli ${CMAKE_SOURCE_DIR}/occ_bridge/src)
+target_include_directories(access_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/cli ${CMAKE_SOURCE_DIR}/occ_bridge/src)
 target_include_directories(access_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(access_tests PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} nlohmann_json::nlohmann_json GTest::gtest_main sv_warnings)
 target_compile_definitions(access_tests PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadowvol>"
                                                 SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
-                                                SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+                                                SV_SHARED_STEP_DIR_DEFAULT="${SV_SHARED_STEP_DIR}")
 add_dependencies(access_tests shadowvol)
 # The sample parts: 6-15 s each in Release, minutes under the sanitizers (label "slow": the
 # sanitizer pass runs the sphere, the box, the exact box / cylinder / sphere cases, --search and

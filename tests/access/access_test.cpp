@@ -67,6 +67,7 @@
 
 #include "cli_runner.h"
 #include "mesh_oracle.h"
+#include "shared_step_dir.h"
 #include "step_loading.h"
 
 namespace {
@@ -360,11 +361,11 @@ TEST(Access, BadInput) {
 namespace {
 
 /// Three parts of ../shared/data/step (issue #7's acceptance; label `real`, the Release pass).
-/// The real part `name` of ../shared/data/step, or a skip naming it when the folder is absent (a
-/// clone on its own).
-#define SV_REAL_PART(name)                                                                  \
-  const std::string path = SV_SHARED_STEP_DIR "/" name;                                      \
-  if (!std::filesystem::is_regular_file(path)) GTEST_SKIP() << path << " not present (../shared beside the clone)"
+/// The real part `name` of the real-part folder (shared_step_dir.h), or a skip naming it when
+/// the folder or the file is absent (a clone on its own).
+#define SV_REAL_PART(name)                      \
+  SV_SKIP_WITHOUT_SHARED_STEP_FILE(name);       \
+  const std::string path = sv::test::sharedStepFile(name)
 
 TEST(AccessReal, T20Data) {
   SV_REAL_PART("t20_data.step");
@@ -408,17 +409,15 @@ namespace {
 /// Every file of ../shared/data/step through `access`: a result (exit 0, or 4 with the faces
 /// not finished reported) with a valid report, or a one-line error with exit 3 and no output.
 TEST(AccessFiles, EveryRealFileGivesAResultOrAClearError) {
-  const std::filesystem::path dir(SV_SHARED_STEP_DIR);
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir << " not present";
+  SV_SKIP_WITHOUT_SHARED_STEP();
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string ext = entry.path().extension().string();
-    if (ext != ".step" && ext != ".stp") continue;
+  for (const std::string& file : sv::test::sharedStepFiles()) {
+    const std::filesystem::path part(file);
     ++files;
-    const std::string tag = entry.path().stem().string();
+    const std::string tag = part.stem().string();
     const std::string out = folder() + "/" + tag + "_every.step", rep = folder() + "/" + tag + "_every.json";
     std::filesystem::remove(out);
-    const Outcome o = sv::test::runShadowvol("access " + sv::test::quoted(entry.path().string()) + " --dir 0.3,0.5,-0.8 -o " +
+    const Outcome o = sv::test::runShadowvol("access " + sv::test::quoted(part.string()) + " --dir 0.3,0.5,-0.8 -o " +
                                              sv::test::quoted(out) + " --report " + sv::test::quoted(rep));
     if (o.code == 0 || o.code == 4) {
       EXPECT_TRUE(std::filesystem::exists(out)) << tag;
@@ -428,7 +427,7 @@ TEST(AccessFiles, EveryRealFileGivesAResultOrAClearError) {
     } else {
       EXPECT_EQ(o.code, 3) << tag << ": " << o.err;
       EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << tag << ": " << o.err;
-      EXPECT_NE(o.err.find(entry.path().filename().string()), std::string::npos) << tag << ": " << o.err;
+      EXPECT_NE(o.err.find(part.filename().string()), std::string::npos) << tag << ": " << o.err;
       EXPECT_FALSE(std::filesystem::exists(out)) << tag;
     }
   }
@@ -804,7 +803,7 @@ namespace {
 struct SweepPart {
   const char* name;  ///< the test's name
   const char* file;
-  bool real;  ///< in SV_SHARED_STEP_DIR, else in the samples
+  bool real;  ///< in the real-part folder (shared_step_dir.h), else in the samples
   bool noShape = false;  ///< the file transfers no shape: the command must refuse it (exit 3)
 };
 
@@ -833,8 +832,10 @@ class AccessSweep : public ::testing::TestWithParam<SweepPart> {};
 
 TEST_P(AccessSweep, Part) {
   const SweepPart& P = GetParam();
-  const std::string path = std::string(P.real ? SV_SHARED_STEP_DIR : SV_SAMPLES_DIR) + "/" + P.file;
-  if (!std::filesystem::is_regular_file(path)) GTEST_SKIP() << path << " not present (../shared beside the clone)";
+  if (P.real) {
+    SV_SKIP_WITHOUT_SHARED_STEP_FILE(P.file);
+  }
+  const std::string path = P.real ? sv::test::sharedStepFile(P.file) : std::string(SV_SAMPLES_DIR) + "/" + P.file;
   if (P.noShape) {
     const AccessRun x = runAccess(path, kSweepDirs[0], std::string("sweep_") + P.name);
     EXPECT_EQ(x.code, 3) << P.file << " transfers no shape: " << x.err;

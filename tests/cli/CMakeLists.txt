@@ -19,8 +19,9 @@ gtest_discover_tests(cli_tests TEST_FILTER "CliTimeout.RunsOutWhileSolving*" TES
 # Every real part of ../shared/data/step through info, silhouettes and render (label "real":
 # the Release pass of scripts/test.sh runs it; `volume` has tests/volume/volume_real_files_test).
 add_executable(cli_real_files_tests real_files_test.cpp)
+target_include_directories(cli_real_files_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(cli_real_files_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main sv_warnings)
 target_compile_definitions(cli_real_files_tests PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadowvol>"
-                                                        SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}")
+                                                        SV_SHARED_STEP_DIR_DEFAULT="${SV_SHARED_STEP_DIR}")
 add_dependencies(cli_real_files_tests shadowvol)
 gtest_discover_tests(cli_real_files_tests TEST_PREFIX "cli." PROPERTIES LABELS "real" TIMEOUT 1200 DISCOVERY_TIMEOUT 60)

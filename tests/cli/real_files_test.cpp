@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "shared_step_dir.h"
 
 namespace sv::test {
 namespace {
@@ -24,14 +25,7 @@ constexpr int kCommandTimeout = 120;
 
 std::vector<fs::path> realFiles() {
   std::vector<fs::path> files;
-  const fs::path dir(SV_SHARED_STEP_DIR);
-  if (!fs::is_directory(dir)) return files;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    if (ext == ".step" || ext == ".stp") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  for (const std::string& f : sharedStepFiles()) files.push_back(f);
   return files;
 }
 
@@ -56,8 +50,8 @@ void expectResultOrClearError(const Outcome& o, const fs::path& f, const std::ve
 }
 
 TEST(CliRealFiles, EveryFileThroughInfoSilhouettesAndRender) {
+  SV_SKIP_WITHOUT_SHARED_STEP();
   const std::vector<fs::path> files = realFiles();
-  if (files.empty()) GTEST_SKIP() << "no STEP files in " << SV_SHARED_STEP_DIR;
   const std::string step = cliFolder() + "/real_c.step", json = cliFolder() + "/real.json", png = cliFolder() + "/real.png";
   const std::string limits = " --face-timeout 10 --timeout " + std::to_string(kCommandTimeout);
   for (const fs::path& f : files) {

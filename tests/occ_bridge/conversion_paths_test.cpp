@@ -47,6 +47,7 @@
 #include "shape_conversion.h"
 #include "model_cache.h"
 #include "step_loading.h"
+#include "shared_step_dir.h"
 #include "test_support.h"
 
 namespace sv::test {
@@ -73,11 +74,7 @@ std::vector<std::string> stepFiles() {
   std::vector<std::string> out;
   for (const char* name : {"pawn.step", "part_draft.step", "part_undercut.step", "torus_sphere.step", "teapot_mug.step"})
     out.push_back(std::string(SV_SOURCE_DIR) + "/samples/" + name);
-  if (std::filesystem::is_directory(SV_SHARED_STEP_DIR))
-    for (const auto& e : std::filesystem::directory_iterator(SV_SHARED_STEP_DIR)) {
-      const std::string ext = e.path().extension().string();
-      if (ext == ".step" || ext == ".stp") out.push_back(e.path().string());
-    }
+  for (const std::string& f : sharedStepFiles()) out.push_back(f);
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -147,8 +144,7 @@ TEST(ConversionPaths, TheModelIsTheSameForEveryThreadCount) {
     EXPECT_EQ(firstDifference(r1.model, r3.model), "") << "1 and 3 threads";
   }
   EXPECT_GE(files, 5);
-  if (!std::filesystem::is_directory(SV_SHARED_STEP_DIR))
-    std::cout << "[          ] SKIPPED the real parts: " << SV_SHARED_STEP_DIR << " is absent\n";
+  if (const std::string missing = sharedStepMissing(); !missing.empty()) std::cout << "[          ] " << missing << "\n";
 }
 
 // The model cache (ReadOptions::cacheDir): a second read of a file comes from the cache with the

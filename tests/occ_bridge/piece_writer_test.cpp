@@ -39,6 +39,7 @@
 #include "occ_bridge/piece_writer.h"
 #include "occ_bridge/step_reader.h"
 #include "step_loading.h"
+#include "shared_step_dir.h"
 #include "test_support.h"
 
 namespace sv::test {
@@ -530,7 +531,7 @@ TEST(PieceWriter, FreeCadReadsThePieces) {
   checkWithFreeCad("part_undercut.step", 15, 2, 0);  // a through hole's cylinder in thirds
 }
 
-// ---- Real parts (../shared/data/step) -------------------------------------------------------
+// ---- Real parts (shared_step_dir.h) ----------------------------------------------------------
 
 /// Every face of the real parts written whole: valid, every face back with its name. Their
 /// areas are compared within kRealAreaRel only: OpenCASCADE's own STEP round trip of the
@@ -542,7 +543,7 @@ constexpr double kRealAreaRel = 1e-4, kRealGPropEps = 1e-8;
 TEST(PieceWriterReal, WholeFacesOfRealParts) {
   int files = 0;
   for (const char* file : {"t20_data.step", "wrenchnut.stp", "mambo_s34.step", "linkrods.step", "ec_turbine-A.stp"}) {
-    const std::string src = std::string(SV_SHARED_STEP_DIR) + "/" + file;
+    const std::string src = sharedStepFile(file);
     if (!std::filesystem::exists(src)) continue;
     ++files;
     SCOPED_TRACE(file);
@@ -572,7 +573,7 @@ TEST(PieceWriterReal, WholeFacesOfRealParts) {
     std::printf("[          ] %s: %zu faces, %d of %d solids, worst area %.2g relative, written in %.0f ms\n", file,
                 m.faces.size(), back.solids, m.solidCount, worst, ms);
   }
-  if (files == 0) GTEST_SKIP() << "no real part in " << SV_SHARED_STEP_DIR;
+  if (files == 0) GTEST_SKIP() << "no real part in " << sharedStepDir() << " (set SV_SHARED_STEP_DIR to the folder of real parts)";
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "occt_rays.h"
 #include "shadowvol/ray_caster.h"
 #include "shadowvol/trim.h"
+#include "shared_step_dir.h"
 #include "step_loading.h"
 
 namespace {
@@ -207,8 +208,8 @@ TEST(RayCasterOcct, SampleParts) {
 }
 
 TEST(RayCasterOcct, RealParts) {
-  const auto files = sv::test::stepFiles(SV_SHARED_STEP_DIR);
-  if (files.empty()) GTEST_SKIP() << "no STEP files in " << SV_SHARED_STEP_DIR << " (SV_SHARED_STEP_DIR)";
+  SV_SKIP_WITHOUT_SHARED_STEP();
+  const auto files = sv::test::sharedStepFiles();
   for (const auto& f : files) compareOnFile(f);
 }
 

@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "occ_bridge/step_reader.h"
+#include "shared_step_dir.h"
 #include "test_support.h"
 
 namespace sv::test {
@@ -45,7 +46,7 @@ TEST(StepBadInput, HeaderOnlyGarbage) {
 
 TEST(StepBadInput, TruncatedFile) {
   // The first half of a real part if there is one, else of a box written here.
-  std::string source = std::string(SV_SHARED_STEP_DIR) + "/t20_data.step";
+  std::string source = sharedStepFile("t20_data.step");
   if (!std::filesystem::exists(source)) source = writeStepFile(BRepPrimAPI_MakeBox(1, 1, 1).Shape(), "whole.step");
   std::ifstream in(source, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -1,5 +1,6 @@
 /// \file step_real_files_test.cpp
-/// readStep on the real parts in SV_SHARED_STEP_DIR (skipped visibly when the folder is absent).
+/// readStep on the real parts of the real-part folder (shared_step_dir.h; skipped visibly when it
+/// is absent or empty).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,11 +10,12 @@
 #include "occ_bridge/step_reader.h"
 #include "step_loading.h"
 #include "test_support.h"
+#include "shared_step_dir.h"
 
 namespace sv::test {
 namespace {
 
-std::string sharedFile(const std::string& name) { return std::string(SV_SHARED_STEP_DIR) + "/" + name; }
+std::string sharedFile(const std::string& name) { return sharedStepFile(name); }
 
 struct Loaded {
   occ::ReadResult result;
@@ -42,10 +44,7 @@ std::ostream& operator<<(std::ostream& os, const RealFile& f) { return os << f.n
 class RealFileTest : public ::testing::TestWithParam<RealFile> {
  protected:
   void SetUp() override {
-    if (!std::filesystem::is_directory(SV_SHARED_STEP_DIR))
-      GTEST_SKIP() << "SKIPPED: real STEP folder " << SV_SHARED_STEP_DIR << " is absent";
-    if (!std::filesystem::exists(sharedFile(GetParam().name)))
-      GTEST_SKIP() << "SKIPPED: " << sharedFile(GetParam().name) << " is absent";
+    SV_SKIP_WITHOUT_SHARED_STEP_FILE(GetParam().name);
   }
 };
 
@@ -115,8 +114,8 @@ INSTANTIATE_TEST_SUITE_P(Shared, RealFileTest,
                          });
 
 TEST(RealFiles, Bug29241GivesNoShape) {
+  SV_SKIP_WITHOUT_SHARED_STEP_FILE("bug29241.stp");
   const std::string path = sharedFile("bug29241.stp");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "SKIPPED: " << path << " is absent";
   const occ::ReadResult r = occ::readStep(path);
   EXPECT_EQ(r.status, occ::ReadStatus::NoShape);
   EXPECT_NE(r.message.find(path), std::string::npos) << r.message;
@@ -126,7 +125,7 @@ TEST(RealFiles, Bug29241GivesNoShape) {
 }
 
 TEST(RealFiles, ClosedSolidsCountSolids) {
-  if (!std::filesystem::is_directory(SV_SHARED_STEP_DIR)) GTEST_SKIP() << "SKIPPED: " << SV_SHARED_STEP_DIR << " is absent";
+  SV_SKIP_WITHOUT_SHARED_STEP();
   EXPECT_EQ(load("wrenchnut.stp").result.model.solidCount, 2);
   EXPECT_EQ(load("t20_data.step").result.model.solidCount, 1);
   EXPECT_EQ(load("ec_turbine-A.stp").result.model.solidCount, 0);

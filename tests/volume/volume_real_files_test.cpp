@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli_runner.h"
+#include "shared_step_dir.h"
 #include "volume_cli_support.h"
 
 namespace sv::test {
@@ -16,15 +17,9 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(VolumeRealFiles, EveryFileGivesAResultOrAClearError) {
-  const fs::path dir(SV_SHARED_STEP_DIR);
-  if (!fs::is_directory(dir)) GTEST_SKIP() << "no " << dir << " beside the project";
+  SV_SKIP_WITHOUT_SHARED_STEP();
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string ext = e.path().extension().string();
-    if (ext == ".step" || ext == ".stp" || ext == ".STEP" || ext == ".STP") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
-  ASSERT_FALSE(files.empty());
+  for (const std::string& f : sharedStepFiles()) files.push_back(f);
   for (const fs::path& f : files) {
     SCOPED_TRACE(f.filename().string());
     const std::string step = cliFolder() + "/real.step", json = cliFolder() + "/real.json";
