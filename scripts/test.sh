@@ -22,6 +22,11 @@ jobs=$(nproc)
 
 "$here/scripts/setup.sh" "$here/build"
 ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress|sweep"
+# A clone without the real parts: every `real` test must skip (naming the folder), not fail.
+# Under a second: each skips before reading anything.
+empty=$(mktemp -d)
+SV_SHARED_STEP_DIR=$empty ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -L real
+rmdir "$empty"
 
 if [ "$sanitize" -eq 1 ]; then
   # -O1 -g1 (line tables for the reports): compiles in ~60 % of -O2 -g's time.
