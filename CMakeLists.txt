@@ -96,3 +96,14 @@ if(SV_WITH_OCC)
     message(STATUS "shadowvol: Python module not built (SV_PYTHON=OFF; needs python3-dev and pybind11-dev)")
   endif()
 endif()
+
+# `cmake --install` into a fresh temporary prefix, then the installed command (and the Python
+# module when it is built) run from there (label "install"; here, after python/, to know both).
+if(SV_BUILD_TESTS AND TARGET shadowvol)
+  set(_sv_install_args ${CMAKE_BINARY_DIR} $<TARGET_FILE:shadowvol> ${CMAKE_SOURCE_DIR}/samples ${PROJECT_VERSION})
+  if(TARGET sv_python)
+    list(APPEND _sv_install_args ${Python3_EXECUTABLE} ${SV_PYTHON_INSTALL_DIR})
+  endif()
+  add_test(NAME install.FreshPrefix COMMAND ${CMAKE_SOURCE_DIR}/tests/install/install_test.sh ${_sv_install_args})
+  set_tests_properties(install.FreshPrefix PROPERTIES LABELS "install" TIMEOUT 300)
+endif()

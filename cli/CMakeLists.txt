@@ -23,3 +23,7 @@ target_link_libraries(sv_cli
 
 add_executable(shadowvol main.cpp)
 target_link_libraries(shadowvol PRIVATE sv::cli sv_warnings)
+# `cmake --install BUILD --prefix PREFIX` puts the command in PREFIX/bin (the project's libraries
+# are static; OpenCASCADE is found where the system installed it).
+include(GNUInstallDirs)
+install(TARGETS shadowvol RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

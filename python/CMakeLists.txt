@@ -7,6 +7,13 @@ set_target_properties(sv_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_compile_definitions(sv_python PRIVATE SV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sv_python PRIVATE sv::cli sv_warnings)
+# Installed into the interpreter's site-packages below the install prefix (the path of its
+# posix_prefix scheme, e.g. lib/python3.11/site-packages, as `pip install --prefix` uses).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+                  "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '', 'base': ''}).lstrip('/'))"
+                OUTPUT_VARIABLE SV_PYTHON_SITE_DEFAULT OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(SV_PYTHON_INSTALL_DIR "${SV_PYTHON_SITE_DEFAULT}" CACHE STRING "Where the Python module is installed, relative to the prefix")
+install(TARGETS sv_python LIBRARY DESTINATION ${SV_PYTHON_INSTALL_DIR})
 # The static libraries it links go into a shared object.
 set_target_properties(sv_core sv_render sv_occ sv_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
