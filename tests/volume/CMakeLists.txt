@@ -82,9 +82,10 @@ else()
 endif()
 add_executable(volume_sweep_tests volume_orientation_sweep_test.cpp)
 target_include_directories(volume_sweep_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(volume_sweep_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(volume_sweep_tests PRIVATE sv::occ sv::core ${SV_OCC_LIBRARIES} GTest::gtest_main sv_warnings)
 target_compile_definitions(volume_sweep_tests PRIVATE SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples"
-                                                      SV_SHARED_STEP_DIR="${SV_SHARED_STEP_DIR}"
+                                                      SV_SHARED_STEP_DIR_DEFAULT="${SV_SHARED_STEP_DIR}"
                                                       SV_VOLUME_SWEEP_DIRS_DEFAULT=${SV_VOLUME_SWEEP_DIRS}
                                                       SV_VOLUME_SWEEP_POINTS_DEFAULT=${SV_VOLUME_SWEEP_POINTS})
 # Label "sweep" (run on request: ctest -L sweep), not "stress", until it finds no reversed face:

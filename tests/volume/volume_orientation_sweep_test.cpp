@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "shared_step_dir.h"
 #include "occ_bridge/step_reader.h"
 #include "shadowvol/casting.h"
 #include "shadowvol/contours.h"
@@ -325,8 +326,8 @@ std::vector<fs::path> sweepFiles() {
     files.insert(files.end(), here.begin(), here.end());
   };
   add(SV_SAMPLES_DIR);
-  if (fs::is_directory(SV_SHARED_STEP_DIR)) add(SV_SHARED_STEP_DIR);
-  else std::printf("[ sweep    ] no %s beside the project: the real parts are not swept\n", SV_SHARED_STEP_DIR);
+  if (const std::string missing = sharedStepMissing(); missing.empty()) add(sharedStepDir());
+  else std::printf("[ sweep    ] %s: the real parts are not swept\n", missing.c_str());
   // SV_VOLUME_SWEEP_FILE=a,b keeps only the files whose name contains one of the substrings.
   if (const char* only = std::getenv("SV_VOLUME_SWEEP_FILE"); only && *only) {
     std::vector<std::string> keep;

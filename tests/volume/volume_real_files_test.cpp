@@ -62,8 +62,8 @@ TEST(VolumeRealFiles, LinkrodsFacesWithFoldedBandsOutsideTheirTrimsFinish) {
   // cut away; the subdivision spent its work bound (50,000 patches) there, and the four faces
   // were reported unfinished for every light. The patches wholly outside the trims are no
   // longer solved.
-  const fs::path file = fs::path(SV_SHARED_STEP_DIR) / "linkrods.step";
-  if (!fs::exists(file)) GTEST_SKIP() << "no " << file << " beside the project";
+  if (const std::string missing = sharedStepFileMissing("linkrods.step"); !missing.empty()) GTEST_SKIP() << missing;
+  const fs::path file = sharedStepFile("linkrods.step");
   const std::string step = cliFolder() + "/linkrods.step", json = cliFolder() + "/linkrods.json";
   const Outcome o = runShadowvol("volume " + quoted(file.string()) + " --light dir:-0.3,-0.5,-0.8 --light point:1000,800,1200 -o " +
                                  quoted(step) + " --report " + quoted(json));
