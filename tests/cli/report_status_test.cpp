@@ -125,8 +125,9 @@ TEST(CliReportStatus, CancelledAndExit130) {
   }
 }
 
-/// Ctrl-C while OpenCASCADE reads the model (0.2 s after the command's start; the teapot and the
-/// mug take 0.7 s to read, more under the sanitizers): the command ends at once, exit 130, the
+/// Ctrl-C while OpenCASCADE reads the model (0.03 s after the command's handler is in place; the
+/// teapot and the mug take about 0.3 s to read since the direct conversion — 0.2 s landed after
+/// the reading sometimes — more under the sanitizers): the command ends at once, exit 130, the
 /// report says cancelled. (OpenCASCADE's own handlers, installed while it reads, used to
 /// swallow it: the command then ran to the end.)
 TEST(CliReportStatus, CancelledWhileReading) {
@@ -136,7 +137,7 @@ TEST(CliReportStatus, CancelledWhileReading) {
     std::vector<std::string> args{c, kTeapotMug, "-o", r.outputs[0], "--report", r.report};
     if (c == "access") args.insert(args.end(), {"--dir", "0,0,-1"});
     else args.insert(args.end(), {"--light", "dir:0,0,-1"});
-    const Outcome o = runShadowvolInterrupted(args, 0.2);
+    const Outcome o = runShadowvolInterrupted(args, 0.03);
     const nlohmann::json j = expectStatus(r, o, 130, "cancelled");
     EXPECT_EQ(o.err, "shadowvol: " + kTeapotMug + ": interrupted while reading the model; no output written\n");
   }
