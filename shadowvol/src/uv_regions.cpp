@@ -258,6 +258,13 @@ void sample(Source& s) {
 }
 
 /// The largest speed max(|Su|, |Sv|) over the domain, sampled per knot span.
+/// Length of an open polyline.
+double polylineLength(const std::vector<P2>& poly) {
+  double len = 0;
+  for (size_t i = 0; i + 1 < poly.size(); ++i) len += glm::length(poly[i + 1] - poly[i]);
+  return len;
+}
+
 double maxSpeed(const BSplineSurface& S) {
   auto grid = [](const std::vector<double>& U) {
     std::vector<double> out;
@@ -872,8 +879,7 @@ bool Arrangement::traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<
   for (int h = 0; h < H; ++h) {
     if (!edges_[h / 2].alive) continue;
     const std::vector<P2> poly = halfPoly(h);
-    double len = 0;
-    for (size_t i = 0; i + 1 < poly.size(); ++i) len += glm::length(poly[i + 1] - poly[i]);
+    const double len = polylineLength(poly);
     const double r = std::min(len / 3, std::max(kDirRadiusRel * extent_, kDirTolFactor * tol_));
     // The point at arc length r along the half-edge.
     P2 q = poly.back();
@@ -922,8 +928,9 @@ bool Arrangement::traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<
 bool Arrangement::dropSlivers(const std::vector<int>& cycleOf, const std::vector<std::vector<int>>& cycles) {
   // A bounded face (counter-clockwise) smaller than kSliverTolFactor tolerances across, or a
   // face thinner than kThinTolFactor tolerances on average (either orientation: the runs of a
-  // thin wedge may cross, turning its ring), with a cut edge shared with another face: that edge goes (the shortest such), the two faces are
-  // one, and what it leaves dangling goes in the next pass. Such faces are where traced runs
+  // thin wedge may cross, turning its ring), with a cut edge shared with another face: that
+  // edge goes (the shortest such), the two faces are one, and what it leaves dangling goes in
+  // the next pass. Such faces are where traced runs
   // nearly coincide or overshoot each other by their own accuracy (the pawn's body under
   // (−0.6, 0.2, −0.75): two runs crossing twice within 3e-4); their fitted curves cross each
   // other, and the piece is not a valid face.
@@ -938,8 +945,7 @@ bool Arrangement::dropSlivers(const std::vector<int>& cycleOf, const std::vector
     for (const P2& q : ring) lo = glm::min(lo, q), hi = glm::max(hi, q);
     double area2 = 0;  // shoelace of the closed ring, about its box corner (rounding)
     for (size_t i = 0; i < ring.size(); ++i) area2 += cross2(ring[i] - lo, ring[(i + 1) % ring.size()] - lo);
-    double perimeter = 0;
-    for (size_t i = 0; i < ring.size(); ++i) perimeter += glm::length(ring[(i + 1) % ring.size()] - ring[i]);
+    const double perimeter = polylineLength(ring) + glm::length(ring.front() - ring.back());
     const bool small = area2 > 0 && std::max(hi.x - lo.x, hi.y - lo.y) <= kSliverTolFactor * tol_;
     const bool thin = std::abs(area2) <= kThinTolFactor * tol_ * perimeter;
     if (!small && !thin) continue;
@@ -949,8 +955,7 @@ bool Arrangement::dropSlivers(const std::vector<int>& cycleOf, const std::vector
       const GraphEdge& g = edges_[h / 2];
       if (!g.alive || srcs_[g.src].isTrim() || cycleOf[h ^ 1] == cycleOf[h]) continue;
       const std::vector<P2> poly = halfPoly(h);
-      double len = 0;
-      for (size_t i = 0; i + 1 < poly.size(); ++i) len += glm::length(poly[i + 1] - poly[i]);
+      const double len = polylineLength(poly);
       if (len < shortest) shortest = len, drop = h / 2;
     }
     if (drop < 0) continue;
