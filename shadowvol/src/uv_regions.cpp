@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <queue>
 #include <tuple>
@@ -140,30 +141,23 @@ double shoelace(const std::vector<P2>& poly) {
   return 0.5 * a;
 }
 
-/// Even–odd rule over a set of polygons.
-bool insideEvenOdd(const std::vector<std::vector<P2>>& polys, P2 p) {
+/// Even–odd rule over one polygon.
+bool insideEvenOdd(const std::vector<P2>& poly, P2 p) {
   bool in = false;
-  for (const auto& poly : polys)
-    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-      const P2 a = poly[j], b = poly[i];
-      if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
-    }
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const P2 a = poly[j], b = poly[i];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+  }
   return in;
 }
 
-double distToPolys(const std::vector<std::vector<P2>>& polys, P2 p) {
-  double d = INFINITY;
-  for (const auto& poly : polys)
-    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) d = std::min(d, segDist(p, poly[j], poly[i]));
-  return d;
-}
-
 /// Polygons' edges in horizontal bands (an edge in every band its y-range meets), for the
-/// signed distance (insideEvenOdd(polys, p) ? 1 : −1) × distToPolys(polys, p) with the same
-/// values: the even–odd test only toggles on edges whose y-range holds p.y (all in p's band:
-/// the band index is monotone in y), and the distance is the minimum of squared distances (the
-/// square root is monotone) over the bands nearest p, stopping once a band is farther than the
-/// best by more than `slack_` (squared, far above the rounding of squared distances).
+/// even–odd rule and the signed distance (inside ? 1 : −1) × (the distance from p to the nearest
+/// edge) with the same values as a scan of every edge: the even–odd test only toggles on edges
+/// whose y-range holds p.y (all in p's band: the band index is monotone in y), and the distance
+/// is the minimum of squared distances (the square root is monotone) over the bands nearest p,
+/// stopping once a band is farther than the best by more than `slack_` (squared, far above the
+/// rounding of squared distances).
 class BandedPolys {
  public:
   explicit BandedPolys(const std::vector<std::vector<P2>>& polys) {
@@ -186,13 +180,19 @@ class BandedPolys {
         for (int b = band(std::min(poly[j].y, poly[i].y)); b <= band(std::max(poly[j].y, poly[i].y)); ++b)
           edges_[b].push_back({poly[j], poly[i]});
   }
+  /// The even–odd rule over all polygons, on p's band.
+  bool inside(P2 p) const {
+    if (edges_.empty()) return false;
+    bool in = false;
+    for (const auto& [a, b] : edges_[band(p.y)])
+      if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    return in;
+  }
   double signedDist(P2 p) const {
     if (edges_.empty()) return -double(INFINITY);
     // Step 1: even–odd on p's band.
     const int k = band(p.y);
-    bool in = false;
-    for (const auto& [a, b] : edges_[k])
-      if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    const bool in = inside(p);
     // Step 2: the nearest edge, band by band outwards from p's.
     double d2 = INFINITY;
     for (int r = 0; r < bands_; ++r) {
@@ -211,7 +211,11 @@ class BandedPolys {
   }
 
  private:
-  int band(double y) const { return std::clamp(static_cast<int>(std::floor((y - lo_) / h_)), 0, bands_ - 1); }
+  int band(double y) const {
+    // In doubles before the cast (y far away, or NaN: band 0, where no edge toggles).
+    const double k = std::floor((y - lo_) / h_);
+    return !(k > 0) ? 0 : k >= bands_ ? bands_ - 1 : static_cast<int>(k);
+  }
   /// segDist(p, a, b)², in the same operations.
   static double sqSegDist(P2 p, P2 a, P2 b) {
     const P2 ab = b - a;
@@ -383,6 +387,7 @@ class Arrangement {
   double tol_ = 0, extent_ = 1;
   std::vector<Source> srcs_;
   std::vector<std::vector<P2>> trimPolys_;
+  std::unique_ptr<BandedPolys> trimIndex_;  ///< trimPolys_ banded (after addTrims)
   std::vector<std::vector<std::pair<int, bool>>> loopSrcs_;  ///< per loop: (source, reversed)
   bool closedU_ = false, closedV_ = false;
   std::vector<Event> events_;
@@ -792,11 +797,13 @@ void Arrangement::dropOutsideAndDuplicates() {
   for (const Source& s : srcs_)
     if (s.isTrim())
       for (double c : s.chord) chord = std::max(chord, c);
+  // (BandedPolys: the same even–odd test and distance to the trim polygons as a scan of all, in
+  // time proportional to the edges near m rather than all of them.)
   for (GraphEdge& g : edges_) {
     const Source& s = srcs_[g.src];
     if (s.isTrim()) continue;
     const P2 m = s.at(0.5 * (g.ta + g.tb));
-    if (!insideEvenOdd(trimPolys_, m) && distToPolys(trimPolys_, m) > tol_ + chord) g.alive = false;
+    if (trimIndex_->signedDist(m) < -(tol_ + chord)) g.alive = false;
   }
   // Step 2: edges between the same two nodes that lie within the tolerance of each other are
   // one: the trim (or the earlier cut) is kept.
@@ -804,8 +811,11 @@ void Arrangement::dropOutsideAndDuplicates() {
     const Source& s = srcs_[f.src];
     double best = INFINITY;
     int bestSeg = -1;
-    for (int k = 0; k + 1 < static_cast<int>(s.ts.size()); ++k)
-      if (s.ts[k + 1] > f.ta && s.ts[k] < f.tb) {
+    // The segments of [f.ta, f.tb] only (ts ascends): the first whose end passes f.ta, up to
+    // the last that starts before f.tb.
+    const int k0 = std::max(0, static_cast<int>(std::upper_bound(s.ts.begin(), s.ts.end(), f.ta) - s.ts.begin()) - 1);
+    for (int k = k0; k + 1 < static_cast<int>(s.ts.size()) && s.ts[k] < f.tb; ++k)
+      if (s.ts[k + 1] > f.ta) {
         const double d = segDist(p, s.pts[k], s.pts[k + 1]);
         if (d < best) best = d, bestSeg = k;
       }
@@ -1016,7 +1026,7 @@ int Arrangement::trimSide(const UvLoop& loop) const {
     const double l = glm::length(d[1]);
     if (!(l > 0)) continue;
     const P2 left = P2(-d[1].y, d[1].x) * (kTrimProbeRel * extent_ / l);
-    const bool inL = insideEvenOdd(trimPolys_, d[0] + left), inR = insideEvenOdd(trimPolys_, d[0] - left);
+    const bool inL = trimIndex_->inside(d[0] + left), inR = trimIndex_->inside(d[0] - left);
     if (inL != inR) return inL ? 1 : -1;
   }
   return 0;
@@ -1096,7 +1106,7 @@ void Arrangement::buildRegions(const std::vector<std::vector<int>>& cycles, UvRe
     if (area[c] > 0) continue;
     size_t best = cycles.size();
     for (size_t r = 0; r < cycles.size(); ++r)
-      if (area[r] > 0 && compOf(r) != compOf(c) && insideEvenOdd({polys[r]}, polys[c].front()) &&
+      if (area[r] > 0 && compOf(r) != compOf(c) && insideEvenOdd(polys[r], polys[c].front()) &&
           (best == cycles.size() || area[r] < area[best]))
         best = r;
     if (best < cycles.size()) holes[best].push_back(c);
@@ -1118,7 +1128,7 @@ void Arrangement::buildRegions(const std::vector<std::vector<int>>& cycles, UvRe
     // (a shadow meeting the trim at a shallow angle) is thinner than the trim polygons' chord
     // error, so its interior point cannot decide it; dropping it would lose its area.
     const int side = trimSide(outer);
-    if (side < 0 || (side == 0 && !insideEvenOdd(trimPolys_, interior))) continue;
+    if (side < 0 || (side == 0 && !trimIndex_->inside(interior))) continue;
     UvRegion reg;
     reg.interior = interior;
     reg.clearance = std::max(0.0, dist - chord);
@@ -1164,6 +1174,7 @@ UvRegions Arrangement::run() {
   closedU_ = closedInU(S_), closedV_ = closedInV(S_);
   // Step 2: the curves, their crossings and joins, the graph.
   addTrims();
+  trimIndex_ = std::make_unique<BandedPolys>(trimPolys_);
   addCuts();
   findCrossings();
   joinNearVertices();

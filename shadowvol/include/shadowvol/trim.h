@@ -44,6 +44,13 @@ class TrimRegion {
 
  private:
   glm::dvec2 wrap(glm::dvec2 uv) const;
+  /// The loops' segments in horizontal bands (each in every band its v-range meets), so that
+  /// inside() looks at the segments near the point's v only: the even–odd rule toggles only on
+  /// segments whose v-range holds v, and a segment within eps lies in a band of [v − eps, v + eps].
+  void buildBands();
+  int bandOf(double v) const;
+  std::vector<std::vector<std::pair<glm::dvec2, glm::dvec2>>> bands_;
+  double bandLo_ = 0, bandH_ = 1;
   std::vector<std::vector<glm::dvec2>> polys_;
   /// Per polygon vertex: the co-edge and pcurve parameter it was sampled at.
   std::vector<std::vector<std::pair<int, double>>> origin_;
