@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 #include <memory>
 #include <numeric>
 
@@ -552,6 +553,7 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
   std::map<int, std::unique_ptr<TrimRegion>> trims;
   const double tolAbs = mo.face.tol * diag;
   std::vector<int> crossings;  // shared-edge pieces whose faces straddle their shadow surface
+  const std::set<int> zeroCoedge(ec.zeroCoedges.begin(), ec.zeroCoedges.end());
   for (const EdgeContourPiece& p : ec.pieces) {
     try {
       const Edge& ed = model.edges[p.edge];
@@ -580,8 +582,12 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       // Where the edge is smooth (the faces' normals agree within kSmoothEdgeSine), the piece
       // is a silhouette's crossing of the edge, oriented after the silhouettes
       // (alignCrossingPieces).
+      // An edge along which both faces' fields vanish (an edge-on ring: the faces' silhouette
+      // runs along the edge, between sign changes of the side just inside, oneSidedChanges) is
+      // no crossing: its side is the lit face's, a finite step inside (edgeSide's second order).
+      const bool alongSilhouette = p.shared && zeroCoedge.count(p.coedge) && zeroCoedge.count(p.otherCoedge);
       const EdgeSide side = edgeSide(model, p.coedge, c.xyz, p.ta, p.tb, trimOf(c.sourceFace), light);
-      if (p.shared && (smoothAcross(model, p) ||
+      if (p.shared && !alongSilhouette && (smoothAcross(model, p) ||
                        foldHidden(model, p.coedge, c.xyz, 0.5 * (p.ta + p.tb), trimOf(c.sourceFace), light, diag,
                                   kHiddenFoldRel * diag)))
         crossings.push_back(static_cast<int>(out.contours.size()));

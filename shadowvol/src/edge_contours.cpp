@@ -26,6 +26,10 @@ constexpr double kRootParamTolRel = 1e-13;
 /// Roots of the two faces' fields closer than this (relative to the edge's range) coincide:
 /// the interval between them holds no midpoint worth classifying.
 constexpr double kSameRootRel = 1e-12;
+/// Samples along an edge on which a face's field vanishes identically, and bisection steps, for
+/// where the side of the edge facing the light changes (oneSidedChanges).
+constexpr int kOneSidedSamples = 64;
+constexpr int kOneSidedBisections = 100;
 /// Composed pieces above this degree are refused (a work bound; real faces stay far below).
 constexpr int kMaxComposedDegree = 600;
 
@@ -377,6 +381,33 @@ int facingAt(const Model& model, const FaceField& field, const CoEdgeField& cf, 
   return s * outward;
 }
 
+/// Where the one-sided facing (facingAt) of a co-edge whose field vanishes identically changes
+/// along [t0, t1]: F ≡ 0 on the edge (a ring of the surface that is edge-on all along, such as a
+/// handle's far end under a vertical light), so which side of the edge turns to the light is
+/// decided just inside the face, and that changes where an interior silhouette of the face
+/// meets the edge. Sampled kOneSidedSamples times, each change bisected to kRootParamTolRel.
+std::vector<double> oneSidedChanges(const Model& model, const FaceField& field, const CoEdgeField& cf, double t0, double t1,
+                                    const Light& light, const TrimRegion& trim) {
+  std::vector<double> out;
+  auto side = [&](double t) { return facingAt(model, field, cf, t, light, trim); };
+  double a = t0;
+  int sa = side(a);
+  for (int k = 1; k <= kOneSidedSamples; ++k) {
+    const double b = t0 + (t1 - t0) * k / kOneSidedSamples;
+    const int sb = side(b);
+    if (sb != sa) {
+      double lo = a, hi = b;
+      for (int it = 0; it < kOneSidedBisections && hi - lo > kRootParamTolRel * (t1 - t0); ++it) {
+        const double m = 0.5 * (lo + hi);
+        (side(m) == sa ? lo : hi) = m;
+      }
+      out.push_back(0.5 * (lo + hi));
+    }
+    a = b, sa = sb;
+  }
+  return out;
+}
+
 EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light,
                           bool decideBySign) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -434,6 +465,12 @@ EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fiel
     std::vector<double> ts{ed.t0, ed.t1};
     for (const auto& cf : cfs)
       for (double r : cf.roots) ts.push_back(r);
+    if (shared)
+      for (const auto& cf : cfs)
+        if (cf.identicallyZero) {
+          const int f = model.coedges[cf.coedge].face;
+          for (double r : oneSidedChanges(model, fields[f], cf, ed.t0, ed.t1, light, trimOf(f))) ts.push_back(r);
+        }
     std::sort(ts.begin(), ts.end());
     const double same = kSameRootRel * (ed.t1 - ed.t0);
     std::vector<double> ends{ts.front()};

@@ -13,6 +13,9 @@
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_Sewing.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Tool.hxx>
+#include <Geom_Surface.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <STEPControl_Reader.hxx>
 #include <TColStd_Array1OfInteger.hxx>
@@ -23,6 +26,7 @@
 #include <gp_Ax2.hxx>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -290,6 +294,50 @@ TEST(ShadowVolume, BoundaryWhereTheFaceRunsAlongTheLight) {
   const LightContours lc = modelContours(sc.model, light);
   EXPECT_GT(countKind(lc, ContourKind::Boundary), 0);
   expectOriented(sc, lc, light);
+}
+
+TEST(ShadowVolume, EveryPointFarthestAcrossTheLightIsOnAContour) {
+  // Light straight down on the teapot: for every direction w across the light, the point of the
+  // part farthest along w lies on the part's outline seen from the light, so on a contour. The
+  // handle's far end is a ring along which both of its faces are edge-on (F ≡ 0 on the shared
+  // edge, the facing just inside changing where the side silhouettes meet it): the ring's outer
+  // half had no contour, so the shadow's outline was open there. Oracle: OpenCASCADE's own
+  // evaluation of every face on a dense (u, v) grid (the teapot's faces are whole patches).
+  const Scene sc = sceneOf(samples::makeTeapot(), "teapot_support");
+  const Light light = Light::directional(glm::dvec3(0, 0, -1));
+  const LightContours lc = modelContours(sc.model, light);
+  std::vector<glm::dvec3> onContours;
+  for (const Contour& c : lc.contours)
+    for (int k = 0; k <= 400; ++k) onContours.push_back(c.xyz.eval(c.xyz.firstParam() + (c.xyz.lastParam() - c.xyz.firstParam()) * k / 400));
+  std::vector<glm::dvec3> pts;
+  for (TopExp_Explorer ex(sc.shape, TopAbs_FACE); ex.More(); ex.Next()) {
+    const TopoDS_Face f = TopoDS::Face(ex.Current());
+    double u0, u1, v0, v1;
+    BRepTools::UVBounds(f, u0, u1, v0, v1);
+    const Handle(Geom_Surface) S = BRep_Tool::Surface(f);
+    constexpr int n = 160;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) {
+        const gp_Pnt p = S->Value(u0 + (u1 - u0) * i / n, v0 + (v1 - v0) * j / n);
+        pts.emplace_back(p.X(), p.Y(), p.Z());
+      }
+  }
+  const double diag = sc.model.box.diagonal();
+  int far = 0;
+  for (int k = 0; k < 72; ++k) {
+    const double a = 2 * M_PI * k / 72;
+    const glm::dvec3 w(std::cos(a), std::sin(a), 0);
+    const glm::dvec3 p = *std::max_element(pts.begin(), pts.end(), [&](const glm::dvec3& x, const glm::dvec3& y) { return glm::dot(w, x) < glm::dot(w, y); });
+    double best = INFINITY;
+    for (const glm::dvec3& q : onContours) best = std::min(best, glm::length(glm::dvec2(q - p)));
+    // Within the grid's spacing (the support point moves along the outline by about a cell).
+    if (best > 5e-3 * diag) {
+      ++far;
+      ADD_FAILURE() << "w at " << k * 5 << " degrees: the farthest point (" << p.x << ", " << p.y << ", " << p.z << ") is " << best / diag
+                    << " of the diagonal from every contour (seen from the light)";
+    }
+  }
+  EXPECT_EQ(far, 0);
 }
 
 /// The dome z = −(x² + y²)/2 over [−1, 1] × [y0, y1] plus tau·y, as one Bézier patch of degree
