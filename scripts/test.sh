@@ -20,6 +20,9 @@ for a in "$@"; do
 done
 jobs=$(nproc)
 
+# Functions over 120 lines in shadowvol/ occ_bridge/ render/ cli/ (style guide), beyond the
+# listed exceptions of scripts/long_functions_allowed.txt: fails before anything is built.
+python3 "$here/scripts/long_functions.py"
 "$here/scripts/setup.sh" "$here/build"
 ctest --test-dir "$here/build" --output-on-failure -j "$jobs" -LE "stress|sweep"
 # A clone without the real parts: every `real` test must skip (naming the folder), not fail.
