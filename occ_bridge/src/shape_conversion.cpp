@@ -50,6 +50,7 @@
 #include <gp_Vec2d.hxx>
 
 #include <algorithm>
+#include <array>
 #include <functional>
 #include <cstdio>
 #include <cstdlib>
@@ -800,85 +801,96 @@ Box modelBox(const Model& m, const TopoDS_Shape& shape, const std::vector<TopoDS
 
 }  // namespace
 
-Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads,
-                   bool direct, std::vector<std::string>* methods) {
+namespace {
+/// The model under construction from one shape: the shape's edge → faces map, which body each
+/// face belongs to, its faces in explorer order, and which edges have their 3D curve already.
+struct ShapeConversion {
+  const TopoDS_Shape& shape;
+  const FaceAttributeMap& attributes;
   Model m;
-  std::string error;
-
-  // Edges: one per key of the edge → faces map, classified by their face uses.
   TopTools_IndexedDataMapOfShapeListOfShape edgeFaces;
-  if (!guarded([&] { TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edgeFaces); }, error)) {
-    m.problems.push_back({-1, "edge map failed: " + error});
-    return m;
+  TopTools_DataMapOfShapeInteger faceBody;
+  std::vector<TopoDS_Face> faces;
+  std::vector<bool> edgeHasCurve;
+
+  ShapeConversion(const TopoDS_Shape& s, const FaceAttributeMap& a) : shape(s), attributes(a) {}
+
+  /// Edges: one per key of the edge → faces map, classified by their face uses. False (a
+  /// problem recorded) when the map cannot be built.
+  bool mapEdges() {
+    std::string error;
+    if (!guarded([&] { TopExp::MapShapesAndAncestors(shape, TopAbs_EDGE, TopAbs_FACE, edgeFaces); }, error)) {
+      m.problems.push_back({-1, "edge map failed: " + error});
+      return false;
+    }
+    m.edges.resize(edgeFaces.Extent());
+    for (int i = 1; i <= edgeFaces.Extent(); ++i) {
+      Edge& edge = m.edges[i - 1];
+      guarded(
+          [&] {
+            const TopoDS_Edge e = TopoDS::Edge(edgeFaces.FindKey(i));
+            const TopTools_ListOfShape& uses = edgeFaces(i);
+            std::vector<TopoDS_Shape> distinct;
+            for (TopTools_ListOfShape::Iterator it(uses); it.More(); it.Next()) {
+              bool seen = false;
+              for (const TopoDS_Shape& f : distinct) seen = seen || f.IsSame(it.Value());
+              if (!seen) distinct.push_back(it.Value());
+            }
+            edge.tolerance = BRep_Tool::Tolerance(e);
+            if (BRep_Tool::Degenerated(e))
+              edge.kind = EdgeKind::Degenerate;
+            else if (distinct.size() == 1)
+              edge.kind = BRep_Tool::IsClosed(e, TopoDS::Face(distinct.front())) ? EdgeKind::Seam : EdgeKind::Free;
+            else if (distinct.size() == 2 && uses.Extent() == 2)
+              edge.kind = EdgeKind::Shared;
+            else
+              edge.kind = EdgeKind::NonManifold;
+          },
+          error);
+    }
+    return true;
   }
-  m.edges.resize(edgeFaces.Extent());
-  for (int i = 1; i <= edgeFaces.Extent(); ++i) {
-    Edge& edge = m.edges[i - 1];
+
+  /// Bodies: solids first, then shells outside any solid; and the faces, in explorer order.
+  void mapBodiesAndFaces() {
+    std::string error;
     guarded(
         [&] {
-          const TopoDS_Edge e = TopoDS::Edge(edgeFaces.FindKey(i));
-          const TopTools_ListOfShape& uses = edgeFaces(i);
-          std::vector<TopoDS_Shape> distinct;
-          for (TopTools_ListOfShape::Iterator it(uses); it.More(); it.Next()) {
-            bool seen = false;
-            for (const TopoDS_Shape& f : distinct) seen = seen || f.IsSame(it.Value());
-            if (!seen) distinct.push_back(it.Value());
+          TopTools_IndexedMapOfShape solids, shells, shellsInSolids;
+          TopExp::MapShapes(shape, TopAbs_SOLID, solids);
+          TopExp::MapShapes(shape, TopAbs_SHELL, shells);
+          m.solidCount = solids.Extent();
+          m.shellCount = shells.Extent();
+          for (int k = 1; k <= solids.Extent(); ++k) {
+            TopExp::MapShapes(solids(k), TopAbs_SHELL, shellsInSolids);
+            for (TopExp_Explorer ex(solids(k), TopAbs_FACE); ex.More(); ex.Next())
+              if (!faceBody.IsBound(ex.Current())) faceBody.Bind(ex.Current(), k - 1);
           }
-          edge.tolerance = BRep_Tool::Tolerance(e);
-          if (BRep_Tool::Degenerated(e))
-            edge.kind = EdgeKind::Degenerate;
-          else if (distinct.size() == 1)
-            edge.kind = BRep_Tool::IsClosed(e, TopoDS::Face(distinct.front())) ? EdgeKind::Seam : EdgeKind::Free;
-          else if (distinct.size() == 2 && uses.Extent() == 2)
-            edge.kind = EdgeKind::Shared;
-          else
-            edge.kind = EdgeKind::NonManifold;
+          int body = m.solidCount;
+          for (int k = 1; k <= shells.Extent(); ++k) {
+            if (shellsInSolids.Contains(shells(k))) continue;
+            for (TopExp_Explorer ex(shells(k), TopAbs_FACE); ex.More(); ex.Next())
+              if (!faceBody.IsBound(ex.Current())) faceBody.Bind(ex.Current(), body);
+            ++body;
+          }
         },
         error);
+    guarded(
+        [&] {
+          for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next())
+            faces.push_back(TopoDS::Face(ex.Current()));
+        },
+        error);
+    edgeHasCurve.assign(m.edges.size(), false);
   }
 
-  // Bodies: solids first, then shells outside any solid.
-  TopTools_DataMapOfShapeInteger faceBody;
-  guarded(
-      [&] {
-        TopTools_IndexedMapOfShape solids, shells, shellsInSolids;
-        TopExp::MapShapes(shape, TopAbs_SOLID, solids);
-        TopExp::MapShapes(shape, TopAbs_SHELL, shells);
-        m.solidCount = solids.Extent();
-        m.shellCount = shells.Extent();
-        for (int k = 1; k <= solids.Extent(); ++k) {
-          TopExp::MapShapes(solids(k), TopAbs_SHELL, shellsInSolids);
-          for (TopExp_Explorer ex(solids(k), TopAbs_FACE); ex.More(); ex.Next())
-            if (!faceBody.IsBound(ex.Current())) faceBody.Bind(ex.Current(), k - 1);
-        }
-        int body = m.solidCount;
-        for (int k = 1; k <= shells.Extent(); ++k) {
-          if (shellsInSolids.Contains(shells(k))) continue;
-          for (TopExp_Explorer ex(shells(k), TopAbs_FACE); ex.More(); ex.Next())
-            if (!faceBody.IsBound(ex.Current())) faceBody.Bind(ex.Current(), body);
-          ++body;
-        }
-      },
-      error);
-
-  // Faces, in explorer order.
-  std::vector<TopoDS_Face> faces;
-  guarded(
-      [&] {
-        for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) faces.push_back(TopoDS::Face(ex.Current()));
-      },
-      error);
-  std::vector<bool> edgeHasCurve(m.edges.size(), false);
-
-  // Build one face with its co-edges aside (FaceBuild; committed only if the whole face
-  // succeeds). With `alone`, the face takes its own 3D curve for every edge (as if it were the
-  // first face of each: nothing of the model is read, so builds run in parallel); else edges
-  // an earlier face committed keep that face's curve.
-  auto buildFace = [&](int index, const ConvertedFace& cf, bool alone) {
+  /// Builds one face with its co-edges aside (FaceBuild; committed only if the whole face
+  /// succeeds). With `alone`, the face takes its own 3D curve for every edge (as if it were the
+  /// first face of each: nothing of the model is read, so builds run in parallel); else edges
+  /// an earlier face committed keep that face's curve.
+  FaceBuild buildFace(int index, const ConvertedFace& cf, bool alone) const {
     FaceBuild out;
     Face& face = out.face;
-    std::vector<CoEdge>& coedges = out.coedges;
-    std::vector<std::pair<int, Edge>>& edgeCurves = out.edgeCurves;
     std::string& faceError = out.error;
     std::string guardError;
     const TopoDS_Face originalFwd = TopoDS::Face(cf.original.Oriented(TopAbs_FORWARD));
@@ -905,157 +917,190 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
           std::vector<TopoDS_Wire> wires;
           if (!outer.IsNull()) wires.push_back(outer);
           for (TopoDS_Iterator it(cf.converted); it.More(); it.Next())
-            if (it.Value().ShapeType() == TopAbs_WIRE && !it.Value().IsSame(outer)) wires.push_back(TopoDS::Wire(it.Value()));
+            if (it.Value().ShapeType() == TopAbs_WIRE && !it.Value().IsSame(outer))
+              wires.push_back(TopoDS::Wire(it.Value()));
 
           for (const TopoDS_Wire& wire : wires) {
             Loop loop;
             loop.outer = wire.IsSame(outer);
-            for (const TopoDS_Edge& e : orderedEdges(wire, cf.converted)) {
-              // The original edge and its index.
-              if (!cf.origin.IsBound(e)) {
-                faceError = "an edge of the converted face has no original";
-                return;
-              }
-              const int edgeIndex = edgeFaces.FindIndex(cf.origin.Find(e)) - 1;
-              if (edgeIndex < 0) {
-                faceError = "an edge of the face is not in the shape's edge map";
-                return;
-              }
-              const bool degenerate = BRep_Tool::Degenerated(e);
-              const bool seam = BRep_Tool::IsClosed(e, cf.converted);
-              if (cf.byProjection && degenerate) {
-                faceError = "NurbsConvert failed on the face and the fallback does not handle degenerate edges";
-                return;
-              }
-              // The 3D curve and range: the model's, else this face's (recorded for the edge).
-              double t0 = 0, t1 = 0;
-              const Curve3* known = nullptr;
-              if (!alone && edgeHasCurve[edgeIndex]) {
-                t0 = m.edges[edgeIndex].t0, t1 = m.edges[edgeIndex].t1;
-                if (m.edges[edgeIndex].curve) known = &*m.edges[edgeIndex].curve;
-              } else {
-                bool fresh = true;
-                for (const auto& [k, ed] : edgeCurves)
-                  if (k == edgeIndex) {
-                    t0 = ed.t0, t1 = ed.t1, fresh = false;
-                    if (ed.curve) known = &*ed.curve;
-                  }
-                if (fresh) {
-                  Edge rec;
-                  double f = 0, l = 0;
-                  const Handle(Geom_Curve) c3 = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
-                  if (!c3.IsNull())
-                    rec.curve = toSv(clampedBSpline(c3, f, l));
-                  else
-                    BRep_Tool::Range(e, cf.converted, f, l);
-                  rec.t0 = f;
-                  rec.t1 = l;
-                  t0 = f, t1 = l;
-                  if (rec.curve)
-                    if (const std::string bad = curveProblem(*rec.curve); !bad.empty()) {
-                      faceError = "an edge's 3D curve is not usable: " + bad;
-                      return;
-                    }
-                  edgeCurves.emplace_back(edgeIndex, std::move(rec));
-                  if (edgeCurves.back().second.curve) known = &*edgeCurves.back().second.curve;
-                }
-              }
-              const Handle(Geom_Curve) c3 = known != nullptr ? Handle(Geom_Curve)(toOcct(*known)) : Handle(Geom_Curve)();
-
-              // The pcurve on the converted surface, on the edge's range.
-              Handle(Geom2d_BSplineCurve) pc;
-              double a = 0, b = 0;
-              const Handle(Geom2d_Curve) c2 = BRep_Tool::CurveOnSurface(e, cf.converted, a, b);
-              if (c2.IsNull()) {
-                faceError = "an edge has no pcurve on the face";
-                return;
-              }
-              if (cf.direct) {
-                double f = 0, l = 0;
-                const Handle(Geom_Curve) curve = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
-                const double gap = originalGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd);
-                pc = directPcurve(cf, curve, Handle(Geom_BSplineCurve)::DownCast(c3), c2, a, b, t0, t1, gap, faceError);
-                if (pc.IsNull()) return;
-              }
-              if (!cf.byProjection) {
-                if (!cf.direct) pc = clampedBSpline(c2, a, b);
-                if (pc.IsNull()) {
-                  faceError = "a pcurve could not be converted to a B-spline";
-                  return;
-                }
-                // (A direct face's fitted pcurve is on [t0, t1] already, its exact ones on [a, b].)
-                const double pa = cf.direct ? pc->FirstParameter() : a, pb = cf.direct ? pc->LastParameter() : b;
-                const double range = std::abs(t1 - t0);
-                if (std::abs(pa - t0) > kRangeMismatch * range || std::abs(pb - t1) > kRangeMismatch * range)
-                  remapRange(pc, pa, pb, t0, t1);
-                shiftIntoPeriod(pc, cf.periodU, cf.periodV, u0, u1, v0, v1);
-              }
-
-              // Check the pcurve against the 3D curve; NurbsConvert can spoil a pcurve (seen on
-              // cylinders whose face straddles the B-spline's seam), and the fallback makes
-              // every pcurve by projecting the 3D curve onto the clamped surface.
-              if (!c3.IsNull()) {
-                const double allowed =
-                    allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size, cf.direct);
-                double gap = pc.IsNull() ? 2 * allowed + 1 : sameParameterGap(c3, pc, cf.surface, t0, t1);
-                if (gap > allowed && cf.direct) {
-                  faceError = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
-                              " from its 3D curve (allowed " + std::to_string(allowed) + ")";
-                  return;
-                }
-                if (gap > allowed && (!seam || cf.byProjection)) {
-                  for (int method = 0; method < kProjectionMethods && gap > allowed; ++method) {
-                    const Handle(Geom2d_BSplineCurve) projected = projectedPcurve(method, c3, t0, t1, cf.surface);
-                    if (projected.IsNull()) continue;
-                    // On a seam the projection may land on either side: snap it to this co-edge's
-                    // side, read from the original pcurve (an iso line at the box's bound).
-                    if (seam) {
-                      const gp_Pnt2d p0 = c2->Value(a), p1 = c2->Value(b);
-                      const UVBox& ob = cf.originalBox;
-                      const bool isoU = std::abs(p0.X() - p1.X()) < Precision::PConfusion();
-                      const double side = isoU ? (std::abs(p0.X() - ob.u0) < std::abs(p0.X() - ob.u1) ? u0 : u1)
-                                               : (std::abs(p0.Y() - ob.v0) < std::abs(p0.Y() - ob.v1) ? v0 : v1);
-                      for (int i = 1; i <= projected->NbPoles(); ++i) {
-                        const gp_Pnt2d q = projected->Pole(i);
-                        projected->SetPole(i, isoU ? gp_Pnt2d(side, q.Y()) : gp_Pnt2d(q.X(), side));
-                      }
-                    }
-                    const double projectedGap = sameParameterGap(c3, projected, cf.surface, t0, t1);
-                    if (projectedGap < gap) pc = projected, gap = projectedGap;
-                  }
-                }
-                if (gap > allowed || pc.IsNull()) {
-                  faceError = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
-                              " from its 3D curve after conversion (allowed " + std::to_string(allowed) +
-                              (seam ? ", a seam)" : ")");
-                  return;
-                }
-              } else if (cf.byProjection) {
-                faceError = "NurbsConvert failed on the face and an edge has no 3D curve to project";
-                return;
-              }
-
-              CoEdge ce;
-              ce.edge = edgeIndex;
-              ce.pcurve = toSv(pc);
-              if (const std::string bad = curveProblem(ce.pcurve); !bad.empty()) {
-                faceError = "a converted pcurve is not usable: " + bad;
-                return;
-              }
-              ce.reversed = e.Orientation() == TopAbs_REVERSED;
-              loop.coedges.push_back(static_cast<int>(coedges.size()));  // rebased at commit
-              coedges.push_back(std::move(ce));
-            }
+            for (const TopoDS_Edge& e : orderedEdges(wire, cf.converted))
+              if (!buildCoEdge(cf, e, alone, originalFwd, {u0, u1, v0, v1}, out, loop)) return;
             face.loops.push_back(std::move(loop));
           }
         },
         guardError);
     if (!ok && faceError.empty()) faceError = guardError.empty() ? "conversion failed" : guardError;
     return out;
-  };
+  }
 
-  // Commit a face built without error: its edges' curves, its co-edges, the face.
-  auto commit = [&](FaceBuild&& b) {
+  /// The co-edge of edge e of the converted face, appended to out.coedges and the loop; false
+  /// (out.error says why) when the face cannot be built. dom: the surface's u0, u1, v0, v1.
+  bool buildCoEdge(const ConvertedFace& cf, const TopoDS_Edge& e, bool alone, const TopoDS_Face& originalFwd,
+                   const std::array<double, 4>& dom, FaceBuild& out, Loop& loop) const {
+    // The original edge and its index.
+    if (!cf.origin.IsBound(e)) {
+      out.error = "an edge of the converted face has no original";
+      return false;
+    }
+    const int edgeIndex = edgeFaces.FindIndex(cf.origin.Find(e)) - 1;
+    if (edgeIndex < 0) {
+      out.error = "an edge of the face is not in the shape's edge map";
+      return false;
+    }
+    const bool degenerate = BRep_Tool::Degenerated(e);
+    if (cf.byProjection && degenerate) {
+      out.error = "NurbsConvert failed on the face and the fallback does not handle degenerate edges";
+      return false;
+    }
+    double t0 = 0, t1 = 0;
+    const Curve3* known = nullptr;
+    if (!edgeCurve(cf, e, edgeIndex, degenerate, alone, out, t0, t1, known)) return false;
+    const Handle(Geom_Curve) c3 = known != nullptr ? Handle(Geom_Curve)(toOcct(*known)) : Handle(Geom_Curve)();
+    Handle(Geom2d_BSplineCurve) pc;
+    double a = 0, b = 0;
+    Handle(Geom2d_Curve) c2;
+    if (!facePcurve(cf, e, degenerate, originalFwd, c3, t0, t1, dom, out, pc, c2, a, b)) return false;
+    if (!checkPcurve(cf, e, edgeIndex, originalFwd, c3, c2, a, b, t0, t1, dom, out, pc)) return false;
+
+    CoEdge ce;
+    ce.edge = edgeIndex;
+    ce.pcurve = toSv(pc);
+    if (const std::string bad = curveProblem(ce.pcurve); !bad.empty()) {
+      out.error = "a converted pcurve is not usable: " + bad;
+      return false;
+    }
+    ce.reversed = e.Orientation() == TopAbs_REVERSED;
+    loop.coedges.push_back(static_cast<int>(out.coedges.size()));  // rebased at commit
+    out.coedges.push_back(std::move(ce));
+    return true;
+  }
+
+  /// The 3D curve and range of edge edgeIndex: the model's, else this face's (recorded in
+  /// out.edgeCurves for the edge). False (out.error) when the face's curve is not usable.
+  bool edgeCurve(const ConvertedFace& cf, const TopoDS_Edge& e, int edgeIndex, bool degenerate, bool alone,
+                 FaceBuild& out, double& t0, double& t1, const Curve3*& known) const {
+    if (!alone && edgeHasCurve[edgeIndex]) {
+      t0 = m.edges[edgeIndex].t0, t1 = m.edges[edgeIndex].t1;
+      if (m.edges[edgeIndex].curve) known = &*m.edges[edgeIndex].curve;
+    } else {
+      bool fresh = true;
+      for (const auto& [k, ed] : out.edgeCurves)
+        if (k == edgeIndex) {
+          t0 = ed.t0, t1 = ed.t1, fresh = false;
+          if (ed.curve) known = &*ed.curve;
+        }
+      if (fresh) {
+        Edge rec;
+        double f = 0, l = 0;
+        const Handle(Geom_Curve) c3 = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
+        if (!c3.IsNull())
+          rec.curve = toSv(clampedBSpline(c3, f, l));
+        else
+          BRep_Tool::Range(e, cf.converted, f, l);
+        rec.t0 = f;
+        rec.t1 = l;
+        t0 = f, t1 = l;
+        if (rec.curve)
+          if (const std::string bad = curveProblem(*rec.curve); !bad.empty()) {
+            out.error = "an edge's 3D curve is not usable: " + bad;
+            return false;
+          }
+        out.edgeCurves.emplace_back(edgeIndex, std::move(rec));
+        if (out.edgeCurves.back().second.curve) known = &*out.edgeCurves.back().second.curve;
+      }
+    }
+    return true;
+  }
+
+  /// The pcurve of e on the converted surface, on the edge's range [t0, t1] (c2 and [a, b]: the
+  /// converted face's own pcurve). False (out.error) when there is none or it cannot be made.
+  bool facePcurve(const ConvertedFace& cf, const TopoDS_Edge& e, bool degenerate, const TopoDS_Face& originalFwd,
+                  const Handle(Geom_Curve) & c3, double t0, double t1, const std::array<double, 4>& dom, FaceBuild& out,
+                  Handle(Geom2d_BSplineCurve) & pc, Handle(Geom2d_Curve) & c2, double& a, double& b) const {
+    const double u0 = dom[0], u1 = dom[1], v0 = dom[2], v1 = dom[3];
+    c2 = BRep_Tool::CurveOnSurface(e, cf.converted, a, b);
+    if (c2.IsNull()) {
+      out.error = "an edge has no pcurve on the face";
+      return false;
+    }
+    if (cf.direct) {
+      double f = 0, l = 0;
+      const Handle(Geom_Curve) curve = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
+      const double gap = originalGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd);
+      pc = directPcurve(cf, curve, Handle(Geom_BSplineCurve)::DownCast(c3), c2, a, b, t0, t1, gap, out.error);
+      if (pc.IsNull()) return false;
+    }
+    if (!cf.byProjection) {
+      if (!cf.direct) pc = clampedBSpline(c2, a, b);
+      if (pc.IsNull()) {
+        out.error = "a pcurve could not be converted to a B-spline";
+        return false;
+      }
+      // (A direct face's fitted pcurve is on [t0, t1] already, its exact ones on [a, b].)
+      const double pa = cf.direct ? pc->FirstParameter() : a, pb = cf.direct ? pc->LastParameter() : b;
+      const double range = std::abs(t1 - t0);
+      if (std::abs(pa - t0) > kRangeMismatch * range || std::abs(pb - t1) > kRangeMismatch * range)
+        remapRange(pc, pa, pb, t0, t1);
+      shiftIntoPeriod(pc, cf.periodU, cf.periodV, u0, u1, v0, v1);
+    }
+    return true;
+  }
+
+  /// Checks the pcurve against the 3D curve; NurbsConvert can spoil a pcurve (seen on cylinders
+  /// whose face straddles the B-spline's seam), and the fallback makes every pcurve by
+  /// projecting the 3D curve onto the clamped surface. False (out.error) when no pcurve is
+  /// within the allowed gap.
+  bool checkPcurve(const ConvertedFace& cf, const TopoDS_Edge& e, int edgeIndex, const TopoDS_Face& originalFwd,
+                   const Handle(Geom_Curve) & c3, const Handle(Geom2d_Curve) & c2, double a, double b, double t0,
+                   double t1, const std::array<double, 4>& dom, FaceBuild& out,
+                   Handle(Geom2d_BSplineCurve) & pc) const {
+    const double u0 = dom[0], u1 = dom[1], v0 = dom[2], v1 = dom[3];
+    const bool seam = BRep_Tool::IsClosed(e, cf.converted);
+    if (!c3.IsNull()) {
+      const double allowed =
+          allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size, cf.direct);
+      double gap = pc.IsNull() ? 2 * allowed + 1 : sameParameterGap(c3, pc, cf.surface, t0, t1);
+      if (gap > allowed && cf.direct) {
+        out.error = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
+                    " from its 3D curve (allowed " + std::to_string(allowed) + ")";
+        return false;
+      }
+      if (gap > allowed && (!seam || cf.byProjection)) {
+        for (int method = 0; method < kProjectionMethods && gap > allowed; ++method) {
+          const Handle(Geom2d_BSplineCurve) projected = projectedPcurve(method, c3, t0, t1, cf.surface);
+          if (projected.IsNull()) continue;
+          // On a seam the projection may land on either side: snap it to this co-edge's
+          // side, read from the original pcurve (an iso line at the box's bound).
+          if (seam) {
+            const gp_Pnt2d p0 = c2->Value(a), p1 = c2->Value(b);
+            const UVBox& ob = cf.originalBox;
+            const bool isoU = std::abs(p0.X() - p1.X()) < Precision::PConfusion();
+            const double side = isoU ? (std::abs(p0.X() - ob.u0) < std::abs(p0.X() - ob.u1) ? u0 : u1)
+                                     : (std::abs(p0.Y() - ob.v0) < std::abs(p0.Y() - ob.v1) ? v0 : v1);
+            for (int i = 1; i <= projected->NbPoles(); ++i) {
+              const gp_Pnt2d q = projected->Pole(i);
+              projected->SetPole(i, isoU ? gp_Pnt2d(side, q.Y()) : gp_Pnt2d(q.X(), side));
+            }
+          }
+          const double projectedGap = sameParameterGap(c3, projected, cf.surface, t0, t1);
+          if (projectedGap < gap) pc = projected, gap = projectedGap;
+        }
+      }
+      if (gap > allowed || pc.IsNull()) {
+        out.error = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
+                    " from its 3D curve after conversion (allowed " + std::to_string(allowed) +
+                    (seam ? ", a seam)" : ")");
+        return false;
+      }
+    } else if (cf.byProjection) {
+      out.error = "NurbsConvert failed on the face and an edge has no 3D curve to project";
+      return false;
+    }
+    return true;
+  }
+
+  /// Commits a face built without error: its edges' curves, its co-edges, the face.
+  void commit(FaceBuild&& b) {
     const int faceIndex = static_cast<int>(m.faces.size());
     const int coedgeBase = static_cast<int>(m.coedges.size());
     for (auto& [k, ed] : b.edgeCurves) {
@@ -1073,25 +1118,55 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
       m.coedges.push_back(std::move(ce));
     }
     m.faces.push_back(std::move(b.face));
-  };
-  // True when a face built `alone` is what a build against the model would give: every edge it
-  // took its own curve for is either new or committed with the same range and curve.
-  auto fitsModel = [&](const FaceBuild& b) {
+  }
+
+  /// True when a face built `alone` is what a build against the model would give: every edge it
+  /// took its own curve for is either new or committed with the same range and curve.
+  bool fitsModel(const FaceBuild& b) const {
     for (const auto& [k, ed] : b.edgeCurves)
       if (edgeHasCurve[k] && !sameEdgeCurve(m.edges[k], ed)) return false;
     return true;
-  };
-  // Build against the model and commit; the error ("" on success).
-  auto processFace = [&](int index, const ConvertedFace& cf) {
+  }
+
+  /// Builds against the model and commits; the error ("" on success).
+  std::string processFace(int index, const ConvertedFace& cf) {
     FaceBuild b = buildFace(index, cf, false);
     if (b.error.empty()) commit(std::move(b));
     return b.error;
-  };
-  auto convertWith = [&](Method method, const TopoDS_Face& f) {
-    return method == Method::Direct ? convertFaceDirect(f)
-           : method == Method::NurbsConvert ? convertFace(f)
-                                            : convertFaceByProjection(f);
-  };
+  }
+
+  /// Back to explorer order (faces and the co-edges' face indices), after deferred faces.
+  void restoreExplorerOrder() {
+    std::vector<int> order(m.faces.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int x, int y) { return m.faces[x].sourceIndex < m.faces[y].sourceIndex; });
+    std::vector<int> newIndex(order.size());
+    std::vector<Face> sorted;
+    sorted.reserve(order.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+      newIndex[order[i]] = static_cast<int>(i);
+      sorted.push_back(std::move(m.faces[order[i]]));
+    }
+    m.faces = std::move(sorted);
+    for (CoEdge& ce : m.coedges) ce.face = newIndex[ce.face];
+  }
+};
+
+ConvertedFace convertWith(Method method, const TopoDS_Face& f) {
+  return method == Method::Direct         ? convertFaceDirect(f)
+         : method == Method::NurbsConvert ? convertFace(f)
+                                          : convertFaceByProjection(f);
+}
+}  // namespace
+
+Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes, bool optimalBox, int threads,
+                   bool direct, std::vector<std::string>* methods) {
+  ShapeConversion sc(shape, attributes);
+  if (!sc.mapEdges()) return std::move(sc.m);
+  sc.mapBodiesAndFaces();
+  Model& m = sc.m;
+  const std::vector<TopoDS_Face>& faces = sc.faces;
 
   // Step 1, in parallel: each face's first method (Direct for B-spline, Bézier and plane faces;
   // the projection fallback for faces whose seam NurbsConvert is known to misplace — it is slow
@@ -1110,7 +1185,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
         },
         ignored);
     converted[i] = convertWith(firstMethod[i], faces[i]);
-    if (converted[i].error.empty()) built[i] = buildFace(i, converted[i], true);
+    if (converted[i].error.empty()) built[i] = sc.buildFace(i, converted[i], true);
   });
 
   // Step 2, in explorer order: commit each build that fits the model, else rebuild it against
@@ -1121,10 +1196,10 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   for (int index = 0; index < n; ++index) {
     std::string faceError = converted[index].error;
     if (faceError.empty()) {
-      if (built[index].error.empty() && fitsModel(built[index]))
-        commit(std::move(built[index]));
+      if (built[index].error.empty() && sc.fitsModel(built[index]))
+        sc.commit(std::move(built[index]));
       else
-        faceError = processFace(index, converted[index]);
+        faceError = sc.processFace(index, converted[index]);
       if (faceError.empty() && methods) (*methods)[index] = methodName(firstMethod[index]);
     } else if (firstMethod[index] == Method::NurbsConvert) {
       m.problems.push_back({index, faceError});  // NurbsConvert itself failed: not retried
@@ -1142,7 +1217,7 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
     for (Method method : {Method::NurbsConvert, Method::Projection}) {
       if (method == firstMethod[index] || done) continue;
       const ConvertedFace cf = convertWith(method, faces[index]);
-      const std::string e = cf.error.empty() ? processFace(index, cf) : cf.error;
+      const std::string e = cf.error.empty() ? sc.processFace(index, cf) : cf.error;
       done = e.empty();
       if (done && methods) (*methods)[index] = methodName(method);
       if (!done) errors += "; " + methodName(method) + ": " + e;
@@ -1151,26 +1226,13 @@ Model convertShape(const TopoDS_Shape& shape, const FaceAttributeMap& attributes
   }
 
   // Back to explorer order (faces and problems).
-  if (!deferred.empty()) {
-    std::vector<int> order(m.faces.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int x, int y) { return m.faces[x].sourceIndex < m.faces[y].sourceIndex; });
-    std::vector<int> newIndex(order.size());
-    std::vector<Face> sorted;
-    sorted.reserve(order.size());
-    for (size_t i = 0; i < order.size(); ++i) {
-      newIndex[order[i]] = static_cast<int>(i);
-      sorted.push_back(std::move(m.faces[order[i]]));
-    }
-    m.faces = std::move(sorted);
-    for (CoEdge& ce : m.coedges) ce.face = newIndex[ce.face];
-  }
+  if (!deferred.empty()) sc.restoreExplorerOrder();
   std::stable_sort(m.problems.begin(), m.problems.end(),
                    [](const FaceProblem& x, const FaceProblem& y) { return x.face < y.face; });
 
+  std::string error;
   m.box = modelBox(m, shape, faces, optimalBox, threads, error);
-  return m;
+  return std::move(sc.m);
 }
 
 }  // namespace sv::occ::detail

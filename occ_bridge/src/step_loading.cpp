@@ -310,6 +310,79 @@ std::pair<ReadStatus, std::string> checkStepFile(const std::string& path) {
   return {ReadStatus::Ok, {}};
 }
 
+namespace {
+/// The id of an entity that refers back to itself in the file's text (a reference cycle, which
+/// OpenCASCADE would follow without end), 0 when there is none.
+long fileReferenceCycle(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return referenceCycle(text);
+}
+
+/// The free shapes of the document (one, or a compound of several) and the attributes of their
+/// faces, walked into `collector`; the roots and their names into out. Inside guarded().
+void collectShapes(const Handle(TDocStd_Document)& doc, LoadedStep& out, AttributeCollector& collector,
+                   TopoDS_Shape& shape) {
+  Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+  Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+  collector = AttributeCollector(shapes, colors);
+  TDF_LabelSequence roots;
+  shapes->GetFreeShapes(roots);
+  std::vector<TopoDS_Shape> parts;
+  for (int i = 1; i <= roots.Length(); ++i) {
+    const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(roots.Value(i));
+    if (s.IsNull()) continue;
+    parts.push_back(s);
+    out.roots.push_back(s);
+    out.rootNames.push_back(labelName(roots.Value(i)));
+    collector.walk(roots.Value(i), TopLoc_Location(), {});
+  }
+  if (parts.size() == 1) {
+    shape = parts.front();
+  } else if (parts.size() > 1) {
+    TopoDS_Compound c;
+    BRep_Builder b;
+    b.MakeCompound(c);
+    for (const TopoDS_Shape& s : parts) b.Add(c, s);
+    shape = c;
+  }
+}
+
+/// Heals the shape (ShapeFix_Shape); the attributes follow the faces through the healing
+/// history. A healing failure keeps the shape as transferred (conversion may still succeed).
+void healShape(TopoDS_Shape& shape, FaceAttributeMap& attributes) {
+  std::string error;
+  TopoDS_Shape healed;
+  Handle(ShapeBuild_ReShape) history;
+  const bool ok = guarded(
+      [&] {
+        Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
+        fix->Perform();
+        healed = fix->Shape();
+        history = fix->Context();
+      },
+      error);
+  if (ok && !healed.IsNull()) {
+    FaceAttributeMap moved;
+    guarded(
+        [&] {
+          for (FaceAttributeMap::Iterator it(attributes); it.More(); it.Next()) {
+            const TopoDS_Shape now = history.IsNull() ? it.Key() : history->Value(it.Key());
+            if (now.IsNull()) continue;
+            if (now.ShapeType() == TopAbs_FACE) {
+              moved.Bind(now, it.Value());
+              continue;
+            }
+            for (TopExp_Explorer ex(now, TopAbs_FACE); ex.More(); ex.Next()) moved.Bind(ex.Current(), it.Value());
+          }
+        },
+        error);
+    shape = healed;
+    attributes = std::move(moved);
+  }
+}
+}  // namespace
+
 LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   LoadedStep out;
   const auto t0 = std::chrono::steady_clock::now();
@@ -321,15 +394,11 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   }
 
   // Reference cycles, from the text, before OpenCASCADE follows them.
-  {
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (const long id = referenceCycle(text); id != 0) {
-      out.status = ReadStatus::ReadFailed;
-      out.message = fail(path, "malformed STEP file, not transferred: entity #" + std::to_string(id) +
-                                   " refers back to itself (a reference cycle)");
-      return out;
-    }
+  if (const long id = fileReferenceCycle(path); id != 0) {
+    out.status = ReadStatus::ReadFailed;
+    out.message = fail(path, "malformed STEP file, not transferred: entity #" + std::to_string(id) +
+                                 " refers back to itself (a reference cycle)");
+    return out;
   }
 
   Handle(XCAFApp_Application) app;
@@ -387,30 +456,7 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   AttributeCollector collector{Handle(XCAFDoc_ShapeTool)(), Handle(XCAFDoc_ColorTool)()};
   const bool collected = guarded(
       [&] {
-        if (!transferred) return;
-        Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-        Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
-        collector = AttributeCollector(shapes, colors);
-        TDF_LabelSequence roots;
-        shapes->GetFreeShapes(roots);
-        std::vector<TopoDS_Shape> parts;
-        for (int i = 1; i <= roots.Length(); ++i) {
-          const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(roots.Value(i));
-          if (s.IsNull()) continue;
-          parts.push_back(s);
-          out.roots.push_back(s);
-          out.rootNames.push_back(labelName(roots.Value(i)));
-          collector.walk(roots.Value(i), TopLoc_Location(), {});
-        }
-        if (parts.size() == 1) {
-          shape = parts.front();
-        } else if (parts.size() > 1) {
-          TopoDS_Compound c;
-          BRep_Builder b;
-          b.MakeCompound(c);
-          for (const TopoDS_Shape& s : parts) b.Add(c, s);
-          shape = c;
-        }
+        if (transferred) collectShapes(doc, out, collector, shape);
       },
       error);
   closeDoc();
@@ -432,37 +478,7 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
   // Heal; attributes follow the faces through the healing history.
   const auto tHeal = std::chrono::steady_clock::now();
   FaceAttributeMap attributes = attributesOf(shape, collector);
-  if (options.heal) {
-    TopoDS_Shape healed;
-    Handle(ShapeBuild_ReShape) history;
-    const bool ok = guarded(
-        [&] {
-          Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
-          fix->Perform();
-          healed = fix->Shape();
-          history = fix->Context();
-        },
-        error);
-    if (ok && !healed.IsNull()) {
-      FaceAttributeMap moved;
-      guarded(
-          [&] {
-            for (FaceAttributeMap::Iterator it(attributes); it.More(); it.Next()) {
-              const TopoDS_Shape now = history.IsNull() ? it.Key() : history->Value(it.Key());
-              if (now.IsNull()) continue;
-              if (now.ShapeType() == TopAbs_FACE) {
-                moved.Bind(now, it.Value());
-                continue;
-              }
-              for (TopExp_Explorer ex(now, TopAbs_FACE); ex.More(); ex.Next()) moved.Bind(ex.Current(), it.Value());
-            }
-          },
-          error);
-      shape = healed;
-      attributes = std::move(moved);
-    }
-    // A healing failure keeps the shape as transferred (conversion may still succeed).
-  }
+  if (options.heal) healShape(shape, attributes);
   out.shape = shape;
   out.attributes = std::move(attributes);
   out.status = ReadStatus::Ok;

@@ -407,11 +407,10 @@ double normalCurvatureAlongLightFD(const BSplineSurface& s, const Light& light, 
   return glm::dot(cpp, N / glm::length(N));
 }
 
-LightContours modelContours(const Model& model, const Light& light, const ContourOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  LightContours out;
-  // Validation (validation.h): a model or a light the solver does not accept is reported
-  // (every face not finished, the problems listed), never solved.
+namespace {
+/// Validation (validation.h): a model or a light the solver does not accept is reported in
+/// `out` (every face not finished, the problems listed), never solved. True when it is.
+bool reportInvalid(const Model& model, const Light& light, LightContours& out) {
   std::vector<std::string> invalid = modelProblems(model);
   if (const std::string e = lightProblem(light); !e.empty()) invalid.insert(invalid.begin(), "light: " + e);
   if (!invalid.empty()) {
@@ -422,136 +421,126 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
     }
     out.interior.unfinishedFaces = static_cast<int>(model.faces.size());
     out.problems = std::move(invalid);
-    return out;
+    return true;
   }
-  const double diag = model.box.diagonal() > 0 ? model.box.diagonal() : 1.0;
-  ModelSilhouetteOptions mo = opt.interior;
-  if (mo.face.diagonal <= 0) mo.face.diagonal = diag;
-  out.interior = modelSilhouettes(model, light, mo);
+  return false;
+}
 
-  // Edge contours: shared-edge silhouettes (Eq. 5) and free boundaries.
-  std::vector<FaceField> fields;
-  fields.reserve(model.faces.size());
-  for (const Face& face : model.faces) fields.push_back(faceField(face.surface, light, diag));
-  const EdgeContours ec = edgeContours(model, fields, light);
-  out.edges = ec.stats;
-  out.problems = ec.problems;
-  // A silhouette lying along an edge of its face (F vanishes along the co-edge) is the edge's
-  // contour, decided there by the sides of both faces: not repeated as an interior curve.
-  std::vector<std::vector<int>> zeroOnFace(model.faces.size());
-  for (int c : ec.zeroCoedges) zeroOnFace[model.coedges[c].face].push_back(c);
-
-  // Interior silhouettes: split at sign changes of c''·n (cusps), orient each piece.
-  for (size_t f = 0; f < model.faces.size(); ++f) {
-    const Face& face = model.faces[f];
-    const bool closedU = closedInU(face.surface), closedV = closedInV(face.surface);
-    for (const SilhouetteCurve& sc : out.interior.faces[f].curves) {
-      try {
-        if (std::any_of(zeroOnFace[f].begin(), zeroOnFace[f].end(),
-                        [&](int c) { return liesAlong(sc.uv, model.coedges[c], model.edges[model.coedges[c].edge], face.surface); })) {
-          ++out.onEdgeDropped;
-          continue;
-        }
-        const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
-        const int spans = static_cast<int>(distinctKnots(sc.uv.knots).size()) - 1;
-        const int n = std::max(kCuspMinSamples, kCuspSamplesPerSpan * spans);
-        auto hAt = [&](double t) {
-          const glm::dvec2 uv = wrapIntoDomain(face.surface, closedU, closedV, sc.uv.eval(t));
-          return curvatureAlongLight(face.surface, light, uv.x, uv.y);
-        };
-        std::vector<double> cuts{ta};
-        int prevSign = 0;
-        double prevT = ta;
-        for (int k = 0; k <= n; ++k) {
-          const double t = ta + (tb - ta) * k / n;
-          const Curvature c = hAt(t);
-          const int sgn = std::abs(c.h) <= kFlatRel * c.scale ? 0 : (c.h > 0 ? 1 : -1);
-          if (sgn == 0) continue;
-          if (prevSign != 0 && sgn != prevSign) {
-            double lo = prevT, hi = t;
-            for (int it = 0; it < kCuspBisections; ++it) {
-              const double m = 0.5 * (lo + hi);
-              ((hAt(m).h > 0 ? 1 : -1) == prevSign ? lo : hi) = m;
-            }
-            const double cut = 0.5 * (lo + hi);
-          // A cusp at an end of the curve (or two met in one sample step) cuts nothing.
-          if (cut - cuts.back() > kMinPieceRel * (tb - ta) && tb - cut > kMinPieceRel * (tb - ta)) cuts.push_back(cut);
-          }
-          prevSign = sgn;
-          prevT = t;
-        }
-        cuts.push_back(tb);
-        out.cuspSplits += static_cast<int>(cuts.size()) - 2;
-        // Pieces between cuts; on a closed curve the piece across its start joins the last one
-        // (the start is no cusp), so that every piece runs from cusp to cusp.
-        struct Piece {
-          Curve3 xyz;
-          Curve2 uv;
-          double a, b;  // parameter range
-        };
-        std::vector<Piece> pieces;
-        for (size_t k = 0; k + 1 < cuts.size(); ++k)
-          pieces.push_back({restrictCurve(sc.xyz, cuts[k], cuts[k + 1]), restrictCurve(sc.uv, cuts[k], cuts[k + 1]),
-                            cuts[k], cuts[k + 1]});
-        if (sc.closed && pieces.size() > 2) {
-          Piece& last = pieces.back();
-          Piece first = pieces.front();
-          // An unwrapped uv loop ends a period away from its start: move the first piece there.
-          const glm::dvec2 shift = sc.uv.eval(tb) - sc.uv.eval(ta);
-          for (auto& P : first.uv.poles) P += glm::dvec3(shift * P.z, 0.0);
-          const std::vector<double> b{last.a, last.b, last.b + (first.b - first.a)};
-          last.xyz = joinCurves<3>({last.xyz, first.xyz}, b);
-          last.uv = joinCurves<2>({last.uv, first.uv}, b);
-          last.b = b[2];
-          pieces.erase(pieces.begin());
-        }
-        for (Piece& pc : pieces) {
-          Contour c;
-          c.kind = ContourKind::Silhouette;
-          c.sourceFace = static_cast<int>(f);
-          c.occlusion = 2;
-          c.maxResidual = sc.maxResidual;
-          c.maxDistance = sc.maxDistance;
-          c.xyz = std::move(pc.xyz);
-          c.uv = std::move(pc.uv);
-          // Only the curve's own ends lie on trim edges (cusp cuts are interior points).
-          c.startEdge = !sc.closed && pc.a == ta ? sc.startEdge : -1;
-          c.endEdge = !sc.closed && pc.b == tb ? sc.endEdge : -1;
-          if (!sc.closed && pc.a == ta) c.startEnd = sc.startEnd;
-          if (!sc.closed && pc.b == tb) c.endEnd = sc.endEnd;
-          // Orientation from the point of the piece where c''·n is largest (relative to scale).
-          double best = -1, bestT = 0.5 * (pc.a + pc.b);
-          Curvature bestC;
-          for (int j = 1; j <= kOrientSamples; ++j) {
-            const double t = pc.a + (pc.b - pc.a) * j / (kOrientSamples + 1);
-            const glm::dvec2 uvt = wrapIntoDomain(face.surface, closedU, closedV, c.uv->eval(t));
-            const Curvature cv = curvatureAlongLight(face.surface, light, uvt.x, uvt.y);
-            const double rel = cv.scale > 0 ? std::abs(cv.h) / cv.scale : 0;
-            if (rel > best) best = rel, bestT = t, bestC = cv;
-          }
-          const glm::dvec3 shadowSide = (bestC.h > 0 ? 1.0 : -1.0) * bestC.n;
-          if (orientationMeasure(c.xyz, light, bestT, shadowSide) > 0) {
-            c.xyz = reverseCurve(c.xyz);
-            *c.uv = reverseCurve(*c.uv);
-            std::swap(c.startEdge, c.endEdge);
-            std::swap(c.startEnd, c.endEnd);
-          }
-          // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
-          const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;
-          c.againstFaceNormal = glm::dot(shadowSide, outward) > 0;
-          c.length = curveLength(c.xyz);
-          out.contours.push_back(std::move(c));
-        }
-      } catch (const std::exception& e) {
-        // Never lost silently: reported, the rest goes on.
-        out.problems.push_back("face " + std::to_string(face.sourceIndex + 1) + ": a silhouette could not be oriented: " + e.what());
+/// The parameters at which the silhouette sc of `face` is cut: its ends and the sign changes
+/// of c''·n between them (cusps seen from the light, section 4.1), located by bisection.
+std::vector<double> cuspCuts(const Face& face, const SilhouetteCurve& sc, const Light& light) {
+  const bool closedU = closedInU(face.surface), closedV = closedInV(face.surface);
+  const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
+  const int spans = static_cast<int>(distinctKnots(sc.uv.knots).size()) - 1;
+  const int n = std::max(kCuspMinSamples, kCuspSamplesPerSpan * spans);
+  auto hAt = [&](double t) {
+    const glm::dvec2 uv = wrapIntoDomain(face.surface, closedU, closedV, sc.uv.eval(t));
+    return curvatureAlongLight(face.surface, light, uv.x, uv.y);
+  };
+  std::vector<double> cuts{ta};
+  int prevSign = 0;
+  double prevT = ta;
+  for (int k = 0; k <= n; ++k) {
+    const double t = ta + (tb - ta) * k / n;
+    const Curvature c = hAt(t);
+    const int sgn = std::abs(c.h) <= kFlatRel * c.scale ? 0 : (c.h > 0 ? 1 : -1);
+    if (sgn == 0) continue;
+    if (prevSign != 0 && sgn != prevSign) {
+      double lo = prevT, hi = t;
+      for (int it = 0; it < kCuspBisections; ++it) {
+        const double m = 0.5 * (lo + hi);
+        ((hAt(m).h > 0 ? 1 : -1) == prevSign ? lo : hi) = m;
       }
+      const double cut = 0.5 * (lo + hi);
+      // A cusp at an end of the curve (or two met in one sample step) cuts nothing.
+      if (cut - cuts.back() > kMinPieceRel * (tb - ta) && tb - cut > kMinPieceRel * (tb - ta)) cuts.push_back(cut);
     }
+    prevSign = sgn;
+    prevT = t;
   }
+  cuts.push_back(tb);
+  return cuts;
+}
 
+/// A stretch of a silhouette between two cuts.
+struct SilhouettePiece {
+  Curve3 xyz;
+  Curve2 uv;
+  double a, b;  // parameter range
+};
+
+/// The pieces of sc between the cuts; on a closed curve the piece across its start joins the
+/// last one (the start is no cusp), so that every piece runs from cusp to cusp.
+std::vector<SilhouettePiece> cuspPieces(const SilhouetteCurve& sc, const std::vector<double>& cuts) {
+  const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
+  std::vector<SilhouettePiece> pieces;
+  for (size_t k = 0; k + 1 < cuts.size(); ++k)
+    pieces.push_back({restrictCurve(sc.xyz, cuts[k], cuts[k + 1]), restrictCurve(sc.uv, cuts[k], cuts[k + 1]),
+                      cuts[k], cuts[k + 1]});
+  if (sc.closed && pieces.size() > 2) {
+    SilhouettePiece& last = pieces.back();
+    SilhouettePiece first = pieces.front();
+    // An unwrapped uv loop ends a period away from its start: move the first piece there.
+    const glm::dvec2 shift = sc.uv.eval(tb) - sc.uv.eval(ta);
+    for (auto& P : first.uv.poles) P += glm::dvec3(shift * P.z, 0.0);
+    const std::vector<double> b{last.a, last.b, last.b + (first.b - first.a)};
+    last.xyz = joinCurves<3>({last.xyz, first.xyz}, b);
+    last.uv = joinCurves<2>({last.uv, first.uv}, b);
+    last.b = b[2];
+    pieces.erase(pieces.begin());
+  }
+  return pieces;
+}
+
+/// One piece of the silhouette sc of face f as a contour, oriented (Algorithm 2) from the point
+/// of the piece where c''·n is largest relative to its scale.
+Contour orientedSilhouettePiece(const Model& model, size_t f, const SilhouetteCurve& sc, SilhouettePiece& pc, const Light& light) {
+  const Face& face = model.faces[f];
+  const bool closedU = closedInU(face.surface), closedV = closedInV(face.surface);
+  const double ta = sc.uv.firstParam(), tb = sc.uv.lastParam();
+  Contour c;
+  c.kind = ContourKind::Silhouette;
+  c.sourceFace = static_cast<int>(f);
+  c.occlusion = 2;
+  c.maxResidual = sc.maxResidual;
+  c.maxDistance = sc.maxDistance;
+  c.xyz = std::move(pc.xyz);
+  c.uv = std::move(pc.uv);
+  // Only the curve's own ends lie on trim edges (cusp cuts are interior points).
+  c.startEdge = !sc.closed && pc.a == ta ? sc.startEdge : -1;
+  c.endEdge = !sc.closed && pc.b == tb ? sc.endEdge : -1;
+  if (!sc.closed && pc.a == ta) c.startEnd = sc.startEnd;
+  if (!sc.closed && pc.b == tb) c.endEnd = sc.endEnd;
+  // Orientation from the point of the piece where c''·n is largest (relative to scale).
+  double best = -1, bestT = 0.5 * (pc.a + pc.b);
+  Curvature bestC;
+  for (int j = 1; j <= kOrientSamples; ++j) {
+    const double t = pc.a + (pc.b - pc.a) * j / (kOrientSamples + 1);
+    const glm::dvec2 uvt = wrapIntoDomain(face.surface, closedU, closedV, c.uv->eval(t));
+    const Curvature cv = curvatureAlongLight(face.surface, light, uvt.x, uvt.y);
+    const double rel = cv.scale > 0 ? std::abs(cv.h) / cv.scale : 0;
+    if (rel > best) best = rel, bestT = t, bestC = cv;
+  }
+  const glm::dvec3 shadowSide = (bestC.h > 0 ? 1.0 : -1.0) * bestC.n;
+  if (orientationMeasure(c.xyz, light, bestT, shadowSide) > 0) {
+    c.xyz = reverseCurve(c.xyz);
+    *c.uv = reverseCurve(*c.uv);
+    std::swap(c.startEdge, c.endEdge);
+    std::swap(c.startEnd, c.endEnd);
+  }
+  // Algorithm 2's "reverse": the shadow normal ends up opposite the outward normal.
+  const glm::dvec3 outward = (face.reversed ? -1.0 : 1.0) * bestC.n;
+  c.againstFaceNormal = glm::dot(shadowSide, outward) > 0;
+  c.length = curveLength(c.xyz);
+  return c;
+}
+
+/// Contours of the shared-edge and boundary pieces (kinds, counts, orientation by the face's
+/// side); `crossings` gets the indices of the shared-edge pieces oriented later, after the
+/// silhouettes meeting them (alignCrossingPieces).
+void edgeContourList(const Model& model, const EdgeContours& ec, const Light& light, double diag, double tolAbs,
+                     LightContours& out, std::vector<int>& crossings) {
   std::map<int, std::unique_ptr<TrimRegion>> trims;
-  const double tolAbs = mo.face.tol * diag;
-  std::vector<int> crossings;  // shared-edge pieces whose faces straddle their shadow surface
   for (const EdgeContourPiece& p : ec.pieces) {
     try {
       const Edge& ed = model.edges[p.edge];
@@ -599,6 +588,56 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       out.problems.push_back("edge " + std::to_string(p.edge + 1) + ": its contour could not be built: " + e.what());
     }
   }
+}
+}  // namespace
+
+LightContours modelContours(const Model& model, const Light& light, const ContourOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LightContours out;
+  // Validation (validation.h): a model or a light the solver does not accept is reported
+  // (every face not finished, the problems listed), never solved.
+  if (reportInvalid(model, light, out)) return out;
+  const double diag = model.box.diagonal() > 0 ? model.box.diagonal() : 1.0;
+  ModelSilhouetteOptions mo = opt.interior;
+  if (mo.face.diagonal <= 0) mo.face.diagonal = diag;
+  out.interior = modelSilhouettes(model, light, mo);
+
+  // Edge contours: shared-edge silhouettes (Eq. 5) and free boundaries.
+  std::vector<FaceField> fields;
+  fields.reserve(model.faces.size());
+  for (const Face& face : model.faces) fields.push_back(faceField(face.surface, light, diag));
+  const EdgeContours ec = edgeContours(model, fields, light);
+  out.edges = ec.stats;
+  out.problems = ec.problems;
+  // A silhouette lying along an edge of its face (F vanishes along the co-edge) is the edge's
+  // contour, decided there by the sides of both faces: not repeated as an interior curve.
+  std::vector<std::vector<int>> zeroOnFace(model.faces.size());
+  for (int c : ec.zeroCoedges) zeroOnFace[model.coedges[c].face].push_back(c);
+
+  // Interior silhouettes: split at sign changes of c''·n (cusps), orient each piece.
+  for (size_t f = 0; f < model.faces.size(); ++f) {
+    const Face& face = model.faces[f];
+    for (const SilhouetteCurve& sc : out.interior.faces[f].curves) {
+      try {
+        if (std::any_of(zeroOnFace[f].begin(), zeroOnFace[f].end(),
+                        [&](int c) { return liesAlong(sc.uv, model.coedges[c], model.edges[model.coedges[c].edge], face.surface); })) {
+          ++out.onEdgeDropped;
+          continue;
+        }
+        const std::vector<double> cuts = cuspCuts(face, sc, light);
+        out.cuspSplits += static_cast<int>(cuts.size()) - 2;
+        std::vector<SilhouettePiece> pieces = cuspPieces(sc, cuts);
+        for (SilhouettePiece& pc : pieces) out.contours.push_back(orientedSilhouettePiece(model, f, sc, pc, light));
+      } catch (const std::exception& e) {
+        // Never lost silently: reported, the rest goes on.
+        out.problems.push_back("face " + std::to_string(face.sourceIndex + 1) + ": a silhouette could not be oriented: " + e.what());
+      }
+    }
+  }
+
+  const double tolAbs = mo.face.tol * diag;
+  std::vector<int> crossings;  // shared-edge pieces whose faces straddle their shadow surface
+  edgeContourList(model, ec, light, diag, tolAbs, out, crossings);
 
   alignCrossingPieces(out.contours, crossings, model, light, tolAbs);
   out.crossingPieces = static_cast<int>(crossings.size());

@@ -161,15 +161,13 @@ int CoEdgeField::signAt(double t) const {
   return v > e ? 1 : v < -e ? -1 : 0;
 }
 
-CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, double paramTolRel,
-                        bool decideBySign) {
-  CoEdgeField out;
-  out.coedge = coedge;
-  const CoEdge& ce = model.coedges[coedge];
-  const Edge& ed = model.edges[ce.edge];
-  const Curve2 pc = restrictCurve(ce.pcurve, ed.t0, ed.t1);
-
-  // The patches under the pcurve's control polygon (it contains the pcurve, weights > 0).
+namespace {
+/// The sign of the face's field on every patch under the pcurve's control polygon (which
+/// contains the pcurve, weights > 0) when it is certain there, else 0: the co-edge is then
+/// decided without composing. `decideBySign` false always gives 0 (measuring the skip).
+int certainSignUnderPcurve(const FaceField& field, const Model& model, const CoEdge& ce, const Curve2& pc,
+                           bool decideBySign) {
+  int certainSign = 0;
   glm::dvec2 lo(INFINITY), hi(-INFINITY);
   for (int i = 0; i < pc.poleCount(); ++i) {
     const glm::dvec2 q = wrapIntoDomain(model.faces[ce.face].surface, field.closedU, field.closedV, pc.pole(i));
@@ -179,7 +177,7 @@ CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, 
   if (!decideBySign) {
     // compose whatever the signs say (measuring the skip)
   } else if (field.certainSign != 0) {
-    out.certainSign = field.certainSign;
+    certainSign = field.certainSign;
   } else if (!(field.closedU || field.closedV)) {
     const int a0 = spanOf(field.F.ubreaks, lo.x), a1 = spanOf(field.F.ubreaks, hi.x);
     const int b0 = spanOf(field.F.vbreaks, lo.y), b1 = spanOf(field.F.vbreaks, hi.y);
@@ -193,106 +191,117 @@ CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, 
           neg = neg && F.c[k] < -B.c[k];
         }
       }
-    out.certainSign = pos ? 1 : neg ? -1 : 0;
+    certainSign = pos ? 1 : neg ? -1 : 0;
   }
-  if (out.certainSign != 0) return out;
+  return certainSign;
+}
 
-  // Compose per Bézier segment of the pcurve and per surface patch it crosses.
-  const BSplineSurface& surf = model.faces[ce.face].surface;
+/// G(t) = W^(da+db)·F(u(t), v(t)) in Bernstein form over one stretch [s0, s1] of a pcurve
+/// segment lying in the patch (pa, pb), x, y, w its homogeneous coordinates restricted there
+/// (Eq. 5's factor), with a running bound on every coefficient's rounding.
+EPoly composeOnPatch(const FaceField& field, const Poly& x, const Poly& y, const Poly& w, int pa, int pb) {
+  const int q = static_cast<int>(x.size()) - 1;
+  const BezierPatch<double>& F = field.F.at(pa, pb);
+  const BezierPatch<double>& E = field.bound.at(pa, pb);
+  const int da = F.du, db = F.dv;
+  if ((da + db) * q > kMaxComposedDegree) throw std::runtime_error("composed edge field degree too high");
+  // A = (u − u0)/(u1 − u0)·W etc.: the patch's local parameters times W (Eq. 5 factor).
+  const double iu = 1.0 / (F.u1 - F.u0), iv = 1.0 / (F.v1 - F.v0);
+  EPoly A, B, C, D;
+  for (EPoly* P : {&A, &B, &C, &D}) *P = {Poly(q + 1), Poly(q + 1)};
+  const double g4 = tol::gamma(4);
+  for (int i = 0; i <= q; ++i) {
+    A.v[i] = (x[i] - F.u0 * w[i]) * iu;
+    B.v[i] = (F.u1 * w[i] - x[i]) * iu;
+    C.v[i] = (y[i] - F.v0 * w[i]) * iv;
+    D.v[i] = (F.v1 * w[i] - y[i]) * iv;
+    A.e[i] = g4 * (std::abs(x[i]) + std::abs(F.u0 * w[i])) * iu;
+    B.e[i] = g4 * (std::abs(x[i]) + std::abs(F.u1 * w[i])) * iu;
+    C.e[i] = g4 * (std::abs(y[i]) + std::abs(F.v0 * w[i])) * iv;
+    D.e[i] = g4 * (std::abs(y[i]) + std::abs(F.v1 * w[i])) * iv;
+  }
+  // G = Σ c_ij C(da,i) C(db,j) A^i B^(da−i) C^j D^(db−j) = W^(da+db)·F(u(t), v(t)), with
+  // the field's own coefficient bounds E_ij carried as errors of c_ij.
+  const auto Ap = powers(A, da), Bp = powers(B, da), Cp = powers(C, db), Dp = powers(D, db);
+  std::vector<EPoly> CD(db + 1);
+  for (int j = 0; j <= db; ++j) CD[j] = emul(Cp[j], Dp[db - j]);
+  EPoly G;
+  for (int i = 0; i <= da; ++i) {
+    EPoly R;
+    for (int j = 0; j <= db; ++j) {
+      const double cij = F.at(i, j) * binomial(db, j);
+      eaxpy(R, cij, E.at(i, j) * binomial(db, j) + tol::gamma(1) * std::abs(cij), CD[j]);
+    }
+    eaxpy(G, binomial(da, i), 0.0, emul(emul(Ap[i], Bp[da - i]), R));
+  }
+  return G;
+}
+
+/// Composes one Bézier segment of the pcurve with the face's field: cut where it crosses the
+/// surface's interior knot lines, one Bernstein piece per stretch, its sign changes appended to
+/// out.roots; `allZero` stays true while every coefficient is within its bound of zero.
+void composeSegment(const FaceField& field, const BSplineSurface& surf, const Curve2& seg, double paramTolRel,
+                    CoEdgeField& out, bool& allZero) {
   const double periodU = field.u1 - field.u0, periodV = field.v1 - field.v0;
-  bool allZero = true;
-  for (const Curve2& seg : bezierSegments(pc)) {
-    const int q = seg.degree;
-    const double ta = seg.firstParam(), tb = seg.lastParam();
-    Poly X(q + 1), Y(q + 1), W(q + 1);
+  const int q = seg.degree;
+  const double ta = seg.firstParam(), tb = seg.lastParam();
+  Poly X(q + 1), Y(q + 1), W(q + 1);
+  for (int i = 0; i <= q; ++i) {
+    X[i] = seg.poles[i].x;
+    Y[i] = seg.poles[i].y;
+    W[i] = seg.poles[i].z;
+  }
+  // A segment of a pcurve on a periodic surface may lie a period off the domain.
+  const glm::dvec2 mid = seg.eval(0.5 * (ta + tb));
+  const glm::dvec2 wrapped = wrapIntoDomain(surf, field.closedU, field.closedV, mid);
+  if (wrapped != mid) {
+    const double su = std::round((wrapped.x - mid.x) / periodU) * periodU;
+    const double sv = std::round((wrapped.y - mid.y) / periodV) * periodV;
     for (int i = 0; i <= q; ++i) {
-      X[i] = seg.poles[i].x;
-      Y[i] = seg.poles[i].y;
-      W[i] = seg.poles[i].z;
-    }
-    // A segment of a pcurve on a periodic surface may lie a period off the domain.
-    const glm::dvec2 mid = seg.eval(0.5 * (ta + tb));
-    const glm::dvec2 wrapped = wrapIntoDomain(surf, field.closedU, field.closedV, mid);
-    if (wrapped != mid) {
-      const double su = std::round((wrapped.x - mid.x) / periodU) * periodU;
-      const double sv = std::round((wrapped.y - mid.y) / periodV) * periodV;
-      for (int i = 0; i <= q; ++i) {
-        X[i] += su * W[i];
-        Y[i] += sv * W[i];
-      }
-    }
-    // Where the segment crosses interior knot lines of the surface: sign changes of
-    // X − k·W (or Y − k·W).
-    std::vector<double> cuts{0.0, 1.0};
-    auto crossings = [&](const std::vector<double>& breaks, const Poly& Z) {
-      for (size_t k = 1; k + 1 < breaks.size(); ++k) {
-        Bernstein1 f;
-        f.c.resize(q + 1);
-        f.err.resize(q + 1);
-        for (int i = 0; i <= q; ++i) {
-          f.c[i] = Z[i] - breaks[k] * W[i];
-          f.err[i] = tol::gamma(4) * (std::abs(Z[i]) + std::abs(breaks[k] * W[i]));
-        }
-        for (double s : signChangeRoots(f, kRootParamTolRel)) cuts.push_back(s);
-      }
-    };
-    crossings(field.F.ubreaks, X);
-    crossings(field.F.vbreaks, Y);
-    std::sort(cuts.begin(), cuts.end());
-    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
-      const double s0 = cuts[k], s1 = cuts[k + 1];
-      if (s1 - s0 <= 0) continue;
-      const Poly x = restrictPoly(X, s0, s1), y = restrictPoly(Y, s0, s1), w = restrictPoly(W, s0, s1);
-      const double sm = 0.5 * (s0 + s1);
-      const double um = evalPoly(X, sm) / evalPoly(W, sm), vm = evalPoly(Y, sm) / evalPoly(W, sm);
-      const int pa = spanOf(field.F.ubreaks, um), pb = spanOf(field.F.vbreaks, vm);
-      const BezierPatch<double>& F = field.F.at(pa, pb);
-      const BezierPatch<double>& E = field.bound.at(pa, pb);
-      const int da = F.du, db = F.dv;
-      if ((da + db) * q > kMaxComposedDegree) throw std::runtime_error("composed edge field degree too high");
-      // A = (u − u0)/(u1 − u0)·W etc.: the patch's local parameters times W (Eq. 5 factor).
-      const double iu = 1.0 / (F.u1 - F.u0), iv = 1.0 / (F.v1 - F.v0);
-      EPoly A, B, C, D;
-      for (EPoly* P : {&A, &B, &C, &D}) *P = {Poly(q + 1), Poly(q + 1)};
-      const double g4 = tol::gamma(4);
-      for (int i = 0; i <= q; ++i) {
-        A.v[i] = (x[i] - F.u0 * w[i]) * iu;
-        B.v[i] = (F.u1 * w[i] - x[i]) * iu;
-        C.v[i] = (y[i] - F.v0 * w[i]) * iv;
-        D.v[i] = (F.v1 * w[i] - y[i]) * iv;
-        A.e[i] = g4 * (std::abs(x[i]) + std::abs(F.u0 * w[i])) * iu;
-        B.e[i] = g4 * (std::abs(x[i]) + std::abs(F.u1 * w[i])) * iu;
-        C.e[i] = g4 * (std::abs(y[i]) + std::abs(F.v0 * w[i])) * iv;
-        D.e[i] = g4 * (std::abs(y[i]) + std::abs(F.v1 * w[i])) * iv;
-      }
-      // G = Σ c_ij C(da,i) C(db,j) A^i B^(da−i) C^j D^(db−j) = W^(da+db)·F(u(t), v(t)), with
-      // the field's own coefficient bounds E_ij carried as errors of c_ij.
-      const auto Ap = powers(A, da), Bp = powers(B, da), Cp = powers(C, db), Dp = powers(D, db);
-      std::vector<EPoly> CD(db + 1);
-      for (int j = 0; j <= db; ++j) CD[j] = emul(Cp[j], Dp[db - j]);
-      EPoly G;
-      for (int i = 0; i <= da; ++i) {
-        EPoly R;
-        for (int j = 0; j <= db; ++j) {
-          const double cij = F.at(i, j) * binomial(db, j);
-          eaxpy(R, cij, E.at(i, j) * binomial(db, j) + tol::gamma(1) * std::abs(cij), CD[j]);
-        }
-        eaxpy(G, binomial(da, i), 0.0, emul(emul(Ap[i], Bp[da - i]), R));
-      }
-      Bernstein1 piece;
-      piece.a = ta + (tb - ta) * s0;
-      piece.b = ta + (tb - ta) * s1;
-      piece.c = G.v;
-      piece.err = G.e;
-      for (size_t k2 = 0; k2 < G.v.size(); ++k2) allZero = allZero && std::abs(G.v[k2]) <= piece.err[k2];
-      for (double r : signChangeRoots(piece, paramTolRel)) out.roots.push_back(r);
-      out.pieces.push_back(std::move(piece));
+      X[i] += su * W[i];
+      Y[i] += sv * W[i];
     }
   }
-  std::sort(out.roots.begin(), out.roots.end());
-  out.identicallyZero = allZero;
-  // A sign change exactly at a piece boundary shows in neither piece's roots: compare the
-  // signs on both sides of every boundary.
+  // Where the segment crosses interior knot lines of the surface: sign changes of
+  // X − k·W (or Y − k·W).
+  std::vector<double> cuts{0.0, 1.0};
+  auto crossings = [&](const std::vector<double>& breaks, const Poly& Z) {
+    for (size_t k = 1; k + 1 < breaks.size(); ++k) {
+      Bernstein1 f;
+      f.c.resize(q + 1);
+      f.err.resize(q + 1);
+      for (int i = 0; i <= q; ++i) {
+        f.c[i] = Z[i] - breaks[k] * W[i];
+        f.err[i] = tol::gamma(4) * (std::abs(Z[i]) + std::abs(breaks[k] * W[i]));
+      }
+      for (double s : signChangeRoots(f, kRootParamTolRel)) cuts.push_back(s);
+    }
+  };
+  crossings(field.F.ubreaks, X);
+  crossings(field.F.vbreaks, Y);
+  std::sort(cuts.begin(), cuts.end());
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const double s0 = cuts[k], s1 = cuts[k + 1];
+    if (s1 - s0 <= 0) continue;
+    const double sm = 0.5 * (s0 + s1);
+    const double um = evalPoly(X, sm) / evalPoly(W, sm), vm = evalPoly(Y, sm) / evalPoly(W, sm);
+    const int pa = spanOf(field.F.ubreaks, um), pb = spanOf(field.F.vbreaks, vm);
+    const EPoly G = composeOnPatch(field, restrictPoly(X, s0, s1), restrictPoly(Y, s0, s1), restrictPoly(W, s0, s1),
+                                   pa, pb);
+    Bernstein1 piece;
+    piece.a = ta + (tb - ta) * s0;
+    piece.b = ta + (tb - ta) * s1;
+    piece.c = G.v;
+    piece.err = G.e;
+    for (size_t k2 = 0; k2 < G.v.size(); ++k2) allZero = allZero && std::abs(G.v[k2]) <= piece.err[k2];
+    for (double r : signChangeRoots(piece, paramTolRel)) out.roots.push_back(r);
+    out.pieces.push_back(std::move(piece));
+  }
+}
+
+/// A sign change exactly at a piece boundary shows in neither piece's roots: compares the signs
+/// on both sides of every boundary and adds the boundary as a root (span: the edge's).
+void addBoundaryRoots(CoEdgeField& out, double span) {
   for (size_t k = 0; k + 1 < out.pieces.size(); ++k) {
     const Bernstein1& L = out.pieces[k];
     const Bernstein1& R = out.pieces[k + 1];
@@ -311,10 +320,30 @@ CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, 
     const int sl = endSign(L, eL, true), sr = endSign(R, eR, false);
     if (sl != 0 && sr != 0 && sl != sr && std::abs(L.c.back()) <= eL + eR) {
       const bool known = std::any_of(out.roots.begin(), out.roots.end(),
-                                     [&](double r) { return std::abs(r - L.b) <= kSameRootRel * (ed.t1 - ed.t0); });
+                                     [&](double r) { return std::abs(r - L.b) <= kSameRootRel * span; });
       if (!known) out.roots.push_back(L.b);
     }
   }
+}
+}  // namespace
+
+CoEdgeField coedgeField(const FaceField& field, const Model& model, int coedge, double paramTolRel,
+                        bool decideBySign) {
+  CoEdgeField out;
+  out.coedge = coedge;
+  const CoEdge& ce = model.coedges[coedge];
+  const Edge& ed = model.edges[ce.edge];
+  const Curve2 pc = restrictCurve(ce.pcurve, ed.t0, ed.t1);
+  out.certainSign = certainSignUnderPcurve(field, model, ce, pc, decideBySign);
+  if (out.certainSign != 0) return out;
+
+  // Compose per Bézier segment of the pcurve and per surface patch it crosses.
+  const BSplineSurface& surf = model.faces[ce.face].surface;
+  bool allZero = true;
+  for (const Curve2& seg : bezierSegments(pc)) composeSegment(field, surf, seg, paramTolRel, out, allZero);
+  std::sort(out.roots.begin(), out.roots.end());
+  out.identicallyZero = allZero;
+  addBoundaryRoots(out, ed.t1 - ed.t0);
   std::sort(out.roots.begin(), out.roots.end());
   return out;
 }

@@ -475,6 +475,7 @@ struct RayCaster::Impl {
   void addPatch(int face, const BezierPatch<glm::dvec4>& bp);
   int build(int begin, int end, std::vector<glm::dvec3>& centroids);
   void patchRoots(const Patch& P, const RayFrame& R, double tmin, double tmax, Scratch& sc) const;
+  bool outOfReach(const Patch& P, const RayFrame& R, double tmin, double tmax, double& lo, double& hi) const;
   bool newton(const Patch& P, const RayFrame& R, double& s, double& t, bool damped, const double* box) const;
   template <class Visit>
   void traverse(const RayFrame& R, double tmin, const double& tmax, Visit&& visit) const;
@@ -771,32 +772,96 @@ bool clipRange(const double* f, int du, int dv, bool alongU, double tol, double&
 
 }  // namespace
 
+namespace {
+/// Step 3 of patchRoots: the two plane distances f_k = a_k·(wP − w·o) of the n homogeneous
+/// poles c, then where the bounds are kept (hasLo, hasHi) the ray parameter's offsets
+/// h = d·(wP − w·o) − t_bound·|d|²·w, as consecutive arrays of n coefficients in pool.
+void planeDistances(const glm::dvec4* c, int n, const RayFrame& R, bool hasLo, bool hasHi, double tmin, double tmax,
+                    double* pool) {
+  const double c1 = glm::dot(R.a1, R.o), c2 = glm::dot(R.a2, R.o), cd = glm::dot(R.d, R.o);
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 x(c[k]);
+    pool[k] = glm::dot(R.a1, x) - c1 * c[k].w;
+    pool[n + k] = glm::dot(R.a2, x) - c2 * c[k].w;
+    const double g = glm::dot(R.d, x) - cd * c[k].w;
+    if (hasLo) pool[2 * n + k] = g - tmin * R.d2 * c[k].w;
+    if (hasHi) pool[(2 + hasLo) * n + k] = g - tmax * R.d2 * c[k].w;
+  }
+}
+
+/// Step 4b of patchRoots: the zero of the net's linear part (corner differences) as patch
+/// parameters (s, t) in the sub-patch; false when it lies well outside the sub-patch.
+bool linearZero(const double* f1, const double* f2, int du, int dv, const Scratch::Sub& sub, double& s, double& t) {
+  const int n = (du + 1) * (dv + 1);
+  const int i10 = du * (dv + 1), i01 = dv, i11 = n - 1;
+  const double au1 = 0.5 * (f1[i10] - f1[0] + f1[i11] - f1[i01]), av1 = 0.5 * (f1[i01] - f1[0] + f1[i11] - f1[i10]);
+  const double au2 = 0.5 * (f2[i10] - f2[0] + f2[i11] - f2[i01]), av2 = 0.5 * (f2[i01] - f2[0] + f2[i11] - f2[i10]);
+  const double m1 = 0.25 * (f1[0] + f1[i10] + f1[i01] + f1[i11]), m2 = 0.25 * (f2[0] + f2[i10] + f2[i01] + f2[i11]);
+  const double det = au1 * av2 - av1 * au2;
+  double x = 0.5, y = 0.5;  // local to the sub-patch
+  if (det != 0) x = 0.5 - (av2 * m1 - av1 * m2) / det, y = 0.5 - (au1 * m2 - au2 * m1) / det;
+  if (!(std::abs(x - 0.5) <= 1.0 && std::abs(y - 0.5) <= 1.0)) return false;
+  s = sub.s0 + std::clamp(x, 0.0, 1.0) * (sub.s1 - sub.s0), t = sub.t0 + std::clamp(y, 0.0, 1.0) * (sub.t1 - sub.t0);
+  return true;
+}
+
+/// Step 4c of patchRoots: the largest change of either plane distance between neighbouring
+/// coefficients along u (varU) and along v (varV).
+void netVariation(const double* f1, const double* f2, int du, int dv, double& varU, double& varV) {
+  for (int i = 0; i <= du; ++i)
+    for (int j = 0; j <= dv; ++j) {
+      const int a = i * (dv + 1) + j;
+      if (i < du) varU = std::max({varU, std::abs(f1[a + dv + 1] - f1[a]), std::abs(f2[a + dv + 1] - f2[a])});
+      if (j < dv) varV = std::max({varV, std::abs(f1[a + 1] - f1[a]), std::abs(f2[a + 1] - f2[a])});
+    }
+}
+
+/// Step 4d of patchRoots: Bézier clipping of both plane distances along u and v, the range
+/// [ua, ub] × [va, vb] of the sub-patch that can hold a root; false when none can.
+bool clipBoth(const double* f1, const double* f2, int du, int dv, double prune, double& ua, double& ub, double& va,
+              double& vb) {
+  double a1, b1, a2, b2;
+  if (!clipRange(f1, du, dv, true, prune, a1, b1) || !clipRange(f2, du, dv, true, prune, a2, b2)) return false;
+  ua = std::max(a1, a2), ub = std::min(b1, b2);
+  if (!clipRange(f1, du, dv, false, prune, a1, b1) || !clipRange(f2, du, dv, false, prune, a2, b2)) return false;
+  va = std::max(a1, a2), vb = std::min(b1, b2);
+  return !(ua > ub || va > vb);
+}
+}  // namespace
+
+/// Steps 1 and 2 of patchRoots. A ray lying in a planar patch has no isolated crossing; nor has
+/// a ray parallel to it within the hull test's reach (a grazing contact along a whole segment,
+/// |cosine| below kParallelCos: the subdivision would resolve it down to kMinWidth everywhere
+/// along the segment, up to kMaxSubPatches); farther, the hull test rejects the whole patch at
+/// once. Then the patch's range [lo, hi] of ray parameters (projections of its Cartesian poles
+/// on d): nothing to find when it lies outside (tmin, tmax). True when there is nothing to find.
+bool RayCaster::Impl::outOfReach(const Patch& P, const RayFrame& R, double tmin, double tmax, double& lo,
+                                 double& hi) const {
+  if (P.planar && std::abs(glm::dot(P.planeN, R.dn)) <= kParallelCos) {
+    const double h = std::abs(glm::dot(P.planeN, R.o) - P.planeC);
+    if (h <= kPlanarRel * diag) return true;
+    if (P.wmin > 0 && h * P.wmin <= kPlanarGrazeSafety * P.touchMargin) return true;
+  }
+  const int n = (P.du + 1) * (P.dv + 1);
+  const glm::dvec4* c = poles.data() + P.offset;
+  lo = kInf, hi = -kInf;
+  for (int k = 0; k < n; ++k) {
+    const double tk = glm::dot(R.d, glm::dvec3(c[k]) / c[k].w - R.o) / R.d2;
+    lo = std::min(lo, tk), hi = std::max(hi, tk);
+  }
+  const double slack = kPruneRel * diag / std::sqrt(R.d2);
+  return lo > tmax + slack || hi < tmin - slack;
+}
+
 /// Every root of the ray with patch P (local parameters, in sc.roots; may hold border duplicates);
 /// none when the patch lies wholly outside the ray's (tmin, tmax).
 void RayCaster::Impl::patchRoots(const Patch& P, const RayFrame& R, double tmin, double tmax, Scratch& sc) const {
   sc.roots.clear();
   const int n = (P.du + 1) * (P.dv + 1);
   const glm::dvec4* c = poles.data() + P.offset;
-  // Step 1: a ray lying in a planar patch has no isolated crossing; nor has a ray parallel to it
-  // within the hull test's reach (a grazing contact along a whole segment, |cosine| below
-  // kParallelCos: the subdivision would resolve it down to kMinWidth everywhere along the
-  // segment, up to kMaxSubPatches). Farther, the hull test rejects the whole patch at once.
-  if (P.planar && std::abs(glm::dot(P.planeN, R.dn)) <= kParallelCos) {
-    const double h = std::abs(glm::dot(P.planeN, R.o) - P.planeC);
-    if (h <= kPlanarRel * diag) return;
-    if (P.wmin > 0 && h * P.wmin <= kPlanarGrazeSafety * P.touchMargin) return;
-  }
-  // Step 2: the patch's range of ray parameters (projections of its Cartesian poles on d):
-  // nothing to find when it lies outside (tmin, tmax).
+  // Steps 1 and 2: a planar patch the ray lies in or grazes, or one outside (tmin, tmax).
   double lo = kInf, hi = -kInf;
-  {
-    for (int k = 0; k < n; ++k) {
-      const double tk = glm::dot(R.d, glm::dvec3(c[k]) / c[k].w - R.o) / R.d2;
-      lo = std::min(lo, tk), hi = std::max(hi, tk);
-    }
-    const double slack = kPruneRel * diag / std::sqrt(R.d2);
-    if (lo > tmax + slack || hi < tmin - slack) return;
-  }
+  if (outOfReach(P, R, tmin, tmax, lo, hi)) return;
   // Step 3: the two plane distances f_k = a_k·(wP − w·o) in Bernstein form, and where the
   // bounds are finite the ray parameter's offsets h = d·(wP − w·o) − t_bound·|d|²·w (h/(w|d|²) is
   // t − t_bound): a sub-patch whose h coefficients all lie beyond the bound (by the slack of a
@@ -807,15 +872,7 @@ void RayCaster::Impl::patchRoots(const Patch& P, const RayFrame& R, double tmin,
   const double tSlack = kRangeSafety * P.wmax * std::sqrt(R.d2) * (kSubMargin * P.lipschitz + kPruneRel * diag);
   sc.subs.clear();
   sc.pool.resize(static_cast<size_t>(arrays) * n);
-  const double c1 = glm::dot(R.a1, R.o), c2 = glm::dot(R.a2, R.o), cd = glm::dot(R.d, R.o);
-  for (int k = 0; k < n; ++k) {
-    const glm::dvec3 x(c[k]);
-    sc.pool[k] = glm::dot(R.a1, x) - c1 * c[k].w;
-    sc.pool[n + k] = glm::dot(R.a2, x) - c2 * c[k].w;
-    const double g = glm::dot(R.d, x) - cd * c[k].w;
-    if (hasLo) sc.pool[2 * n + k] = g - tmin * R.d2 * c[k].w;
-    if (hasHi) sc.pool[(2 + hasLo) * n + k] = g - tmax * R.d2 * c[k].w;
-  }
+  planeDistances(c, n, R, hasLo, hasHi, tmin, tmax, sc.pool.data());
   sc.subs.push_back({0, 1, 0, 1, false});
   const double prune = kPruneRel * diag * P.wmax, pointLike = kPointLikeRel * diag * P.wmax;
   std::array<double, 4 * kMaxOrder * kMaxOrder> cur;
@@ -864,42 +921,19 @@ void RayCaster::Impl::patchRoots(const Patch& P, const RayFrame& R, double tmin,
     // Step 4b: at most one root (cone test, or proved on an ancestor): Newton from the zero of
     // the net's linear part (corner differences), unless that lies well outside the sub-patch.
     const bool inj = sub.injective || injective(f1, f2, P.du, P.dv);
-    if (inj) {
-      const int i10 = P.du * (P.dv + 1), i01 = P.dv, i11 = n - 1;
-      const double au1 = 0.5 * (f1[i10] - f1[0] + f1[i11] - f1[i01]), av1 = 0.5 * (f1[i01] - f1[0] + f1[i11] - f1[i10]);
-      const double au2 = 0.5 * (f2[i10] - f2[0] + f2[i11] - f2[i01]), av2 = 0.5 * (f2[i01] - f2[0] + f2[i11] - f2[i10]);
-      const double m1 = 0.25 * (f1[0] + f1[i10] + f1[i01] + f1[i11]), m2 = 0.25 * (f2[0] + f2[i10] + f2[i01] + f2[i11]);
-      const double det = au1 * av2 - av1 * au2;
-      double x = 0.5, y = 0.5;  // local to the sub-patch
-      if (det != 0) x = 0.5 - (av2 * m1 - av1 * m2) / det, y = 0.5 - (au1 * m2 - au2 * m1) / det;
-      if (std::abs(x - 0.5) <= 1.0 && std::abs(y - 0.5) <= 1.0) {
-        double s = sub.s0 + std::clamp(x, 0.0, 1.0) * (sub.s1 - sub.s0), t = sub.t0 + std::clamp(y, 0.0, 1.0) * (sub.t1 - sub.t0);
-        if (newton(P, R, s, t, false, &sub.s0) && inSub(s, t)) {
-          addRoot(s, t);
-          continue;
-        }
-      }
+    double s = 0, t = 0;
+    if (inj && linearZero(f1, f2, P.du, P.dv, sub, s, t) && newton(P, R, s, t, false, &sub.s0) && inSub(s, t)) {
+      addRoot(s, t);
+      continue;
     }
     // Step 4c: split across the direction in which the image of the sub-patch is longer.
     double varU = 0, varV = 0;
-    for (int i = 0; i <= P.du; ++i)
-      for (int j = 0; j <= P.dv; ++j) {
-        const int a = i * (P.dv + 1) + j;
-        if (i < P.du) varU = std::max({varU, std::abs(f1[a + P.dv + 1] - f1[a]), std::abs(f2[a + P.dv + 1] - f2[a])});
-        if (j < P.dv) varV = std::max({varV, std::abs(f1[a + 1] - f1[a]), std::abs(f2[a + 1] - f2[a])});
-      }
+    netVariation(f1, f2, P.du, P.dv, varU, varV);
     // Step 4d: Bézier clipping of both plane distances along u and v; when it shrinks the
     // sub-patch by at least kClipGain in some direction, the clipped sub-patch is kept instead of
     // halving.
     double ua = 0, ub = 1, va = 0, vb = 1;
-    {
-      double a1, b1, a2, b2;
-      if (!clipRange(f1, P.du, P.dv, true, prune, a1, b1) || !clipRange(f2, P.du, P.dv, true, prune, a2, b2)) continue;
-      ua = std::max(a1, a2), ub = std::min(b1, b2);
-      if (!clipRange(f1, P.du, P.dv, false, prune, a1, b1) || !clipRange(f2, P.du, P.dv, false, prune, a2, b2)) continue;
-      va = std::max(a1, a2), vb = std::min(b1, b2);
-      if (ua > ub || va > vb) continue;
-    }
+    if (!clipBoth(f1, f2, P.du, P.dv, prune, ua, ub, va, vb)) continue;
     const size_t base = sc.pool.size();
     if (ub - ua <= kClipGain || vb - va <= kClipGain) {
       // Widen by a margin so rounding of the hull never cuts a root at the clipped border.

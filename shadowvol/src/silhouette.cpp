@@ -442,6 +442,101 @@ bool finiteCurve(const Curve2& a, const Curve3& b) {
   return true;
 }
 
+/// The previous fit's normalised mixed arc length (half 3D, half uv, like the chord parameter
+/// tau) tabulated at M + 1 parameters: tabL[j] at tabX[j] = j / M, for inverting it.
+void mixedArcTable(const Curve2& cuv, const Curve3& c3, int M, std::vector<double>& tabX, std::vector<double>& tabL) {
+  tabX.resize(M + 1);
+  tabL.assign(M + 1, 0.0);
+  std::vector<double> l3(M + 1, 0.0), l2(M + 1, 0.0);
+  glm::dvec3 X0 = c3.eval(0.0);
+  glm::dvec2 Q0 = cuv.eval(0.0);
+  for (int j = 0; j <= M; ++j) {
+    tabX[j] = static_cast<double>(j) / M;
+    if (j == 0) continue;
+    const glm::dvec3 X1 = c3.eval(tabX[j]);
+    const glm::dvec2 Q1 = cuv.eval(tabX[j]);
+    l3[j] = l3[j - 1] + glm::length(X1 - X0);
+    l2[j] = l2[j - 1] + glm::length(Q1 - Q0);
+    X0 = X1;
+    Q0 = Q1;
+  }
+  for (int j = 0; j <= M; ++j)
+    tabL[j] = 0.5 * (l3[M] > 0 ? l3[j] / l3[M] : tabX[j]) + 0.5 * (l2[M] > 0 ? l2[j] / l2[M] : tabX[j]);
+}
+
+/// Least-squares fits of the zero-set data (duv, dxyz at parameters t) with degree p and knots
+/// U: the uv curve, and the 3D curve — for a rational surface its homogeneous coordinates.
+void fitData(const Ctx& c, const std::vector<glm::dvec2>& duv, const std::vector<glm::dvec3>& dxyz,
+             const std::vector<double>& t, int p, const std::vector<double>& U, Curve2& cuv, Curve3& c3) {
+  cuv = fitLeastSquares<2>(duv, t, p, U);
+  if (c.s.rational) {
+    // The 3D image of a uv curve under a rational surface is rational: fit its homogeneous
+    // coordinates Sw(uv(t)) (a polynomial map of a smooth curve, smooth however the
+    // weights vary), each row weighted by 1/w so the fit is even in model space.
+    std::vector<glm::dvec4> dh(duv.size());
+    std::vector<double> rw(duv.size());
+    for (size_t k = 0; k < duv.size(); ++k) {
+      const glm::dvec2 q = wrapUV(c, duv[k]);
+      dh[k] = c.s.evalHomogeneous(q.x, q.y);
+      rw[k] = 1.0 / dh[k].w;
+    }
+    c3 = Curve3{};
+    c3.degree = p;
+    c3.knots = U;
+    c3.poles = fitLeastSquaresPoles(dh, t, p, U, rw);
+    c3.rational = true;
+  } else {
+    c3 = fitLeastSquares<3>(dxyz, t, p, U);
+  }
+}
+
+/// The fit's error per span (the worst distance to the zero set at the check points between
+/// the data of that span) and overall (`worst`); false when the fit is no curve yet.
+bool fitErrors(const Ctx& c, const Curve2& cuv, const Curve3& c3, const std::vector<double>& t, int p, int spans,
+               std::vector<double>& spanWorst, double& worst, long& steps) {
+  // A fit with a non-positive weight (too few spans for weights varying by decades) is no
+  // curve yet: refine.
+  bool usable = finiteCurve(cuv, c3);
+  for (const auto& Q : c3.poles) usable = usable && Q.w > 0;
+  // Error per span: the worst check point between the data of that span.
+  spanWorst.assign(spans, usable ? 0.0 : INFINITY);
+  worst = usable ? 0.0 : INFINITY;
+  for (size_t k = 0; usable && k + 1 < t.size(); ++k)
+    for (int sI = 0; sI <= kChecksPerInterval; ++sI) {
+      const double x = t[k] + (t[k + 1] - t[k]) * (sI + 0.5) / (kChecksPerInterval + 1);
+      const glm::dvec2 q = cuv.eval(x);
+      const glm::dvec3 Z = evalAt(c, project(c, q, &steps));
+      double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
+      if (!std::isfinite(d)) d = INFINITY;
+      const size_t span = k / (2 * p);
+      spanWorst[span] = std::max(spanWorst[span], d);
+      worst = std::max(worst, d);
+    }
+  return usable;
+}
+
+/// The next round's span breaks: each span of brk that misses kFitSafety·tolAbs split.
+std::vector<double> refinedBreaks(const std::vector<double>& brk, const std::vector<double>& spanWorst, bool usable,
+                                  int p, double tolAbs) {
+  const int spans = static_cast<int>(brk.size()) - 1;
+  // The error of a degree-p fit falls like h^(p+1): split each span that misses the target
+  // into the count that should meet it, with a margin, but at least two (the estimate is
+  // rough early on). A fit that is no curve yet (a non-positive weight: too few spans for
+  // weights varying by decades) has every span halved.
+  std::vector<double> next{0.0};
+  for (int k = 0; k < spans; ++k) {
+    int n = 1;
+    if (!usable) {
+      n = 2;
+    } else if (spanWorst[k] > kFitSafety * tolAbs) {
+      const double ratio = std::isfinite(spanWorst[k]) ? spanWorst[k] / (kFitSafety * tolAbs) : 1e6;
+      n = static_cast<int>(std::ceil(std::clamp(1.25 * std::pow(ratio, 1.0 / (p + 1)), 2.0, 16.0)));
+    }
+    for (int j = 1; j <= n; ++j) next.push_back(j == n ? brk[k + 1] : brk[k] + (brk[k + 1] - brk[k]) * j / n);
+  }
+  return next;
+}
+
 /// Fit one segment of a chain (between knot-line crossings, where the zero set is analytic)
 /// with B-spline curves in uv and 3D sharing one knot vector ("data reduction", section 3.1).
 /// The ends interpolate the segment's exact end points; the data are zero-set points placed
@@ -489,26 +584,7 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
     // So the data parameter t is the previous fit's normalised mixed arc length (the same mix
     // of 3D and uv as tau), smooth wherever the curve is: x(t) by inverting a table of it.
     std::vector<double> tabX, tabL;
-    if (trustFit) {
-      const int M = kArcTablePerDatum * static_cast<int>(t.size());
-      tabX.resize(M + 1);
-      tabL.assign(M + 1, 0.0);
-      std::vector<double> l3(M + 1, 0.0), l2(M + 1, 0.0);
-      glm::dvec3 X0 = c3.eval(0.0);
-      glm::dvec2 Q0 = cuv.eval(0.0);
-      for (int j = 0; j <= M; ++j) {
-        tabX[j] = static_cast<double>(j) / M;
-        if (j == 0) continue;
-        const glm::dvec3 X1 = c3.eval(tabX[j]);
-        const glm::dvec2 Q1 = cuv.eval(tabX[j]);
-        l3[j] = l3[j - 1] + glm::length(X1 - X0);
-        l2[j] = l2[j - 1] + glm::length(Q1 - Q0);
-        X0 = X1;
-        Q0 = Q1;
-      }
-      for (int j = 0; j <= M; ++j)
-        tabL[j] = 0.5 * (l3[M] > 0 ? l3[j] / l3[M] : tabX[j]) + 0.5 * (l2[M] > 0 ? l2[j] / l2[M] : tabX[j]);
-    }
+    if (trustFit) mixedArcTable(cuv, c3, kArcTablePerDatum * static_cast<int>(t.size()), tabX, tabL);
     auto fitParamAt = [&](double x) {
       const size_t j = std::clamp<size_t>(std::upper_bound(tabL.begin(), tabL.end(), x) - tabL.begin(), 1, tabL.size() - 1);
       const double a = (x - tabL[j - 1]) / std::max(tabL[j] - tabL[j - 1], 1e-300);
@@ -527,61 +603,11 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
       duv.push_back(q);
       dxyz.push_back(evalAt(c, q));
     }
-    cuv = fitLeastSquares<2>(duv, t, p, U);
-    if (c.s.rational) {
-      // The 3D image of a uv curve under a rational surface is rational: fit its homogeneous
-      // coordinates Sw(uv(t)) (a polynomial map of a smooth curve, smooth however the
-      // weights vary), each row weighted by 1/w so the fit is even in model space.
-      std::vector<glm::dvec4> dh(duv.size());
-      std::vector<double> rw(duv.size());
-      for (size_t k = 0; k < duv.size(); ++k) {
-        const glm::dvec2 q = wrapUV(c, duv[k]);
-        dh[k] = c.s.evalHomogeneous(q.x, q.y);
-        rw[k] = 1.0 / dh[k].w;
-      }
-      c3 = Curve3{};
-      c3.degree = p;
-      c3.knots = U;
-      c3.poles = fitLeastSquaresPoles(dh, t, p, U, rw);
-      c3.rational = true;
-    } else {
-      c3 = fitLeastSquares<3>(dxyz, t, p, U);
-    }
-    // A fit with a non-positive weight (too few spans for weights varying by decades) is no
-    // curve yet: refine.
-    bool usable = finiteCurve(cuv, c3);
-    for (const auto& Q : c3.poles) usable = usable && Q.w > 0;
-    // Error per span: the worst check point between the data of that span.
-    std::vector<double> spanWorst(spans, usable ? 0.0 : INFINITY);
-    worst = usable ? 0.0 : INFINITY;
-    for (size_t k = 0; usable && k + 1 < t.size(); ++k)
-      for (int sI = 0; sI <= kChecksPerInterval; ++sI) {
-        const double x = t[k] + (t[k + 1] - t[k]) * (sI + 0.5) / (kChecksPerInterval + 1);
-        const glm::dvec2 q = cuv.eval(x);
-        const glm::dvec3 Z = evalAt(c, project(c, q, &steps));
-        double d = std::max(glm::length(evalAt(c, q) - Z), glm::length(c3.eval(x) - Z));
-        if (!std::isfinite(d)) d = INFINITY;
-        const size_t span = k / (2 * p);
-        spanWorst[span] = std::max(spanWorst[span], d);
-        worst = std::max(worst, d);
-      }
+    fitData(c, duv, dxyz, t, p, U, cuv, c3);
+    std::vector<double> spanWorst;
+    const bool usable = fitErrors(c, cuv, c3, t, p, spans, spanWorst, worst, steps);
     if (worst <= kFitSafety * tolAbs) return true;
-    // The error of a degree-p fit falls like h^(p+1): split each span that misses the target
-    // into the count that should meet it, with a margin, but at least two (the estimate is
-    // rough early on). A fit that is no curve yet (a non-positive weight: too few spans for
-    // weights varying by decades) has every span halved.
-    std::vector<double> next{0.0};
-    for (int k = 0; k < spans; ++k) {
-      int n = 1;
-      if (!usable) {
-        n = 2;
-      } else if (spanWorst[k] > kFitSafety * tolAbs) {
-        const double ratio = std::isfinite(spanWorst[k]) ? spanWorst[k] / (kFitSafety * tolAbs) : 1e6;
-        n = static_cast<int>(std::ceil(std::clamp(1.25 * std::pow(ratio, 1.0 / (p + 1)), 2.0, 16.0)));
-      }
-      for (int j = 1; j <= n; ++j) next.push_back(j == n ? brk[k + 1] : brk[k] + (brk[k + 1] - brk[k]) * j / n);
-    }
-    brk = std::move(next);
+    brk = refinedBreaks(brk, spanWorst, usable, p, tolAbs);
     if (static_cast<int>(brk.size()) - 1 > kMaxFitSpans) return false;
   }
   return false;
@@ -716,100 +742,146 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
   return FitStatus::Ok;
 }
 
-FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Model* model, const Light& light,
-                      const SilhouetteOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  FaceSilhouettes res;
-  const double diag = opt.diagonal > 0 ? opt.diagonal : s.poleBox().diagonal();
-  const double tolAbs = opt.tol * diag;
-  Ctx c{s, light, closedInU(s), closedInV(s), periodU(s), periodV(s)};
-  const bool isocline = opt.isoclineSine > 0 && light.kind == Light::Kind::Directional;
-  if (isocline) {
-    c.sine = opt.isoclineSine;
-    c.iso2 = c.sine * c.sine * glm::dot(light.v, light.v);
+/// C0 knot lines (along u when alongU, else v) whose neighbouring pole rows are not collinear
+/// with the knot-line row: the tangent plane jumps there (a crease). Full multiplicity with
+/// collinear rows (the NURBS circle's double knots) is G1 and no crease. Indexed like the
+/// distinct knots; tol is the solver's relative tolerance.
+std::vector<bool> creaseLines(const BSplineSurface& s, bool alongU, double diag, double tol) {
+  const auto& K = alongU ? s.knotsU : s.knotsV;
+  const int p = alongU ? s.degreeU : s.degreeV;
+  const auto ks = distinctKnots(K);
+  std::vector<bool> out(ks.size(), false);
+  for (size_t i = 1; i + 1 < ks.size(); ++i) {
+    if (knotMultiplicity(K, ks[i]) < p) continue;
+    const long last = static_cast<long>(std::upper_bound(K.begin(), K.end(), ks[i]) - K.begin()) - 1;
+    const int k = static_cast<int>(last - p);  // the pole row on the knot line
+    const int n = alongU ? s.nv : s.nu;
+    for (int j = 0; j < n && !out[i]; ++j) {
+      auto P = [&](int r) { return alongU ? s.pole(r, j) : s.pole(j, r); };
+      const glm::dvec3 d0 = P(k) - P(k - 1), d1 = P(k + 1) - P(k);
+      const double l0 = glm::length(d0), l1 = glm::length(d1);
+      if (l0 <= 1e-9 * diag || l1 <= 1e-9 * diag) continue;  // a collapsed row decides nothing
+      // A kink of angle θ moves the silhouette by about θ·(curvature radius) along the
+      // line: below the tolerance it is no crease (the ends on both sides link up).
+      out[i] = glm::length(glm::cross(d0, d1)) > std::max(kCreaseMinSin, tol) * l0 * l1 || glm::dot(d0, d1) <= 0;
+    }
   }
+  return out;
+}
 
-  // Step 1: the field F per Bézier patch (Eq. 2 / Eq. 4), with rounding bounds.
-  // Built about the pole box's centre (local_frame.h).
-  const LocalFrame frame = localFrame(s, light, diag);
-  const BSplineSurface& local = frame.surface;
-  const double inputAbs = frame.inputAbs;
-  const Light& localLight = frame.light;
-  const PatchGrid<glm::dvec4> grid = bezierPatches(local);
-  // C0 knot lines whose neighbouring pole rows are not collinear with the knot-line row: the
-  // tangent plane jumps there (a crease). Full multiplicity with collinear rows (the NURBS
-  // circle's double knots) is G1 and no crease.
-  auto creases = [&](bool alongU) {
-    const auto& K = alongU ? s.knotsU : s.knotsV;
-    const int p = alongU ? s.degreeU : s.degreeV;
-    const auto ks = distinctKnots(K);
-    std::vector<bool> out(ks.size(), false);
-    for (size_t i = 1; i + 1 < ks.size(); ++i) {
-      if (knotMultiplicity(K, ks[i]) < p) continue;
-      const long last = static_cast<long>(std::upper_bound(K.begin(), K.end(), ks[i]) - K.begin()) - 1;
-      const int k = static_cast<int>(last - p);  // the pole row on the knot line
-      const int n = alongU ? s.nv : s.nu;
-      for (int j = 0; j < n && !out[i]; ++j) {
-        auto P = [&](int r) { return alongU ? s.pole(r, j) : s.pole(j, r); };
-        const glm::dvec3 d0 = P(k) - P(k - 1), d1 = P(k + 1) - P(k);
-        const double l0 = glm::length(d0), l1 = glm::length(d1);
-        if (l0 <= 1e-9 * diag || l1 <= 1e-9 * diag) continue;  // a collapsed row decides nothing
-        // A kink of angle θ moves the silhouette by about θ·(curvature radius) along the
-        // line: below the tolerance it is no crease (the ends on both sides link up).
-        out[i] = glm::length(glm::cross(d0, d1)) > std::max(kCreaseMinSin, opt.tol) * l0 * l1 || glm::dot(d0, d1) <= 0;
-      }
+/// A piece of a Bézier patch split for its weights, with which of its sides (u0, u1, v0, v1)
+/// lie on the original patch's sides.
+struct WeightPiece {
+  BezierPatch<glm::dvec4> Sw;
+  bool side[4];
+};
+
+/// The ratio of a patch's largest weight to its smallest.
+double weightRatio(const BezierPatch<glm::dvec4>& P) {
+  double lo = INFINITY, hi = 0;
+  for (const auto& q : P.c) {
+    lo = std::min(lo, q.w);
+    hi = std::max(hi, q.w);
+  }
+  return hi / lo;
+}
+
+/// What building a field patch needs besides the piece: the local frame's light and input
+/// magnitude, the grid's size, its creases, the tolerance for collapsed sides.
+struct FieldSetup {
+  bool isocline;
+  const Light& localLight;
+  double inputAbs;
+  double poleTol;
+  int spansU, spansV;
+  const std::vector<bool>& creaseU;
+  const std::vector<bool>& creaseV;
+};
+
+/// The field of one piece of the grid's patch (a, b) (Eq. 2 / Eq. 4, or the isocline field),
+/// its rounding bounds, collapsed sides, creases and sides on the domain's boundary.
+FieldPatch makeField(const Ctx& c, const FieldSetup& fs, const WeightPiece& pc, int a, int b) {
+  const Light& localLight = fs.localLight;
+  const double inputAbs = fs.inputAbs, poleTol = fs.poleTol;
+  const auto& Sw = pc.Sw;
+  FieldPatch fp = fs.isocline ? FieldPatch{isoclineField(Sw, localLight.v, c.sine), isoclineFieldBound(Sw, localLight.v, c.sine, inputAbs)}
+                           : FieldPatch{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
+  auto same = [&](int i0, int j0, int di, int dj, int n) {
+    const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
+    for (int k = 1; k < n; ++k) {
+      const auto& Q = Sw.at(i0 + k * di, j0 + k * dj);
+      if (glm::length(glm::dvec3(Q) / Q.w - P0) > poleTol) return false;
     }
-    return out;
+    return true;
   };
-  const std::vector<bool> creaseU = creases(true), creaseV = creases(false);
+  fp.collapsed[0] = same(0, 0, 0, 1, Sw.dv + 1);
+  fp.collapsed[1] = same(Sw.du, 0, 0, 1, Sw.dv + 1);
+  fp.collapsed[2] = same(0, 0, 1, 0, Sw.du + 1);
+  fp.collapsed[3] = same(0, Sw.dv, 1, 0, Sw.du + 1);
+  fp.gridU = a;
+  fp.gridV = b;
+  // Crease handling pairs whole neighbouring patches; split patches take no part in it.
+  fp.crease[1] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && a + 1 < fs.spansU && fs.creaseU[a + 1];
+  fp.crease[3] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && b + 1 < fs.spansV && fs.creaseV[b + 1];
+  // A periodic seam is one curve with two sides in the domain (u0 ≡ u1, v0 ≡ v1): a
+  // silhouette lying on it is emitted from the u1 / v1 side only, as on interior knot lines
+  // (zeroSet), not a second time from the u0 / v0 side.
+  fp.onDomainBoundary[0] = pc.side[0] && a == 0 && !c.closedU;
+  fp.onDomainBoundary[1] = pc.side[1] && a == fs.spansU - 1;
+  fp.onDomainBoundary[2] = pc.side[2] && b == 0 && !c.closedV;
+  fp.onDomainBoundary[3] = pc.side[3] && b == fs.spansV - 1;
+  return fp;
+}
+
+/// The two halves of a piece whose weights span decades, split along the direction in which
+/// the weights change most unless that makes a piece thinner than kMaxWeightSplitAspect.
+std::pair<WeightPiece, WeightPiece> splitByWeight(const Ctx& c, const WeightPiece& pc) {
+  double du = 0, dv = 0;
+  for (int i = 0; i <= pc.Sw.du; ++i)
+    du = std::max(du, std::abs(std::log(pc.Sw.at(i, 0).w / pc.Sw.at(0, 0).w)));
+  for (int j = 0; j <= pc.Sw.dv; ++j)
+    dv = std::max(dv, std::abs(std::log(pc.Sw.at(0, j).w / pc.Sw.at(0, 0).w)));
+  for (int i = 0; i <= pc.Sw.du; ++i)
+    for (int j = 0; j <= pc.Sw.dv; ++j) {
+      du = std::max(du, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(0, j).w)));
+      dv = std::max(dv, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(i, 0).w)));
+    }
+  // ... unless that makes the piece thinner than kMaxWeightSplitAspect: the rounding
+  // bound of a thin piece's field grows like one over its width (differences of
+  // nearly equal poles), and at a corner where weights jump by 1e4 splitting along u
+  // only made a piece 1.5e-4 wide whose bound hid a real sign change (stress seed 4 of
+  // ExtremeWeightsAndHighDegree).
+  const double eu = (pc.Sw.u1 - pc.Sw.u0) / c.du, ev = (pc.Sw.v1 - pc.Sw.v0) / c.dv;
+  bool alongU = du >= dv;
+  if (alongU && eu * kMaxWeightSplitAspect < ev) alongU = false;
+  else if (!alongU && ev * kMaxWeightSplitAspect < eu) alongU = true;
+  auto halves = alongU ? splitU(pc.Sw, 0.5) : splitV(pc.Sw, 0.5);
+  WeightPiece lo{halves.first, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
+  WeightPiece hi{halves.second, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
+  if (alongU) {
+    lo.side[1] = false;
+    hi.side[0] = false;
+  } else {
+    lo.side[3] = false;
+    hi.side[2] = false;
+  }
+  return {std::move(lo), std::move(hi)};
+}
+
+/// Step 1 of solve: the field F per Bézier patch (Eq. 2 / Eq. 4, or the isocline field), with
+/// rounding bounds, built about the pole box's centre (local_frame.h); patches whose weights
+/// span decades split first (their halves' weights vary less: the symbolic field sums products
+/// of poles of very different weights, and the small terms would drown in the rounding of the
+/// large ones).
+std::vector<FieldPatch> fieldPatches(const Ctx& c, const TrimRegion* trim, const SilhouetteOptions& opt, double diag,
+                                     bool isocline, FaceSilhouettes& res) {
+  const BSplineSurface& s = c.s;
+  const LocalFrame frame = localFrame(s, c.light, diag);
+  const PatchGrid<glm::dvec4> grid = bezierPatches(frame.surface);
+  const std::vector<bool> creaseU = creaseLines(s, true, diag, opt.tol), creaseV = creaseLines(s, false, diag, opt.tol);
+  const FieldSetup fs{isocline, frame.light, frame.inputAbs, 1e-12 * std::max(diag, 1e-300),
+                      grid.spansU(), grid.spansV(), creaseU, creaseV};
   std::vector<FieldPatch> fps;
-  const double poleTol = 1e-12 * std::max(diag, 1e-300);
-  // A patch whose weights span decades is split first (its halves' weights vary less): the
-  // symbolic field sums products of poles of very different weights, and the small terms
-  // would drown in the rounding of the large ones. Each piece keeps which of its sides lie on
-  // the original patch's sides.
-  struct Piece {
-    BezierPatch<glm::dvec4> Sw;
-    bool side[4];
-  };
-  auto weightRatio = [](const BezierPatch<glm::dvec4>& P) {
-    double lo = INFINITY, hi = 0;
-    for (const auto& q : P.c) {
-      lo = std::min(lo, q.w);
-      hi = std::max(hi, q.w);
-    }
-    return hi / lo;
-  };
-  auto makeField = [&](const Piece& pc, int a, int b) {
-    const auto& Sw = pc.Sw;
-    FieldPatch fp = isocline ? FieldPatch{isoclineField(Sw, localLight.v, c.sine), isoclineFieldBound(Sw, localLight.v, c.sine, inputAbs)}
-                             : FieldPatch{silhouetteField(Sw, localLight), silhouetteFieldBound(Sw, localLight, inputAbs)};
-    auto same = [&](int i0, int j0, int di, int dj, int n) {
-      const glm::dvec3 P0 = glm::dvec3(Sw.at(i0, j0)) / Sw.at(i0, j0).w;
-      for (int k = 1; k < n; ++k) {
-        const auto& Q = Sw.at(i0 + k * di, j0 + k * dj);
-        if (glm::length(glm::dvec3(Q) / Q.w - P0) > poleTol) return false;
-      }
-      return true;
-    };
-    fp.collapsed[0] = same(0, 0, 0, 1, Sw.dv + 1);
-    fp.collapsed[1] = same(Sw.du, 0, 0, 1, Sw.dv + 1);
-    fp.collapsed[2] = same(0, 0, 1, 0, Sw.du + 1);
-    fp.collapsed[3] = same(0, Sw.dv, 1, 0, Sw.du + 1);
-    fp.gridU = a;
-    fp.gridV = b;
-    // Crease handling pairs whole neighbouring patches; split patches take no part in it.
-    fp.crease[1] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && a + 1 < grid.spansU() && creaseU[a + 1];
-    fp.crease[3] = pc.side[1] && pc.side[0] && pc.side[2] && pc.side[3] && b + 1 < grid.spansV() && creaseV[b + 1];
-    // A periodic seam is one curve with two sides in the domain (u0 ≡ u1, v0 ≡ v1): a
-    // silhouette lying on it is emitted from the u1 / v1 side only, as on interior knot lines
-    // (zeroSet), not a second time from the u0 / v0 side.
-    fp.onDomainBoundary[0] = pc.side[0] && a == 0 && !c.closedU;
-    fp.onDomainBoundary[1] = pc.side[1] && a == grid.spansU() - 1;
-    fp.onDomainBoundary[2] = pc.side[2] && b == 0 && !c.closedV;
-    fp.onDomainBoundary[3] = pc.side[3] && b == grid.spansV() - 1;
-    return fp;
-  };
   // Patches wholly outside the face's trimmed domain (with a margin) hold none of its
   // silhouettes — step 3 clips the curves to the trims — so they are not solved: a folded or
   // collapsed stretch of the surface that the trims cut away (linkrods.step's faces 21, 23, 34,
@@ -825,60 +897,35 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
         ++res.stats.patchesOutsideTrim;
         continue;
       }
-      std::vector<Piece> todo{{P, {true, true, true, true}}};
+      std::vector<WeightPiece> todo{{P, {true, true, true, true}}};
       while (!todo.empty()) {
-        Piece pc = std::move(todo.back());
+        WeightPiece pc = std::move(todo.back());
         todo.pop_back();
         const double extent = std::max((pc.Sw.u1 - pc.Sw.u0) / c.du, (pc.Sw.v1 - pc.Sw.v0) / c.dv);
         if (weightRatio(pc.Sw) > kMaxPatchWeightRatio && extent > kMinWeightSplitRel) {
-          // Split along the direction in which the weights change most.
-          double du = 0, dv = 0;
-          for (int i = 0; i <= pc.Sw.du; ++i)
-            du = std::max(du, std::abs(std::log(pc.Sw.at(i, 0).w / pc.Sw.at(0, 0).w)));
-          for (int j = 0; j <= pc.Sw.dv; ++j)
-            dv = std::max(dv, std::abs(std::log(pc.Sw.at(0, j).w / pc.Sw.at(0, 0).w)));
-          for (int i = 0; i <= pc.Sw.du; ++i)
-            for (int j = 0; j <= pc.Sw.dv; ++j) {
-              du = std::max(du, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(0, j).w)));
-              dv = std::max(dv, std::abs(std::log(pc.Sw.at(i, j).w / pc.Sw.at(i, 0).w)));
-            }
-          // ... unless that makes the piece thinner than kMaxWeightSplitAspect: the rounding
-          // bound of a thin piece's field grows like one over its width (differences of
-          // nearly equal poles), and at a corner where weights jump by 1e4 splitting along u
-          // only made a piece 1.5e-4 wide whose bound hid a real sign change (stress seed 4 of
-          // ExtremeWeightsAndHighDegree).
-          const double eu = (pc.Sw.u1 - pc.Sw.u0) / c.du, ev = (pc.Sw.v1 - pc.Sw.v0) / c.dv;
-          bool alongU = du >= dv;
-          if (alongU && eu * kMaxWeightSplitAspect < ev) alongU = false;
-          else if (!alongU && ev * kMaxWeightSplitAspect < eu) alongU = true;
-          auto halves = alongU ? splitU(pc.Sw, 0.5) : splitV(pc.Sw, 0.5);
-          Piece lo{halves.first, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
-          Piece hi{halves.second, {pc.side[0], pc.side[1], pc.side[2], pc.side[3]}};
-          if (alongU) {
-            lo.side[1] = false;
-            hi.side[0] = false;
-          } else {
-            lo.side[3] = false;
-            hi.side[2] = false;
-          }
+          auto [lo, hi] = splitByWeight(c, pc);
           todo.push_back(std::move(hi));
           todo.push_back(std::move(lo));
           continue;
         }
-        fps.push_back(makeField(pc, a, b));
+        fps.push_back(makeField(c, fs, pc, a, b));
       }
     }
+  return fps;
+}
 
-  // Step 2: the zero set by subdivision.
+/// Step 2 of solve: the zero set of the field patches by subdivision; its statistics, and why
+/// it did not finish, in res.
+ZeroSetResult solveZeroSet(const Ctx& c, const std::vector<FieldPatch>& fps, const SilhouetteOptions& opt,
+                           const std::chrono::steady_clock::time_point& deadline, FaceSilhouettes& res) {
   ZeroSetOptions zo;
   zo.prune = opt.prune;
   zo.minPatchU = opt.minPatchRel * c.du;
   zo.minPatchV = opt.minPatchRel * c.dv;
   zo.maxPatches = opt.maxPatches;
   zo.cancel = opt.cancel;
-  const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(opt.timeBudgetMs * 1000));
   if (opt.timeBudgetMs > 0) zo.deadline = &deadline;
-  const ZeroSetResult zs = zeroSet(fps, zo);
+  ZeroSetResult zs = zeroSet(fps, zo);
   res.stats.patchesVisited = zs.visited;
   res.stats.patchesPruned = zs.pruned;
   res.stats.leaves = zs.leaves;
@@ -891,14 +938,13 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
                   : late    ? "time budget reached during subdivision"
                             : "work bound reached (" + std::to_string(opt.maxPatches) + " patches)";
   }
-  if (zs.zeroPatches == static_cast<long>(fps.size())) {
-    res.edgeOn = true;  // F ≡ 0: the face contributes through its edges only
-    res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    return res;
-  }
-  for (const auto& b : zs.singularBoxes) res.singularPoints.emplace_back(0.5 * (b.x + b.z), 0.5 * (b.y + b.w));
+  return zs;
+}
 
-  // Step 3: link into maximal chains, orient, clip to the trims.
+/// Step 3 of solve: the zero set's pieces linked into maximal chains, oriented, clipped to the
+/// trims (crossings found while linking go to res.singularPoints).
+std::vector<Chain> clippedChains(const Ctx& c, const ZeroSetResult& zs, const TrimRegion* trim, const Model* model,
+                                 const SilhouetteOptions& opt, FaceSilhouettes& res) {
   std::vector<glm::dvec2> crossings;
   std::vector<Chain> chains = linkPieces(c, zs.pieces, zs.singularBoxes, crossings);
   for (const auto& x : crossings) res.singularPoints.push_back(x);
@@ -912,9 +958,14 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
       clipped.push_back(std::move(ch));
     }
   }
+  return clipped;
+}
 
-  // Step 4: fit each chain with as few poles as meet the tolerance, and measure it.
-  // The time budget and the cancel flag are polled between chains and between fitting rounds.
+/// Step 4 of solve: each chain fitted with as few poles as meet the tolerance, and measured;
+/// the time budget and the cancel flag are polled between chains and between fitting rounds.
+void fitChains(const Ctx& c, const std::vector<Chain>& clipped, double tolAbs, const SilhouetteOptions& opt,
+               const std::chrono::steady_clock::time_point& deadline, FaceSilhouettes& res) {
+  const BSplineSurface& s = c.s;
   const std::function<bool()> stopped = [&] {
     return (opt.cancel && opt.cancel->load()) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline);
   };
@@ -960,6 +1011,39 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
     }
     res.curves.push_back(std::move(sc));
   }
+}
+
+FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Model* model, const Light& light,
+                      const SilhouetteOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FaceSilhouettes res;
+  const double diag = opt.diagonal > 0 ? opt.diagonal : s.poleBox().diagonal();
+  const double tolAbs = opt.tol * diag;
+  Ctx c{s, light, closedInU(s), closedInV(s), periodU(s), periodV(s)};
+  const bool isocline = opt.isoclineSine > 0 && light.kind == Light::Kind::Directional;
+  if (isocline) {
+    c.sine = opt.isoclineSine;
+    c.iso2 = c.sine * c.sine * glm::dot(light.v, light.v);
+  }
+
+  // Step 1: the field F per Bézier patch (Eq. 2 / Eq. 4), with rounding bounds.
+  const std::vector<FieldPatch> fps = fieldPatches(c, trim, opt, diag, isocline, res);
+
+  // Step 2: the zero set by subdivision.
+  const auto deadline = t0 + std::chrono::microseconds(static_cast<long long>(opt.timeBudgetMs * 1000));
+  const ZeroSetResult zs = solveZeroSet(c, fps, opt, deadline, res);
+  if (zs.zeroPatches == static_cast<long>(fps.size())) {
+    res.edgeOn = true;  // F ≡ 0: the face contributes through its edges only
+    res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  }
+  for (const auto& b : zs.singularBoxes) res.singularPoints.emplace_back(0.5 * (b.x + b.z), 0.5 * (b.y + b.w));
+
+  // Step 3: link into maximal chains, orient, clip to the trims.
+  const std::vector<Chain> clipped = clippedChains(c, zs, trim, model, opt, res);
+
+  // Step 4: fit each chain with as few poles as meet the tolerance, and measure it.
+  fitChains(c, clipped, tolAbs, opt, deadline, res);
   res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
