@@ -10,6 +10,7 @@
 #include "shadowvol/bezier_extraction.h"
 #include "shadowvol/knots.h"
 #include "shadowvol/local_frame.h"
+#include "shadowvol/silhouette.h"
 #include "shadowvol/tolerances.h"
 
 namespace sv {
@@ -108,16 +109,6 @@ int spanOf(const std::vector<double>& breaks, double x) {
   const int n = static_cast<int>(breaks.size()) - 1;
   const int k = static_cast<int>(std::upper_bound(breaks.begin(), breaks.end(), x) - breaks.begin()) - 1;
   return std::clamp(k, 0, n - 1);
-}
-
-/// Signed V̂·n̂ (geometric normal Su × Sv) at (u, v); 0 where n or V vanishes.
-double unitField(const BSplineSurface& s, const Light& light, glm::dvec2 uv) {
-  const SurfaceDerivs D = s.derivs(uv.x, uv.y);
-  const glm::dvec3 n = glm::cross(D.Su, D.Sv);
-  const glm::dvec3 V = light.kind == Light::Kind::Directional ? light.v : D.S - light.v;
-  const double ln = glm::length(n), lv = glm::length(V);
-  if (ln == 0 || lv == 0) return 0.0;
-  return glm::dot(V, n) / (ln * lv);
 }
 
 }  // namespace
@@ -400,7 +391,8 @@ int facingAt(const Model& model, const FaceField& field, const CoEdgeField& cf, 
     const glm::dvec2 uv = ce.pcurve.eval(t);
     const glm::dvec2 in = inwardDirectionUV(model, cf.coedge, t, trim);
     const double ext = std::max(field.u1 - field.u0, field.v1 - field.v0);
-    const double f = unitField(face.surface, light, uv + kInwardOffsetRel * ext * in);
+    const glm::dvec2 inside = uv + kInwardOffsetRel * ext * in;
+    const double f = unitSilhouetteField(face.surface, light, inside.x, inside.y);
     s = f > kOneSidedZero ? 1 : f < -kOneSidedZero ? -1 : 0;
   }
   return s * outward;

@@ -729,7 +729,7 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
     // Crease runs are silhouettes of the Eq. 5 kind, not zeros of V·n: no residual there.
     const size_t seg = std::min<size_t>(std::upper_bound(lens.begin(), lens.end(), x) - lens.begin(), lens.size() - 1) - 1;
     if (!isoSeg[std::min(seg, isoSeg.size() - 1)])
-      resid = std::max(resid, std::abs(silhouetteResidual(c.s, c.light, q.x, q.y) - c.sine));
+      resid = std::max(resid, std::abs(std::abs(unitSilhouetteField(c.s, c.light, q.x, q.y)) - c.sine));
     const glm::dvec3 Xk = c3.eval(x);
     len += glm::length(Xk - prev);
     prev = Xk;
@@ -1066,7 +1066,7 @@ glm::dvec3 evalWrapped(const BSplineSurface& s, double u, double v) {
   return evalAt(c, {u, v});
 }
 
-double silhouetteResidual(const BSplineSurface& s, const Light& light, double u, double v) {
+double unitSilhouetteField(const BSplineSurface& s, const Light& light, double u, double v) {
   const SurfaceDerivs D = s.derivs(u, v);
   const glm::dvec3 n = glm::cross(D.Su, D.Sv);
   const double ln = glm::length(n);
@@ -1074,7 +1074,7 @@ double silhouetteResidual(const BSplineSurface& s, const Light& light, double u,
   const glm::dvec3 V = light.kind == Light::Kind::Directional ? light.v : D.S - light.v;
   const double lv = glm::length(V);
   if (lv == 0) return 0.0;
-  return std::abs(glm::dot(V, n)) / (lv * ln);
+  return glm::dot(V, n) / (lv * ln);
 }
 
 namespace {

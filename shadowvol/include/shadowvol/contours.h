@@ -1,8 +1,8 @@
 #pragma once
 /// \file contours.h
 /// Every contour of a model for one light — interior silhouettes (section 3.1), shared-edge
-/// silhouettes and free boundaries (section 3.2) — oriented for casting (section 4), with the
-/// occlusion count each carries, chained into loops.
+/// silhouettes and free boundaries (section 3.2) — oriented (section 4, Algorithm 2) for casting
+/// (section 3.1, casting.h), with the occlusion count each carries (section 3.1), chained into loops.
 ///
 /// Orientation (Definition 2, Algorithm 2). A contour C(t) is cast into the ruled surface
 /// R(t, s) = C(t) + s·V(t), whose normal at the contour is C'(t) × V. Every contour is

@@ -92,8 +92,10 @@ FaceSilhouettes faceSilhouettes(const Face& face, const Model* model, const Ligh
 /// Silhouettes of an untrimmed surface (the whole domain) for one light.
 FaceSilhouettes surfaceSilhouettes(const BSplineSurface& s, const Light& light, const SilhouetteOptions& opt = {});
 
-/// |V̂·n̂| at (u, v) with per-point unit vectors (V = S − l for a point light); 0 where n = 0.
-double silhouetteResidual(const BSplineSurface& s, const Light& light, double u, double v);
+/// Signed V̂·n̂ at (u, v) with per-point unit vectors (n = Su × Sv, the geometric normal; V = S − l
+/// for a point light; Eq. 2 / Eq. 4 normalised): its absolute value is the silhouette residual.
+/// 0 where V = 0 or the normal degenerates (|Su × Sv| ≤ 1e-12·|Su|·|Sv|).
+double unitSilhouetteField(const BSplineSurface& s, const Light& light, double u, double v);
 
 /// Evaluate a surface at unwrapped parameters (periodic seams wrap when the surface is closed).
 glm::dvec3 evalWrapped(const BSplineSurface& s, double u, double v);
