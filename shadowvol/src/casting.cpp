@@ -10,16 +10,14 @@
 
 namespace sv {
 
+using namespace tol::casting;  // tolerances.h
+
 namespace {
 /// Samples along the contour bounding its distance to a point light from below.
 constexpr int kDistanceSamples = 512;
-/// A point light closer than this to a contour (relative to the ruling length) lies on it.
-constexpr double kLightOnContourRel = 1e-9;
 /// Clipping: samples checking that the contour lies in the box (margin relative to the box's
 /// diagonal), and the parameter tolerance of the interval ends (relative to a segment).
 constexpr int kInsideSamples = 256;
-constexpr double kClipMarginRel = 1e-9;
-constexpr double kClipRootTolRel = 1e-14;
 
 /// The ruling direction at p: V (directional) or p − l (point).
 glm::dvec3 rulingAt(const Light& light, const glm::dvec3& p) {
@@ -127,7 +125,7 @@ void clipRoots(const std::vector<double>& f, double a, double b, std::vector<dou
   B.err.assign(f.size(), 0.0);
   double mag = 0;
   for (double v : f) mag = std::max(mag, std::abs(v));
-  for (double& e : B.err) e = 64 * tol::kMachineEpsilon * mag;
+  for (double& e : B.err) e = kClipRoundingUlps * tol::kMachineEpsilon * mag;
   B.a = a;
   B.b = b;
   for (double r : signChangeRoots(B, kClipRootTolRel)) at.push_back(r);
@@ -246,7 +244,7 @@ std::vector<CastResult> castContourClipped(const Curve3& c, const Light& light, 
   const double span = c.lastParam() - c.firstParam();
   std::vector<double> ends{cuts.front()};
   for (double t : cuts)
-    if (t - ends.back() > kClipRootTolRel * 1e3 * span) ends.push_back(t);
+    if (t - ends.back() > kClipMergeRel * span) ends.push_back(t);
   ends.back() = c.lastParam();
   // One surface per interval: the exit face at its middle decides the plane.
   for (size_t k = 0; k + 1 < ends.size(); ++k) {

@@ -12,45 +12,23 @@
 
 namespace sv {
 
+using namespace tol::contours;  // tolerances.h
+
 namespace {
 
 /// Samples per knot span of a silhouette when looking for sign changes of c''·n (cusps).
 constexpr int kCuspSamplesPerSpan = 16;
 constexpr int kCuspMinSamples = 64;
 constexpr int kCuspBisections = 60;
-/// Pieces shorter than this (relative to the curve's parameter range) are not cut off.
-constexpr double kMinPieceRel = 1e-9;
-/// |c''·n̂| (relative to |Suu| + |Suv| + |Svv| scaled by a², ab, b²) below this decides no
-/// orientation: another point of the piece is used.
-constexpr double kFlatRel = 1e-12;
 /// Samples along a contour piece when choosing the point that decides its orientation.
 constexpr int kOrientSamples = 9;
 /// A silhouette lies along a pcurve when each of kAlongCurveSamples + 1 points is within
 /// kAlongRel of the domain extent of the pcurve's polygon of kAlongPcurveSamples chords.
 constexpr int kAlongCurveSamples = 16;
 constexpr int kAlongPcurveSamples = 4096;
-constexpr double kAlongRel = 1e-6;
-/// Ends on an edge join within this multiple of the edge's own tolerance.
-constexpr double kEdgeTolFactor = 2.0;
-/// A shared edge is smooth where its faces' unit outward normals differ by less than this
-/// (the sine of the angle), tested at kSmoothSamples points of a piece: there a shared-edge
-/// piece is a silhouette crossing the edge (alignCrossingPieces). Design creases are far
-/// sharper; files' G1 edges agree to their modelling tolerance (2e-5 on ec_turbine-A).
-constexpr double kSmoothEdgeSine = 1e-3;
-/// A sharper shared edge is crossed the same way where the lit face's first-order fold lies
-/// within kHiddenFoldRel of the diagonal of the shadow surface (foldHidden), its curvature
-/// measured kCurvatureStepRel of the diagonal inside the edge.
-constexpr double kHiddenFoldRel = 1e-6;
-constexpr double kCurvatureStepRel = 1e-3;
 constexpr int kSmoothSamples = 3;
 /// Chords measuring whether an edge piece is shorter than the tolerance.
 constexpr int kShortPieceSamples = 16;
-/// Edge pieces: the first-order measure (C' × V)·inward, relative to |C'|·|V|, decides nothing
-/// below kEdgeFlatRel (the face runs along the light at the edge, e.g. a vertical skirt under a
-/// light straight down); then the face's points kEdgeSideSteps (fractions of its domain extent,
-/// growing) inside the edge decide, by their displacement across the light.
-constexpr double kEdgeFlatRel = 1e-9;
-constexpr double kEdgeSideSteps[] = {1e-6, 1e-5, 1e-4, 1e-3, 1e-2};
 
 double orientationMeasure(const Curve3& c, const Light& light, double t, const glm::dvec3& shadowSide);
 

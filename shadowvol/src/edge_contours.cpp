@@ -15,18 +15,10 @@
 
 namespace sv {
 
+using namespace tol::edges;  // tolerances.h
+
 namespace {
 
-/// Offset into the face, relative to its domain extent, at which the side of a pcurve is
-/// classified (far above the trim's 1e-9 margin, far below any real face's width).
-constexpr double kInwardOffsetRel = 1e-6;
-/// |V̂·n̂| below this next to an edge counts as edge-on there.
-constexpr double kOneSidedZero = 1e-13;
-/// Sign changes are located to this fraction of each composed piece's parameter interval.
-constexpr double kRootParamTolRel = 1e-13;
-/// Roots of the two faces' fields closer than this (relative to the edge's range) coincide:
-/// the interval between them holds no midpoint worth classifying.
-constexpr double kSameRootRel = 1e-12;
 /// Composed pieces above this degree are refused (a work bound; real faces stay far below).
 constexpr int kMaxComposedDegree = 600;
 

@@ -19,47 +19,23 @@
 
 namespace sv {
 
+using namespace tol::silhouette;  // the solver's tolerances (tolerances.h)
+
 namespace {
 
-/// Piece end points closer than this (relative to the domain extent per axis) are one node.
-constexpr double kLinkRel = 1e-8;
-/// Second, looser linking pass for ends left alone (roots near tangencies are ill-conditioned).
-constexpr double kLinkLooseRel = 1e-5;
-/// Newton projection onto F = 0 stops at this step size, relative to the domain extent.
-constexpr double kProjectStepRel = 1e-15;
 constexpr int kProjectMaxIter = 30;
-/// Bézier patches farther than this (relative to the larger domain extent) outside the trims
-/// are not solved (see solve, step 1).
-constexpr double kOutsideTrimMarginRel = 1e-3;
 /// Bisections locating a trim crossing along a chain.
 constexpr int kTrimBisections = 60;
 /// Newton steps placing a trim crossing exactly on its pcurve, and how far (relative to the
 /// domain extent) it may move from the polygon's estimate.
 constexpr int kCrossingNewton = 30;
-constexpr double kCrossingMaxMoveRel = 1e-3;
-/// The fitter aims at this fraction of the tolerance, leaving room for what dense checking
-/// between samples might find.
-constexpr double kFitSafety = 0.5;
 constexpr int kFitMaxRounds = 40;
 /// Check points per data interval when measuring a fitted curve.
 constexpr int kChecksPerInterval = 1;
-/// Smallest kink (sine of the angle between pole legs) that makes a C0 knot line a crease.
-constexpr double kCreaseMinSin = 1e-9;
-/// Patches whose weights differ by more than this factor are split before the field is built.
-constexpr double kMaxPatchWeightRatio = 16.0;
-/// ... but not below this size relative to the domain,
-constexpr double kMinWeightSplitRel = 1.0 / 1024;
-/// ... and not to pieces thinner than this ratio of their relative extents.
-constexpr double kMaxWeightSplitAspect = 16.0;
-/// A previous fit serves as the reference for new data once its error is below this fraction
-/// of the segment's length.
-constexpr double kTrustFitRel = 1e-3;
 /// Entries per datum of the table that maps a previous fit's parameter to its arc length.
 constexpr int kArcTablePerDatum = 4;
 /// Upper bound on knot spans of one fitted curve (a work bound).
 constexpr int kMaxFitSpans = 1 << 12;
-/// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
-constexpr double kDegenerateNormalRel = 1e-12;
 
 double periodU(const BSplineSurface& s) { return s.u1() - s.u0(); }
 double periodV(const BSplineSurface& s) { return s.v1() - s.v0(); }
@@ -420,7 +396,7 @@ std::vector<Chain> clipChain(const Ctx& c, const Chain& ch, const TrimRegion& tr
 /// −1: either.
 bool onKnotLine(const Ctx& c, glm::dvec2 uv, const std::vector<double>& ku, const std::vector<double>& kv, int dir = -1) {
   const glm::dvec2 w = wrapUV(c, uv);
-  const double eu = 1e-11 * c.du, ev = 1e-11 * c.dv;
+  const double eu = kOnKnotLineRel * c.du, ev = kOnKnotLineRel * c.dv;
   if (dir != 1) {
     for (size_t i = 1; i + 1 < ku.size(); ++i)
       if (std::abs(w.x - ku[i]) <= eu) return true;
@@ -529,7 +505,7 @@ std::vector<double> refinedBreaks(const std::vector<double>& brk, const std::vec
     if (!usable) {
       n = 2;
     } else if (spanWorst[k] > kFitSafety * tolAbs) {
-      const double ratio = std::isfinite(spanWorst[k]) ? spanWorst[k] / (kFitSafety * tolAbs) : 1e6;
+      const double ratio = std::isfinite(spanWorst[k]) ? spanWorst[k] / (kFitSafety * tolAbs) : kUnmeasuredMissRatio;
       n = static_cast<int>(std::ceil(std::clamp(1.25 * std::pow(ratio, 1.0 / (p + 1)), 2.0, 16.0)));
     }
     for (int j = 1; j <= n; ++j) next.push_back(j == n ? brk[k + 1] : brk[k] + (brk[k + 1] - brk[k]) * j / n);
@@ -555,7 +531,7 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
   for (size_t k = 0; k < tau.size(); ++k) tau[k] = 0.5 * (t3[k] + t2[k]);
   auto polylineAt = [&](double x) {
     const size_t k = std::max<size_t>(1, std::min<size_t>(std::upper_bound(tau.begin(), tau.end(), x) - tau.begin(), tau.size() - 1));
-    const double a = (x - tau[k - 1]) / std::max(tau[k] - tau[k - 1], 1e-300);
+    const double a = (x - tau[k - 1]) / std::max(tau[k] - tau[k - 1], tol::kNoZeroDivide);
     return std::make_pair((1 - a) * P[k - 1] + a * P[k], P[k] - P[k - 1]);
   };
   double segLength = 0;
@@ -587,7 +563,7 @@ bool fitSegment(const Ctx& c, const std::vector<glm::dvec2>& P, const std::vecto
     if (trustFit) mixedArcTable(cuv, c3, kArcTablePerDatum * static_cast<int>(t.size()), tabX, tabL);
     auto fitParamAt = [&](double x) {
       const size_t j = std::clamp<size_t>(std::upper_bound(tabL.begin(), tabL.end(), x) - tabL.begin(), 1, tabL.size() - 1);
-      const double a = (x - tabL[j - 1]) / std::max(tabL[j] - tabL[j - 1], 1e-300);
+      const double a = (x - tabL[j - 1]) / std::max(tabL[j] - tabL[j - 1], tol::kNoZeroDivide);
       return std::clamp((1 - a) * tabX[j - 1] + a * tabX[j], 0.0, 1.0);
     };
     for (double x : t) {
@@ -625,11 +601,11 @@ void isoSegment(const Ctx& c, glm::dvec2 a, glm::dvec2 b, int iso, int p, Curve2
   // Bring the run into the domain across a periodic seam (runs are cut at seams).
   const bool closed = iso == 0 ? c.closedV : c.closedU;
   const double lo = iso == 0 ? c.s.v0() : c.s.u0(), hi = iso == 0 ? c.s.v1() : c.s.u1(), per = hi - lo;
-  if (closed && ta < lo - 1e-12 * per) {
+  if (closed && ta < lo - kSeamRangeRel * per) {
     ta += per;
     tb += per;
   }
-  if (closed && tb > hi + 1e-12 * per) {
+  if (closed && tb > hi + kSeamRangeRel * per) {
     ta -= per;
     tb -= per;
   }
@@ -658,7 +634,7 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
   std::vector<int> iso;
   for (size_t k = 0; k < chIn.pts.size(); ++k) {
     const glm::dvec3 x = evalAt(c, chIn.pts[k]);
-    if (!X.empty() && glm::length(x - X.back()) <= 1e-3 * tolAbs) {
+    if (!X.empty() && glm::length(x - X.back()) <= kRepeatPointOfTol * tolAbs) {
       if (k > 0 && chIn.iso[k - 1] >= 0 && !iso.empty()) iso.back() = chIn.iso[k - 1];
       continue;
     }
@@ -677,7 +653,7 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
         (iso[k] >= 0 && onKnotLine(c, P[k], ku, kv, 1 - iso[k])))
       cut.push_back(k);
   cut.push_back(P.size() - 1);
-  const int p = tolRel >= 1e-6 ? 3 : 5;
+  const int p = tolRel >= kQuinticBelowTol ? 3 : 5;
   // Step 3: fit each segment (exactly along knot lines), then join them.
   std::vector<Curve2> puv;
   std::vector<Curve3> pxyz;
@@ -692,7 +668,7 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
     const int kind = iso[cut[k]];
     if (kind >= 0) {
       const glm::dvec2 d = sp.back() - sp.front();
-      if (std::abs(kind == 0 ? d.y : d.x) <= 1e-14 * (kind == 0 ? c.dv : c.du)) continue;  // zero length
+      if (std::abs(kind == 0 ? d.y : d.x) <= kZeroRunRel * (kind == 0 ? c.dv : c.du)) continue;  // zero length
       isoSegment(c, sp.front(), sp.back(), kind, p, cu, cx);
     } else {
       double worst = 0;
@@ -702,7 +678,7 @@ FitStatus fitChain(const Ctx& c, const Chain& chIn, double tolAbs, double tolRel
     }
     double L = 0;
     for (size_t i = 1; i < sx.size(); ++i) L += glm::length(sx[i] - sx[i - 1]);
-    lens.push_back(lens.back() + std::max(L, 1e-300));
+    lens.push_back(lens.back() + std::max(L, tol::kNoZeroDivide));
     isoSeg.push_back(kind >= 0);
     puv.push_back(std::move(cu));
     pxyz.push_back(std::move(cx));
@@ -760,7 +736,7 @@ std::vector<bool> creaseLines(const BSplineSurface& s, bool alongU, double diag,
       auto P = [&](int r) { return alongU ? s.pole(r, j) : s.pole(j, r); };
       const glm::dvec3 d0 = P(k) - P(k - 1), d1 = P(k + 1) - P(k);
       const double l0 = glm::length(d0), l1 = glm::length(d1);
-      if (l0 <= 1e-9 * diag || l1 <= 1e-9 * diag) continue;  // a collapsed row decides nothing
+      if (l0 <= kCollapsedRowRel * diag || l1 <= kCollapsedRowRel * diag) continue;  // a collapsed row decides nothing
       // A kink of angle θ moves the silhouette by about θ·(curvature radius) along the
       // line: below the tolerance it is no crease (the ends on both sides link up).
       out[i] = glm::length(glm::cross(d0, d1)) > std::max(kCreaseMinSin, tol) * l0 * l1 || glm::dot(d0, d1) <= 0;
@@ -879,7 +855,7 @@ std::vector<FieldPatch> fieldPatches(const Ctx& c, const TrimRegion* trim, const
   const LocalFrame frame = localFrame(s, c.light, diag);
   const PatchGrid<glm::dvec4> grid = bezierPatches(frame.surface);
   const std::vector<bool> creaseU = creaseLines(s, true, diag, opt.tol), creaseV = creaseLines(s, false, diag, opt.tol);
-  const FieldSetup fs{isocline, frame.light, frame.inputAbs, 1e-12 * std::max(diag, 1e-300),
+  const FieldSetup fs{isocline, frame.light, frame.inputAbs, kCollapsedSideRel * std::max(diag, tol::kNoZeroDivide),
                       grid.spansU(), grid.spansV(), creaseU, creaseV};
   std::vector<FieldPatch> fps;
   // Patches wholly outside the face's trimmed domain (with a margin) hold none of its

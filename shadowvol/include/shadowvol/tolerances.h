@@ -38,6 +38,122 @@ inline constexpr double kFacing = 1e-9;
 inline constexpr double kGraze = 1e-12;
 inline constexpr double kLiftRel = 1e-7;
 
+/// Bound on denominators that may vanish (chord-length ratios, interpolation weights): keeps
+/// a division finite without changing any non-degenerate value.
+inline constexpr double kNoZeroDivide = 1e-300;
+
+/// The silhouette solver (silhouette.cpp, section 3.1). Parameter-space values are relative to
+/// the face's domain extent per axis; model-space ones to the diagonal or to the tolerance.
+namespace silhouette {
+/// Piece end points closer than this (relative to the domain extent per axis) are one node.
+inline constexpr double kLinkRel = 1e-8;
+/// Second, looser linking pass for ends left alone (roots near tangencies are ill-conditioned).
+inline constexpr double kLinkLooseRel = 1e-5;
+/// Newton projection onto F = 0 stops at this step size, relative to the domain extent.
+inline constexpr double kProjectStepRel = 1e-15;
+/// Bézier patches farther than this (relative to the larger domain extent) outside the trims
+/// are not solved (see solve, step 1).
+inline constexpr double kOutsideTrimMarginRel = 1e-3;
+/// How far (relative to the domain extent) Newton may move a trim crossing of a chain from
+/// its polygon's estimate onto the pcurve.
+inline constexpr double kCrossingMaxMoveRel = 1e-3;
+/// The fitter aims at this fraction of the tolerance, leaving room for what dense checking
+/// between samples might find.
+inline constexpr double kFitSafety = 0.5;
+/// Smallest kink (sine of the angle between pole legs) that makes a C0 knot line a crease.
+inline constexpr double kCreaseMinSin = 1e-9;
+/// Patches whose weights differ by more than this factor are split before the field is built.
+inline constexpr double kMaxPatchWeightRatio = 16.0;
+/// ... but not below this size relative to the domain,
+inline constexpr double kMinWeightSplitRel = 1.0 / 1024;
+/// ... and not to pieces thinner than this ratio of their relative extents.
+inline constexpr double kMaxWeightSplitAspect = 16.0;
+/// A previous fit serves as the reference for new data once its error is below this fraction
+/// of the segment's length.
+inline constexpr double kTrustFitRel = 1e-3;
+/// Residuals are not defined where |n| vanishes; below this (relative to |Su||Sv|) skip.
+inline constexpr double kDegenerateNormalRel = 1e-12;
+/// A uv point within this of an interior knot line or a periodic seam lies on it (the fit
+/// puts a knot there).
+inline constexpr double kOnKnotLineRel = 1e-11;
+/// A knot-line run's parameter range beyond the period's ends by less than this (relative to
+/// the period) is inside it.
+inline constexpr double kSeamRangeRel = 1e-12;
+/// A chain point within this fraction of the absolute tolerance of the previous one repeats it.
+inline constexpr double kRepeatPointOfTol = 1e-3;
+/// Fits are cubic for relative tolerances from this up, quintic below.
+inline constexpr double kQuinticBelowTol = 1e-6;
+/// A knot-line run shorter than this is of zero length.
+inline constexpr double kZeroRunRel = 1e-14;
+/// Pole legs shorter than this (relative to the diagonal) belong to a collapsed row and decide
+/// no crease.
+inline constexpr double kCollapsedRowRel = 1e-9;
+/// A patch side whose poles are all within this (relative to the diagonal) is collapsed.
+inline constexpr double kCollapsedSideRel = 1e-12;
+/// A span whose fit error is not finite is split as if it missed by this factor.
+inline constexpr double kUnmeasuredMissRatio = 1e6;
+}  // namespace silhouette
+
+/// Casting (casting.cpp, section 3.1).
+namespace casting {
+/// A point light closer than this to a contour (relative to the ruling length) lies on it.
+inline constexpr double kLightOnContourRel = 1e-9;
+/// Clipping: the margin (relative to the clip box's diagonal) within which the contour must
+/// lie in the box and off a point light;
+inline constexpr double kClipMarginRel = 1e-9;
+/// ... and the parameter tolerance of the interval ends (relative to a Bézier segment); ends
+/// closer than kClipMergeRel of the contour's range are one.
+inline constexpr double kClipRootTolRel = 1e-14;
+inline constexpr double kClipMergeRel = kClipRootTolRel * 1e3;
+/// The rounding bound of the clipping polynomials' coefficients, in units of ε times their
+/// largest magnitude.
+inline constexpr double kClipRoundingUlps = 64;
+}  // namespace casting
+
+/// Contours and their orientation (contours.cpp, sections 3.2 and 4).
+namespace contours {
+/// Pieces shorter than this (relative to the curve's parameter range) are not cut off.
+inline constexpr double kMinPieceRel = 1e-9;
+/// |c''·n̂| (relative to |Suu| + |Suv| + |Svv| scaled by a², ab, b²) below this decides no
+/// orientation: another point of the piece is used.
+inline constexpr double kFlatRel = 1e-12;
+/// A silhouette lies along a pcurve when its sample points are within this (relative to the
+/// domain extent) of the pcurve's polygon.
+inline constexpr double kAlongRel = 1e-6;
+/// Ends on an edge join within this multiple of the edge's own tolerance.
+inline constexpr double kEdgeTolFactor = 2.0;
+/// A shared edge is smooth where its faces' unit outward normals differ by less than this
+/// (the sine of the angle), tested at kSmoothSamples points of a piece: there a shared-edge
+/// piece is a silhouette crossing the edge (alignCrossingPieces). Design creases are far
+/// sharper; files' G1 edges agree to their modelling tolerance (2e-5 on ec_turbine-A).
+inline constexpr double kSmoothEdgeSine = 1e-3;
+/// A sharper shared edge is crossed the same way where the lit face's first-order fold lies
+/// within kHiddenFoldRel of the diagonal of the shadow surface (foldHidden), its curvature
+/// measured kCurvatureStepRel of the diagonal inside the edge.
+inline constexpr double kHiddenFoldRel = 1e-6;
+inline constexpr double kCurvatureStepRel = 1e-3;
+/// Edge pieces: the first-order measure (C' × V)·inward, relative to |C'|·|V|, decides nothing
+/// below kEdgeFlatRel (the face runs along the light at the edge, e.g. a vertical skirt under a
+/// light straight down); then the face's points kEdgeSideSteps (fractions of its domain extent,
+/// growing) inside the edge decide, by their displacement across the light.
+inline constexpr double kEdgeFlatRel = 1e-9;
+inline constexpr double kEdgeSideSteps[] = {1e-6, 1e-5, 1e-4, 1e-3, 1e-2};
+}  // namespace contours
+
+/// Shared-edge silhouettes and boundaries (edge_contours.cpp, Eq. 5).
+namespace edges {
+/// Offset into the face, relative to its domain extent, at which the side of a pcurve is
+/// classified (far above the trim's 1e-9 margin, far below any real face's width).
+inline constexpr double kInwardOffsetRel = 1e-6;
+/// |V̂·n̂| below this next to an edge counts as edge-on there.
+inline constexpr double kOneSidedZero = 1e-13;
+/// Sign changes are located to this fraction of each composed piece's parameter interval.
+inline constexpr double kRootParamTolRel = 1e-13;
+/// Roots of the two faces' fields closer than this (relative to the edge's range) coincide:
+/// the interval between them holds no midpoint worth classifying.
+inline constexpr double kSameRootRel = 1e-12;
+}  // namespace edges
+
 /// Unit round-off of IEEE double, for explicit rounding bounds (pbrt's gamma(n)).
 inline constexpr double kMachineEpsilon = 0.5 * 2.220446049250313e-16;
 
