@@ -34,77 +34,15 @@
 
 namespace sv {
 
+using namespace tol::rays;  // the ray caster's tolerances (tolerances.h)
+
 namespace {
 
-// ---- Named tolerances --------------------------------------------------------------------
-/// Sign pruning: a coefficient of f_k within this of 0 (relative to the model's diagonal times
-/// the patch's largest weight) counts as 0, so rounding of de Casteljau never prunes a root on
-/// a sub-patch border.
-constexpr double kPruneRel = 1e-12;
-/// A sub-patch whose f_1 and f_2 coefficient ranges are both below this (relative to diagonal ×
-/// largest weight) maps within rounding of the ray line: it is not subdivided further (rays
-/// through poles, collapsed edges, along rulings).
-constexpr double kPointLikeRel = 1e-11;
-/// Smallest sub-patch width in local parameters (relative to the patch's parameter span) before
-/// a non-injective sub-patch is resolved by damped Gauss–Newton (grazing touches).
-constexpr double kMinWidth = 1.0 / (1 << 16);
-/// A root may lie this far outside its sub-patch (local parameters) and still belong to it; the
-/// border duplicates are merged afterwards.
-constexpr double kSubMargin = 1e-9;
-/// A root of the patch may lie this far outside [0, 1]² (local) and is clamped back onto it.
-constexpr double kPatchMargin = 1e-10;
-/// Newton gives up when an iterate leaves the patch by more than this (local parameters).
-constexpr double kNewtonReach = 1e-3;
-/// Newton stops when its step is below this (local parameters, relative to the patch span).
-constexpr double kNewtonStep = 1e-15;
-/// Newton has converged when the residual is within this many units of rounding of |S| + |o|.
-constexpr double kNoiseUlps = 64;
-/// A converged point is a root when |a_k·(S − o)| is below this (relative to the diagonal).
-constexpr double kResidualRel = 1e-10;
-/// A grazing (singular) touch found at the smallest width is kept when its residual is below
-/// this (relative to the diagonal): the distance of the ray to the surface at the touch.
-constexpr double kTouchRel = 1e-9;
-/// Two hits of one face closer than this (relative to the diagonal) are the same hit (a root
-/// found by two neighbouring patches or sub-patches).
-constexpr double kMergeRel = 1e-7;
-/// A patch is planar when its Cartesian poles lie within this of a plane (relative to the
-/// diagonal); a ray within this of that plane and parallel to it within kParallelCos lies in
-/// the face: no isolated crossing, no hit.
-constexpr double kPlanarRel = 1e-10;
-constexpr double kParallelCos = 1e-12;
-/// |Su × Sv| below kPoleSin times |Su|·|Sv|, or a local derivative shorter than kPoleDerivRel
-/// times the patch's pole-box diagonal (at a pole it is rounding noise): the normal is taken a
-/// hair inside the patch (kPoleNudge in local parameters) — its limit at a pole or collapsed edge.
-constexpr double kPoleSin = 1e-10;
-constexpr double kPoleDerivRel = 1e-6;
-constexpr double kPoleNudge = 1e-6;
-/// insideSolid: a crossing is grazing below this |cosine|, and near the trim when its (u, v)
-/// is within kTrimNearRel of a loop (relative to the face's domain extent); then another
-/// direction is tried.
-constexpr double kGrazingCos = 1e-6;
-constexpr double kTrimNearRel = 1e-8;
-/// insideSolid: a hit closer than this to p (relative to the diagonal) puts p on the boundary.
-constexpr double kOnSurfaceRel = 1e-10;
-/// Bézier clipping replaces halving when it keeps at most this fraction of a direction, and
-/// widens its range by kClipMargin (local to the sub-patch) against rounding of the hull.
-constexpr double kClipGain = 0.8;
-constexpr double kClipMargin = 1e-9;
+// ---- Work bounds (the tolerances are in tolerances.h, sv::tol::rays) --------------------
 /// Most sub-patches visited per ray and patch (a guard against pathological input).
 constexpr int kMaxSubPatches = 1 << 16;
-/// Patches whose control net bends more than kFlatRel of their pole box (a pole's distance from
-/// its row's or column's chord) are split at construction, at most kMaxPreSplit times.
-constexpr double kFlatRel = 0.1;
+/// Patches bent beyond kFlatRel are split at construction at most this many times.
 constexpr int kMaxPreSplit = 4;
-/// The trim loops are TrimRegion's polygons; their measured chord error is multiplied by
-/// kChordSafety (the deviation is sampled at three points of each chord, not maximised).
-constexpr double kChordSafety = 1.5;
-/// Safety factor on the slack of the sub-patches' ray-parameter test (patchRoots, step 3).
-constexpr double kRangeSafety = 4;
-/// A ray parallel to a planar patch (within kParallelCos) closer to its plane than this times the
-/// hull margin (Patch::touchMargin / smallest weight) grazes it along a segment: no hit.
-constexpr double kPlanarGrazeSafety = 1.5;
-/// Safety factor on the hull test's margin (Patch::touchMargin).
-constexpr double kHullSafety = 2;
 /// Steps of Gilbert's iteration in the hull test of the plane distances (hullClearOfOrigin).
 constexpr int kHullIterations = 8;
 /// BVH leaves hold at most this many patches.
