@@ -19,6 +19,7 @@ add_executable(sv_core_tests
   zero_set_test.cpp
   edge_contours_test.cpp
   normal_field_test.cpp
+  model_test.cpp
 )
 target_link_libraries(sv_core_tests PRIVATE sv::core GTest::gtest_main sv_warnings)
 gtest_discover_tests(sv_core_tests TEST_FILTER "-SilhouetteStress.*" PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
