@@ -22,6 +22,7 @@ add_executable(sv_core_tests
   model_test.cpp
   local_frame_test.cpp
   contours_test.cpp
+  model_silhouettes_test.cpp
 )
 target_link_libraries(sv_core_tests PRIVATE sv::core GTest::gtest_main sv_warnings)
 gtest_discover_tests(sv_core_tests TEST_FILTER "-SilhouetteStress.*" PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
