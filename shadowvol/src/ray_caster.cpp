@@ -34,77 +34,15 @@
 
 namespace sv {
 
+using namespace tol::rays;  // the ray caster's tolerances (tolerances.h)
+
 namespace {
 
-// ---- Named tolerances --------------------------------------------------------------------
-/// Sign pruning: a coefficient of f_k within this of 0 (relative to the model's diagonal times
-/// the patch's largest weight) counts as 0, so rounding of de Casteljau never prunes a root on
-/// a sub-patch border.
-constexpr double kPruneRel = 1e-12;
-/// A sub-patch whose f_1 and f_2 coefficient ranges are both below this (relative to diagonal ×
-/// largest weight) maps within rounding of the ray line: it is not subdivided further (rays
-/// through poles, collapsed edges, along rulings).
-constexpr double kPointLikeRel = 1e-11;
-/// Smallest sub-patch width in local parameters (relative to the patch's parameter span) before
-/// a non-injective sub-patch is resolved by damped Gauss–Newton (grazing touches).
-constexpr double kMinWidth = 1.0 / (1 << 16);
-/// A root may lie this far outside its sub-patch (local parameters) and still belong to it; the
-/// border duplicates are merged afterwards.
-constexpr double kSubMargin = 1e-9;
-/// A root of the patch may lie this far outside [0, 1]² (local) and is clamped back onto it.
-constexpr double kPatchMargin = 1e-10;
-/// Newton gives up when an iterate leaves the patch by more than this (local parameters).
-constexpr double kNewtonReach = 1e-3;
-/// Newton stops when its step is below this (local parameters, relative to the patch span).
-constexpr double kNewtonStep = 1e-15;
-/// Newton has converged when the residual is within this many units of rounding of |S| + |o|.
-constexpr double kNoiseUlps = 64;
-/// A converged point is a root when |a_k·(S − o)| is below this (relative to the diagonal).
-constexpr double kResidualRel = 1e-10;
-/// A grazing (singular) touch found at the smallest width is kept when its residual is below
-/// this (relative to the diagonal): the distance of the ray to the surface at the touch.
-constexpr double kTouchRel = 1e-9;
-/// Two hits of one face closer than this (relative to the diagonal) are the same hit (a root
-/// found by two neighbouring patches or sub-patches).
-constexpr double kMergeRel = 1e-7;
-/// A patch is planar when its Cartesian poles lie within this of a plane (relative to the
-/// diagonal); a ray within this of that plane and parallel to it within kParallelCos lies in
-/// the face: no isolated crossing, no hit.
-constexpr double kPlanarRel = 1e-10;
-constexpr double kParallelCos = 1e-12;
-/// |Su × Sv| below kPoleSin times |Su|·|Sv|, or a local derivative shorter than kPoleDerivRel
-/// times the patch's pole-box diagonal (at a pole it is rounding noise): the normal is taken a
-/// hair inside the patch (kPoleNudge in local parameters) — its limit at a pole or collapsed edge.
-constexpr double kPoleSin = 1e-10;
-constexpr double kPoleDerivRel = 1e-6;
-constexpr double kPoleNudge = 1e-6;
-/// insideSolid: a crossing is grazing below this |cosine|, and near the trim when its (u, v)
-/// is within kTrimNearRel of a loop (relative to the face's domain extent); then another
-/// direction is tried.
-constexpr double kGrazingCos = 1e-6;
-constexpr double kTrimNearRel = 1e-8;
-/// insideSolid: a hit closer than this to p (relative to the diagonal) puts p on the boundary.
-constexpr double kOnSurfaceRel = 1e-10;
-/// Bézier clipping replaces halving when it keeps at most this fraction of a direction, and
-/// widens its range by kClipMargin (local to the sub-patch) against rounding of the hull.
-constexpr double kClipGain = 0.8;
-constexpr double kClipMargin = 1e-9;
+// ---- Work bounds (the tolerances are in tolerances.h, sv::tol::rays) --------------------
 /// Most sub-patches visited per ray and patch (a guard against pathological input).
 constexpr int kMaxSubPatches = 1 << 16;
-/// Patches whose control net bends more than kFlatRel of their pole box (a pole's distance from
-/// its row's or column's chord) are split at construction, at most kMaxPreSplit times.
-constexpr double kFlatRel = 0.1;
+/// Patches bent beyond kFlatRel are split at construction at most this many times.
 constexpr int kMaxPreSplit = 4;
-/// The trim loops are TrimRegion's polygons; their measured chord error is multiplied by
-/// kChordSafety (the deviation is sampled at three points of each chord, not maximised).
-constexpr double kChordSafety = 1.5;
-/// Safety factor on the slack of the sub-patches' ray-parameter test (patchRoots, step 3).
-constexpr double kRangeSafety = 4;
-/// A ray parallel to a planar patch (within kParallelCos) closer to its plane than this times the
-/// hull margin (Patch::touchMargin / smallest weight) grazes it along a segment: no hit.
-constexpr double kPlanarGrazeSafety = 1.5;
-/// Safety factor on the hull test's margin (Patch::touchMargin).
-constexpr double kHullSafety = 2;
 /// Steps of Gilbert's iteration in the hull test of the plane distances (hullClearOfOrigin).
 constexpr int kHullIterations = 8;
 /// BVH leaves hold at most this many patches.
@@ -475,6 +413,7 @@ struct RayCaster::Impl {
   void addPatch(int face, const BezierPatch<glm::dvec4>& bp);
   int build(int begin, int end, std::vector<glm::dvec3>& centroids);
   void patchRoots(const Patch& P, const RayFrame& R, double tmin, double tmax, Scratch& sc) const;
+  bool outOfReach(const Patch& P, const RayFrame& R, double tmin, double tmax, double& lo, double& hi) const;
   bool newton(const Patch& P, const RayFrame& R, double& s, double& t, bool damped, const double* box) const;
   template <class Visit>
   void traverse(const RayFrame& R, double tmin, const double& tmax, Visit&& visit) const;
@@ -771,32 +710,96 @@ bool clipRange(const double* f, int du, int dv, bool alongU, double tol, double&
 
 }  // namespace
 
+namespace {
+/// Step 3 of patchRoots: the two plane distances f_k = a_k·(wP − w·o) of the n homogeneous
+/// poles c, then where the bounds are kept (hasLo, hasHi) the ray parameter's offsets
+/// h = d·(wP − w·o) − t_bound·|d|²·w, as consecutive arrays of n coefficients in pool.
+void planeDistances(const glm::dvec4* c, int n, const RayFrame& R, bool hasLo, bool hasHi, double tmin, double tmax,
+                    double* pool) {
+  const double c1 = glm::dot(R.a1, R.o), c2 = glm::dot(R.a2, R.o), cd = glm::dot(R.d, R.o);
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec3 x(c[k]);
+    pool[k] = glm::dot(R.a1, x) - c1 * c[k].w;
+    pool[n + k] = glm::dot(R.a2, x) - c2 * c[k].w;
+    const double g = glm::dot(R.d, x) - cd * c[k].w;
+    if (hasLo) pool[2 * n + k] = g - tmin * R.d2 * c[k].w;
+    if (hasHi) pool[(2 + hasLo) * n + k] = g - tmax * R.d2 * c[k].w;
+  }
+}
+
+/// Step 4b of patchRoots: the zero of the net's linear part (corner differences) as patch
+/// parameters (s, t) in the sub-patch; false when it lies well outside the sub-patch.
+bool linearZero(const double* f1, const double* f2, int du, int dv, const Scratch::Sub& sub, double& s, double& t) {
+  const int n = (du + 1) * (dv + 1);
+  const int i10 = du * (dv + 1), i01 = dv, i11 = n - 1;
+  const double au1 = 0.5 * (f1[i10] - f1[0] + f1[i11] - f1[i01]), av1 = 0.5 * (f1[i01] - f1[0] + f1[i11] - f1[i10]);
+  const double au2 = 0.5 * (f2[i10] - f2[0] + f2[i11] - f2[i01]), av2 = 0.5 * (f2[i01] - f2[0] + f2[i11] - f2[i10]);
+  const double m1 = 0.25 * (f1[0] + f1[i10] + f1[i01] + f1[i11]), m2 = 0.25 * (f2[0] + f2[i10] + f2[i01] + f2[i11]);
+  const double det = au1 * av2 - av1 * au2;
+  double x = 0.5, y = 0.5;  // local to the sub-patch
+  if (det != 0) x = 0.5 - (av2 * m1 - av1 * m2) / det, y = 0.5 - (au1 * m2 - au2 * m1) / det;
+  if (!(std::abs(x - 0.5) <= 1.0 && std::abs(y - 0.5) <= 1.0)) return false;
+  s = sub.s0 + std::clamp(x, 0.0, 1.0) * (sub.s1 - sub.s0), t = sub.t0 + std::clamp(y, 0.0, 1.0) * (sub.t1 - sub.t0);
+  return true;
+}
+
+/// Step 4c of patchRoots: the largest change of either plane distance between neighbouring
+/// coefficients along u (varU) and along v (varV).
+void netVariation(const double* f1, const double* f2, int du, int dv, double& varU, double& varV) {
+  for (int i = 0; i <= du; ++i)
+    for (int j = 0; j <= dv; ++j) {
+      const int a = i * (dv + 1) + j;
+      if (i < du) varU = std::max({varU, std::abs(f1[a + dv + 1] - f1[a]), std::abs(f2[a + dv + 1] - f2[a])});
+      if (j < dv) varV = std::max({varV, std::abs(f1[a + 1] - f1[a]), std::abs(f2[a + 1] - f2[a])});
+    }
+}
+
+/// Step 4d of patchRoots: Bézier clipping of both plane distances along u and v, the range
+/// [ua, ub] × [va, vb] of the sub-patch that can hold a root; false when none can.
+bool clipBoth(const double* f1, const double* f2, int du, int dv, double prune, double& ua, double& ub, double& va,
+              double& vb) {
+  double a1, b1, a2, b2;
+  if (!clipRange(f1, du, dv, true, prune, a1, b1) || !clipRange(f2, du, dv, true, prune, a2, b2)) return false;
+  ua = std::max(a1, a2), ub = std::min(b1, b2);
+  if (!clipRange(f1, du, dv, false, prune, a1, b1) || !clipRange(f2, du, dv, false, prune, a2, b2)) return false;
+  va = std::max(a1, a2), vb = std::min(b1, b2);
+  return !(ua > ub || va > vb);
+}
+}  // namespace
+
+/// Steps 1 and 2 of patchRoots. A ray lying in a planar patch has no isolated crossing; nor has
+/// a ray parallel to it within the hull test's reach (a grazing contact along a whole segment,
+/// |cosine| below kParallelCos: the subdivision would resolve it down to kMinWidth everywhere
+/// along the segment, up to kMaxSubPatches); farther, the hull test rejects the whole patch at
+/// once. Then the patch's range [lo, hi] of ray parameters (projections of its Cartesian poles
+/// on d): nothing to find when it lies outside (tmin, tmax). True when there is nothing to find.
+bool RayCaster::Impl::outOfReach(const Patch& P, const RayFrame& R, double tmin, double tmax, double& lo,
+                                 double& hi) const {
+  if (P.planar && std::abs(glm::dot(P.planeN, R.dn)) <= kParallelCos) {
+    const double h = std::abs(glm::dot(P.planeN, R.o) - P.planeC);
+    if (h <= kPlanarRel * diag) return true;
+    if (P.wmin > 0 && h * P.wmin <= kPlanarGrazeSafety * P.touchMargin) return true;
+  }
+  const int n = (P.du + 1) * (P.dv + 1);
+  const glm::dvec4* c = poles.data() + P.offset;
+  lo = kInf, hi = -kInf;
+  for (int k = 0; k < n; ++k) {
+    const double tk = glm::dot(R.d, glm::dvec3(c[k]) / c[k].w - R.o) / R.d2;
+    lo = std::min(lo, tk), hi = std::max(hi, tk);
+  }
+  const double slack = kPruneRel * diag / std::sqrt(R.d2);
+  return lo > tmax + slack || hi < tmin - slack;
+}
+
 /// Every root of the ray with patch P (local parameters, in sc.roots; may hold border duplicates);
 /// none when the patch lies wholly outside the ray's (tmin, tmax).
 void RayCaster::Impl::patchRoots(const Patch& P, const RayFrame& R, double tmin, double tmax, Scratch& sc) const {
   sc.roots.clear();
   const int n = (P.du + 1) * (P.dv + 1);
   const glm::dvec4* c = poles.data() + P.offset;
-  // Step 1: a ray lying in a planar patch has no isolated crossing; nor has a ray parallel to it
-  // within the hull test's reach (a grazing contact along a whole segment, |cosine| below
-  // kParallelCos: the subdivision would resolve it down to kMinWidth everywhere along the
-  // segment, up to kMaxSubPatches). Farther, the hull test rejects the whole patch at once.
-  if (P.planar && std::abs(glm::dot(P.planeN, R.dn)) <= kParallelCos) {
-    const double h = std::abs(glm::dot(P.planeN, R.o) - P.planeC);
-    if (h <= kPlanarRel * diag) return;
-    if (P.wmin > 0 && h * P.wmin <= kPlanarGrazeSafety * P.touchMargin) return;
-  }
-  // Step 2: the patch's range of ray parameters (projections of its Cartesian poles on d):
-  // nothing to find when it lies outside (tmin, tmax).
+  // Steps 1 and 2: a planar patch the ray lies in or grazes, or one outside (tmin, tmax).
   double lo = kInf, hi = -kInf;
-  {
-    for (int k = 0; k < n; ++k) {
-      const double tk = glm::dot(R.d, glm::dvec3(c[k]) / c[k].w - R.o) / R.d2;
-      lo = std::min(lo, tk), hi = std::max(hi, tk);
-    }
-    const double slack = kPruneRel * diag / std::sqrt(R.d2);
-    if (lo > tmax + slack || hi < tmin - slack) return;
-  }
+  if (outOfReach(P, R, tmin, tmax, lo, hi)) return;
   // Step 3: the two plane distances f_k = a_k·(wP − w·o) in Bernstein form, and where the
   // bounds are finite the ray parameter's offsets h = d·(wP − w·o) − t_bound·|d|²·w (h/(w|d|²) is
   // t − t_bound): a sub-patch whose h coefficients all lie beyond the bound (by the slack of a
@@ -807,15 +810,7 @@ void RayCaster::Impl::patchRoots(const Patch& P, const RayFrame& R, double tmin,
   const double tSlack = kRangeSafety * P.wmax * std::sqrt(R.d2) * (kSubMargin * P.lipschitz + kPruneRel * diag);
   sc.subs.clear();
   sc.pool.resize(static_cast<size_t>(arrays) * n);
-  const double c1 = glm::dot(R.a1, R.o), c2 = glm::dot(R.a2, R.o), cd = glm::dot(R.d, R.o);
-  for (int k = 0; k < n; ++k) {
-    const glm::dvec3 x(c[k]);
-    sc.pool[k] = glm::dot(R.a1, x) - c1 * c[k].w;
-    sc.pool[n + k] = glm::dot(R.a2, x) - c2 * c[k].w;
-    const double g = glm::dot(R.d, x) - cd * c[k].w;
-    if (hasLo) sc.pool[2 * n + k] = g - tmin * R.d2 * c[k].w;
-    if (hasHi) sc.pool[(2 + hasLo) * n + k] = g - tmax * R.d2 * c[k].w;
-  }
+  planeDistances(c, n, R, hasLo, hasHi, tmin, tmax, sc.pool.data());
   sc.subs.push_back({0, 1, 0, 1, false});
   const double prune = kPruneRel * diag * P.wmax, pointLike = kPointLikeRel * diag * P.wmax;
   std::array<double, 4 * kMaxOrder * kMaxOrder> cur;
@@ -864,42 +859,19 @@ void RayCaster::Impl::patchRoots(const Patch& P, const RayFrame& R, double tmin,
     // Step 4b: at most one root (cone test, or proved on an ancestor): Newton from the zero of
     // the net's linear part (corner differences), unless that lies well outside the sub-patch.
     const bool inj = sub.injective || injective(f1, f2, P.du, P.dv);
-    if (inj) {
-      const int i10 = P.du * (P.dv + 1), i01 = P.dv, i11 = n - 1;
-      const double au1 = 0.5 * (f1[i10] - f1[0] + f1[i11] - f1[i01]), av1 = 0.5 * (f1[i01] - f1[0] + f1[i11] - f1[i10]);
-      const double au2 = 0.5 * (f2[i10] - f2[0] + f2[i11] - f2[i01]), av2 = 0.5 * (f2[i01] - f2[0] + f2[i11] - f2[i10]);
-      const double m1 = 0.25 * (f1[0] + f1[i10] + f1[i01] + f1[i11]), m2 = 0.25 * (f2[0] + f2[i10] + f2[i01] + f2[i11]);
-      const double det = au1 * av2 - av1 * au2;
-      double x = 0.5, y = 0.5;  // local to the sub-patch
-      if (det != 0) x = 0.5 - (av2 * m1 - av1 * m2) / det, y = 0.5 - (au1 * m2 - au2 * m1) / det;
-      if (std::abs(x - 0.5) <= 1.0 && std::abs(y - 0.5) <= 1.0) {
-        double s = sub.s0 + std::clamp(x, 0.0, 1.0) * (sub.s1 - sub.s0), t = sub.t0 + std::clamp(y, 0.0, 1.0) * (sub.t1 - sub.t0);
-        if (newton(P, R, s, t, false, &sub.s0) && inSub(s, t)) {
-          addRoot(s, t);
-          continue;
-        }
-      }
+    double s = 0, t = 0;
+    if (inj && linearZero(f1, f2, P.du, P.dv, sub, s, t) && newton(P, R, s, t, false, &sub.s0) && inSub(s, t)) {
+      addRoot(s, t);
+      continue;
     }
     // Step 4c: split across the direction in which the image of the sub-patch is longer.
     double varU = 0, varV = 0;
-    for (int i = 0; i <= P.du; ++i)
-      for (int j = 0; j <= P.dv; ++j) {
-        const int a = i * (P.dv + 1) + j;
-        if (i < P.du) varU = std::max({varU, std::abs(f1[a + P.dv + 1] - f1[a]), std::abs(f2[a + P.dv + 1] - f2[a])});
-        if (j < P.dv) varV = std::max({varV, std::abs(f1[a + 1] - f1[a]), std::abs(f2[a + 1] - f2[a])});
-      }
+    netVariation(f1, f2, P.du, P.dv, varU, varV);
     // Step 4d: Bézier clipping of both plane distances along u and v; when it shrinks the
     // sub-patch by at least kClipGain in some direction, the clipped sub-patch is kept instead of
     // halving.
     double ua = 0, ub = 1, va = 0, vb = 1;
-    {
-      double a1, b1, a2, b2;
-      if (!clipRange(f1, P.du, P.dv, true, prune, a1, b1) || !clipRange(f2, P.du, P.dv, true, prune, a2, b2)) continue;
-      ua = std::max(a1, a2), ub = std::min(b1, b2);
-      if (!clipRange(f1, P.du, P.dv, false, prune, a1, b1) || !clipRange(f2, P.du, P.dv, false, prune, a2, b2)) continue;
-      va = std::max(a1, a2), vb = std::min(b1, b2);
-      if (ua > ub || va > vb) continue;
-    }
+    if (!clipBoth(f1, f2, P.du, P.dv, prune, ua, ub, va, vb)) continue;
     const size_t base = sc.pool.size();
     if (ub - ua <= kClipGain || vb - va <= kClipGain) {
       // Widen by a margin so rounding of the hull never cuts a root at the clipped border.

@@ -10,6 +10,19 @@ add_executable(sv_core_tests
   uv_regions_test.cpp
   surface_box_test.cpp
   model_io_test.cpp
+  bernstein_roots_test.cpp
+  casting_test.cpp
+  curve_fit_test.cpp
+  knots_test.cpp
+  bezier_extraction_test.cpp
+  trim_test.cpp
+  zero_set_test.cpp
+  edge_contours_test.cpp
+  normal_field_test.cpp
+  model_test.cpp
+  local_frame_test.cpp
+  contours_test.cpp
+  model_silhouettes_test.cpp
 )
 target_link_libraries(sv_core_tests PRIVATE sv::core GTest::gtest_main sv_warnings)
 gtest_discover_tests(sv_core_tests TEST_FILTER "-SilhouetteStress.*" PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
