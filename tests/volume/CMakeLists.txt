@@ -35,7 +35,7 @@ target_compile_definitions(render_tests PRIVATE SV_SAMPLES_DIR="${CMAKE_SOURCE_D
 # The longest render tests under the sanitizers (36-66 s each there, 2-12 s in Release): label
 # "slow", Release pass only, to keep CI under 30 minutes; the sanitizer pass still renders the
 # pawn's self-shadow, the culling and skipping test, the thread-count comparison and the CLI.
-set(SV_RENDER_SLOW "Render.TenLightsEachCastItsOwnShadow:Render.TeapotMugOpenAndClosedShadows:Render.EyeInsideAShadowVolume:Render.NearPlaneCuttingAShadowVolume:Render.TorusSphereShadowsMatchRayTracing")
+set(SV_RENDER_SLOW "Render.TenLightsEachCastItsOwnShadow:Render.TwelveLightsEachMatchTheirRays:Render.TeapotMugOpenAndClosedShadows:Render.EyeInsideAShadowVolume:Render.NearPlaneCuttingAShadowVolume:Render.TorusSphereShadowsMatchRayTracing")
 gtest_discover_tests(render_tests TEST_FILTER "-${SV_RENDER_SLOW}" TEST_PREFIX "render." DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(render_tests TEST_FILTER "${SV_RENDER_SLOW}" TEST_PREFIX "render." PROPERTIES LABELS "slow" DISCOVERY_TIMEOUT 60)
 add_executable(render_cli_tests render_cli_test.cpp)

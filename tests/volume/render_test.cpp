@@ -8,6 +8,7 @@
 #include <gp_Lin.hxx>
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,14 +34,19 @@ struct Oracle {
   std::vector<int> covered, shadowed;  // per pixel
 };
 
-Oracle rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const Light& light, double diag) {
+/// Per light, the oracle's coverage and shadow: one ray from the eye per pixel, then one ray
+/// toward each light from the visible point.
+std::vector<Oracle> rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const std::vector<Light>& lights, double diag) {
   const render::View view = render::makeView(cam, 0.0);
   IntCurvesFace_ShapeIntersector X;
   X.Load(shape, kRayTol);
-  ShadowOracle toLight(shape, light);
-  Oracle o;
-  o.covered.assign(static_cast<size_t>(cam.width) * cam.height, 0);
-  o.shadowed = o.covered;
+  std::vector<std::unique_ptr<ShadowOracle>> toLight;  // not movable (the intersector)
+  for (const Light& light : lights) toLight.push_back(std::make_unique<ShadowOracle>(shape, light));
+  std::vector<Oracle> o(lights.size());
+  for (Oracle& ol : o) {
+    ol.covered.assign(static_cast<size_t>(cam.width) * cam.height, 0);
+    ol.shadowed = ol.covered;
+  }
   for (int j = 0; j < cam.height; ++j)
     for (int i = 0; i < cam.width; ++i) {
       const glm::dvec3 d = view.ray(i, j);
@@ -50,10 +56,16 @@ Oracle rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const Ligh
       for (int k = 1; k <= X.NbPnt(); ++k) w = std::min(w, X.WParameter(k));
       const glm::dvec3 p = cam.eye + (w - kOracleLiftRel * diag) * d;
       const size_t at = static_cast<size_t>(j) * cam.width + i;
-      o.covered[at] = 1;
-      o.shadowed[at] = toLight.shadowed(p);
+      for (size_t li = 0; li < lights.size(); ++li) {
+        o[li].covered[at] = 1;
+        o[li].shadowed[at] = toLight[li]->shadowed(p);
+      }
     }
   return o;
+}
+
+Oracle rayTrace(const TopoDS_Shape& shape, const render::Camera& cam, const Light& light, double diag) {
+  return rayTrace(shape, cam, std::vector<Light>{light}, diag).front();
 }
 
 struct Comparison {
@@ -61,7 +73,8 @@ struct Comparison {
   std::string where;  ///< the first mismatches away from edges
 };
 
-Comparison compare(const render::Image& img, const Oracle& o) {
+/// The drawn shadow (per pixel, nonzero: shadowed) against the oracle's, where both see a surface.
+Comparison compare(const render::Image& img, const std::vector<std::uint8_t>& drawn, const Oracle& o) {
   Comparison c;
   const int W = img.width, H = img.height;
   auto edge = [&](int i, int j) {
@@ -80,12 +93,19 @@ Comparison compare(const render::Image& img, const Oracle& o) {
       const size_t k = static_cast<size_t>(j) * W + i;
       if (!o.covered[k] || !img.covered[k]) continue;
       ++c.common;
-      if (img.shadowed(k) == (o.shadowed[k] != 0)) continue;
+      if ((drawn[k] != 0) == (o.shadowed[k] != 0)) continue;
       ++c.mismatched;
       if (!edge(i, j) && c.awayFromEdges++ < 5)
-        c.where += " (" + std::to_string(i) + "," + std::to_string(j) + ": drawn " + (img.shadowed(k) ? "shadowed" : "lit") + ")";
+        c.where += " (" + std::to_string(i) + "," + std::to_string(j) + ": drawn " + (drawn[k] ? "shadowed" : "lit") + ")";
     }
   return c;
+}
+
+/// The mask's shadow (some light occluded) against the oracle's.
+Comparison compare(const render::Image& img, const Oracle& o) {
+  std::vector<std::uint8_t> drawn(img.mask.size());
+  for (size_t k = 0; k < drawn.size(); ++k) drawn[k] = img.shadowed(k) ? 1 : 0;
+  return compare(img, drawn, o);
 }
 
 struct Sample {
@@ -234,6 +254,41 @@ TEST(Render, TeapotMugOpenAndClosedShadows) {
   cam.height = 168;
   expectShadowsMatch(s, cam, Light::directional(glm::dvec3(0.7, 0.35, -0.62)), 0);
   expectShadowsMatch(s, cam, Light::point(glm::dvec3(6, 4, 8)), 0);
+}
+
+TEST(Render, TwelveLightsEachMatchTheirRays) {
+  // Twelve directional lights 35 to 79 degrees high, all around the torus and the sphere: each
+  // light's own occlusion (Image::occluded) against the rays toward that light — lights 8 to 11
+  // included (a byte of bits per pixel used to fold them into bit 7).
+  const Sample s = loadSample("torus_sphere.step");
+  std::vector<Light> dirs;
+  std::vector<render::SceneLight> lights;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * M_PI * k / 12 + 0.2, e = (35 + 4 * k) * M_PI / 180;
+    dirs.push_back(Light::directional(-glm::dvec3(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e))));
+    lights.push_back(sceneLight(s.model, dirs.back()));
+    lights.back().colour = glm::dvec3(1.0 / std::sqrt(12.0));
+  }
+  render::Camera cam;
+  cam.eye = {5, -9, 6};
+  cam.target = {-0.8, -0.5, 1};
+  cam.width = 160;
+  cam.height = 112;
+  render::RenderStats stats;
+  const render::Image img = render::renderScene(s.model, lights, cam, render::RenderOptions{}, &stats);
+  ASSERT_EQ(img.occluded.size(), 12u);
+  const std::vector<Oracle> o = rayTrace(s.shape, cam, dirs, s.model.box.diagonal());
+  std::vector<int> shadowedBy(12, 0);
+  for (size_t li = 0; li < 12; ++li) {
+    const Comparison c = compare(img, img.occluded[li], o[li]);
+    for (size_t k = 0; k < o[li].shadowed.size(); ++k) shadowedBy[li] += o[li].covered[k] && o[li].shadowed[k] && img.covered[k];
+    EXPECT_GT(shadowedBy[li], 0.02 * c.common) << "light " << li << ": the view should show its shadow";
+    EXPECT_LE(c.awayFromEdges, kMaxOutsideBandFraction * c.common)
+        << "light " << li << ": " << c.mismatched << " mismatches of " << c.common << "; outside the band:" << c.where;
+    EXPECT_LE(c.mismatched, kMaxMismatchFraction * c.common) << "light " << li;
+  }
+  // The lights' shadows differ (each light has its own; a shared bit would repeat one).
+  for (size_t li = 1; li < 12; ++li) EXPECT_NE(img.occluded[li], img.occluded[li - 1]) << "light " << li;
 }
 
 }  // namespace
