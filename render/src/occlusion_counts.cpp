@@ -42,21 +42,21 @@ RuledRows ruledRows(const BSplineSurface& s) {
   return {bezierSegments(A), bezierSegments(B)};
 }
 
-/// Σ (facing) over the exact crossings, at depths in (zmin, zmax), of the ray eye + w·d with the
-/// ruled surface: the ray meets the ruling through a(t) and b(t) iff
-/// (A − o·A_w)·((B − o·B_w) × d) = 0, a polynomial of degree 2p per Bézier segment whose roots
-/// the Bernstein isolator finds; the crossing must lie within the ruling (s ∈ [0, 1]).
-/// Facing +1 where the surface's normal (pointing out of the shadow) faces the eye.
-int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View& view, const glm::dvec3& d, double zmax,
-                   double zmin) {
-  const glm::dvec3 o = view.eye;
-  int sum = 0;
-  double last = -INFINITY;
+/// The crossing polynomials of the rulings with the rays from the eye o, independent of the
+/// ray: the ray o + w·d meets the ruling through a(t) and b(t) iff
+/// (A − o·A_w)·((B − o·B_w) × d) = d·G(t) = 0 with G = (A − o·A_w) × (B − o·B_w), a vector
+/// polynomial of degree 2p per Bézier segment, so a ray's polynomial is d·G's coefficients.
+struct CrossingPolys {
+  std::vector<std::vector<glm::dvec3>> g;  ///< per segment, G's Bernstein coefficients
+  std::vector<double> mag;                 ///< per segment, max |A − o·A_w|·|B − o·B_w| (rounding scale)
+};
+
+CrossingPolys crossingPolys(const RuledRows& rows, const glm::dvec3& o) {
+  CrossingPolys cp;
   for (size_t g = 0; g < rows.a.size(); ++g) {
     const Curve3& A = rows.a[g];
     const Curve3& B = rows.b[g];
     const int q = A.degree;
-    // The crossing polynomial in Bernstein form, with its rounding bound.
     std::vector<double> X[3], Y[3];
     double mag = 0;
     for (int c = 0; c < 3; ++c) {
@@ -64,21 +64,50 @@ int exactCrossings(const RuledRows& rows, const BSplineSurface& surf, const View
       Y[c].resize(q + 1);
     }
     for (int k = 0; k <= q; ++k) {
-      const glm::dvec3 x = glm::dvec3(A.poles[k]) - o * A.poles[k].w;
-      const glm::dvec3 y = glm::cross(glm::dvec3(B.poles[k]) - o * B.poles[k].w, d);
+      const glm::dvec3 x = glm::dvec3(A.poles[k]) - o * A.poles[k].w, y = glm::dvec3(B.poles[k]) - o * B.poles[k].w;
       for (int c = 0; c < 3; ++c) {
         X[c][k] = x[c];
         Y[c][k] = y[c];
       }
       mag = std::max(mag, glm::length(x) * glm::length(y));
     }
-    Bernstein1 f;
-    f.c.assign(2 * q + 1, 0.0);
+    std::vector<glm::dvec3> G(2 * q + 1, glm::dvec3(0));
     for (int c = 0; c < 3; ++c) {
-      const std::vector<double> pc = bernsteinProduct(X[c], Y[c]);
-      for (size_t k = 0; k < pc.size(); ++k) f.c[k] += pc[k];
+      const int c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+      const std::vector<double> p = bernsteinProduct(X[c1], Y[c2]), m = bernsteinProduct(X[c2], Y[c1]);
+      for (size_t k = 0; k < G.size(); ++k) G[k][c] = p[k] - m[k];
     }
-    f.err.assign(f.c.size(), tol::kCrossingRoundingUlps * std::numeric_limits<double>::epsilon() * mag);
+    cp.g.push_back(std::move(G));
+    cp.mag.push_back(mag);
+  }
+  return cp;
+}
+
+/// Σ (facing) over the exact crossings, at depths in (zmin, zmax), of the ray eye + w·d with the
+/// ruled surface: the roots of d·G(t) (crossingPolys) the Bernstein isolator finds, each
+/// within its ruling (s ∈ [0, 1]). Facing +1 where the surface's normal (pointing out of the
+/// shadow) faces the eye.
+int exactCrossings(const RuledRows& rows, const CrossingPolys& cp, const BSplineSurface& surf, const View& view,
+                   const glm::dvec3& d, double zmax, double zmin) {
+  const glm::dvec3 o = view.eye;
+  int sum = 0;
+  double last = -INFINITY;
+  thread_local Bernstein1 f;
+  for (size_t g = 0; g < rows.a.size(); ++g) {
+    const Curve3& A = rows.a[g];
+    const Curve3& B = rows.b[g];
+    // The crossing polynomial in Bernstein form, with its rounding bound (|d| = 1).
+    const std::vector<glm::dvec3>& G = cp.g[g];
+    const double err = tol::kCrossingRoundingUlps * std::numeric_limits<double>::epsilon() * cp.mag[g];
+    f.c.resize(G.size());
+    bool positive = true, negative = true;
+    for (size_t k = 0; k < G.size(); ++k) {
+      f.c[k] = glm::dot(d, G[k]);
+      positive = positive && f.c[k] > err;
+      negative = negative && f.c[k] < -err;
+    }
+    if (positive || negative) continue;  // of one sign throughout (convex hull): no crossing
+    f.err.assign(f.c.size(), err);
     f.a = A.firstParam();
     f.b = A.lastParam();
     // Each root: the crossing on its ruling, kept within the ruling and the depth range.
@@ -187,6 +216,7 @@ void countSurface(const ShadowSurface& ss, const View& view, const VisibleSurfac
   const Mesh m = keepHi > keepLo ? tessellate(ss.surface, nullptr, false, view, opt.tolPixels, 512, keepHi, keepLo) : Mesh{};
   w.stats.shadowTriangles += static_cast<long>(m.tri.size());
   const RuledRows rows = ruledRows(ss.surface);
+  const CrossingPolys cp = crossingPolys(rows, view.eye);
   // Between the eye and the near plane: the near plane cuts the surface, that part is no
   // fragment, so its exact crossings there start the pixels' counts (the count of each pixel's
   // near-plane point, not the eye's).
@@ -195,7 +225,7 @@ void countSurface(const ShadowSurface& ss, const View& view, const VisibleSurfac
     for (size_t k = 0; k < npix; ++k) {
       if (vis.face[k] < 0) continue;
       const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
-      w.count[k] += ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j),
+      w.count[k] += ss.occlusion * exactCrossings(rows, cp, ss.surface, view, view.ray(i, j),
                                                   std::min(view.nearDist, vis.depth[k] - opt.bias), 0.0);
     }
   }
@@ -222,7 +252,7 @@ void countSurface(const ShadowSurface& ss, const View& view, const VisibleSurfac
     int add = w.fragSum[k];
     if (w.fragCount[k] > 1 || w.nearVisible[k]) {
       const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
-      add = ss.occlusion * exactCrossings(rows, ss.surface, view, view.ray(i, j), vis.depth[k] - opt.bias, view.nearDist);
+      add = ss.occlusion * exactCrossings(rows, cp, ss.surface, view, view.ray(i, j), vis.depth[k] - opt.bias, view.nearDist);
       ++w.stats.fragmentsRefined;
     }
     w.count[k] += add;

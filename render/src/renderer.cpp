@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "occlusion_counts.h"
+#include "parallel_rows.h"
 #include "render_tolerances.h"
 #include "scan_convert.h"
 #include "shadowvol/knots.h"
@@ -223,8 +224,9 @@ void fillCracks(const Model& model, VisibleSurface& vis, RenderStats& stats) {
 
 /// Visible points onto the true surfaces: the ray through each pixel's centre meets the face
 /// where Newton from the tessellation's (u, v) settles.
-void refineVisiblePoints(const Model& model, const View& view, VisibleSurface& vis, RenderStats& stats) {
-  for (int j = 0; j < vis.height; ++j)
+void refineVisiblePoints(const Model& model, const View& view, VisibleSurface& vis, int threads, RenderStats& stats) {
+  std::vector<long> refined(workerCount(threads, vis.height), 0);
+  parallelRows(vis.height, threads, [&](int j, int worker) {
     for (int i = 0; i < vis.width; ++i) {
       const size_t k = static_cast<size_t>(j) * vis.width + i;
       if (vis.face[k] < 0) continue;
@@ -236,17 +238,31 @@ void refineVisiblePoints(const Model& model, const View& view, VisibleSurface& v
         vis.depth[k] = w * glm::dot(view.ray(i, j), view.forward);
         vis.pos[k] = p;
         vis.nrm[k] = f.reversed ? -n : n;
-        ++stats.pixelsRefined;
+        ++refined[worker];
       }
     }
+  });
+  for (long r : refined) stats.pixelsRefined += r;
+}
+
+/// Per light, the count the eye starts from (section 5; occlusion_counts.h): empty without
+/// shadow volumes (no shadows, or a shadow map).
+std::vector<int> eyeCounts(const Model& model, const std::vector<SceneLight>& lights, const View& view, const RenderOptions& opt) {
+  std::vector<int> counts;
+  if (!opt.shadows || opt.shadowMapSize > 0) return counts;
+  const RayCaster caster(model);
+  const double diag = std::max(model.box.diagonal(), 1e-300);
+  for (const SceneLight& l : lights) counts.push_back(eyeOcclusionCount(caster, view.eye, l.light, diag));
+  return counts;
 }
 
 /// Per light, per pixel: 1 where the light is occluded at the visible point — from the shadow
 /// volumes (section 5: the eye's count, then the shadow surfaces' counts; occlusion_counts.h),
 /// or from a shadow map when RenderOptions::shadowMapSize > 0.
 std::vector<std::vector<std::uint8_t>> shadowPass(const Model& model, const std::vector<Mesh>& meshes,
-                                                  const std::vector<SceneLight>& lights, const View& view,
-                                                  const VisibleSurface& vis, const RenderOptions& opt, RenderStats& stats) {
+                                                  const std::vector<SceneLight>& lights, const std::vector<int>& eyeCount,
+                                                  const View& view, const VisibleSurface& vis, const RenderOptions& opt,
+                                                  RenderStats& stats) {
   const double diag = std::max(model.box.diagonal(), 1e-300);
   std::vector<std::vector<std::uint8_t>> occluded(lights.size(), std::vector<std::uint8_t>(vis.size(), 0));
   if (!opt.shadows) return occluded;
@@ -255,54 +271,145 @@ std::vector<std::vector<std::uint8_t>> shadowPass(const Model& model, const std:
       shadowMapPass(meshes, model.box, lights[li].light, opt.shadowMapSize, vis, view.eye, occluded[li]);
     return occluded;
   }
-  const RayCaster caster(model);
   CountingOptions co;
   co.tolPixels = opt.tolPixels;
   co.bias = opt.depthBiasRel * diag;
   co.band = opt.refineBandRel * diag;
   co.threads = opt.threads;
   for (size_t li = 0; li < lights.size(); ++li) {
-    const int eyeCount = eyeOcclusionCount(caster, view.eye, lights[li].light, diag);
-    stats.eyeCounts.push_back(eyeCount);
-    const std::vector<int> count = occlusionCounts(lights[li].shadows, eyeCount, view, vis, co, stats);
+    if (opt.progress) opt.progress("shadows", static_cast<int>(li), static_cast<int>(lights.size()));
+    const std::vector<int> count = occlusionCounts(lights[li].shadows, eyeCount[li], view, vis, co, stats);
     for (size_t k = 0; k < vis.size(); ++k) occluded[li][k] = vis.face[k] >= 0 && count[k] > 0;
   }
   return occluded;
 }
 
-/// Shading: ambient + Lambert + Blinn-Phong, two-sided, each light left out where occluded;
-/// 8-bit RGB with display gamma.
-std::vector<std::uint8_t> shade(const Model& model, const std::vector<SceneLight>& lights, const View& view,
-                                const VisibleSurface& vis, const std::vector<std::vector<std::uint8_t>>& occluded,
-                                const RenderOptions& opt) {
-  std::vector<std::uint8_t> rgb(vis.size() * 3, 0);
-  for (size_t k = 0; k < vis.size(); ++k) {
-    glm::dvec3 col = opt.background;
-    if (vis.face[k] >= 0) {
-      const Face& f = model.faces[vis.face[k]];
-      const glm::dvec3 base = f.color ? glm::dvec3((*f.color)[0], (*f.color)[1], (*f.color)[2]) : opt.defaultColour;
-      const glm::dvec3 p = vis.pos[k];
-      glm::dvec3 n = vis.nrm[k];
-      const glm::dvec3 toEye = glm::normalize(view.eye - p);
-      if (glm::length(n) == 0) n = toEye;
-      n = glm::normalize(n);
-      if (glm::dot(n, toEye) < 0) n = -n;
-      col = base * opt.ambient;
-      for (size_t li = 0; li < lights.size(); ++li) {
-        if (occluded[li][k]) continue;
-        const Light& L = lights[li].light;
-        const glm::dvec3 l = L.kind == Light::Kind::Directional ? -glm::normalize(L.v) : glm::normalize(L.v - p);
-        const double nl = glm::dot(n, l);
-        if (nl <= 0) continue;
-        const glm::dvec3 h = glm::normalize(l + toEye);
-        col += lights[li].colour * (base * (opt.diffuse * nl) + glm::dvec3(opt.specular * std::pow(std::max(0.0, glm::dot(n, h)), opt.shininess)));
+/// One visible point's linear radiance: ambient + Lambert + Blinn-Phong, two-sided, each light
+/// left out where occluded.
+glm::dvec3 shadePoint(const Model& model, const std::vector<SceneLight>& lights, const View& view, const VisibleSurface& vis,
+                      const std::vector<std::vector<std::uint8_t>>& occluded, const RenderOptions& opt, size_t k) {
+  if (vis.face[k] < 0) return opt.background;
+  const Face& f = model.faces[vis.face[k]];
+  const glm::dvec3 base = f.color ? glm::dvec3((*f.color)[0], (*f.color)[1], (*f.color)[2]) : opt.defaultColour;
+  const glm::dvec3 p = vis.pos[k];
+  glm::dvec3 n = vis.nrm[k];
+  const glm::dvec3 toEye = glm::normalize(view.eye - p);
+  if (glm::length(n) == 0) n = toEye;
+  n = glm::normalize(n);
+  if (glm::dot(n, toEye) < 0) n = -n;
+  glm::dvec3 col = base * opt.ambient;
+  for (size_t li = 0; li < lights.size(); ++li) {
+    if (occluded[li][k]) continue;
+    const Light& L = lights[li].light;
+    const glm::dvec3 l = L.kind == Light::Kind::Directional ? -glm::normalize(L.v) : glm::normalize(L.v - p);
+    const double nl = glm::dot(n, l);
+    if (nl <= 0) continue;
+    const glm::dvec3 h = glm::normalize(l + toEye);
+    col += lights[li].colour * (base * (opt.diffuse * nl) + glm::dvec3(opt.specular * std::pow(std::max(0.0, glm::dot(n, h)), opt.shininess)));
+  }
+  return col;
+}
+
+/// Shading of every pixel (in rows, threads), linear radiance.
+std::vector<glm::dvec3> shade(const Model& model, const std::vector<SceneLight>& lights, const View& view,
+                              const VisibleSurface& vis, const std::vector<std::vector<std::uint8_t>>& occluded,
+                              const RenderOptions& opt) {
+  std::vector<glm::dvec3> col(vis.size());
+  parallelRows(vis.height, opt.threads, [&](int j, int) {
+    for (size_t k = static_cast<size_t>(j) * vis.width; k < static_cast<size_t>(j + 1) * vis.width; ++k)
+      col[k] = shadePoint(model, lights, view, vis, occluded, opt, k);
+  });
+  return col;
+}
+
+/// Linear radiance to 8-bit sRGB-like output (gamma 2.2).
+std::vector<std::uint8_t> toRgb(const std::vector<glm::dvec3>& col) {
+  std::vector<std::uint8_t> rgb(col.size() * 3);
+  for (size_t k = 0; k < col.size(); ++k)
+    for (int c = 0; c < 3; ++c)
+      rgb[3 * k + c] = static_cast<std::uint8_t>(std::lround(255 * std::pow(std::clamp(col[k][c], 0.0, 1.0), 1 / tol::kGamma)));
+  return rgb;
+}
+
+/// One sample of every pixel (or of the pixels `only` marks): the Z-buffer, its cracks filled,
+/// its visible points refined; each light's occlusion; the linear colours. Stage times and
+/// counts go to stats.
+struct Sample {
+  VisibleSurface vis;
+  std::vector<std::vector<std::uint8_t>> occluded;
+  std::vector<glm::dvec3> colour;
+};
+
+Sample renderSample(const Model& model, const std::vector<Mesh>& meshes, const std::vector<SceneLight>& lights,
+                    const std::vector<int>& eyeCount, const View& view, const RenderOptions& opt,
+                    const std::vector<std::uint8_t>* only, RenderStats& stats) {
+  Sample s;
+  // Raster: the Z-buffer, its cracks filled, its visible points on the true surfaces.
+  auto t0 = std::chrono::steady_clock::now();
+  s.vis = rasterFaces(meshes, view, stats);
+  fillCracks(model, s.vis, stats);
+  if (only)
+    for (size_t k = 0; k < s.vis.size(); ++k)
+      if (!(*only)[k]) s.vis.face[k] = -1;  // not needed: no refinement, no count, no shading
+  refineVisiblePoints(model, view, s.vis, opt.threads, stats);
+  stats.rasterMs += msSince(t0);
+  // Counts: per light, which visible points it does not reach (section 5).
+  t0 = std::chrono::steady_clock::now();
+  s.occluded = shadowPass(model, meshes, lights, eyeCount, view, s.vis, opt, stats);
+  stats.shadowMs += msSince(t0);
+  t0 = std::chrono::steady_clock::now();
+  if (opt.progress) opt.progress("shade", 0, 1);
+  s.colour = shade(model, lights, view, s.vis, s.occluded, opt);
+  stats.shadeMs += msSince(t0);
+  return s;
+}
+
+/// The pixels anti-aliasing samples again: an edge in the centres' 3×3 neighbourhood — two
+/// faces, a face beside no face, or a light occluded at one centre and not at another.
+std::vector<std::uint8_t> edgePixels(const Sample& centre) {
+  const VisibleSurface& vis = centre.vis;
+  const int W = vis.width, H = vis.height;
+  std::vector<std::uint8_t> edge(vis.size(), 0);
+  auto differ = [&](size_t a, size_t b) {
+    if (vis.face[a] != vis.face[b]) return true;
+    for (const auto& o : centre.occluded)
+      if (o[a] != o[b]) return true;
+    return false;
+  };
+  for (int j = 0; j < H; ++j)
+    for (int i = 0; i < W; ++i) {
+      const size_t k = static_cast<size_t>(j) * W + i;
+      // Right and down neighbours: an edge between two centres marks both and their 3×3 rings.
+      for (const auto& [di, dj] : {std::pair<int, int>{1, 0}, {0, 1}, {1, 1}, {-1, 1}}) {
+        const int a = i + di, b = j + dj;
+        if (a < 0 || a >= W || b >= H || !differ(k, static_cast<size_t>(b) * W + a)) continue;
+        for (int y = std::max(0, std::min(j, b) - 1); y <= std::min(H - 1, std::max(j, b) + 1); ++y)
+          for (int x = std::max(0, std::min(i, a) - 1); x <= std::min(W - 1, std::max(i, a) + 1); ++x)
+            edge[static_cast<size_t>(y) * W + x] = 1;
       }
     }
-    // Linear radiance to 8-bit sRGB-like output (gamma 2.2).
-    for (int c = 0; c < 3; ++c)
-      rgb[3 * k + c] = static_cast<std::uint8_t>(std::lround(255 * std::pow(std::clamp(col[c], 0.0, 1.0), 1 / tol::kGamma)));
+  return edge;
+}
+
+/// Anti-aliasing: samples 1..N−1 at their sub-pixel offsets added to the centre's colours
+/// (where `edgePixels` marks, or everywhere without adaptiveSamples), then the average.
+void addSamples(const Model& model, const std::vector<Mesh>& meshes, const std::vector<SceneLight>& lights,
+                const std::vector<int>& eyeCount, const Camera& camera, double nearDist, const RenderOptions& opt,
+                const Sample& centre, std::vector<glm::dvec3>& colour, RenderStats& stats) {
+  const int n = opt.samplesPerPixel;
+  const std::vector<std::uint8_t> edge = opt.adaptiveSamples ? edgePixels(centre) : std::vector<std::uint8_t>(colour.size(), 1);
+  for (std::uint8_t e : edge) stats.pixelsResampled += e;
+  RenderStats scratch;  // the counts stay the centre's; the times add up
+  for (int si = 1; si < n; ++si) {
+    if (opt.progress) opt.progress("samples", si, n);
+    const View view = makeView(camera, nearDist, sampleOffset(si));
+    const Sample s = renderSample(model, meshes, lights, eyeCount, view, opt, &edge, scratch);
+    for (size_t k = 0; k < colour.size(); ++k) colour[k] += edge[k] ? s.colour[k] : centre.colour[k];
   }
-  return rgb;
+  for (glm::dvec3& c : colour) c /= n;
+  stats.rasterMs += scratch.rasterMs;
+  stats.shadowMs += scratch.shadowMs;
+  stats.shadeMs += scratch.shadeMs;
 }
 
 }  // namespace
@@ -310,15 +417,17 @@ std::vector<std::uint8_t> shade(const Model& model, const std::vector<SceneLight
 glm::dvec3 View::project(const glm::dvec3& p) const {
   const glm::dvec3 d = p - eye;
   const double z = glm::dot(d, forward);
-  return {0.5 * width + focal * glm::dot(d, right) / z, 0.5 * height - focal * glm::dot(d, up) / z, z};
+  return {0.5 * width - offset.x + focal * glm::dot(d, right) / z, 0.5 * height - offset.y - focal * glm::dot(d, up) / z, z};
 }
 
 glm::dvec3 View::ray(int i, int j) const {
-  return glm::normalize(forward + ((i + 0.5 - 0.5 * width) / focal) * right - ((j + 0.5 - 0.5 * height) / focal) * up);
+  return glm::normalize(forward + ((i + 0.5 + offset.x - 0.5 * width) / focal) * right -
+                        ((j + 0.5 + offset.y - 0.5 * height) / focal) * up);
 }
 
-View makeView(const Camera& c, double nearDist) {
+View makeView(const Camera& c, double nearDist, glm::dvec2 offset) {
   View v;
+  v.offset = offset;
   v.eye = c.eye;
   v.forward = glm::normalize(c.target - c.eye);
   v.right = glm::normalize(glm::cross(v.forward, c.up));
@@ -327,9 +436,18 @@ View makeView(const Camera& c, double nearDist) {
   v.height = c.height;
   v.focal = 0.5 * c.height / std::tan(0.5 * c.fovDeg * M_PI / 180);
   v.nearDist = nearDist;
-  // The widest pixel ray (a corner) makes this cosine with the viewing direction.
-  v.minCos = glm::dot(v.ray(0, 0), v.forward);
+  // The widest pixel ray (a corner, half a pixel beyond it for any offset) makes at least
+  // this cosine with the viewing direction.
+  const double cx = 0.5 * c.width + 0.5, cy = 0.5 * c.height + 0.5;
+  v.minCos = 1 / std::sqrt(1 + (cx * cx + cy * cy) / (v.focal * v.focal));
   return v;
+}
+
+glm::dvec2 sampleOffset(int sample) {
+  // R2: frac(0.5 + n·(1/ρ, 1/ρ²)) − 0.5, ρ the plastic number (the real root of x³ = x + 1).
+  const double rho = 1.32471795724474602596, a1 = 1 / rho, a2 = 1 / (rho * rho);
+  auto frac = [](double x) { return x - std::floor(x); };
+  return {frac(0.5 + sample * a1) - 0.5, frac(0.5 + sample * a2) - 0.5};
 }
 
 Camera frameBox(const Box& box, int width, int height, double fovDeg) {
@@ -421,37 +539,43 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
 Image renderScene(const Model& model, const std::vector<SceneLight>& lights, const Camera& camera, const RenderOptions& opt,
                   RenderStats* statsOut) {
   RenderStats stats;
+  stats.samplesPerPixel = std::clamp(opt.samplesPerPixel, 1, kMaxSamplesPerPixel);
+  RenderOptions o = opt;
+  o.samplesPerPixel = stats.samplesPerPixel;
   const double diag = std::max(model.box.diagonal(), 1e-300);
-  const View view = makeView(camera, tol::kNearRel * diag);
-  // Tessellate: the model's faces, for this view.
+  const double nearDist = tol::kNearRel * diag;
+  const View view = makeView(camera, nearDist);
+  // Tessellate: the model's faces, for this view (shared by every sample: the sub-pixel
+  // offsets change no projected chord by more than a pixel's fraction).
   auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Mesh> meshes = tessellateFaces(model, view, opt.tolPixels);
+  if (o.progress) o.progress("tessellate", 0, 1);
+  const std::vector<Mesh> meshes = tessellateFaces(model, view, o.tolPixels);
   stats.tessellateMs = msSince(t0);
-  // Raster: the Z-buffer, its cracks filled, its visible points on the true surfaces.
+  // Raster, counts and shading of the pixels' centres; the eye's counts are the same for every
+  // sample (the eye does not move).
+  if (o.progress) o.progress("raster", 0, 1);
   t0 = std::chrono::steady_clock::now();
-  VisibleSurface vis = rasterFaces(meshes, view, stats);
-  fillCracks(model, vis, stats);
-  refineVisiblePoints(model, view, vis, stats);
-  stats.rasterMs = msSince(t0);
-  // Counts: per light, which visible points it does not reach (section 5).
+  stats.eyeCounts = eyeCounts(model, lights, view, o);
+  stats.shadowMs += msSince(t0);
+  const Sample centre = renderSample(model, meshes, lights, stats.eyeCounts, view, o, nullptr, stats);
+  std::vector<glm::dvec3> colour = centre.colour;
+  if (o.samplesPerPixel > 1) addSamples(model, meshes, lights, stats.eyeCounts, camera, nearDist, o, centre, colour, stats);
+  // The image, and the mask of the centres: no surface, lit by every light, or in some light's shadow.
   t0 = std::chrono::steady_clock::now();
   Image img;
   img.width = camera.width;
   img.height = camera.height;
-  img.occluded = shadowPass(model, meshes, lights, view, vis, opt, stats);
-  stats.shadowMs = msSince(t0);
-  // Shade, and the mask: no surface, lit by every light, or in some light's shadow.
-  t0 = std::chrono::steady_clock::now();
-  img.rgb = shade(model, lights, view, vis, img.occluded, opt);
-  img.covered.assign(vis.size(), 0);
-  img.mask.assign(vis.size(), kMaskNoSurface);
-  for (size_t k = 0; k < vis.size(); ++k) {
-    if (vis.face[k] < 0) continue;
+  img.rgb = toRgb(colour);
+  img.occluded = centre.occluded;
+  img.covered.assign(centre.vis.size(), 0);
+  img.mask.assign(centre.vis.size(), kMaskNoSurface);
+  for (size_t k = 0; k < centre.vis.size(); ++k) {
+    if (centre.vis.face[k] < 0) continue;
     img.covered[k] = 1;
-    const bool inShadow = std::any_of(img.occluded.begin(), img.occluded.end(), [&](const auto& o) { return o[k] != 0; });
+    const bool inShadow = std::any_of(img.occluded.begin(), img.occluded.end(), [&](const auto& oc) { return oc[k] != 0; });
     img.mask[k] = inShadow ? kMaskShadowed : kMaskLit;
   }
-  stats.shadeMs = msSince(t0);
+  stats.shadeMs += msSince(t0);
   if (statsOut) *statsOut = stats;
   return img;
 }

@@ -16,6 +16,7 @@
 /// one, is right. The counting is in render/src/occlusion_counts.h.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,12 +48,21 @@ struct View {
   int width = 0, height = 0;
   double nearDist = 0;  ///< near plane distance along forward (model units)
   double minCos = 1;    ///< cosine between the widest pixel ray and forward
-  /// Screen position (x right, y down, pixels; pixel centres at +0.5) and depth along forward.
+  /// Where each pixel is sampled, from its centre (pixels, x right, y down; anti-aliasing's
+  /// sub-pixel samples): pixel (i, j) sees the scene at (i + 0.5 + offset.x, j + 0.5 + offset.y).
+  glm::dvec2 offset{0.0};
+  /// Screen position (x right, y down, pixels; pixel centres at +0.5, shifted by −offset) and
+  /// depth along forward.
   glm::dvec3 project(const glm::dvec3& p) const;
-  /// Unit direction of the ray through pixel (i, j)'s centre.
+  /// Unit direction of the ray through pixel (i, j)'s sample (its centre + offset).
   glm::dvec3 ray(int i, int j) const;
 };
-View makeView(const Camera& c, double nearDist);
+View makeView(const Camera& c, double nearDist, glm::dvec2 offset = glm::dvec2(0.0));
+
+/// Anti-aliasing's sample positions within a pixel, from its centre (each coordinate in
+/// [−0.5, 0.5)): sample 0 is the centre, the others follow the R2 low-discrepancy sequence
+/// (Roberts 2018: the plastic number's powers), deterministic.
+glm::dvec2 sampleOffset(int sample);
 
 struct Mesh {
   std::vector<glm::dvec3> pos, nrm;
@@ -87,7 +97,18 @@ struct RenderOptions {
   /// > 0: shadows from a shadow map of this many texels square per light instead of the
   /// shadow volumes (the baseline users pick today; for comparisons only).
   int shadowMapSize = 0;
-  int threads = 0;  ///< worker threads of the shadow pass (0 = all hardware threads)
+  int threads = 0;  ///< worker threads of the per-pixel stages and the shadow pass (0 = all hardware threads)
+  /// Anti-aliasing: samples per pixel (1..kMaxSamplesPerPixel), averaged in linear radiance (a
+  /// box filter). Sample 0 is the pixel's centre and gives the mask, Image::occluded and
+  /// Image::covered (per pixel, as without anti-aliasing). With `adaptiveSamples` the other
+  /// samples are taken only where the centres' 3×3 neighbourhood shows an edge: two faces
+  /// (silhouettes and creases), a covered pixel beside an empty one, or a light occluded at one
+  /// centre and not at another; elsewhere a pixel keeps its centre's colour.
+  int samplesPerPixel = 1;
+  bool adaptiveSamples = true;
+  /// Called from the rendering thread at each stage ("tessellate", "raster", "shadows",
+  /// "shade", "samples") with the work done and the total (may be empty).
+  std::function<void(const std::string& stage, int done, int total)> progress;
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
@@ -101,8 +122,13 @@ struct RenderOptions {
   double refineBandRel = 2e-2;
 };
 
+/// The largest RenderOptions::samplesPerPixel.
+inline constexpr int kMaxSamplesPerPixel = 64;
+
 struct RenderStats {
   long facesDrawn = 0, modelTriangles = 0;
+  int samplesPerPixel = 1;
+  long pixelsResampled = 0;  ///< pixels given the samples beyond the centre (anti-aliasing)
   long cracksFilled = 0;  ///< pixels between two adjacent faces' tessellations, filled
   long pixelsRefined = 0, fragmentsRefined = 0;  ///< Newton refinements that converged
   long nearPlaneCuts = 0;  ///< shadow surfaces passing between the eye and the near plane
@@ -112,6 +138,7 @@ struct RenderStats {
   long shadowSurfacesCulled = 0;
   int lightsSkipped = 0;  ///< lights none of whose shadow surfaces was drawn (all culled)
   std::vector<int> eyeCounts;  ///< per light: the count the eye starts from (shadow volumes only)
+  /// Stage times (all samples); the counts above are those of the centre sample.
   double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
 };
 
