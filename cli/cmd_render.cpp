@@ -1,7 +1,7 @@
 /// \file cmd_render.cpp
 /// `shadowvol render SCENE.step -o IMAGE.png [--light SPEC ...] [--eye X,Y,Z --target X,Y,Z]
 /// [--up X,Y,Z] [--fov DEG] [--size WxH] [--shadow-mask MASK.png] [--volumes VOL.step]
-/// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--report R.json]`: the model drawn by
+/// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--spp N] [--report R.json]`: the model drawn by
 /// render::renderScene with hard shadows from its shadow volumes — computed here
 /// (sv::modelContours + sv::castContour) or read from a `shadowvol volume` file.
 #include <algorithm>
@@ -9,11 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "cli_common.h"
 #include "output_files.h"
@@ -121,64 +124,41 @@ void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, c
   if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
 }
 
-}  // namespace
-
-CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
-  CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
-  addContourOptions(*cmd, o.contour, "Output PNG image");
-  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z or point:X,Y,Z (with --target; default: the scene's, else framed automatically)");
-  cmd->add_option("--target", o.target, "Point the camera looks at: X,Y,Z or point:X,Y,Z");
-  cmd->add_option("--up", o.up, "Up direction X,Y,Z or dir:X,Y,Z (default 0,0,1)");
-  cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
-  cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
-  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at least one light");
-  cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
-  cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
-  cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
-  cmd->add_option("--shadow-map", o.shadowMap,
-                  "Baseline for comparisons: shadows from an N x N shadow map per light instead of the shadow volumes (16..16384)");
-  return cmd;
-}
-
-int runRender(const RenderCommandOptions& o) {
-  const SilhouettesOptions& options = o.contour;
-  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
-  // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
+/// The camera from the scene file and the flags (checked before reading anything); eye and
+/// target stay empty when neither is given (framed automatically once the model is read).
+/// Returns kExitOk or kExitUsage after reporting.
+int parseCamera(const RenderCommandOptions& o, render::Camera& cam, std::optional<glm::dvec3>& eye,
+                std::optional<glm::dvec3>& target) {
   Scene scene;
-  if (!options.scene.empty()) {
-    const SceneResult s = readSceneFile(options.scene);
+  if (!o.contour.scene.empty()) {
+    const SceneResult s = readSceneFile(o.contour.scene);
     if (!s.ok) {
       reportError("--scene " + s.error);
       return kExitUsage;
     }
     scene = s.scene;
   }
-  render::Camera cam;
   cam.up = scene.up;
   cam.fovDeg = scene.fovDegrees;
   cam.width = scene.width;
   cam.height = scene.height;
-  std::optional<glm::dvec3> eye = scene.eye, target = scene.target;
+  eye = scene.eye;
+  target = scene.target;
   // --eye and --target are positions (X,Y,Z or point:X,Y,Z), --up a direction (X,Y,Z or dir:X,Y,Z).
-  auto vector = [&](const std::string& flag, const std::string& text, glm::dvec3& v) {
+  auto vector = [&](const std::string& flag, const std::string& text, std::optional<glm::dvec3>& out) {
+    if (text.empty()) return true;
     std::string error;
-    if (parseTaggedVector(text, flag == "--up" ? "dir" : "point", v, error)) return true;
-    reportError(flag + " '" + text + "': " + error);
-    return false;
+    glm::dvec3 v;
+    if (!parseTaggedVector(text, flag == "--up" ? "dir" : "point", v, error)) {
+      reportError(flag + " '" + text + "': " + error);
+      return false;
+    }
+    out = v;
+    return true;
   };
-  glm::dvec3 v;
-  if (!o.eye.empty()) {
-    if (!vector("--eye", o.eye, v)) return kExitUsage;
-    eye = v;
-  }
-  if (!o.target.empty()) {
-    if (!vector("--target", o.target, v)) return kExitUsage;
-    target = v;
-  }
-  if (!o.up.empty()) {
-    if (!vector("--up", o.up, v)) return kExitUsage;
-    cam.up = v;
-  }
+  std::optional<glm::dvec3> up;
+  if (!vector("--eye", o.eye, eye) || !vector("--target", o.target, target) || !vector("--up", o.up, up)) return kExitUsage;
+  if (up) cam.up = *up;
   if (o.fov) cam.fovDeg = *o.fov;
   if (!(cam.fovDeg > kMinFov && cam.fovDeg < kMaxFov)) {
     reportError("--fov " + formatNumber(cam.fovDeg) + ": must be in (0, 180) degrees");
@@ -207,6 +187,11 @@ int runRender(const RenderCommandOptions& o) {
       return kExitUsage;
     }
   }
+  return kExitOk;
+}
+
+/// The numeric render options in range (kExitOk, or kExitUsage after reporting).
+int checkRenderNumbers(const RenderCommandOptions& o) {
   if (!(o.pixelTol >= kMinPixelTol && o.pixelTol <= kMaxPixelTol)) {
     reportError("--pixel-tol " + formatNumber(o.pixelTol) + ": must be in [0.05, 8] pixels");
     return kExitUsage;
@@ -215,6 +200,138 @@ int runRender(const RenderCommandOptions& o) {
     reportError("--shadow-map " + std::to_string(o.shadowMap) + ": must be in [16, 16384] texels");
     return kExitUsage;
   }
+  if (o.spp < 1 || o.spp > render::kMaxSamplesPerPixel) {
+    reportError("--spp " + std::to_string(o.spp) + ": must be in [1, " + std::to_string(render::kMaxSamplesPerPixel) + "] samples per pixel");
+    return kExitUsage;
+  }
+  return kExitOk;
+}
+
+/// Shadow surfaces per light: cast from the job's contours, or read from --volumes (the face
+/// names tell light and count). Cast failures go to problems; a bad volume file returns
+/// kExitInput or kExitUsage after reporting.
+int shadowSurfaces(const RenderCommandOptions& o, const ContourJob& job, bool computeVolumes,
+                   std::vector<render::SceneLight>& lights, std::vector<std::string>& problems) {
+  const Model& model = job.read.model;
+  // Equal white lights whose sum stays about as bright as one.
+  for (const LightSpec& l : job.lights)
+    lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
+  if (computeVolumes) {
+    const double length = castLength(model.box);
+    for (size_t li = 0; li < job.runs.size(); ++li)
+      for (const Contour& c : job.runs[li].result.contours) {
+        const CastResult r = castContour(c.xyz, job.lights[li].light, length);
+        if (r.ok) lights[li].shadows.push_back({r.surface, c.occlusion});
+        else problems.push_back("light " + std::to_string(li + 1) + ": " + r.message);
+      }
+    return kExitOk;
+  }
+  if (o.noShadows || o.shadowMap != 0) return kExitOk;
+  const occ::ReadResult vol = occ::readStep(o.volumes);
+  if (!occ::hasModel(vol.status)) {
+    reportError(vol.message);
+    return kExitInput;
+  }
+  const std::regex re(R"(^light (\d+) (silhouette|shared_edge|boundary) count (\d+))");
+  for (const Face& f : vol.model.faces) {
+    std::smatch m;
+    if (!std::regex_search(f.name, m, re)) {
+      reportError(o.volumes + ": face '" + f.name + "' is not a shadow surface of `shadowvol volume`");
+      return kExitInput;
+    }
+    const size_t li = std::stoul(m[1]) - 1;
+    if (li >= lights.size()) {
+      reportError(o.volumes + ": shadow surfaces of light " + m[1].str() + " but only " + std::to_string(lights.size()) +
+                  " light(s) given");
+      return kExitUsage;
+    }
+    lights[li].shadows.push_back({f.surface, std::stoi(m[3])});
+  }
+  return kExitOk;
+}
+
+/// The image and the mask written (kExitOk, or kExitOutput after reporting; no partial file).
+int writeRenderImages(const RenderCommandOptions& o, const render::Image& img) {
+  std::string problem = render::writePng(o.contour.output, img.width, img.height, img.rgb);
+  if (!problem.empty()) {
+    reportError(o.contour.output + ": " + problem);
+    return kExitOutput;
+  }
+  if (o.shadowMask.empty()) return kExitOk;
+  std::vector<std::uint8_t> mask(img.rgb.size());
+  for (size_t k = 0; k < img.mask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.mask[k];
+  problem = render::writePng(o.shadowMask, img.width, img.height, mask);
+  if (!problem.empty()) {
+    std::remove(o.contour.output.c_str());
+    reportError(o.shadowMask + ": " + problem);
+    return kExitOutput;
+  }
+  return kExitOk;
+}
+
+/// The report's camera, counts and stage times.
+void fillRenderReport(nlohmann::json& report, const render::Camera& cam, const render::RenderStats& stats,
+                      const std::vector<std::string>& problems, const ContourJob& job, double castMs, double renderMs) {
+  report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                      {"target", {cam.target.x, cam.target.y, cam.target.z}},
+                      {"up", {cam.up.x, cam.up.y, cam.up.z}},
+                      {"fov", cam.fovDeg},
+                      {"size", {cam.width, cam.height}}};
+  report["stats"] = {{"faces_drawn", stats.facesDrawn},
+                     {"model_triangles", stats.modelTriangles},
+                     {"shadow_surfaces", stats.shadowSurfaces},
+                     {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
+                     {"shadow_triangles", stats.shadowTriangles},
+                     {"lights_skipped", stats.lightsSkipped},
+                     {"eye_counts", stats.eyeCounts},
+                     {"samples_per_pixel", stats.samplesPerPixel},
+                     {"pixels_resampled", stats.pixelsResampled}};
+  report["problems"] = problems;
+  report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
+                         {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
+                         {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
+}
+
+/// The renderer's stages on a terminal (stderr, one line rewritten; not with -q, not when
+/// stderr is not a terminal).
+std::function<void(const std::string&, int, int)> renderProgress(const SilhouettesOptions& options) {
+  if (options.quiet || ::isatty(STDERR_FILENO) != 1) return {};
+  return [](const std::string& stage, int done, int total) {
+    if (total > 1) std::fprintf(stderr, "\r\033[Kshadowvol: render: %s %d/%d", stage.c_str(), done + (stage == "samples" ? 0 : 1), total);
+    else std::fprintf(stderr, "\r\033[Kshadowvol: render: %s", stage.c_str());
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace
+
+CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
+  CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
+  addContourOptions(*cmd, o.contour, "Output PNG image");
+  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z or point:X,Y,Z (with --target; default: the scene's, else framed automatically)");
+  cmd->add_option("--target", o.target, "Point the camera looks at: X,Y,Z or point:X,Y,Z");
+  cmd->add_option("--up", o.up, "Up direction X,Y,Z or dir:X,Y,Z (default 0,0,1)");
+  cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
+  cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
+  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at least one light");
+  cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
+  cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
+  cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
+  cmd->add_option("--spp", o.spp,
+                  "Anti-aliasing: samples per pixel, 1..64 (default 1; taken where the pixels' centres show an edge; the mask stays per pixel centre)");
+  cmd->add_option("--shadow-map", o.shadowMap,
+                  "Baseline for comparisons: shadows from an N x N shadow map per light instead of the shadow volumes (16..16384)");
+  return cmd;
+}
+
+int runRender(const RenderCommandOptions& o) {
+  const SilhouettesOptions& options = o.contour;
+  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
+  // Camera arguments and numbers (checked before reading anything).
+  render::Camera cam;
+  std::optional<glm::dvec3> eye, target;
+  if (const int code = parseCamera(o, cam, eye, target); code != kExitOk) return code;
+  if (const int code = checkRenderNumbers(o); code != kExitOk) return code;
   // Contours only when they are needed (shadow volumes, not read from --volumes).
   const bool computeVolumes = !o.noShadows && o.volumes.empty() && o.shadowMap == 0;
   ContourJob job;
@@ -230,45 +347,11 @@ int runRender(const RenderCommandOptions& o) {
   } else {
     cam = render::frameBox(model.box, cam.width, cam.height, cam.fovDeg);
   }
-
-  // Shadow surfaces per light: cast here, or read from --volumes (names tell light and count).
+  // Shadow surfaces per light: cast here, or read from --volumes.
   auto t0 = std::chrono::steady_clock::now();
   std::vector<render::SceneLight> lights;
-  // Equal white lights whose sum stays about as bright as one.
-  for (const LightSpec& l : job.lights)
-    lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
   std::vector<std::string> problems;
-  if (computeVolumes) {
-    const double length = castLength(model.box);
-    for (size_t li = 0; li < job.runs.size(); ++li)
-      for (const Contour& c : job.runs[li].result.contours) {
-        const CastResult r = castContour(c.xyz, job.lights[li].light, length);
-        if (r.ok) lights[li].shadows.push_back({r.surface, c.occlusion});
-        else problems.push_back("light " + std::to_string(li + 1) + ": " + r.message);
-      }
-  } else if (!o.noShadows && o.shadowMap == 0) {
-    const occ::ReadResult vol = occ::readStep(o.volumes);
-    if (!occ::hasModel(vol.status)) {
-      reportError(vol.message);
-      return kExitInput;
-    }
-    const std::regex re(R"(^light (\d+) (silhouette|shared_edge|boundary) count (\d+))");
-    for (const Face& f : vol.model.faces) {
-      std::smatch m;
-      if (!std::regex_search(f.name, m, re)) {
-        reportError(o.volumes + ": face '" + f.name + "' is not a shadow surface of `shadowvol volume`");
-        return kExitInput;
-      }
-      const size_t li = std::stoul(m[1]) - 1;
-      if (li >= lights.size()) {
-        reportError(o.volumes + ": shadow surfaces of light " + m[1].str() + " but only " + std::to_string(lights.size()) +
-                    " light(s) given");
-        return kExitUsage;
-      }
-      BSplineSurface s = f.surface;
-      lights[li].shadows.push_back({s, std::stoi(m[3])});
-    }
-  }
+  if (const int code = shadowSurfaces(o, job, computeVolumes, lights, problems); code != kExitOk) return code;
   const double castMs = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -277,45 +360,19 @@ int runRender(const RenderCommandOptions& o) {
   ro.shadows = !o.noShadows;
   ro.shadowMapSize = o.shadowMap;
   ro.threads = options.threads;
+  ro.samplesPerPixel = o.spp;
+  ro.progress = renderProgress(options);
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
+  if (ro.progress) std::fprintf(stderr, "\r\033[K");
   const double renderMs = msSince(t0);
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
-  std::string problem = render::writePng(options.output, img.width, img.height, img.rgb);
-  if (!problem.empty()) {
-    reportError(options.output + ": " + problem);
-    return kExitOutput;
-  }
-  if (!o.shadowMask.empty()) {
-    std::vector<std::uint8_t> mask(img.rgb.size());
-    for (size_t k = 0; k < img.mask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.mask[k];
-    problem = render::writePng(o.shadowMask, img.width, img.height, mask);
-    if (!problem.empty()) {
-      std::remove(options.output.c_str());
-      reportError(o.shadowMask + ": " + problem);
-      return kExitOutput;
-    }
-  }
+  if (const int code = writeRenderImages(o, img); code != kExitOk) return code;
   // Partial also with --volumes when faces of the model were not converted (they are not drawn).
   const int code = problems.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
-    report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
-                        {"target", {cam.target.x, cam.target.y, cam.target.z}},
-                        {"up", {cam.up.x, cam.up.y, cam.up.z}},
-                        {"fov", cam.fovDeg},
-                        {"size", {cam.width, cam.height}}};
-    report["stats"] = {{"faces_drawn", stats.facesDrawn},
-                       {"model_triangles", stats.modelTriangles},
-                       {"shadow_surfaces", stats.shadowSurfaces},
-                       {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
-                       {"shadow_triangles", stats.shadowTriangles},
-                       {"lights_skipped", stats.lightsSkipped},
-                       {"eye_counts", stats.eyeCounts}};
-    report["problems"] = problems;
-    report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
-                           {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
-                           {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
+    fillRenderReport(report, cam, stats, problems, job, castMs, renderMs);
     if (const int failed = writeReport(options, report, code); failed != kExitOk) {
       std::remove(o.shadowMask.c_str());
       return failed;

@@ -113,6 +113,7 @@ struct RenderCommandOptions {
   bool noShadows = false;
   double pixelTol = 0.5;        ///< screen-space tessellation tolerance (pixels)
   int shadowMap = 0;            ///< > 0: shadow-map baseline of this size instead of the volumes
+  int spp = 1;                  ///< anti-aliasing samples per pixel (render::RenderOptions::samplesPerPixel)
 };
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
 int runRender(const RenderCommandOptions& options);

@@ -265,6 +265,11 @@ def compare_case(shadowvol, pov_scene, samples, work, case, with_maps):
     shadowed = sum(shadow[y][x] and decided[y][x] for y in range(h) for x in range(w))
     ok = common > w * h // 10 and shadowed > common // 50 and outside <= MAX_OUTSIDE_BAND * common
     maps = []
+    if with_maps:
+        # Anti-aliased (issue 19): the mask stays the pixel centres', held to the same bar.
+        c4, m4, o4, _ = compare(["--spp", "4"], "_spp4")
+        ok = ok and o4 <= MAX_OUTSIDE_BAND * c4
+        maps.append("spp 4: %.4f %%" % (100.0 * o4 / max(c4, 1)))
     for n in SHADOW_MAPS if with_maps else ():
         c2, m2, o2, _ = compare(["--shadow-map", str(n)], "_map%d" % n)
         maps.append("map %d: %.3f %%" % (n, 100.0 * o2 / max(c2, 1)))
