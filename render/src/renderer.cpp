@@ -526,9 +526,17 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
       const double l = glm::length(n);
       m.nrm[i * (nv + 1) + j] = l > 0 ? (reversed ? -n : n) / l : glm::dvec3(0);
     }
+  // The cells whose centre is in the trimmed domain, a row of centres (fixed v) at a time.
+  std::vector<double> us(nu);
+  for (int i = 0; i < nu; ++i) us[i] = 0.5 * (uAt(i) + uAt(i + 1));
+  std::vector<std::vector<std::uint8_t>> keep(nv);
+  for (int j = 0; j < nv; ++j) {
+    if (trimmed) trim->insideRow(0.5 * (vAt(j) + vAt(j + 1)), us, keep[j]);
+    else keep[j].assign(nu, 1);
+  }
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
-      if (trimmed && !trim->inside({0.5 * (uAt(i) + uAt(i + 1)), 0.5 * (vAt(j) + vAt(j + 1))})) continue;
+      if (!keep[j][i]) continue;
       const int a = i * (nv + 1) + j, b = a + nv + 1;
       m.tri.push_back({a, b, b + 1});
       m.tri.push_back({a, b + 1, a + 1});

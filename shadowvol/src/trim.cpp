@@ -150,6 +150,40 @@ bool TrimRegion::inside(glm::dvec2 uv) const {
   return in;
 }
 
+void TrimRegion::insideRow(double v, const std::vector<double>& us, std::vector<std::uint8_t>& in) const {
+  in.assign(us.size(), 1);
+  if (whole_) return;
+  const double wv = wrap({u0_, v}).y;
+  // The segments that can answer for a point of the row: within eps of it in v (the distance
+  // test) or crossing it (the even–odd test); no other segment changes inside()'s answer.
+  std::vector<std::pair<glm::dvec2, glm::dvec2>> near;
+  for (const auto& poly : polys_) {
+    const size_t n = poly.size();
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+      const glm::dvec2 a = poly[j], b = poly[i];
+      if (std::min(a.y, b.y) - eps_ <= wv && wv <= std::max(a.y, b.y) + eps_) near.emplace_back(a, b);
+    }
+  }
+  for (size_t k = 0; k < us.size(); ++k) {
+    const glm::dvec2 uv(wrap({us[k], v}).x, wv);
+    bool odd = false, onLoop = false;
+    for (const auto& [a, b] : near) {
+      const glm::dvec2 ab = b - a;
+      const double L2 = glm::dot(ab, ab);
+      const double t = L2 > 0 ? std::clamp(glm::dot(uv - a, ab) / L2, 0.0, 1.0) : 0.0;
+      if (glm::length(uv - (a + t * ab)) <= eps_) {
+        onLoop = true;
+        break;
+      }
+      if ((a.y > uv.y) != (b.y > uv.y)) {
+        const double x = a.x + (uv.y - a.y) * (b.x - a.x) / (b.y - a.y);
+        if (uv.x < x) odd = !odd;
+      }
+    }
+    in[k] = onLoop || odd;
+  }
+}
+
 bool TrimRegion::rectangleOutside(glm::dvec2 lo, glm::dvec2 hi, double margin) const {
   if (whole_) return false;
   lo -= glm::dvec2(margin + eps_);

@@ -8,7 +8,8 @@ The renderer's mask (`--shadow-mask`, issue 18's convention: 0 no surface, 255 s
 every light, 100 surface in the shadow of at least one light) is read as it is written.
 Outside a one-pixel band around POV-Ray's shadow and coverage edges, at most 0.1 % of the surface
 pixels may disagree. The shadow-map baseline (1024², 2048², 4096² texels) is measured the same
-way and printed beside it (fixed cases only).
+way and printed beside it, and the anti-aliased render (--spp 4, whose mask is the pixel
+centres') is held to the same bar (fixed cases only).
 
 Usage: povray_compare.py SHADOWVOL SV_POV_SCENE SAMPLES_DIR WORK_DIR [--sweep SEED COUNT]
 Without --sweep: the fixed CASES. With --sweep: COUNT seeded cameras for each family of

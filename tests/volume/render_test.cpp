@@ -16,6 +16,7 @@
 #include "render/renderer.h"
 #include "shadowvol/casting.h"
 #include "shadowvol/contours.h"
+#include "shadowvol/trim.h"
 #include "shadow_oracle.h"
 
 namespace sv::test {
@@ -254,6 +255,38 @@ TEST(Render, TeapotMugOpenAndClosedShadows) {
   cam.height = 168;
   expectShadowsMatch(s, cam, Light::directional(glm::dvec3(0.7, 0.35, -0.62)), 0);
   expectShadowsMatch(s, cam, Light::point(glm::dvec3(6, 4, 8)), 0);
+}
+
+TEST(Render, TrimRowsClassifyAsPoints) {
+  // The tessellator classifies a grid's cell centres a row at a time (TrimRegion::insideRow):
+  // the same answers as TrimRegion::inside point by point, on the teapot's and mug's trimmed
+  // faces (rows through loop vertices included: every polygon vertex's v is a row).
+  const Sample s = loadSample("teapot_mug.step");
+  int trimmed = 0, insideCount = 0, points = 0;
+  for (const Face& f : s.model.faces) {
+    const TrimRegion trim(f, s.model);
+    if (trim.wholeDomain()) continue;
+    ++trimmed;
+    const BSplineSurface& S = f.surface;
+    std::vector<double> us, vs;
+    for (int i = 0; i <= 40; ++i) us.push_back(S.u0() + (S.u1() - S.u0()) * i / 40.0);
+    for (int j = 0; j <= 36; ++j) vs.push_back(S.v0() + (S.v1() - S.v0()) * j / 36.0);
+    for (const auto& poly : trim.polygons())
+      for (size_t k = 0; k < poly.size(); k += 23) vs.push_back(poly[k].y);
+    std::vector<std::uint8_t> row;
+    for (double v : vs) {
+      trim.insideRow(v, us, row);
+      ASSERT_EQ(row.size(), us.size());
+      for (size_t i = 0; i < us.size(); ++i) {
+        ASSERT_EQ(row[i] != 0, trim.inside({us[i], v})) << "face " << f.name << " at (" << us[i] << ", " << v << ")";
+        insideCount += row[i];
+        ++points;
+      }
+    }
+  }
+  EXPECT_GT(trimmed, 0);
+  EXPECT_GT(insideCount, 0);
+  EXPECT_LT(insideCount, points);
 }
 
 TEST(Render, TwelveLightsEachMatchTheirRays) {

@@ -3,6 +3,7 @@
 /// The trimmed domain of a face in (u, v): its loops as dense polygons, point classification.
 #include <glm/vec2.hpp>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -23,6 +24,10 @@ class TrimRegion {
   /// Inside the trimmed domain (points within `eps` of a loop count as inside). (u, v) may
   /// be unwrapped past a periodic seam; it is wrapped into the domain first.
   bool inside(glm::dvec2 uv) const;
+  /// inside({u, v}) for every u of us, into in (resized): the same answers, from only the loop
+  /// segments that reach within eps of the row v (a grid's rows classified in
+  /// O(segments + points) rather than O(segments × points)).
+  void insideRow(double v, const std::vector<double>& us, std::vector<std::uint8_t>& in) const;
   /// True iff the rectangle [lo, hi] (not wrapped) lies wholly outside the trimmed domain: no
   /// loop polygon comes within `margin` of it and its centre is outside. False for the whole
   /// domain.
