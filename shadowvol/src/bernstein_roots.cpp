@@ -17,16 +17,35 @@ constexpr int kMaxNewton = 80;
 constexpr int kMaxDepth = 200;
 constexpr long kMaxIsolationSteps = 20000;
 
-double deCasteljau(const std::vector<double>& c, double s) {
-  std::vector<double> t = c;
-  for (size_t r = 1; r < t.size(); ++r)
-    for (size_t i = 0; i + r < t.size(); ++i) t[i] = (1 - s) * t[i] + s * t[i + 1];
+/// Scratch of de Casteljau's triangle: on the stack up to this many coefficients (the
+/// polynomials of the renderer's crossings and most of the solver's), else on the heap.
+constexpr size_t kStackCoefficients = 64;
+
+/// de Casteljau on c[0..n) at s, the triangle built in t (n entries, overwritten).
+double deCasteljauIn(const double* c, size_t n, double s, double* t) {
+  std::copy(c, c + n, t);
+  for (size_t r = 1; r < n; ++r)
+    for (size_t i = 0; i + r < n; ++i) t[i] = (1 - s) * t[i] + s * t[i + 1];
   return t[0];
+}
+
+double deCasteljau(const std::vector<double>& c, double s) {
+  if (c.size() <= kStackCoefficients) {
+    double t[kStackCoefficients];
+    return deCasteljauIn(c.data(), c.size(), s, t);
+  }
+  std::vector<double> t(c.size());
+  return deCasteljauIn(c.data(), c.size(), s, t.data());
 }
 
 double deCasteljauDeriv(const std::vector<double>& c, double s) {
   const int n = static_cast<int>(c.size()) - 1;
   if (n == 0) return 0.0;
+  if (static_cast<size_t>(n) <= kStackCoefficients) {
+    double d[kStackCoefficients], t[kStackCoefficients];
+    for (int i = 0; i < n; ++i) d[i] = n * (c[i + 1] - c[i]);
+    return deCasteljauIn(d, n, s, t);
+  }
   std::vector<double> d(n);
   for (int i = 0; i < n; ++i) d[i] = n * (c[i + 1] - c[i]);
   return deCasteljau(d, s);
@@ -34,7 +53,8 @@ double deCasteljauDeriv(const std::vector<double>& c, double s) {
 
 void split(const std::vector<double>& c, double s, std::vector<double>& L, std::vector<double>& R) {
   const size_t n = c.size();
-  std::vector<double> t = c;
+  thread_local std::vector<double> t;
+  t.assign(c.begin(), c.end());
   L.resize(n);
   R.resize(n);
   L[0] = t[0];
