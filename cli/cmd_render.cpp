@@ -1,7 +1,8 @@
 /// \file cmd_render.cpp
 /// `shadowvol render SCENE.step -o IMAGE.png [--light SPEC ...] [--eye X,Y,Z --target X,Y,Z]
 /// [--up X,Y,Z] [--fov DEG] [--size WxH] [--shadow-mask MASK.png] [--volumes VOL.step]
-/// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--spp N] [--report R.json]`: the model drawn by
+/// [--scene FILE] [--no-shadows] [--tol T] [--pixel-tol P] [--spp N] [--ground on|off|auto]
+/// [--report R.json]`: the model drawn by
 /// render::renderScene with hard shadows from its shadow volumes — computed here
 /// (sv::modelContours + sv::castContour) or read from a `shadowvol volume` file.
 #include <algorithm>
@@ -319,6 +320,9 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
   cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
   cmd->add_option("--spp", o.spp,
                   "Anti-aliasing: samples per pixel, 1..64 (default 1; taken where the pixels' centres show an edge; the mask stays per pixel centre)");
+  cmd->add_option("--ground", o.ground,
+                  "A ground plane under the part (z up) that shows its shadows: on, off, or auto (default: on when the camera is framed automatically)")
+      ->check(CLI::IsMember({"on", "off", "auto"}));
   cmd->add_option("--shadow-map", o.shadowMap,
                   "Baseline for comparisons: shadows from an N x N shadow map per light instead of the shadow volumes (16..16384)");
   return cmd;
@@ -361,6 +365,7 @@ int runRender(const RenderCommandOptions& o) {
   ro.shadowMapSize = o.shadowMap;
   ro.threads = options.threads;
   ro.samplesPerPixel = o.spp;
+  ro.ground = o.ground == "on" || (o.ground == "auto" && !eye);
   ro.progress = renderProgress(options);
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);

@@ -114,6 +114,7 @@ struct RenderCommandOptions {
   double pixelTol = 0.5;        ///< screen-space tessellation tolerance (pixels)
   int shadowMap = 0;            ///< > 0: shadow-map baseline of this size instead of the volumes
   int spp = 1;                  ///< anti-aliasing samples per pixel (render::RenderOptions::samplesPerPixel)
+  std::string ground = "auto";  ///< on, off, or auto: on when the camera is framed automatically
 };
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
 int runRender(const RenderCommandOptions& options);

@@ -450,20 +450,55 @@ glm::dvec2 sampleOffset(int sample) {
   return {frac(0.5 + sample * a1) - 0.5, frac(0.5 + sample * a2) - 0.5};
 }
 
-Camera frameBox(const Box& box, int width, int height, double fovDeg) {
+Camera frameBox(const Box& box, int width, int height, double fovDeg, double fill) {
   Camera c;
   c.width = width;
   c.height = height;
   c.fovDeg = fovDeg;
   c.target = box.center();
-  const double r = 0.5 * std::max(box.diagonal(), 1e-300);
-  // The bounding sphere fits the narrower of the two fields of view.
-  const double half = 0.5 * fovDeg * M_PI / 180;
-  const double halfH = std::atan(std::tan(half) * width / height);
-  const double dist = r / std::sin(std::min(half, halfH)) * 1.05;
-  c.eye = c.target + dist * glm::normalize(glm::dvec3(0.55, -0.75, 0.45));
   c.up = {0, 0, 1};
+  const double r = 0.5 * std::max(box.diagonal(), 1e-300);
+  const glm::dvec3 dir = glm::normalize(glm::dvec3(0.55, -0.75, 0.45));
+  // The corners' projected extent about the centre, as a fraction of the image's half sides;
+  // it falls as the eye moves away: bisection on the distance.
+  auto filled = [&](double dist) {
+    c.eye = c.target + dist * dir;
+    const View v = makeView(c, 0.0);
+    double f = 0;
+    for (int k = 0; k < 8; ++k) {
+      const glm::dvec3 q((k & 1) ? box.hi.x : box.lo.x, (k & 2) ? box.hi.y : box.lo.y, (k & 4) ? box.hi.z : box.lo.z);
+      const glm::dvec3 sp = v.project(q);
+      if (!(sp.z > 0)) return std::numeric_limits<double>::infinity();
+      f = std::max({f, std::abs(sp.x - 0.5 * width) / (0.5 * width), std::abs(sp.y - 0.5 * height) / (0.5 * height)});
+    }
+    return f;
+  };
+  double lo = 1.01 * r, hi = lo;
+  while (filled(hi) > fill && hi < 1e6 * r) hi *= 2;
+  if (filled(lo) > fill) {
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (filled(mid) > fill ? lo : hi) = mid;
+    }
+  } else {
+    hi = lo;  // even from the bounding sphere the corners fill less: as close as that
+  }
+  c.eye = c.target + hi * dir;
   return c;
+}
+
+Face groundFace(const Box& partBox, const glm::dvec3& colour) {
+  const double d = std::max(partBox.diagonal(), 1e-300), h = 0.5 * kGroundSideRel * d;
+  const glm::dvec3 c = partBox.center();
+  const double z = partBox.lo.z - kGroundGapRel * d;
+  Face f;
+  // Poles row-major along u (x), then v (y): Su × Sv = +z, the face up.
+  f.surface = BSplineSurface::fromPoles(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, 2, 2,
+                                        {{c.x - h, c.y - h, z}, {c.x - h, c.y + h, z}, {c.x + h, c.y - h, z}, {c.x + h, c.y + h, z}});
+  f.originalType = SurfaceType::Plane;
+  f.name = "ground";
+  f.color = std::array<double, 3>{colour.x, colour.y, colour.z};
+  return f;
 }
 
 Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels, int maxCells,
@@ -550,14 +585,22 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   stats.samplesPerPixel = std::clamp(opt.samplesPerPixel, 1, kMaxSamplesPerPixel);
   RenderOptions o = opt;
   o.samplesPerPixel = stats.samplesPerPixel;
-  const double diag = std::max(model.box.diagonal(), 1e-300);
+  // The ground: one more face to draw (the lights' counts and shadow surfaces are the part's).
+  Model withGround;
+  if (o.ground) {
+    withGround = model;
+    withGround.faces.push_back(groundFace(model.box, o.groundColour));
+    withGround.box.add(withGround.faces.back().surface.poleBox());
+  }
+  const Model& scene = o.ground ? withGround : model;
+  const double diag = std::max(scene.box.diagonal(), 1e-300);
   const double nearDist = tol::kNearRel * diag;
   const View view = makeView(camera, nearDist);
   // Tessellate: the model's faces, for this view (shared by every sample: the sub-pixel
   // offsets change no projected chord by more than a pixel's fraction).
   auto t0 = std::chrono::steady_clock::now();
   if (o.progress) o.progress("tessellate", 0, 1);
-  const std::vector<Mesh> meshes = tessellateFaces(model, view, o.tolPixels);
+  const std::vector<Mesh> meshes = tessellateFaces(scene, view, o.tolPixels);
   stats.tessellateMs = msSince(t0);
   // Raster, counts and shading of the pixels' centres; the eye's counts are the same for every
   // sample (the eye does not move).
@@ -565,9 +608,9 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   t0 = std::chrono::steady_clock::now();
   stats.eyeCounts = eyeCounts(model, lights, view, o);
   stats.shadowMs += msSince(t0);
-  const Sample centre = renderSample(model, meshes, lights, stats.eyeCounts, view, o, nullptr, stats);
+  const Sample centre = renderSample(scene, meshes, lights, stats.eyeCounts, view, o, nullptr, stats);
   std::vector<glm::dvec3> colour = centre.colour;
-  if (o.samplesPerPixel > 1) addSamples(model, meshes, lights, stats.eyeCounts, camera, nearDist, o, centre, colour, stats);
+  if (o.samplesPerPixel > 1) addSamples(scene, meshes, lights, stats.eyeCounts, camera, nearDist, o, centre, colour, stats);
   // The image, and the mask of the centres: no surface, lit by every light, or in some light's shadow.
   t0 = std::chrono::steady_clock::now();
   Image img;

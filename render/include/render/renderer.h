@@ -37,9 +37,18 @@ struct Camera {
   int width = 500, height = 350;
 };
 
-/// A camera that frames the box: looking at its centre from an oblique direction, far enough
-/// for the box's bounding sphere to fit the vertical and horizontal fields of view.
-Camera frameBox(const Box& box, int width, int height, double fovDeg = 40);
+/// A camera that frames the box: looking at its centre from an oblique direction (from the
+/// front right, above; z up), at the distance where the box's eight corners fill `fill` of the
+/// image along its tighter side (width or height), the eye kept outside the box's bounding
+/// sphere.
+inline constexpr double kFrameFill = 0.8;
+Camera frameBox(const Box& box, int width, int height, double fovDeg = 40, double fill = kFrameFill);
+
+/// The ground under a part (RenderOptions::ground): a square plane z = box.lo.z − kGroundGapRel·d
+/// (d the box's diagonal) centred under the box, of side kGroundSideRel·d, facing up. It
+/// receives the part's shadows and casts none.
+inline constexpr double kGroundGapRel = 1e-4, kGroundSideRel = 3.0;
+Face groundFace(const Box& partBox, const glm::dvec3& colour);
 
 /// The camera's frame: unit right, up and forward vectors, and the focal length in pixels.
 struct View {
@@ -113,6 +122,10 @@ struct RenderOptions {
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
   glm::dvec3 background{1.0};
+  /// Draw a ground under the model (groundFace): it shows the shadows the part casts; no shadow
+  /// surfaces of its own (the lights' counts are the model's).
+  bool ground = false;
+  glm::dvec3 groundColour{0.55, 0.56, 0.52};
   /// Visible points and shadow-surface crossings near them are refined onto the true surfaces
   /// (Newton on S(u, v) = eye + w·d from the tessellation's (u, v)): the shadow test compares
   /// exact depths. A crossing counts when it is this far (relative to the diagonal) in front.
