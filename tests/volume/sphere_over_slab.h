@@ -31,14 +31,15 @@ inline constexpr double kSphereR = 0.8, kSlabS = 6.0, kSlabT = 0.2;
 /// Pixels whose visible point's light cosine is below this decide nothing (grazing).
 inline constexpr double kGrazingCos = 1e-3;
 
-/// The scene written by STEPControl_Writer and read back by the bridge (as any STEP file).
-inline Model sphereOverSlab() {
+/// The scene written by STEPControl_Writer and read back by the bridge (as any STEP file);
+/// withSlab false: the sphere alone.
+inline Model sphereOverSlab(bool withSlab = true) {
   BRepPrimAPI_MakeSphere sphere(gp_Pnt(kSphereC.x, kSphereC.y, kSphereC.z), kSphereR);
   BRepPrimAPI_MakeBox slab(gp_Pnt(-kSlabS, -kSlabS, -kSlabT), 2 * kSlabS, 2 * kSlabS, kSlabT);
   BRep_Builder b;
   TopoDS_Compound c;
   b.MakeCompound(c);
-  b.Add(c, slab.Shape());
+  if (withSlab) b.Add(c, slab.Shape());
   b.Add(c, sphere.Shape());
   const std::string dir = std::filesystem::temp_directory_path() / ("sv_sphere_over_slab_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
