@@ -12,6 +12,10 @@ from BUILD_DIR, writes CSV files and PNG plots (gnuplot) into OUT_DIR:
                       shadow surfaces read from a `volume` file
   render_offview.csv  render time against the number of shadow surfaces outside the view
                       (torus_sphere with K copies beside the view)
+  render_speed.csv    per sample with its scene preset, at 500x350 and 1920x1080, 2 threads:
+                      the render stage with exact shadows (shadow surfaces from a `volume` file)
+                      and with --shadow-map 2048, runs interleaved (exact, map, exact, map, ...)
+                      so both see the same machine; their ratio (docs/render_speed.md)
   tradeoff_*.png, scaling_*.png, render_*.png   the plots (tradeoff.csv comes from silhouette_bench)
 
 Peak memory is the child's ru_maxrss (os.wait4). Every time is a median of repeated runs, with
@@ -19,6 +23,8 @@ min and max; a run is one process, so each also pays its own start-up and STEP r
 apart, not in the times plotted).
 
 Usage: bench/run_bench.py BUILD_DIR OUT_DIR [--reps N] [--max-instances N] [--quick] [--plots-only]
+                         [--only STEP[,STEP...]]   (steps: skipping, scaling_faces, scaling_lights,
+                                                    render_size, render_offview, render_speed)
 """
 import csv
 import json
@@ -212,6 +218,38 @@ class Bench:
         write_csv(os.path.join(self.out, "render_size.csv"),
                   ["side", "shadows", "reps", "render_ms", "render_min", "render_max", "tessellate_ms", "raster_ms",
                    "shadow_pass_ms", "shade_ms", "shadow_triangles", "peak_mib"], rows)
+
+    def render_speed(self):
+        rows = []
+        names = ["torus_sphere"] if self.quick else ["pawn", "torus_sphere", "teapot_mug", "part_draft", "part_undercut"]
+        for name in names:
+            model = os.path.join(SAMPLES, name + ".step")
+            scene = os.path.join(SAMPLES, name + ".scene")
+            vol = os.path.join(self.tmp, name + "_speed_vol.step")
+            run([self.sv, "volume", model, "--scene", scene, "-o", vol])
+            for size in ("500x350", "1920x1080"):
+                base = ["--scene", scene, "--size", size, "--threads", "2"]
+                modes = {"exact": base + ["--volumes", vol], "map2048": base + ["--shadow-map", "2048"]}
+                times = {m: {} for m in modes}
+                rep = {}
+                for _ in range(self.reps):  # interleaved: both modes see the same load
+                    for m, extra in modes.items():
+                        rep[m], t, _ = self.render(model, 1, extra)
+                        for k, v in t.items():
+                            times[m].setdefault(k, []).append(v[0])
+                med = {m: {k: statistics.median(v) for k, v in times[m].items()} for m in modes}
+                ratio = statistics.median(e / m for e, m in zip(times["exact"]["render"], times["map2048"]["render"]))
+                rows.append((name, size, self.reps, med["exact"]["render"], min(times["exact"]["render"]),
+                             max(times["exact"]["render"]), med["exact"]["tessellate"], med["exact"]["raster"],
+                             med["exact"]["shadows"], med["exact"]["shade"], med["map2048"]["render"],
+                             min(times["map2048"]["render"]), max(times["map2048"]["render"]), med["map2048"]["shadows"],
+                             ratio, rep["exact"]["stats"]["shadow_surfaces"], rep["exact"]["stats"]["model_triangles"]))
+                print("render_speed %s %s: exact %.0f ms, map 2048 %.0f ms (exact/map %.2f)" %
+                      (name, size, med["exact"]["render"], med["map2048"]["render"], ratio), flush=True)
+        write_csv(os.path.join(self.out, "render_speed.csv"),
+                  ["sample", "size", "reps", "exact_ms", "exact_min", "exact_max", "exact_tessellate_ms",
+                   "exact_raster_ms", "exact_shadow_pass_ms", "exact_shade_ms", "map2048_ms", "map2048_min",
+                   "map2048_max", "map2048_shadow_pass_ms", "exact_over_map", "shadow_surfaces", "model_triangles"], rows)
 
     def render_offview(self):
         base = os.path.join(SAMPLES, "torus_sphere.step")
@@ -429,6 +467,9 @@ def summary(out):
                                            "contours_ms", "cast_ms", "shadow_surfaces", "peak_mib"]),
                        ("render_size", ["side", "shadows", "reps", "render_ms", "render_min", "render_max",
                                         "tessellate_ms", "raster_ms", "shadow_pass_ms", "peak_mib"]),
+                       ("render_speed", ["sample", "size", "reps", "exact_ms", "exact_min", "exact_max",
+                                         "exact_shadow_pass_ms", "map2048_ms", "map2048_min", "map2048_max",
+                                         "exact_over_map"]),
                        ("render_offview", ["copies_outside", "shadow_surfaces", "culled", "reps", "render_ms",
                                            "render_min", "render_max", "shadow_pass_ms", "tessellate_ms", "peak_mib"])):
         rows = read_csv(os.path.join(out, name + ".csv"))
@@ -450,7 +491,11 @@ def main():
     os.makedirs(out, exist_ok=True)
     if "--plots-only" not in args:
         b = Bench(build, out, 1 if quick else reps, 2 if quick else max_inst, quick)
-        for step in (b.skipping, b.scaling_faces, b.scaling_lights, b.render_size, b.render_offview):
+        steps = (b.skipping, b.scaling_faces, b.scaling_lights, b.render_size, b.render_offview, b.render_speed)
+        if "--only" in args:
+            only = args[args.index("--only") + 1].split(",")
+            steps = [st for st in steps if st.__name__ in only]
+        for step in steps:
             t0 = time.monotonic()
             step()
             print("run_bench: %s took %.0f s" % (step.__name__, time.monotonic() - t0), flush=True)

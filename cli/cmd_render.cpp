@@ -285,6 +285,7 @@ void fillRenderReport(nlohmann::json& report, const render::Camera& cam, const r
                      {"shadow_triangles", stats.shadowTriangles},
                      {"lights_skipped", stats.lightsSkipped},
                      {"eye_counts", stats.eyeCounts},
+                     {"fragments_refined", stats.fragmentsRefined},
                      {"samples_per_pixel", stats.samplesPerPixel},
                      {"pixels_resampled", stats.pixelsResampled}};
   report["problems"] = problems;
