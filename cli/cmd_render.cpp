@@ -299,7 +299,7 @@ void fillRenderReport(nlohmann::json& report, const render::Camera& cam, const r
 std::function<void(const std::string&, int, int)> renderProgress(const SilhouettesOptions& options) {
   if (options.quiet || ::isatty(STDERR_FILENO) != 1) return {};
   return [](const std::string& stage, int done, int total) {
-    if (total > 1) std::fprintf(stderr, "\r\033[Kshadowvol: render: %s %d/%d", stage.c_str(), done + (stage == "samples" ? 0 : 1), total);
+    if (total > 1) std::fprintf(stderr, "\r\033[Kshadowvol: render: %s %d/%d", stage.c_str(), done + 1, total);
     else std::fprintf(stderr, "\r\033[Kshadowvol: render: %s", stage.c_str());
     std::fflush(stderr);
   };

@@ -401,9 +401,13 @@ void addSamples(const Model& model, const std::vector<Mesh>& meshes, const std::
   for (std::uint8_t e : edge) stats.pixelsResampled += e;
   RenderStats scratch;  // the counts stay the centre's; the times add up
   for (int si = 1; si < n; ++si) {
-    if (opt.progress) opt.progress("samples", si, n);
+    RenderOptions so = opt;
+    if (opt.progress)
+      so.progress = [&opt, si, n](const std::string& stage, int done, int total) {
+        opt.progress("sample " + std::to_string(si + 1) + "/" + std::to_string(n) + " " + stage, done, total);
+      };
     const View view = makeView(camera, nearDist, sampleOffset(si));
-    const Sample s = renderSample(model, meshes, lights, eyeCount, view, opt, &edge, scratch);
+    const Sample s = renderSample(model, meshes, lights, eyeCount, view, so, &edge, scratch);
     for (size_t k = 0; k < colour.size(); ++k) colour[k] += edge[k] ? s.colour[k] : centre.colour[k];
   }
   for (glm::dvec3& c : colour) c /= n;

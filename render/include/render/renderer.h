@@ -115,8 +115,9 @@ struct RenderOptions {
   /// centre and not at another; elsewhere a pixel keeps its centre's colour.
   int samplesPerPixel = 1;
   bool adaptiveSamples = true;
-  /// Called from the rendering thread at each stage ("tessellate", "raster", "shadows",
-  /// "shade", "samples") with the work done and the total (may be empty).
+  /// Called from the rendering thread at each stage ("tessellate", "raster", "shadows" per
+  /// light, "shade"; anti-aliasing's passes as "sample K/N shadows" ...) with the work done and
+  /// the total (may be empty).
   std::function<void(const std::string& stage, int done, int total)> progress;
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
