@@ -379,6 +379,7 @@ int runRender(const RenderCommandOptions& o) {
   if (!options.report.empty()) {
     nlohmann::json report = reportHead(job, options);
     fillRenderReport(report, cam, stats, problems, job, castMs, renderMs);
+    report["ground"] = ro.ground;
     if (const int failed = writeReport(options, report, code); failed != kExitOk) {
       std::remove(o.shadowMask.c_str());
       return failed;

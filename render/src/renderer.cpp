@@ -222,8 +222,8 @@ void fillCracks(const Model& model, VisibleSurface& vis, RenderStats& stats) {
     }
 }
 
-/// Visible points onto the true surfaces: the ray through each pixel's centre meets the face
-/// where Newton from the tessellation's (u, v) settles.
+/// Visible points onto the true surfaces: the ray through each pixel's sample (View::ray) meets
+/// the face where Newton from the tessellation's (u, v) settles.
 void refineVisiblePoints(const Model& model, const View& view, VisibleSurface& vis, int threads, RenderStats& stats) {
   std::vector<long> refined(workerCount(threads, vis.height), 0);
   parallelRows(vis.height, threads, [&](int j, int worker) {
@@ -589,12 +589,12 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   stats.samplesPerPixel = std::clamp(opt.samplesPerPixel, 1, kMaxSamplesPerPixel);
   RenderOptions o = opt;
   o.samplesPerPixel = stats.samplesPerPixel;
-  // The ground: one more face to draw (the lights' counts and shadow surfaces are the part's).
+  // The ground: one more face to draw (the lights' counts and shadow surfaces are the part's;
+  // the box stays the part's, for the near plane, the refinement band and the shadow map).
   Model withGround;
   if (o.ground) {
     withGround = model;
     withGround.faces.push_back(groundFace(model.box, o.groundColour));
-    withGround.box.add(withGround.faces.back().surface.poleBox());
   }
   const Model& scene = o.ground ? withGround : model;
   const double diag = std::max(scene.box.diagonal(), 1e-300);

@@ -64,6 +64,22 @@ TEST(CliRender, SameImageForOneAndTwoThreads) {
   EXPECT_TRUE(slurp(out("t1.png")) == slurp(out("t2.png"))) << "images differ";
 }
 
+TEST(CliRender, AntiAliasedImageKeepsTheMask) {
+  // --spp 4: another image (edges smoothed), the same mask (the pixel centres'), the samples in
+  // the report.
+  const std::string args = "render " + quoted(kTorusSphere) + " --scene " + quoted(kTorusScene) + " --size 200x140 -q";
+  ASSERT_EQ(runShadowvol(args + " -o " + quoted(out("s1.png")) + " --shadow-mask " + quoted(out("s1m.png"))).code, 0);
+  const Outcome o = runShadowvol(args + " --spp 4 -o " + quoted(out("s4.png")) + " --shadow-mask " + quoted(out("s4m.png")) +
+                                 " --report " + quoted(out("s4.json")));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_FALSE(slurp(out("s1.png")) == slurp(out("s4.png")));
+  EXPECT_TRUE(slurp(out("s1m.png")) == slurp(out("s4m.png"))) << "masks differ";
+  const nlohmann::json r = nlohmann::json::parse(slurp(out("s4.json")));
+  EXPECT_EQ(r["stats"]["samples_per_pixel"].get<int>(), 4);
+  EXPECT_GT(r["stats"]["pixels_resampled"].get<long>(), 0);
+  EXPECT_LT(r["stats"]["pixels_resampled"].get<long>(), 200 * 140 / 2);
+}
+
 TEST(CliRender, BadInputWritesNothing) {
   struct Case {
     std::string args;
@@ -83,6 +99,9 @@ TEST(CliRender, BadInputWritesNothing) {
       {m + " --light dir:0,0,-1 --eye 0,0,5 --target 0,0,0 --up 0,0,1", 2, "--up"},
       {m + " --light dir:0,0,-1 --pixel-tol 0", 2, "--pixel-tol"},
       {m + " --light dir:0,0,-1 --shadow-map 3", 2, "--shadow-map"},
+      {m + " --light dir:0,0,-1 --spp 0", 2, "--spp"},
+      {m + " --light dir:0,0,-1 --spp 65", 2, "--spp"},
+      {m + " --light dir:0,0,-1 --ground maybe", 2, "--ground"},
       {m + " --light dir:0,0,-1 --volumes " + m, 3, "not a shadow surface"},
   };
   for (const Case& c : cases) {

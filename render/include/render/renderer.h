@@ -46,7 +46,8 @@ Camera frameBox(const Box& box, int width, int height, double fovDeg = 40, doubl
 
 /// The ground under a part (RenderOptions::ground): a square plane z = box.lo.z − kGroundGapRel·d
 /// (d the box's diagonal) centred under the box, of side kGroundSideRel·d, facing up. It
-/// receives the part's shadows and casts none.
+/// receives the part's shadows and casts none (with RenderOptions::shadowMapSize, the map
+/// covers the part's bounding sphere only: ground beyond it is drawn lit).
 inline constexpr double kGroundGapRel = 1e-4, kGroundSideRel = 3.0;
 Face groundFace(const Box& partBox, const glm::dvec3& colour);
 
