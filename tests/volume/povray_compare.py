@@ -8,7 +8,8 @@ The renderer's mask (`--shadow-mask`, issue 18's convention: 0 no surface, 255 s
 every light, 100 surface in the shadow of at least one light) is read as it is written.
 Outside a one-pixel band around POV-Ray's shadow and coverage edges, at most 0.1 % of the surface
 pixels may disagree. The shadow-map baseline (1024², 2048², 4096² texels) is measured the same
-way and printed beside it (fixed cases only).
+way and printed beside it, and the anti-aliased render (--spp 4, whose mask is the pixel
+centres') is held to the same bar (fixed cases only).
 
 Usage: povray_compare.py SHADOWVOL SV_POV_SCENE SAMPLES_DIR WORK_DIR [--sweep SEED COUNT]
 Without --sweep: the fixed CASES. With --sweep: COUNT seeded cameras for each family of
@@ -265,6 +266,11 @@ def compare_case(shadowvol, pov_scene, samples, work, case, with_maps):
     shadowed = sum(shadow[y][x] and decided[y][x] for y in range(h) for x in range(w))
     ok = common > w * h // 10 and shadowed > common // 50 and outside <= MAX_OUTSIDE_BAND * common
     maps = []
+    if with_maps:
+        # Anti-aliased (issue 19): the mask stays the pixel centres', held to the same bar.
+        c4, m4, o4, _ = compare(["--spp", "4"], "_spp4")
+        ok = ok and o4 <= MAX_OUTSIDE_BAND * c4
+        maps.append("spp 4: %.4f %%" % (100.0 * o4 / max(c4, 1)))
     for n in SHADOW_MAPS if with_maps else ():
         c2, m2, o2, _ = compare(["--shadow-map", str(n)], "_map%d" % n)
         maps.append("map %d: %.3f %%" % (n, 100.0 * o2 / max(c2, 1)))

@@ -16,6 +16,7 @@
 /// one, is right. The counting is in render/src/occlusion_counts.h.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,9 +37,19 @@ struct Camera {
   int width = 500, height = 350;
 };
 
-/// A camera that frames the box: looking at its centre from an oblique direction, far enough
-/// for the box's bounding sphere to fit the vertical and horizontal fields of view.
-Camera frameBox(const Box& box, int width, int height, double fovDeg = 40);
+/// A camera that frames the box: looking at its centre from an oblique direction (from the
+/// front right, above; z up), at the distance where the box's eight corners fill `fill` of the
+/// image along its tighter side (width or height), the eye kept outside the box's bounding
+/// sphere.
+inline constexpr double kFrameFill = 0.8;
+Camera frameBox(const Box& box, int width, int height, double fovDeg = 40, double fill = kFrameFill);
+
+/// The ground under a part (RenderOptions::ground): a square plane z = box.lo.z − kGroundGapRel·d
+/// (d the box's diagonal) centred under the box, of side kGroundSideRel·d, facing up. It
+/// receives the part's shadows and casts none (with RenderOptions::shadowMapSize, the map
+/// covers the part's bounding sphere only: ground beyond it is drawn lit).
+inline constexpr double kGroundGapRel = 1e-4, kGroundSideRel = 3.0;
+Face groundFace(const Box& partBox, const glm::dvec3& colour);
 
 /// The camera's frame: unit right, up and forward vectors, and the focal length in pixels.
 struct View {
@@ -47,12 +58,21 @@ struct View {
   int width = 0, height = 0;
   double nearDist = 0;  ///< near plane distance along forward (model units)
   double minCos = 1;    ///< cosine between the widest pixel ray and forward
-  /// Screen position (x right, y down, pixels; pixel centres at +0.5) and depth along forward.
+  /// Where each pixel is sampled, from its centre (pixels, x right, y down; anti-aliasing's
+  /// sub-pixel samples): pixel (i, j) sees the scene at (i + 0.5 + offset.x, j + 0.5 + offset.y).
+  glm::dvec2 offset{0.0};
+  /// Screen position (x right, y down, pixels; pixel centres at +0.5, shifted by −offset) and
+  /// depth along forward.
   glm::dvec3 project(const glm::dvec3& p) const;
-  /// Unit direction of the ray through pixel (i, j)'s centre.
+  /// Unit direction of the ray through pixel (i, j)'s sample (its centre + offset).
   glm::dvec3 ray(int i, int j) const;
 };
-View makeView(const Camera& c, double nearDist);
+View makeView(const Camera& c, double nearDist, glm::dvec2 offset = glm::dvec2(0.0));
+
+/// Anti-aliasing's sample positions within a pixel, from its centre (each coordinate in
+/// [−0.5, 0.5)): sample 0 is the centre, the others follow the R2 low-discrepancy sequence
+/// (Roberts 2018: the plastic number's powers), deterministic.
+glm::dvec2 sampleOffset(int sample);
 
 struct Mesh {
   std::vector<glm::dvec3> pos, nrm;
@@ -87,11 +107,27 @@ struct RenderOptions {
   /// > 0: shadows from a shadow map of this many texels square per light instead of the
   /// shadow volumes (the baseline users pick today; for comparisons only).
   int shadowMapSize = 0;
-  int threads = 0;  ///< worker threads of the shadow pass (0 = all hardware threads)
+  int threads = 0;  ///< worker threads of the per-pixel stages and the shadow pass (0 = all hardware threads)
+  /// Anti-aliasing: samples per pixel (1..kMaxSamplesPerPixel), averaged in linear radiance (a
+  /// box filter). Sample 0 is the pixel's centre and gives the mask, Image::occluded and
+  /// Image::covered (per pixel, as without anti-aliasing). With `adaptiveSamples` the other
+  /// samples are taken only where the centres' 3×3 neighbourhood shows an edge: two faces
+  /// (silhouettes and creases), a covered pixel beside an empty one, or a light occluded at one
+  /// centre and not at another; elsewhere a pixel keeps its centre's colour.
+  int samplesPerPixel = 1;
+  bool adaptiveSamples = true;
+  /// Called from the rendering thread at each stage ("tessellate", "raster", "shadows" per
+  /// light, "shade"; anti-aliasing's passes as "sample K/N shadows" ...) with the work done and
+  /// the total (may be empty).
+  std::function<void(const std::string& stage, int done, int total)> progress;
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
   glm::dvec3 background{1.0};
+  /// Draw a ground under the model (groundFace): it shows the shadows the part casts; no shadow
+  /// surfaces of its own (the lights' counts are the model's).
+  bool ground = false;
+  glm::dvec3 groundColour{0.55, 0.56, 0.52};
   /// Visible points and shadow-surface crossings near them are refined onto the true surfaces
   /// (Newton on S(u, v) = eye + w·d from the tessellation's (u, v)): the shadow test compares
   /// exact depths. A crossing counts when it is this far (relative to the diagonal) in front.
@@ -101,8 +137,13 @@ struct RenderOptions {
   double refineBandRel = 2e-2;
 };
 
+/// The largest RenderOptions::samplesPerPixel.
+inline constexpr int kMaxSamplesPerPixel = 64;
+
 struct RenderStats {
   long facesDrawn = 0, modelTriangles = 0;
+  int samplesPerPixel = 1;
+  long pixelsResampled = 0;  ///< pixels given the samples beyond the centre (anti-aliasing)
   long cracksFilled = 0;  ///< pixels between two adjacent faces' tessellations, filled
   long pixelsRefined = 0, fragmentsRefined = 0;  ///< Newton refinements that converged
   long nearPlaneCuts = 0;  ///< shadow surfaces passing between the eye and the near plane
@@ -112,6 +153,7 @@ struct RenderStats {
   long shadowSurfacesCulled = 0;
   int lightsSkipped = 0;  ///< lights none of whose shadow surfaces was drawn (all culled)
   std::vector<int> eyeCounts;  ///< per light: the count the eye starts from (shadow volumes only)
+  /// Stage times (all samples); the counts above are those of the centre sample.
   double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
 };
 
