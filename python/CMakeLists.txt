@@ -1,10 +1,16 @@
-# The Python module `shadowvol` (pybind11): the commands of sv::cli as functions
-# (shadowvol_module.cpp). Built into ${CMAKE_BINARY_DIR}/python/, where the FreeCAD plugin's
-# installer (scripts/install_freecad_plugin.sh) and its test find it.
+# The Python package `shadowvol`: the compiled module (pybind11, shadowvol_module.cpp: the
+# commands of sv::cli as functions) as shadowvol/shadowvol*.so, re-exported by
+# shadowvol/__init__.py, and shadowvol/batch.py (the batch over a part library, docs/batch.md).
+# Built into ${CMAKE_BINARY_DIR}/python/shadowvol/ (PYTHONPATH=${CMAKE_BINARY_DIR}/python), where
+# the FreeCAD plugin's installer (scripts/install_freecad_plugin.sh) and its test find it.
 pybind11_add_module(sv_python MODULE shadowvol_module.cpp)
 set_target_properties(sv_python PROPERTIES
   OUTPUT_NAME shadowvol
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/shadowvol)
+set(SV_PYTHON_SOURCES shadowvol/__init__.py shadowvol/batch.py)
+foreach(f ${SV_PYTHON_SOURCES})
+  configure_file(${f} ${CMAKE_BINARY_DIR}/python/${f} COPYONLY)
+endforeach()
 target_compile_definitions(sv_python PRIVATE SV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sv_python PRIVATE sv::cli sv_warnings)
 # Installed into the interpreter's site-packages below the install prefix (the path of its
@@ -13,7 +19,12 @@ execute_process(COMMAND ${Python3_EXECUTABLE} -c
                   "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '', 'base': ''}).lstrip('/'))"
                 OUTPUT_VARIABLE SV_PYTHON_SITE_DEFAULT OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(SV_PYTHON_INSTALL_DIR "${SV_PYTHON_SITE_DEFAULT}" CACHE STRING "Where the Python module is installed, relative to the prefix")
-install(TARGETS sv_python LIBRARY DESTINATION ${SV_PYTHON_INSTALL_DIR})
+install(TARGETS sv_python LIBRARY DESTINATION ${SV_PYTHON_INSTALL_DIR}/shadowvol)
+install(FILES ${SV_PYTHON_SOURCES} DESTINATION ${SV_PYTHON_INSTALL_DIR}/shadowvol)
+include(GNUInstallDirs)
+# shadowvol-batch: `python3 -m shadowvol.batch` with the installed package on its path.
+configure_file(shadowvol-batch.in ${CMAKE_BINARY_DIR}/python/shadowvol-batch @ONLY)
+install(PROGRAMS ${CMAKE_BINARY_DIR}/python/shadowvol-batch DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The static libraries it links go into a shared object.
 set_target_properties(sv_core sv_render sv_occ sv_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

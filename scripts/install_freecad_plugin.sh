@@ -25,7 +25,8 @@ if [ "$do_build" -eq 1 ]; then
   fi
   cmake --build "$build" --target sv_python -j "$(nproc)"
 fi
-module=$(ls "$build"/python/shadowvol*.so 2>/dev/null | head -n 1 || true)
+# The package build/python/shadowvol/ (the compiled module inside, plus batch.py).
+module=$(ls "$build"/python/shadowvol/shadowvol*.so 2>/dev/null | head -n 1 || true)
 if [ -z "$module" ]; then
   echo "install_freecad_plugin.sh: no Python module in $build/python (configure with python3-dev and pybind11-dev, SV_PYTHON=ON)" >&2
   exit 1
@@ -42,6 +43,6 @@ fi
 target="$mod/ShadowVol"
 mkdir -p "$target"
 for f in "$here"/plugins/freecad/*.py; do ln -sfn "$f" "$target/$(basename "$f")"; done
-rm -f "$target"/shadowvol*.so
-ln -sfn "$(cd "$(dirname "$module")" && pwd)/$(basename "$module")" "$target/$(basename "$module")"
-echo "install_freecad_plugin.sh: plugin linked into $target (module $(basename "$module"))"
+rm -f "$target"/shadowvol*.so  # the module itself, as earlier versions linked it
+ln -sfn "$(cd "$(dirname "$module")" && pwd)" "$target/shadowvol"
+echo "install_freecad_plugin.sh: plugin linked into $target (package shadowvol/, module $(basename "$module"))"

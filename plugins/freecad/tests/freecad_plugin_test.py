@@ -93,8 +93,8 @@ def test_loaded(FreeCAD):
     mod = os.path.join(FreeCAD.getUserAppDataDir(), "Mod", "ShadowVol")
     check(os.path.dirname(os.path.abspath(shadowvol_freecad.__file__)) == os.path.abspath(mod),
           "the plugin is loaded from FreeCAD's Mod folder %s (got %s)" % (mod, shadowvol_freecad.__file__))
-    check(os.path.dirname(os.path.abspath(shadowvol.__file__)) == os.path.abspath(mod),
-          "the module is loaded from the plugin's folder (got %s)" % shadowvol.__file__)
+    check(os.path.dirname(os.path.dirname(os.path.abspath(shadowvol.__file__))) == os.path.abspath(mod),
+          "the package is loaded from the plugin's folder (got %s)" % shadowvol.__file__)
     say("ok: plugin and module loaded from " + mod)
 
 

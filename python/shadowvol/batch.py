@@ -1,0 +1,542 @@
+"""shadowvol batch: one shadowvol command over a part library, on this machine or a Dask cluster.
+
+    python3 -m shadowvol.batch COMMAND INPUTS... --out DIR [command options]
+                               [--workers N | --scheduler tcp://HOST:PORT] [--timeout S] [--force]
+
+COMMAND is access, silhouettes, volume or render; INPUTS are STEP files, folders (searched
+recursively for *.step / *.stp, any case) and list files (*.txt, *.lst, *.list: one path per line,
+relative to the list's folder, '#' comments). Each input gets a folder DIR/<its path below the input
+folder, or its name>/ with the command's outputs (the report as report.json, shapes as BREP text,
+images as PNG: what the module's function returns, see OUTPUTS) and batch.json (input, content
+hash, options, status, exit code, message, key figures, time, worker); DIR/summary.json and
+DIR/summary.csv list every input. See docs/batch.md.
+
+Scheduling is Dask's (distributed): by default an embedded local cluster of --workers processes
+(one per core), or an existing cluster with --scheduler; the same tasks either way. A task runs one
+input in a child process of the worker (`python3 -m shadowvol.batch --one`), so that --timeout can
+end it and a crash of the command ends only that child; the child calls the module's function on
+the file (compute()). Outputs are written to temporary names and renamed; batch.json is written
+last, so a folder without it is redone. A worker that dies has its tasks run again elsewhere by
+the scheduler (at most --retries more times: distributed.scheduler.allowed-failures, set for the
+local cluster; an external scheduler keeps its own setting); a file whose task killed that many
+workers is recorded as failed with the scheduler's message.
+
+Exit codes: 0 every input done, 4 some failed or partial (see summary.json), 2 bad command line,
+3 no input found or an input names nothing.
+"""
+import argparse
+import csv
+import ctypes
+import hashlib
+import io
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+EXIT_OK, EXIT_USAGE, EXIT_INPUT, EXIT_PARTIAL, EXIT_TIMEOUT = 0, 2, 3, 4, 6
+STEP_SUFFIXES = (".step", ".stp")
+LIST_SUFFIXES = (".txt", ".lst", ".list")
+RECORD = "batch.json"
+RECORD_VERSION = 1
+
+
+# ---------------------------------------------------------------------------------------------
+# The command on one file (the only place that knows the module's API: swap it here).
+
+def compute(command, path, options):
+    """Run `command` of the shadowvol module on the STEP file `path` with keyword `options`.
+    Returns (outputs, report, partial, warnings): outputs maps file names to bytes."""
+    import shadowvol
+    result = getattr(shadowvol, command)(path, **options)
+    report = result["report"]
+    outputs = {"report.json": (json.dumps(report, indent=2, sort_keys=True) + "\n").encode()}
+    if command == "access":
+        outputs["part.brep"] = result["part"]["brep"].encode()
+        outputs["part_faces.json"] = json_bytes({k: result["part"][k] for k in ("faces", "classes", "face_colors")})
+        for i, line in enumerate(result["parting_lines"], 1):
+            outputs["parting_lines_%d.brep" % i] = line["brep"].encode()
+    elif command in ("silhouettes", "volume"):
+        for i, light in enumerate(result["lights"], 1):
+            outputs["light_%d.brep" % i] = light["brep"].encode()
+            names = light.get("curves", light.get("faces"))
+            outputs["light_%d.json" % i] = json_bytes({"name": light["name"], "names": names})
+        if result.get("model"):
+            outputs["model.brep"] = result["model"]["brep"].encode()
+    elif command == "render":
+        outputs["render.png"] = result["png"]
+        if result.get("shadow_mask"):
+            outputs["shadow_mask.png"] = result["shadow_mask"]
+    return outputs, report, result["partial"], list(result["warnings"])
+
+
+def figures(command, report):
+    """The key figures of a report for the summary (counts the command reports)."""
+    f = {"faces": report.get("faces")}
+    if command == "access":
+        for d in report.get("directions", []):
+            for k, v in (d.get("area_by_class") or d.get("classes") or {}).items():
+                f.setdefault(k, 0)
+                if isinstance(v, (int, float)):
+                    f[k] += v
+    elif command in ("silhouettes", "volume"):
+        key = "curves" if command == "silhouettes" else "surfaces"
+        f[key] = sum(len(light.get(key, [])) for light in report.get("lights", []))
+    elif command == "render":
+        f["size"] = "x".join(str(v) for v in report.get("camera", {}).get("size", []))
+    return {k: v for k, v in f.items() if v is not None}
+
+
+def json_bytes(value):
+    return (json.dumps(value, indent=2, sort_keys=True) + "\n").encode()
+
+
+# ---------------------------------------------------------------------------------------------
+# Command line.
+
+def parser():
+    p = argparse.ArgumentParser(prog="shadowvol batch", description="One shadowvol command over many STEP files "
+                                "(docs/batch.md).")
+    p.add_argument("command", choices=("access", "silhouettes", "volume", "render"))
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="STEP files, folders (recursive *.step, *.stp) or list files (*.txt, *.lst, *.list)")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (one folder per input, summary.json, summary.csv)")
+    g = p.add_argument_group("cluster")
+    g.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="N", help="local worker processes (default: one per core)")
+    g.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://host:port) instead of the local cluster")
+    g.add_argument("--timeout", type=float, metavar="S", help="seconds for one input (its child process is killed; status failed, exit code 6)")
+    g.add_argument("--retries", type=int, default=2, metavar="K", help="times a task is run again after the worker running it died (default 2)")
+    g.add_argument("--force", action="store_true", help="redo inputs that already have a matching batch.json")
+    g.add_argument("--retry-failed", action="store_true", help="redo the inputs recorded as failed")
+    g.add_argument("--quiet", action="store_true", help="no progress line")
+    c = p.add_argument_group("command options (as the shadowvol command's)")
+    c.add_argument("--dir", action="append", dest="dirs", metavar="X,Y,Z", help="access: direction of access (repeatable)")
+    c.add_argument("--mould", action="store_true", help="access: two-part mould")
+    c.add_argument("--search", action="store_true", help="access: search the direction")
+    c.add_argument("--light", action="append", dest="lights", metavar="SPEC", help="dir:X,Y,Z or point:X,Y,Z (repeatable)")
+    c.add_argument("--scene", metavar="FILE")
+    c.add_argument("--clip-box", metavar="X0,Y0,Z0,X1,Y1,Z1")
+    c.add_argument("--with-model", action="store_true")
+    c.add_argument("--size", metavar="WxH")
+    c.add_argument("--eye", metavar="X,Y,Z")
+    c.add_argument("--target", metavar="X,Y,Z")
+    c.add_argument("--up", metavar="X,Y,Z")
+    c.add_argument("--fov", type=float)
+    c.add_argument("--volumes", metavar="MODE")
+    c.add_argument("--shadow-mask", action="store_true")
+    c.add_argument("--no-shadows", action="store_true")
+    c.add_argument("--tol", type=float)
+    c.add_argument("--threads", type=int, default=1, help="threads of one input (default 1: the workers are the parallelism)")
+    c.add_argument("--face-timeout", type=float)
+    return p
+
+
+# Which command takes which option (the module's keyword names).
+COMMAND_OPTIONS = {
+    "access": ("dirs", "mould", "search"),
+    "silhouettes": ("lights", "scene"),
+    "volume": ("lights", "scene", "clip_box", "with_model"),
+    "render": ("lights", "scene", "size", "eye", "target", "up", "fov", "volumes", "shadow_mask", "no_shadows"),
+}
+COMMON_OPTIONS = ("tol", "threads", "face_timeout")
+DEFAULTS = {"mould": False, "search": False, "with_model": False, "shadow_mask": False, "no_shadows": False}
+
+
+def command_options(args):
+    """The module keywords of args; an option the command does not take is a usage error."""
+    allowed = COMMAND_OPTIONS[args.command] + COMMON_OPTIONS
+    options = {}
+    for name in set(sum(COMMAND_OPTIONS.values(), ())) | set(COMMON_OPTIONS):
+        value = getattr(args, name)
+        if value is None or value == DEFAULTS.get(name):
+            continue
+        if name not in allowed:
+            flag = {"dirs": "dir", "lights": "light"}.get(name, name).replace("_", "-")
+            raise UsageError("--%s is not an option of %s" % (flag, args.command))
+        options[name] = value
+    return options
+
+
+class UsageError(Exception):
+    pass
+
+
+class InputError(Exception):
+    pass
+
+
+# ---------------------------------------------------------------------------------------------
+# Inputs: (absolute path, output folder relative to --out).
+
+def is_step_name(name):
+    return name.lower().endswith(STEP_SUFFIXES)
+
+
+def folder_inputs(root):
+    found = []
+    for here, dirs, files in os.walk(root, onerror=None, followlinks=False):
+        dirs.sort()
+        for name in sorted(files):
+            if is_step_name(name):
+                path = os.path.join(here, name)
+                found.append((os.path.abspath(path), os.path.relpath(path, root)))
+    return found
+
+
+def list_inputs(list_file):
+    base = os.path.dirname(os.path.abspath(list_file))
+    try:
+        with open(list_file, encoding="utf-8") as f:
+            lines = [ln.strip() for ln in f]
+    except OSError as e:
+        raise InputError("%s: cannot read the list: %s" % (list_file, e.strerror))
+    found = []
+    for line in lines:
+        if line and not line.startswith("#"):
+            found += expand(os.path.join(base, line), from_list=True)
+    return found
+
+
+def expand(arg, from_list=False):
+    if os.path.isdir(arg):
+        return folder_inputs(arg)
+    if not from_list and arg.lower().endswith(LIST_SUFFIXES) and os.path.isfile(arg):
+        return list_inputs(arg)
+    if not os.path.lexists(arg):
+        raise InputError("%s: no such file or folder" % arg)
+    return [(os.path.abspath(arg), os.path.basename(arg))]
+
+
+def collect_inputs(args):
+    """Every input once, in order; two inputs that would share an output folder are an error."""
+    seen, by_out, out = set(), {}, []
+    for arg in args:
+        for path, rel in expand(arg):
+            if path in seen:
+                continue
+            seen.add(path)
+            if rel in by_out:
+                raise InputError("%s and %s would both write %s (give their common folder instead)" % (by_out[rel], path, rel))
+            by_out[rel] = path
+            out.append((path, rel))
+    return out
+
+
+def file_hash(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return "sha256:" + h.hexdigest()
+
+
+def options_key(command, options):
+    """What an output depends on besides the input: the command, its options, the module's version."""
+    from . import __version__
+    return {"command": command, "options": options, "version": __version__}
+
+
+# ---------------------------------------------------------------------------------------------
+# One input on a worker: a child process runs compute(); the worker writes batch.json.
+
+def write_atomic(path, data):
+    tmp = "%s.tmp-%d" % (path, os.getpid())
+    with open(tmp, "wb") as f:
+        f.write(data)
+    os.replace(tmp, path)
+
+
+def remove_outputs(folder, keep=()):
+    """Remove the files of an earlier run (and temporary files of a killed one) except `keep`."""
+    for name in os.listdir(folder):
+        if name not in keep:
+            try:
+                os.remove(os.path.join(folder, name))
+            except OSError:
+                pass
+
+
+def worker_name():
+    try:
+        from distributed import get_worker
+        return get_worker().address
+    except (ImportError, ValueError):
+        return "%s:%d" % (socket.gethostname(), os.getpid())
+
+
+def run_task(spec):
+    """Run one input (spec: path, rel, out, command, options, timeout, retries) and record it."""
+    start = time.time()
+    folder = os.path.join(spec["out"], spec["rel"])
+    record = {"record_version": RECORD_VERSION, "input": spec["path"], "output": spec["rel"], "hash": None,
+              "key": spec["key"], "status": "failed", "exit_code": None, "message": "", "warnings": [],
+              "figures": {}, "outputs": {}, "worker": worker_name(), "attempts": 0}
+    os.makedirs(folder, exist_ok=True)
+    remove_outputs(folder)  # batch.json first of all: a folder without it is redone
+    try:
+        record["hash"] = file_hash(spec["path"])
+    except OSError as e:
+        record.update(exit_code=EXIT_INPUT, message="shadowvol: %s: cannot read the file: %s" % (spec["path"], e.strerror))
+    else:
+        run_child(spec, folder, record)
+    record["seconds"] = round(time.time() - start, 3)
+    write_atomic(os.path.join(folder, RECORD), json_bytes(record))
+    return record
+
+
+def run_child(spec, folder, record):
+    """compute() in `python3 -m shadowvol.batch --one` (killed after spec['timeout'] seconds); a
+    child that dies without a result is run again up to spec['retries'] times."""
+    result_path = os.path.join(folder, ".result-%d.json" % os.getpid())
+    package_parent = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [package_parent, os.environ.get("PYTHONPATH")])))
+    payload = json.dumps({"path": spec["path"], "command": spec["command"], "options": spec["options"],
+                          "folder": folder, "result": result_path, "parent": os.getpid()})
+    for attempt in range(1, spec["retries"] + 2):
+        record["attempts"] = attempt
+        try:
+            p = subprocess.run([sys.executable, "-m", "shadowvol.batch", "--one"], input=payload, text=True, env=env,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=spec["timeout"])
+        except subprocess.TimeoutExpired:
+            remove_outputs(folder)
+            record.update(exit_code=EXIT_TIMEOUT, message="shadowvol: %s: timed out after %g s (--timeout)" % (spec["path"], spec["timeout"]))
+            return
+        if os.path.exists(result_path):
+            with open(result_path) as f:
+                record.update(json.load(f))
+            os.remove(result_path)
+            return
+        remove_outputs(folder)
+        how = "signal %d" % -p.returncode if p.returncode < 0 else "exit code %d" % p.returncode
+        last = (p.stderr.strip().splitlines() or [""])[-1]
+        record.update(exit_code=p.returncode, message="shadowvol: %s: the command's process ended with %s %d time(s)%s"
+                      % (spec["path"], how, attempt, (": " + last) if last else ""))
+
+
+def die_with_parent(parent):
+    """The child ends when the worker that started it does (Linux prctl PR_SET_PDEATHSIG)."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:
+        sys.exit(1)
+
+
+def child_main():
+    """--one: the spec on stdin; outputs into its folder; the result (JSON) into its result file."""
+    spec = json.load(sys.stdin)
+    die_with_parent(spec["parent"])
+    folder = spec["folder"]
+    result = {"status": "failed", "exit_code": 1, "message": "", "warnings": [], "figures": {}, "outputs": {}}
+    try:
+        import shadowvol
+        try:
+            outputs, report, partial, warnings = compute(spec["command"], spec["path"], spec["options"])
+        except shadowvol.Error as e:
+            result.update(exit_code=getattr(e, "exit_code", 1), message=str(e))
+        else:
+            for name, data in outputs.items():
+                write_atomic(os.path.join(folder, name), data)
+            result.update(status="partial" if partial else "done", exit_code=EXIT_PARTIAL if partial else EXIT_OK,
+                          message="\n".join(warnings), warnings=warnings, figures=figures(spec["command"], report),
+                          outputs={n: {"bytes": len(d), "sha256": hashlib.sha256(d).hexdigest()} for n, d in outputs.items()})
+    except Exception as e:  # a failure of the call itself (e.g. a bad option value): the input's failure
+        result.update(exit_code=1, message="shadowvol: %s: %s: %s" % (spec["path"], type(e).__name__, e))
+    if result["status"] == "failed":
+        remove_outputs(folder, keep=(os.path.basename(spec["result"]),))
+    write_atomic(spec["result"], json_bytes(result))
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------
+# The client: what to run, the cluster, progress, summary.
+
+def recorded(folder, digest, key):
+    """The batch.json of an earlier run when it matches the input's hash and the options and its
+    outputs are all there with their sizes; else None."""
+    try:
+        with open(os.path.join(folder, RECORD)) as f:
+            record = json.load(f)
+    except (OSError, ValueError):
+        return None
+    if record.get("record_version") != RECORD_VERSION or record.get("hash") != digest or record.get("key") != key:
+        return None
+    for name, info in record.get("outputs", {}).items():
+        try:
+            if os.path.getsize(os.path.join(folder, name)) != info["bytes"]:
+                return None
+        except OSError:
+            return None
+    return record
+
+
+def plan(inputs, out, key, args, options):
+    """(specs to run, records kept from an earlier run by output folder)."""
+    todo, kept = [], {}
+    for path, rel in inputs:
+        try:
+            digest = file_hash(path)
+        except OSError:
+            digest = None
+        record = None if args.force or digest is None else recorded(os.path.join(out, rel), digest, key)
+        if record is not None and not (args.retry_failed and record["status"] == "failed"):
+            kept[rel] = record
+            continue
+        todo.append({"path": path, "rel": rel, "out": out, "command": args.command, "options": options,
+                     "key": key, "timeout": args.timeout, "retries": args.retries})
+    return todo, kept
+
+
+def start_client(args):
+    """A Dask client on --scheduler, or on a local cluster of --workers processes (loopback)."""
+    import logging
+    import dask
+    from distributed import Client, LocalCluster
+    if args.scheduler:
+        return Client(args.scheduler, timeout="20s"), None
+    dask.config.set({"distributed.scheduler.allowed-failures": args.retries})
+    cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def lost_record(spec, error):
+    """The record of a task the cluster gave up on (KilledWorker: it killed --retries + 1 workers)."""
+    name = type(error).__name__
+    what = ("its task killed %d worker processes (%s)" % (spec["retries"] + 1, name) if name == "KilledWorker"
+            else "the task failed: %s: %s" % (name, error))
+    record = {"record_version": RECORD_VERSION, "input": spec["path"], "output": spec["rel"], "hash": None,
+              "key": spec["key"], "status": "failed", "exit_code": None, "message": "shadowvol: %s: %s" % (spec["path"], what),
+              "warnings": [], "figures": {}, "outputs": {}, "worker": None, "attempts": spec["retries"] + 1}
+    try:
+        record["hash"] = file_hash(spec["path"])
+    except OSError:
+        pass
+    folder = os.path.join(spec["out"], spec["rel"])
+    os.makedirs(folder, exist_ok=True)
+    remove_outputs(folder)
+    write_atomic(os.path.join(folder, RECORD), json_bytes(record))
+    return record
+
+
+class Progress:
+    """done / failed / running, files per minute and the estimate, on one terminal line."""
+
+    def __init__(self, total, quiet):
+        self.total, self.start, self.done, self.failed = total, time.time(), 0, 0
+        self.tty = not quiet and sys.stderr.isatty()
+
+    def count(self, record):
+        if record["status"] == "failed":
+            self.failed += 1
+        else:
+            self.done += 1
+
+    def line(self, running):
+        finished = self.done + self.failed
+        minutes = max(time.time() - self.start, 1e-6) / 60
+        rate = finished / minutes
+        eta = (self.total - finished) / rate * 60 if rate > 0 else None
+        return "batch: %d/%d done %d failed %d running %d  %.1f files/min  ETA %s" % (
+            finished, self.total, self.done, self.failed, running, rate, "%.0f s" % eta if eta is not None else "-")
+
+    def show(self, running):
+        if self.tty:
+            sys.stderr.write("\r\033[K" + self.line(running))
+            sys.stderr.flush()
+
+
+def run_all(client, todo, args):
+    """Submit every spec, collect the records as they finish (by output folder)."""
+    from distributed import wait
+    futures = {client.submit(run_task, spec, key="shadowvol-batch-%d-%s" % (i, hashlib.sha1(spec["rel"].encode()).hexdigest()[:12]),
+                             pure=False): spec for i, spec in enumerate(todo)}
+    progress, records, pending = Progress(len(todo), args.quiet), {}, set(futures)
+    nthreads = sum(client.nthreads().values()) or 1
+    while pending:
+        try:
+            finished, pending = wait(pending, timeout=1, return_when="FIRST_COMPLETED")
+        except TimeoutError:  # nothing finished within the second: refresh the line
+            finished = ()
+        for fut in finished:
+            spec = futures[fut]
+            try:
+                record = fut.result()
+            except Exception as e:  # KilledWorker, or the task itself failed
+                record = lost_record(spec, e)
+            records[spec["rel"]] = record
+            progress.count(record)
+        progress.show(min(len(pending), nthreads))
+    if progress.tty:
+        sys.stderr.write("\n")
+    return records, progress
+
+
+SUMMARY_FIELDS = ("input", "output", "hash", "status", "exit_code", "message", "figures", "seconds", "worker", "run")
+
+
+def write_summary(out, inputs, records, kept):
+    rows = []
+    for path, rel in inputs:
+        record = records.get(rel) or kept.get(rel)
+        if record is None:
+            continue
+        row = {k: record.get(k) for k in SUMMARY_FIELDS if k != "run"}
+        row["run"] = "ran" if rel in records else "skipped"
+        rows.append(row)
+    write_atomic(os.path.join(out, "summary.json"), json_bytes(rows))
+    text = io.StringIO()
+    w = csv.writer(text, lineterminator="\n")
+    w.writerow(SUMMARY_FIELDS)
+    for row in rows:
+        w.writerow([";".join("%s=%s" % kv for kv in sorted(row["figures"].items())) if k == "figures"
+                    else ("" if row[k] is None else row[k]) for k in SUMMARY_FIELDS])
+    write_atomic(os.path.join(out, "summary.csv"), text.getvalue().encode())
+    return rows
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] == ["--one"]:
+        return child_main()
+    try:
+        args = parser().parse_args(argv)
+        options = command_options(args)
+        if args.workers < 1 or args.retries < 0 or (args.timeout is not None and args.timeout <= 0):
+            raise UsageError("--workers must be at least 1, --retries not negative, --timeout positive")
+    except UsageError as e:
+        print("shadowvol batch: %s" % e, file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        inputs = collect_inputs(args.inputs)
+    except InputError as e:
+        print("shadowvol batch: %s" % e, file=sys.stderr)
+        return EXIT_INPUT
+    if not inputs:
+        print("shadowvol batch: no STEP file (*.step, *.stp) in %s" % " ".join(args.inputs), file=sys.stderr)
+        return EXIT_INPUT
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    todo, kept = plan(inputs, out, options_key(args.command, options), args, options)
+    records, progress = {}, Progress(0, True)
+    if todo:
+        client, cluster = start_client(args)
+        try:
+            records, progress = run_all(client, todo, args)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    rows = write_summary(out, inputs, records, kept)
+    failed = sum(1 for r in rows if r["status"] != "done")
+    print("shadowvol batch: %d inputs: %d ran, %d skipped (done before), %d failed or partial; %s"
+          % (len(rows), len(records), len(kept), failed, os.path.join(out, "summary.json")), file=sys.stderr)
+    return EXIT_PARTIAL if failed else EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())
