@@ -36,3 +36,18 @@ if(SV_BUILD_TESTS)
   set_tests_properties(python.module PROPERTIES LABELS "python" TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
+
+# shadowvol.batch (label "batch"): a local Dask cluster of 2 worker processes on loopback, over the
+# samples and the real parts (SV_SHARED_STEP_DIR), against the serial run the fixture saves.
+if(SV_BUILD_TESTS)
+  set(_sv_batch_work ${CMAKE_CURRENT_BINARY_DIR}/batch_work)
+  foreach(mode serial cluster kill inputs)
+    add_test(NAME batch.${mode}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/batch_test.py
+              ${mode} ${CMAKE_SOURCE_DIR}/samples ${_sv_batch_work} ${SV_SHARED_STEP_DIR})
+    set_tests_properties(batch.${mode} PROPERTIES LABELS "batch" TIMEOUT 240
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  endforeach()
+  set_tests_properties(batch.serial PROPERTIES FIXTURES_SETUP sv_batch_serial)
+  set_tests_properties(batch.cluster batch.kill PROPERTIES FIXTURES_REQUIRED sv_batch_serial)
+endif()

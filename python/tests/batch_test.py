@@ -1,0 +1,265 @@
+# shadowvol.batch (ctest label "batch"): a local Dask cluster of 2 worker processes (loopback) over
+# the samples and the real parts (SV_SHARED_STEP_DIR), against the module's function called on each
+# file alone in this process (the serial run, saved by the fixture `serial`); a rerun that does
+# nothing; a worker killed mid-run; a folder of unreadable and non-STEP files, list files,
+# --timeout and usage errors.
+# Usage: batch_test.py serial|cluster|kill|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT
+#        (PYTHONPATH: the folder holding the package shadowvol)
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import shadowvol
+
+MODE, SAMPLES, WORK, SHARED_DEFAULT = sys.argv[1:2] + [os.path.abspath(a) for a in sys.argv[2:5]]
+SHARED = os.path.abspath(os.environ.get("SV_SHARED_STEP_DIR") or SHARED_DEFAULT)
+LIGHT = "dir:0.3,0.4,-1"  # silhouettes of one fixed light: the cheapest command (about 30 s for every file, serial)
+SERIAL = os.path.join(WORK, "serial")
+BATCH = [sys.executable, "-m", "shadowvol.batch", "silhouettes", "--light", LIGHT]
+
+
+def step_files(folder):
+    return sorted(os.path.join(folder, n) for n in os.listdir(folder) if n.lower().endswith((".step", ".stp")))
+
+
+def inputs():
+    """(folders given to the batch, files they hold): the samples, and the real parts when present."""
+    folders = [SAMPLES]
+    if os.path.isdir(SHARED):
+        folders.append(SHARED)
+    else:
+        print("batch_test: %s is absent: the real parts are skipped (set SV_SHARED_STEP_DIR)" % SHARED)
+    return folders, [f for d in folders for f in step_files(d)]
+
+
+def comparable_report(report):
+    """The report without what differs between two runs of the same file: timings, and the command
+    line (the module names its temporary files there)."""
+    if isinstance(report, dict):
+        return {k: comparable_report(v) for k, v in report.items() if k not in ("timing_ms", "command_line")}
+    if isinstance(report, list):
+        return [comparable_report(v) for v in report]
+    return report
+
+
+def serial():
+    """The oracle: shadowvol.silhouettes on each file alone, its shapes and report saved."""
+    shutil.rmtree(SERIAL, ignore_errors=True)
+    _, files = inputs()
+    for path in files:
+        folder = os.path.join(SERIAL, os.path.basename(path))
+        os.makedirs(folder)
+        try:
+            r = shadowvol.silhouettes(path, LIGHT, threads=1)
+            expected = {"status": "partial" if r["partial"] else "done",
+                        "report": comparable_report(r["report"]), "shapes": len(r["lights"])}
+            for i, light in enumerate(r["lights"], 1):
+                with open(os.path.join(folder, "light_%d.brep" % i), "w") as f:
+                    f.write(light["brep"])
+        except shadowvol.Error as e:
+            expected = {"status": "failed", "exit_code": e.exit_code, "message": str(e)}
+        with open(os.path.join(folder, "expected.json"), "w") as f:
+            json.dump(expected, f)
+        print("serial: %s: %s" % (path, expected["status"]))
+    if any(os.path.basename(p) == "bug29241.stp" for p in files):
+        with open(os.path.join(SERIAL, "bug29241.stp", "expected.json")) as f:
+            check(json.load(f)["status"] == "failed", "bug29241.stp fails when run alone")
+
+
+def check(ok, what):
+    if not ok:
+        raise AssertionError(what)
+    print("ok: " + what)
+
+
+def summary(out):
+    with open(os.path.join(out, "summary.json")) as f:
+        rows = json.load(f)
+    with open(os.path.join(out, "summary.csv")) as f:
+        csv_rows = list(csv.DictReader(f))
+    check([r["input"] for r in csv_rows] == [r["input"] for r in rows] and
+          [r["status"] for r in csv_rows] == [r["status"] for r in rows], "summary.csv lists what summary.json does")
+    return {os.path.basename(r["input"]): r for r in rows}
+
+
+def same_as_serial(out, files):
+    """Every input's outputs in `out` against the serial run of that file alone."""
+    rows = summary(out)
+    check(sorted(rows) == sorted(os.path.basename(p) for p in files), "one summary row per input (%d)" % len(files))
+    for path in files:
+        name = os.path.basename(path)
+        with open(os.path.join(SERIAL, name, "expected.json")) as f:
+            want = json.load(f)
+        row, folder = rows[name], os.path.join(out, name)
+        check(row["status"] == want["status"], "%s: status %s (serial: %s)" % (name, row["status"], want["status"]))
+        if want["status"] == "failed":
+            check(row["exit_code"] == want["exit_code"] and row["message"] == want["message"],
+                  "%s: the recorded failure is the serial run's: exit %s, %s" % (name, row["exit_code"], row["message"]))
+            check(sorted(os.listdir(folder)) == ["batch.json"], "%s: no output beside batch.json" % name)
+            continue
+        with open(os.path.join(folder, "report.json")) as f:
+            check(comparable_report(json.load(f)) == want["report"], "%s: report.json is the serial run's (timings aside)" % name)
+        for i in range(1, want["shapes"] + 1):
+            with open(os.path.join(folder, "light_%d.brep" % i), "rb") as a, open(os.path.join(SERIAL, name, "light_%d.brep" % i), "rb") as b:
+                check(a.read() == b.read(), "%s: light_%d.brep is byte-identical to the serial run's" % (name, i))
+
+
+def tree_state(out):
+    """Every file of `out` but the summary, with its size and modification time."""
+    state = {}
+    for here, _, names in os.walk(out):
+        for n in names:
+            p = os.path.join(here, n)
+            if not n.startswith("summary."):
+                st = os.stat(p)
+                state[os.path.relpath(p, out)] = (st.st_size, st.st_mtime_ns)
+    return state
+
+
+def run_batch(args, timeout=110):
+    start = time.time()
+    p = subprocess.run(BATCH + args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+    print("batch %s: exit %d in %.1f s: %s" % (" ".join(args), p.returncode, time.time() - start, p.stderr.strip()[-300:]))
+    return p
+
+
+def cluster():
+    folders, files = inputs()
+    out = os.path.join(WORK, "cluster")
+    shutil.rmtree(out, ignore_errors=True)
+    p = run_batch(folders + ["--out", out, "--workers", "2"])
+    failing = any(json.load(open(os.path.join(SERIAL, os.path.basename(f), "expected.json")))["status"] != "done" for f in files)
+    check(p.returncode == (4 if failing else 0), "exit code %d (4 when an input failed)" % p.returncode)
+    same_as_serial(out, files)
+    workers = {r["worker"] for r in summary(out).values()}
+    check(len(workers) == 2, "both workers ran inputs (%s)" % sorted(workers))
+    before = tree_state(out)
+    p = run_batch(folders + ["--out", out, "--workers", "2"])
+    rows = summary(out)
+    check(all(r["run"] == "skipped" for r in rows.values()), "a rerun skips every input")
+    check(tree_state(out) == before, "a rerun touches no output (%d files)" % len(before))
+    same_as_serial(out, files)
+
+
+def children(pid):
+    """The processes whose parent is `pid`: {pid: command line}."""
+    found = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open("/proc/%s/stat" % entry) as f:
+                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+                with open("/proc/%s/cmdline" % entry, "rb") as f:
+                    cmdline = f.read().replace(b"\0", b" ").decode(errors="replace")
+            except (OSError, ValueError, IndexError):
+                continue
+            if ppid == pid:
+                found[int(entry)] = cmdline
+    return found
+
+
+def kill():
+    """SIGKILL one worker process while it runs an input; every input still ends as the serial run."""
+    folders, files = inputs()
+    out = os.path.join(WORK, "kill")
+    shutil.rmtree(out, ignore_errors=True)
+    batch = subprocess.Popen(BATCH + folders + ["--out", out, "--workers", "2"], stderr=subprocess.PIPE, text=True)
+    killed, deadline = None, time.time() + 60
+    while killed is None and time.time() < deadline and batch.poll() is None:
+        time.sleep(0.2)
+        done = sum(1 for n in os.listdir(out) if os.path.exists(os.path.join(out, n, "batch.json"))) if os.path.isdir(out) else 0
+        if done < 1:
+            continue
+        for pid, cmd in children(batch.pid).items():
+            busy = [c for c in children(pid).values() if "shadowvol.batch --one" in c]
+            if "spawn_main" in cmd and busy:
+                os.kill(pid, signal.SIGKILL)
+                killed = pid
+                print("killed worker %d while it ran an input (%d inputs recorded)" % (pid, done))
+                break
+    check(killed is not None, "a worker process was killed while running an input")
+    _, err = batch.communicate(timeout=110)
+    print(err.strip()[-300:])
+    check(batch.returncode in (0, 4), "the batch ends normally after the kill (exit %d)" % batch.returncode)
+    rows = summary(out)
+    for r in rows.values():
+        check(r["status"] in ("done", "failed") and (r["status"] == "done" or r["message"]),
+              "%s: %s %s" % (os.path.basename(r["input"]), r["status"], r["message"]))
+    same_as_serial(out, files)
+
+
+def inputs_folder():
+    """A folder tree with copies of samples, a garbage .step, an empty .stp, a dangling link, an
+    unreadable copy and files that are not STEP."""
+    root = os.path.join(WORK, "inputs_in")
+    shutil.rmtree(root, ignore_errors=True)
+    os.makedirs(os.path.join(root, "sub", "deeper"))
+    os.makedirs(os.path.join(root, "folder.step"))  # a folder with a STEP name: searched, not an input
+    shutil.copy(os.path.join(SAMPLES, "pawn.step"), os.path.join(root, "sub", "deeper", "pawn.step"))
+    shutil.copy(os.path.join(SAMPLES, "torus_sphere.step"), os.path.join(root, "TORUS.STP"))
+    shutil.copy(os.path.join(SAMPLES, "part_undercut.step"), os.path.join(root, "sub", "locked.step"))
+    os.chmod(os.path.join(root, "sub", "locked.step"), 0)
+    with open(os.path.join(root, "garbage.step"), "w") as f:
+        f.write("this is not a STEP file\n")
+    open(os.path.join(root, "sub", "empty.stp"), "w").close()
+    os.symlink(os.path.join(root, "nowhere.step"), os.path.join(root, "dangling.step"))
+    for name in ("notes.txt", "model.iges", "step"):
+        with open(os.path.join(root, name), "w") as f:
+            f.write("ISO-10303-21;\n")
+    return root
+
+
+def inputs_case():
+    root = inputs_folder()
+    out = os.path.join(WORK, "inputs_out")
+    shutil.rmtree(out, ignore_errors=True)
+    p = run_batch([root, "--out", out, "--workers", "2"])
+    check(p.returncode == 4, "exit 4: some inputs failed")
+    with open(os.path.join(out, "summary.json")) as f:
+        rows = {r["output"]: r for r in json.load(f)}
+    want = {"TORUS.STP", "dangling.step", "garbage.step", "sub/deeper/pawn.step", "sub/empty.stp", "sub/locked.step"}
+    check(set(rows) == want, "the *.step / *.stp files of the tree, any case, and nothing else (%s)" % sorted(rows))
+    for name in ("TORUS.STP", "sub/deeper/pawn.step"):
+        check(rows[name]["status"] == "done" and os.path.isfile(os.path.join(out, name, "light_1.brep")),
+              "%s: done, its outputs in %s/ (the input tree mirrored)" % (name, name))
+    for name, says in (("garbage.step", "garbage.step"), ("sub/empty.stp", "empty.stp"),
+                       ("dangling.step", "cannot read the file: No such file or directory")):
+        r = rows[name]
+        check(r["status"] == "failed" and r["exit_code"] == 3 and says in r["message"] and r["message"].startswith("shadowvol: "),
+              "%s: failed, exit 3: %s" % (name, r["message"]))
+        check(sorted(os.listdir(os.path.join(out, name))) == ["batch.json"], "%s: no output but batch.json" % name)
+    locked = rows["sub/locked.step"]
+    if os.geteuid() == 0:  # root reads a file whatever its mode
+        check(locked["status"] == "done", "sub/locked.step (mode 000) is read by root: done")
+    else:
+        check(locked["status"] == "failed" and "Permission denied" in locked["message"], "sub/locked.step: %s" % locked["message"])
+    # A list file (paths relative to it) and --timeout, into another folder.
+    listed = os.path.join(WORK, "inputs_list.lst")
+    with open(listed, "w") as f:
+        f.write("# two inputs\ninputs_in/TORUS.STP\n\ninputs_in/sub/deeper/pawn.step\n")
+    out2 = os.path.join(WORK, "inputs_timeout")
+    shutil.rmtree(out2, ignore_errors=True)
+    p = run_batch([listed, "--out", out2, "--workers", "1", "--timeout", "0.05"])
+    with open(os.path.join(out2, "summary.json")) as f:
+        rows = json.load(f)
+    check([r["output"] for r in rows] == ["TORUS.STP", "pawn.step"], "the list file's two inputs, in its order")
+    check(all(r["status"] == "failed" and r["exit_code"] == 6 and "timed out after 0.05 s" in r["message"] for r in rows),
+          "--timeout 0.05: both recorded as timed out (exit code 6)")
+    # Usage and input errors: one line, documented exit codes, no summary.
+    for args, code, says in (([root, "--dir", "0,0,1"], 2, "--dir is not an option of silhouettes"),
+                             ([os.path.join(root, "sub", "nothing")], 3, "no such file or folder"),
+                             ([os.path.join(root, "folder.step")], 3, "no STEP file")):
+        out3 = os.path.join(WORK, "inputs_usage")
+        shutil.rmtree(out3, ignore_errors=True)
+        p = run_batch(args + ["--out", out3])
+        check(p.returncode == code and says in p.stderr and len(p.stderr.strip().splitlines()) == 1 and
+              not os.path.exists(os.path.join(out3, "summary.json")), "%s: exit %d, %s" % (args[-1], code, p.stderr.strip()))
+
+
+if __name__ == "__main__":
+    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case}[MODE]()
