@@ -298,7 +298,8 @@ def run_child(spec, folder, record):
     for attempt in range(1, spec["retries"] + 2):
         record["attempts"] = attempt
         try:
-            p = subprocess.run([sys.executable, "-m", "shadowvol.batch", "--one"], input=payload, text=True, env=env,
+            # The input's path on the command line only names the child (in ps, top); the spec is on stdin.
+            p = subprocess.run([sys.executable, "-m", "shadowvol.batch", "--one", spec["path"]], input=payload, text=True, env=env,
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=spec["timeout"])
         except subprocess.TimeoutExpired:
             remove_outputs(folder)

@@ -193,6 +193,38 @@ def kill():
     same_as_serial(out, files)
 
 
+def killer():
+    """An input whose task kills its worker every time (this test kills whichever worker runs
+    linkrods.step, the slowest part): after --retries 1, that is twice, it is recorded as failed with
+    the scheduler's reason, and the other input is done."""
+    slow = os.path.join(SHARED, "linkrods.step")
+    if not os.path.isfile(slow):
+        print("batch_test: %s is absent: the killer test is skipped (set SV_SHARED_STEP_DIR)" % slow)
+        return
+    out = os.path.join(WORK, "killer")
+    shutil.rmtree(out, ignore_errors=True)
+    torus = os.path.join(SAMPLES, "torus_sphere.step")
+    batch = subprocess.Popen(BATCH + [slow, torus, "--out", out, "--workers", "2", "--retries", "1"],
+                             stderr=subprocess.PIPE, text=True)
+    kills, deadline = set(), time.time() + 90
+    while batch.poll() is None and time.time() < deadline:
+        time.sleep(0.2)
+        for pid, cmd in children(batch.pid).items():
+            if "spawn_main" in cmd and pid not in kills and any("--one " + slow in c for c in children(pid).values()):
+                os.kill(pid, signal.SIGKILL)
+                kills.add(pid)
+                print("killed worker %d while it ran %s" % (pid, slow))
+    _, err = batch.communicate(timeout=60)
+    print(err.strip()[-300:])
+    rows = summary(out)
+    check(len(kills) == 2, "the workers running linkrods.step were killed twice (%d)" % len(kills))
+    r = rows["linkrods.step"]
+    check(r["status"] == "failed" and "killed 2 worker processes" in r["message"], "linkrods.step: %s" % r["message"])
+    check(sorted(os.listdir(os.path.join(out, "linkrods.step"))) == ["batch.json"], "linkrods.step: no output but batch.json")
+    check(rows["torus_sphere.step"]["status"] == "done", "torus_sphere.step: done")
+    check(batch.returncode == 4, "exit 4: an input failed")
+
+
 def inputs_folder():
     """A folder tree with copies of samples, a garbage .step, an empty .stp, a dangling link, an
     unreadable copy and files that are not STEP."""
@@ -262,4 +294,4 @@ def inputs_case():
 
 
 if __name__ == "__main__":
-    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case}[MODE]()
+    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer}[MODE]()
