@@ -25,6 +25,8 @@ include(GNUInstallDirs)
 # shadowvol-batch: `python3 -m shadowvol.batch` with the installed package on its path.
 configure_file(shadowvol-batch.in ${CMAKE_BINARY_DIR}/python/shadowvol-batch @ONLY)
 install(PROGRAMS ${CMAKE_BINARY_DIR}/python/shadowvol-batch DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `shadowvol batch ...` execs it (cli/main.cpp): beside the executable once installed, this one in the build.
+target_compile_definitions(shadowvol PRIVATE SV_BATCH_BUILD_SCRIPT="${CMAKE_BINARY_DIR}/python/shadowvol-batch")
 # The static libraries it links go into a shared object.
 set_target_properties(sv_core sv_render sv_occ sv_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -44,7 +46,7 @@ if(SV_BUILD_TESTS)
   foreach(mode serial cluster kill killer inputs)
     add_test(NAME batch.${mode}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/batch_test.py
-              ${mode} ${CMAKE_SOURCE_DIR}/samples ${_sv_batch_work} ${SV_SHARED_STEP_DIR})
+              ${mode} ${CMAKE_SOURCE_DIR}/samples ${_sv_batch_work} ${SV_SHARED_STEP_DIR} $<TARGET_FILE:shadowvol>)
     set_tests_properties(batch.${mode} PROPERTIES LABELS "batch" TIMEOUT 240
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   endforeach()

@@ -3,7 +3,7 @@
 # file alone in this process (the serial run, saved by the fixture `serial`); a rerun that does
 # nothing; a worker killed mid-run; a folder of unreadable and non-STEP files, list files,
 # --timeout and usage errors.
-# Usage: batch_test.py serial|cluster|kill|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT
+# Usage: batch_test.py serial|cluster|kill|killer|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
 #        (PYTHONPATH: the folder holding the package shadowvol)
 import csv
 import json
@@ -16,7 +16,7 @@ import time
 
 import shadowvol
 
-MODE, SAMPLES, WORK, SHARED_DEFAULT = sys.argv[1:2] + [os.path.abspath(a) for a in sys.argv[2:5]]
+MODE, SAMPLES, WORK, SHARED_DEFAULT, EXE = sys.argv[1:2] + [os.path.abspath(a) for a in sys.argv[2:6]]
 SHARED = os.path.abspath(os.environ.get("SV_SHARED_STEP_DIR") or SHARED_DEFAULT)
 LIGHT = "dir:0.3,0.4,-1"  # silhouettes of one fixed light: the cheapest command (about 30 s for every file, serial)
 SERIAL = os.path.join(WORK, "serial")
@@ -291,6 +291,16 @@ def inputs_case():
         p = run_batch(args + ["--out", out3])
         check(p.returncode == code and says in p.stderr and len(p.stderr.strip().splitlines()) == 1 and
               not os.path.exists(os.path.join(out3, "summary.json")), "%s: exit %d, %s" % (args[-1], code, p.stderr.strip()))
+    # `shadowvol batch` is the same entry point (cli/main.cpp execs shadowvol-batch), without PYTHONPATH.
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    p = subprocess.run([EXE, "batch", "silhouettes", root, "--dir", "0,0,1", "--out", out3], stderr=subprocess.PIPE, text=True, env=env)
+    check(p.returncode == 2 and p.stderr.strip() == "shadowvol batch: --dir is not an option of silhouettes",
+          "shadowvol batch runs shadowvol-batch: %s" % p.stderr.strip())
+    out4 = os.path.join(WORK, "inputs_cli")
+    shutil.rmtree(out4, ignore_errors=True)
+    p = subprocess.run([EXE, "batch", "silhouettes", os.path.join(root, "TORUS.STP"), "--light", LIGHT, "--out", out4, "--workers", "1"],
+                       stderr=subprocess.PIPE, text=True, env=env, timeout=100)
+    check(p.returncode == 0 and summary(out4)["TORUS.STP"]["status"] == "done", "shadowvol batch over one file: done")
 
 
 if __name__ == "__main__":
