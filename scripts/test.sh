@@ -33,9 +33,9 @@ if [ "$sanitize" -eq 1 ]; then
   "$here/scripts/setup.sh" "$here/build-asan" -DSV_SANITIZE=ON -DSV_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
   # The sanitizer pass runs the same suites (the stress label is run on request: ctest -L stress;
-  # freecad, python: they load the module into an interpreter that is not instrumented).
+  # freecad, python, batch: they load the module into an interpreter that is not instrumented).
   LSAN_OPTIONS=suppressions=$here/scripts/lsan.supp:print_suppressions=0 ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|sweep|bench|real|slow|freecad|python"
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" -LE "stress|sweep|bench|real|slow|freecad|python|batch"
 fi
 
 if [ "$fuzz" -eq 1 ]; then

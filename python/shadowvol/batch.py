@@ -22,7 +22,8 @@ local cluster; an external scheduler keeps its own setting); a file whose task k
 workers is recorded as failed with the scheduler's message.
 
 Exit codes: 0 every input done, 4 some failed or partial (see summary.json), 2 bad command line,
-3 no input found or an input names nothing.
+3 no input found or an input names nothing, 130 interrupted (Ctrl-C; the summary lists what was
+recorded).
 """
 import argparse
 import csv
@@ -38,7 +39,7 @@ import sys
 import tempfile
 import time
 
-EXIT_OK, EXIT_USAGE, EXIT_INPUT, EXIT_PARTIAL, EXIT_TIMEOUT = 0, 2, 3, 4, 6
+EXIT_OK, EXIT_USAGE, EXIT_INPUT, EXIT_PARTIAL, EXIT_TIMEOUT, EXIT_INTERRUPTED = 0, 2, 3, 4, 6, 130
 STEP_SUFFIXES = (".step", ".stp")
 LIST_SUFFIXES = (".txt", ".lst", ".list")
 RECORD = "batch.json"
@@ -331,6 +332,7 @@ def child_main():
     """--one: the spec on stdin; outputs into its folder; the result (JSON) into its result file."""
     spec = json.load(sys.stdin)
     die_with_parent(spec["parent"])
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C on the terminal is the client's; this child ends with its worker
     folder = spec["folder"]
     result = {"status": "failed", "exit_code": 1, "message": "", "warnings": [], "figures": {}, "outputs": {}}
     try:
@@ -429,6 +431,7 @@ class Progress:
 
     def __init__(self, total, quiet):
         self.total, self.start, self.done, self.failed = total, time.time(), 0, 0
+        self.interrupted = False
         self.tty = not quiet and sys.stderr.isatty()
 
     def count(self, record):
@@ -463,6 +466,9 @@ def run_all(client, todo, args):
             finished, pending = wait(pending, timeout=1, return_when="FIRST_COMPLETED")
         except TimeoutError:  # nothing finished within the second: refresh the line
             finished = ()
+        except KeyboardInterrupt:  # Ctrl-C: the summary of what is recorded so far, exit 130
+            progress.interrupted = True
+            break
         for fut in finished:
             spec = futures[fut]
             try:
@@ -534,8 +540,11 @@ def main(argv=None):
                 cluster.close()
     rows = write_summary(out, inputs, records, kept)
     failed = sum(1 for r in rows if r["status"] != "done")
-    print("shadowvol batch: %d inputs: %d ran, %d skipped (done before), %d failed or partial; %s"
-          % (len(rows), len(records), len(kept), failed, os.path.join(out, "summary.json")), file=sys.stderr)
+    print("shadowvol batch: %d inputs: %d ran, %d skipped (done before), %d failed or partial%s; %s"
+          % (len(inputs), len(records), len(kept), failed, ", interrupted: %d not run" % (len(inputs) - len(rows))
+             if progress.interrupted else "", os.path.join(out, "summary.json")), file=sys.stderr)
+    if progress.interrupted:
+        return EXIT_INTERRUPTED
     return EXIT_PARTIAL if failed else EXIT_OK
 
 
