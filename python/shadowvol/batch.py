@@ -219,6 +219,8 @@ def collect_inputs(args):
             if path in seen:
                 continue
             seen.add(path)
+            if rel in ("summary.json", "summary.csv"):
+                raise InputError("%s: its output folder would be the summary %s (rename it or give its folder)" % (path, rel))
             if rel in by_out:
                 raise InputError("%s and %s would both write %s (give their common folder instead)" % (by_out[rel], path, rel))
             by_out[rel] = path
@@ -385,7 +387,8 @@ def plan(inputs, out, key, args, options):
             digest = file_hash(path)
         except OSError:
             digest = None
-        record = None if args.force or digest is None else recorded(os.path.join(out, rel), digest, key)
+        # (an input still unreadable matches a record made when it was unreadable: hash None)
+        record = None if args.force else recorded(os.path.join(out, rel), digest, key)
         if record is not None and not (args.retry_failed and record["status"] == "failed"):
             kept[rel] = record
             continue
@@ -410,8 +413,12 @@ def start_client(args):
 def lost_record(spec, error):
     """The record of a task the cluster gave up on (KilledWorker: it killed --retries + 1 workers)."""
     name = type(error).__name__
-    what = ("its task killed %d worker processes (%s)" % (spec["retries"] + 1, name) if name == "KilledWorker"
-            else "the task failed: %s: %s" % (name, error))
+    if name == "KilledWorker":  # the scheduler's allowed-failures (ours for the local cluster), exceeded
+        allowed = error.allowed_failures if isinstance(getattr(error, "allowed_failures", None), int) else spec["retries"]
+        last = getattr(getattr(error, "last_worker", None), "address", None)
+        what = "its task killed %d worker processes (KilledWorker%s)" % (allowed + 1, ", the last " + last if last else "")
+    else:
+        what = "the task failed: %s: %s" % (name, error)
     record = {"record_version": RECORD_VERSION, "input": spec["path"], "output": spec["rel"], "hash": None,
               "key": spec["key"], "status": "failed", "exit_code": None, "message": "shadowvol: %s: %s" % (spec["path"], what),
               "warnings": [], "figures": {}, "outputs": {}, "worker": None, "attempts": spec["retries"] + 1}

@@ -87,6 +87,11 @@ def summary(out):
     return {os.path.basename(r["input"]): r for r in rows}
 
 
+def summary_rows(out):
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
 def same_as_serial(out, files):
     """Every input's outputs in `out` against the serial run of that file alone."""
     rows = summary(out)
@@ -270,6 +275,18 @@ def inputs_case():
         check(locked["status"] == "done", "sub/locked.step (mode 000) is read by root: done")
     else:
         check(locked["status"] == "failed" and "Permission denied" in locked["message"], "sub/locked.step: %s" % locked["message"])
+    # Resuming: a changed input is redone, the rest (failures included) skipped; --retry-failed
+    # redoes the failures only; other options redo everything.
+    with open(os.path.join(root, "TORUS.STP"), "a") as f:
+        f.write("\n")  # a blank line after END-ISO-10303-21: the same model, another content hash
+    p = run_batch([root, "--out", out, "--workers", "2"])
+    ran = sorted(r["output"] for r in summary_rows(out) if r["run"] == "ran")
+    check(ran == ["TORUS.STP"], "after TORUS.STP changed, only it is run again (%s)" % ran)
+    p = run_batch([root, "--out", out, "--workers", "2", "--retry-failed"])
+    ran = sorted(r["output"] for r in summary_rows(out) if r["run"] == "ran")
+    check(ran == ["dangling.step", "garbage.step", "sub/empty.stp"], "--retry-failed runs the failed inputs again (%s)" % ran)
+    p = run_batch([root, "--out", out, "--workers", "2", "--light", "dir:0,0,-1"])
+    check(all(r["run"] == "ran" for r in summary_rows(out)), "another --light: every input run again")
     # A list file (paths relative to it) and --timeout, into another folder.
     listed = os.path.join(WORK, "inputs_list.lst")
     with open(listed, "w") as f:
