@@ -13,9 +13,10 @@ DIR/summary.csv list every input. See docs/batch.md.
 
 Scheduling is Dask's (distributed): by default an embedded local cluster of --workers processes
 (one per core), or an existing cluster with --scheduler; the same tasks either way. A task runs one
-input in a child process of the worker (`python3 -m shadowvol.batch --one`), so that --timeout can
-end it and a crash of the command ends only that child; the child calls the module's function on
-the file (compute()). Outputs are written to temporary names and renamed; batch.json is written
+input in a child process of the worker thread (`python3 -m shadowvol.batch --serve`, which imports
+the module once and takes one input after another), so that --timeout can end it and a crash of
+the command ends only that child; the child calls the module's function on the file (compute()).
+Outputs are written to temporary names and renamed; batch.json is written
 last, so a folder without it is redone. A worker that dies has its tasks run again elsewhere by
 the scheduler (at most --retries more times: distributed.scheduler.allowed-failures, set for the
 local cluster; an external scheduler keeps its own setting); a file whose task killed that many
@@ -32,11 +33,13 @@ import hashlib
 import io
 import json
 import os
+import select
 import signal
 import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 EXIT_OK, EXIT_USAGE, EXIT_INPUT, EXIT_PARTIAL, EXIT_TIMEOUT, EXIT_INTERRUPTED = 0, 2, 3, 4, 6, 130
@@ -270,6 +273,9 @@ def worker_name():
         return "%s:%d" % (socket.gethostname(), os.getpid())
 
 
+RUNNING = ".running"  # while an input runs: the worker's host, pid and address (removed with the run)
+
+
 def run_task(spec):
     """Run one input (spec: path, rel, out, command, options, timeout, retries) and record it."""
     start = time.time()
@@ -279,6 +285,7 @@ def run_task(spec):
               "figures": {}, "outputs": {}, "worker": worker_name(), "attempts": 0}
     os.makedirs(folder, exist_ok=True)
     remove_outputs(folder)  # batch.json first of all: a folder without it is redone
+    write_atomic(os.path.join(folder, RUNNING), ("%s %d %s\n" % (socket.gethostname(), os.getpid(), record["worker"])).encode())
     try:
         record["hash"] = file_hash(spec["path"])
     except OSError as e:
@@ -287,37 +294,96 @@ def run_task(spec):
         run_child(spec, folder, record)
     record["seconds"] = round(time.time() - start, 3)
     write_atomic(os.path.join(folder, RECORD), json_bytes(record))
+    remove_outputs(folder, keep=set(record["outputs"]) | {RECORD})
     return record
 
 
+class Runner:
+    """The child process of one worker thread (`python3 -m shadowvol.batch --serve`): it imports the
+    module once, then runs one input per request (a JSON line on its stdin) and answers on a pipe of
+    its own (a JSON line; the command may print on stdout). A child that timed out is killed; one
+    that died is started again for the next request. It ends with its worker (die_with_parent)."""
+
+    def __init__(self):
+        self.proc = None
+
+    def start(self):
+        package_parent = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [package_parent, os.environ.get("PYTHONPATH")])))
+        read_fd, write_fd = os.pipe()
+        self.errors = tempfile.TemporaryFile()
+        self.proc = subprocess.Popen([sys.executable, "-m", "shadowvol.batch", "--serve", str(write_fd), str(os.getpid())],
+                                     stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self.errors,
+                                     pass_fds=(write_fd,), env=env)
+        os.close(write_fd)
+        self.answers = os.fdopen(read_fd, "rb")
+        return self.answer(120) == {"ready": True}  # the module imported (outside any --timeout)
+
+    def stop(self):
+        if self.proc is not None:
+            self.proc.kill()
+            self.proc.wait()
+            self.answers.close()
+            self.errors.close()
+            self.proc = None
+
+    def answer(self, timeout):
+        """The child's next line as a dict; 'timeout'; None when the child ended."""
+        ready, _, _ = select.select([self.answers], [], [], timeout)
+        if not ready:
+            return "timeout"
+        line = self.answers.readline()
+        return json.loads(line) if line.endswith(b"\n") else None
+
+    def run(self, request, timeout):
+        if (self.proc is None or self.proc.poll() is not None) and not (self.stop() or self.start()):
+            return None
+        try:
+            self.proc.stdin.write((json.dumps(request) + "\n").encode())
+            self.proc.stdin.flush()
+        except OSError:
+            return None
+        result = self.answer(timeout)
+        if result == "timeout":
+            self.stop()
+        return result
+
+    def death(self):
+        """How the child ended: its signal or exit code and its last line on stderr; then it is gone."""
+        if self.proc is None:
+            return None, "not started"
+        if self.proc.poll() is None:  # alive but not answering (e.g. a broken pipe): ended here
+            self.proc.kill()
+        code = self.proc.wait()
+        self.errors.seek(0)
+        last = (self.errors.read().decode(errors="replace").strip().splitlines() or [""])[-1]
+        self.stop()
+        how = "signal %d" % -code if code is not None and code < 0 else "exit code %s" % code
+        return code, how + (": " + last if last else "")
+
+
+THREAD = threading.local()  # the worker thread's Runner
+
+
 def run_child(spec, folder, record):
-    """compute() in `python3 -m shadowvol.batch --one` (killed after spec['timeout'] seconds); a
-    child that dies without a result is run again up to spec['retries'] times."""
-    result_path = os.path.join(folder, ".result-%d.json" % os.getpid())
-    package_parent = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [package_parent, os.environ.get("PYTHONPATH")])))
-    payload = json.dumps({"path": spec["path"], "command": spec["command"], "options": spec["options"],
-                          "folder": folder, "result": result_path, "parent": os.getpid()})
+    """compute() in the worker thread's Runner (killed after spec['timeout'] seconds); a child that
+    dies without an answer is started and asked again up to spec['retries'] times."""
+    runner = getattr(THREAD, "runner", None) or Runner()
+    THREAD.runner = runner
+    request = {"path": spec["path"], "command": spec["command"], "options": spec["options"], "folder": folder}
     for attempt in range(1, spec["retries"] + 2):
         record["attempts"] = attempt
-        try:
-            # The input's path on the command line only names the child (in ps, top); the spec is on stdin.
-            p = subprocess.run([sys.executable, "-m", "shadowvol.batch", "--one", spec["path"]], input=payload, text=True, env=env,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=spec["timeout"])
-        except subprocess.TimeoutExpired:
-            remove_outputs(folder)
+        result = runner.run(request, spec["timeout"])
+        if result == "timeout":
+            remove_outputs(folder, keep=(RUNNING,))
             record.update(exit_code=EXIT_TIMEOUT, message="shadowvol: %s: timed out after %g s (--timeout)" % (spec["path"], spec["timeout"]))
             return
-        if os.path.exists(result_path):
-            with open(result_path) as f:
-                record.update(json.load(f))
-            os.remove(result_path)
+        if isinstance(result, dict):
+            record.update(result)
             return
-        remove_outputs(folder)
-        how = "signal %d" % -p.returncode if p.returncode < 0 else "exit code %d" % p.returncode
-        last = (p.stderr.strip().splitlines() or [""])[-1]
-        record.update(exit_code=p.returncode, message="shadowvol: %s: the command's process ended with %s %d time(s)%s"
-                      % (spec["path"], how, attempt, (": " + last) if last else ""))
+        remove_outputs(folder, keep=(RUNNING,))
+        code, how = runner.death()
+        record.update(exit_code=code, message="shadowvol: %s: the command's process ended (%s), %d time(s)" % (spec["path"], how, attempt))
 
 
 def die_with_parent(parent):
@@ -330,30 +396,43 @@ def die_with_parent(parent):
         sys.exit(1)
 
 
-def child_main():
-    """--one: the spec on stdin; outputs into its folder; the result (JSON) into its result file."""
-    spec = json.load(sys.stdin)
-    die_with_parent(spec["parent"])
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C on the terminal is the client's; this child ends with its worker
-    folder = spec["folder"]
+def run_one(request):
+    """One input in the child: outputs into its folder; the result for batch.json."""
+    import shadowvol
+    folder = request["folder"]
     result = {"status": "failed", "exit_code": 1, "message": "", "warnings": [], "figures": {}, "outputs": {}}
     try:
-        import shadowvol
         try:
-            outputs, report, partial, warnings = compute(spec["command"], spec["path"], spec["options"])
+            outputs, report, partial, warnings = compute(request["command"], request["path"], request["options"])
         except shadowvol.Error as e:
             result.update(exit_code=getattr(e, "exit_code", 1), message=str(e))
         else:
             for name, data in outputs.items():
                 write_atomic(os.path.join(folder, name), data)
             result.update(status="partial" if partial else "done", exit_code=EXIT_PARTIAL if partial else EXIT_OK,
-                          message="\n".join(warnings), warnings=warnings, figures=figures(spec["command"], report),
+                          message="\n".join(warnings), warnings=warnings, figures=figures(request["command"], report),
                           outputs={n: {"bytes": len(d), "sha256": hashlib.sha256(d).hexdigest()} for n, d in outputs.items()})
     except Exception as e:  # a failure of the call itself (e.g. a bad option value): the input's failure
-        result.update(exit_code=1, message="shadowvol: %s: %s: %s" % (spec["path"], type(e).__name__, e))
+        result.update(exit_code=1, message="shadowvol: %s: %s: %s" % (request["path"], type(e).__name__, e))
     if result["status"] == "failed":
-        remove_outputs(folder, keep=(os.path.basename(spec["result"]),))
-    write_atomic(spec["result"], json_bytes(result))
+        remove_outputs(folder, keep=(RUNNING,))
+    return result
+
+
+def serve_main(answer_fd, parent):
+    """--serve FD PARENT: requests on stdin, one JSON answer line each on FD."""
+    die_with_parent(parent)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C on the terminal is the client's; this child ends with its worker
+    answers = os.fdopen(answer_fd, "wb")
+
+    def say(value):
+        answers.write((json.dumps(value) + "\n").encode())
+        answers.flush()
+
+    import shadowvol  # noqa: F401 (once, before the first request)
+    say({"ready": True})
+    for line in sys.stdin:
+        say(run_one(json.loads(line)))
     return 0
 
 
@@ -464,7 +543,8 @@ class Progress:
 def run_all(client, todo, args):
     """Submit every spec, collect the records as they finish (by output folder)."""
     from distributed import wait
-    futures = {client.submit(run_task, spec, key="shadowvol-batch-%d-%s" % (i, hashlib.sha1(spec["rel"].encode()).hexdigest()[:12]),
+    from shadowvol import batch  # not __main__ (python3 -m): the workers import the task by name
+    futures = {client.submit(batch.run_task, spec, key="shadowvol-batch-%d-%s" % (i, hashlib.sha1(spec["rel"].encode()).hexdigest()[:12]),
                              pure=False): spec for i, spec in enumerate(todo)}
     progress, records, pending = Progress(len(todo), args.quiet), {}, set(futures)
     nthreads = sum(client.nthreads().values()) or 1
@@ -515,8 +595,8 @@ def write_summary(out, inputs, records, kept):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    if argv[:1] == ["--one"]:
-        return child_main()
+    if argv[:1] == ["--serve"]:
+        return serve_main(int(argv[1]), int(argv[2]))
     try:
         args = parser().parse_args(argv)
         options = command_options(args)

@@ -168,6 +168,19 @@ def children(pid):
     return found
 
 
+def running(out):
+    """{worker pid: input} from the .running files of the inputs being run (host pid address)."""
+    found = {}
+    for here, _, names in os.walk(out):
+        if ".running" in names:
+            try:
+                with open(os.path.join(here, ".running")) as f:
+                    found[int(f.read().split()[1])] = os.path.relpath(here, out)
+            except (OSError, ValueError, IndexError):
+                pass
+    return found
+
+
 def kill():
     """SIGKILL one worker process while it runs an input; every input still ends as the serial run."""
     folders, files = inputs()
@@ -180,12 +193,12 @@ def kill():
         done = sum(1 for n in os.listdir(out) if os.path.exists(os.path.join(out, n, "batch.json"))) if os.path.isdir(out) else 0
         if done < 1:
             continue
-        for pid, cmd in children(batch.pid).items():
-            busy = [c for c in children(pid).values() if "shadowvol.batch --one" in c]
-            if "spawn_main" in cmd and busy:
+        workers = [pid for pid, cmd in children(batch.pid).items() if "spawn_main" in cmd]
+        for pid, name in running(out).items():
+            if pid in workers:
                 os.kill(pid, signal.SIGKILL)
                 killed = pid
-                print("killed worker %d while it ran an input (%d inputs recorded)" % (pid, done))
+                print("killed worker %d while it ran %s (%d inputs recorded)" % (pid, name, done))
                 break
     check(killed is not None, "a worker process was killed while running an input")
     _, err = batch.communicate(timeout=110)
@@ -214,8 +227,9 @@ def killer():
     kills, deadline = set(), time.time() + 90
     while batch.poll() is None and time.time() < deadline:
         time.sleep(0.2)
-        for pid, cmd in children(batch.pid).items():
-            if "spawn_main" in cmd and pid not in kills and any("--one " + slow in c for c in children(pid).values()):
+        workers = [pid for pid, cmd in children(batch.pid).items() if "spawn_main" in cmd]
+        for pid, name in running(out).items():
+            if name == "linkrods.step" and pid in workers and pid not in kills:
                 os.kill(pid, signal.SIGKILL)
                 kills.add(pid)
                 print("killed worker %d while it ran %s" % (pid, slow))
