@@ -1,9 +1,10 @@
 # shadowvol.batch (ctest label "batch"): a local Dask cluster of 2 worker processes (loopback) over
 # the samples and the real parts (SV_SHARED_STEP_DIR), against the module's function called on each
 # file alone in this process (the serial run, saved by the fixture `serial`); a rerun that does
-# nothing; a worker killed mid-run; a folder of unreadable and non-STEP files, list files,
+# nothing; a worker killed mid-run, a worker killed each time it runs an input, the child of a
+# worker killed mid-run; a folder of unreadable and non-STEP files, list files,
 # --timeout and usage errors.
-# Usage: batch_test.py serial|cluster|kill|killer|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
+# Usage: batch_test.py serial|cluster|kill|killer|crash|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
 #        (PYTHONPATH: the folder holding the package shadowvol)
 import csv
 import json
@@ -244,6 +245,38 @@ def killer():
     check(batch.returncode == 4, "exit 4: an input failed")
 
 
+def crash():
+    """The child running linkrods.step dies (SIGKILL, as a crash of the command would end it): the
+    worker starts another and runs the input again (attempt 2), with the serial run's result."""
+    slow = os.path.join(SHARED, "linkrods.step")
+    if not os.path.isfile(slow):
+        print("batch_test: %s is absent: the crash test is skipped (set SV_SHARED_STEP_DIR)" % slow)
+        return
+    out = os.path.join(WORK, "crash")
+    shutil.rmtree(out, ignore_errors=True)
+    torus = os.path.join(SAMPLES, "torus_sphere.step")
+    batch = subprocess.Popen(BATCH + [slow, torus, "--out", out, "--workers", "2"], stderr=subprocess.PIPE, text=True)
+    killed, deadline = None, time.time() + 60
+    while killed is None and batch.poll() is None and time.time() < deadline:
+        time.sleep(0.5)
+        for pid, name in running(out).items():
+            serving = [c for c, cmd in children(pid).items() if "shadowvol.batch --serve" in cmd]
+            if name == "linkrods.step" and serving:
+                time.sleep(1)  # into the solving (linkrods.step takes about 15 s)
+                os.kill(serving[0], signal.SIGKILL)
+                killed = serving[0]
+                print("killed the child %d of worker %d while it ran linkrods.step" % (killed, pid))
+    check(killed is not None, "the child running linkrods.step was killed")
+    _, err = batch.communicate(timeout=110)
+    print(err.strip()[-300:])
+    with open(os.path.join(out, "linkrods.step", "batch.json")) as f:
+        record = json.load(f)
+    check(record["status"] == "done" and record["attempts"] == 2, "linkrods.step: done at attempt %d" % record["attempts"])
+    with open(os.path.join(out, "linkrods.step", "light_1.brep"), "rb") as a, open(os.path.join(SERIAL, "linkrods.step", "light_1.brep"), "rb") as b:
+        check(a.read() == b.read(), "linkrods.step: light_1.brep is byte-identical to the serial run's")
+    check(batch.returncode == 0, "exit 0: both inputs done")
+
+
 def inputs_folder():
     """A folder tree with copies of samples, a garbage .step, an empty .stp, a dangling link, an
     unreadable copy and files that are not STEP."""
@@ -335,4 +368,4 @@ def inputs_case():
 
 
 if __name__ == "__main__":
-    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer}[MODE]()
+    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer, "crash": crash}[MODE]()
