@@ -212,19 +212,27 @@ def kill():
     same_as_serial(out, files)
 
 
+def start_slow_and_torus(test, extra):
+    """The batch over linkrods.step (about 15 s) and torus_sphere.step, 2 workers, started into
+    WORK/test: (linkrods' path, the output folder, the batch process); no process (None) when the
+    real parts are absent."""
+    slow = os.path.join(SHARED, "linkrods.step")
+    out = os.path.join(WORK, test)
+    if not os.path.isfile(slow):
+        print("batch_test: %s is absent: the %s test is skipped (set SV_SHARED_STEP_DIR)" % (slow, test))
+        return slow, out, None
+    shutil.rmtree(out, ignore_errors=True)
+    torus = os.path.join(SAMPLES, "torus_sphere.step")
+    return slow, out, subprocess.Popen(BATCH + [slow, torus, "--out", out, "--workers", "2"] + extra, stderr=subprocess.PIPE, text=True)
+
+
 def killer():
     """An input whose task kills its worker every time (this test kills whichever worker runs
     linkrods.step, the slowest part): after --retries 1, that is twice, it is recorded as failed with
     the scheduler's reason, and the other input is done."""
-    slow = os.path.join(SHARED, "linkrods.step")
-    if not os.path.isfile(slow):
-        print("batch_test: %s is absent: the killer test is skipped (set SV_SHARED_STEP_DIR)" % slow)
+    slow, out, batch = start_slow_and_torus("killer", ["--retries", "1"])
+    if batch is None:
         return
-    out = os.path.join(WORK, "killer")
-    shutil.rmtree(out, ignore_errors=True)
-    torus = os.path.join(SAMPLES, "torus_sphere.step")
-    batch = subprocess.Popen(BATCH + [slow, torus, "--out", out, "--workers", "2", "--retries", "1"],
-                             stderr=subprocess.PIPE, text=True)
     kills, deadline = set(), time.time() + 90
     while batch.poll() is None and time.time() < deadline:
         time.sleep(0.2)
@@ -248,14 +256,9 @@ def killer():
 def crash():
     """The child running linkrods.step dies (SIGKILL, as a crash of the command would end it): the
     worker starts another and runs the input again (attempt 2), with the serial run's result."""
-    slow = os.path.join(SHARED, "linkrods.step")
-    if not os.path.isfile(slow):
-        print("batch_test: %s is absent: the crash test is skipped (set SV_SHARED_STEP_DIR)" % slow)
+    slow, out, batch = start_slow_and_torus("crash", [])
+    if batch is None:
         return
-    out = os.path.join(WORK, "crash")
-    shutil.rmtree(out, ignore_errors=True)
-    torus = os.path.join(SAMPLES, "torus_sphere.step")
-    batch = subprocess.Popen(BATCH + [slow, torus, "--out", out, "--workers", "2"], stderr=subprocess.PIPE, text=True)
     killed, deadline = None, time.time() + 60
     while killed is None and batch.poll() is None and time.time() < deadline:
         time.sleep(0.5)
