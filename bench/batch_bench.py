@@ -73,6 +73,13 @@ def command_loop(exe, files, out):
     return time.time() - start
 
 
+def report(row):
+    """One row, with the load average at its end (the machine may be shared: compare rows of a similar load)."""
+    name, n, seconds = row
+    print("%-44s %4d files %7.1f s %7.1f files/min  (load average after: %.1f)" % (name, n, seconds, n / seconds * 60, os.getloadavg()[0]),
+          flush=True)
+
+
 def main():
     a = argparse.ArgumentParser()
     a.add_argument("build")
@@ -90,12 +97,12 @@ def main():
     for w in (1, 2):
         s = timed_batch(env, [os.path.join(work, "in"), "--workers", str(w)], os.path.join(work, "out_local_%d" % w), n)
         rows.append(("local cluster, --workers %d" % w, n, s))
-        print("%-44s %4d files %7.1f s %7.1f files/min" % (rows[-1][0], n, s, n / s * 60), flush=True)
+        report(rows[-1])
     address, procs = external_cluster(env, work, 2, args.port)
     try:
         s = timed_batch(env, [os.path.join(work, "in"), "--scheduler", address], os.path.join(work, "out_scheduler"), n)
         rows.append(("--scheduler %s (2 dask-worker processes)" % address, n, s))
-        print("%-44s %4d files %7.1f s %7.1f files/min" % (rows[-1][0], n, s, n / s * 60), flush=True)
+        report(rows[-1])
     finally:
         for p in procs:
             p.terminate()
@@ -104,7 +111,7 @@ def main():
         k = min(args.loop, n)
         s = command_loop(os.path.join(build, "cli", "shadowvol"), files[:k], os.path.join(work, "out_loop"))
         rows.append(("shadowvol silhouettes, one process per file", k, s))
-        print("%-44s %4d files %7.1f s %7.1f files/min" % (rows[-1][0], k, s, k / s * 60), flush=True)
+        report(rows[-1])
 
 
 if __name__ == "__main__":

@@ -41,6 +41,7 @@ import sys
 import tempfile
 import threading
 import time
+import warnings
 
 EXIT_OK, EXIT_USAGE, EXIT_INPUT, EXIT_PARTIAL, EXIT_TIMEOUT, EXIT_INTERRUPTED = 0, 2, 3, 4, 6, 130
 STEP_SUFFIXES = (".step", ".stp")
@@ -79,14 +80,14 @@ def compute(command, path, options):
 
 
 def figures(command, report):
-    """The key figures of a report for the summary (counts the command reports)."""
-    f = {"faces": report.get("faces")}
+    """The key figures of a report for the summary: faces, and what the command counts."""
+    faces = report.get("faces")
+    f = {"faces": len(faces) if isinstance(faces, list) else faces}
     if command == "access":
-        for d in report.get("directions", []):
-            for k, v in (d.get("area_by_class") or d.get("classes") or {}).items():
-                f.setdefault(k, 0)
-                if isinstance(v, (int, float)):
-                    f[k] += v
+        f["pieces"] = report.get("stats", {}).get("pieces")
+        f["accessible_area"], f["total_area"] = report.get("accessible_area"), report.get("total_area")
+        if f["accessible_area"] is not None and f["total_area"]:
+            f["accessible_percent"] = round(100.0 * f["accessible_area"] / f["total_area"], 2)
     elif command in ("silhouettes", "volume"):
         key = "curves" if command == "silhouettes" else "surfaces"
         f[key] = sum(len(light.get(key, [])) for light in report.get("lights", []))
@@ -484,6 +485,8 @@ def start_client(args):
     if args.scheduler:
         return Client(args.scheduler, timeout="20s"), None
     dask.config.set({"distributed.scheduler.allowed-failures": args.retries})
+    # Its HTTP server (no dashboard) listens on 127.0.0.1, port 8787 or any free one: no warning.
+    warnings.filterwarnings("ignore", message="Port 8787 is already in use")
     cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address=None, silence_logs=logging.ERROR)
     return Client(cluster), cluster

@@ -3,8 +3,8 @@
 # file alone in this process (the serial run, saved by the fixture `serial`); a rerun that does
 # nothing; a worker killed mid-run, a worker killed each time it runs an input, the child of a
 # worker killed mid-run; a folder of unreadable and non-STEP files, list files,
-# --timeout and usage errors.
-# Usage: batch_test.py serial|cluster|kill|killer|crash|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
+# --timeout and usage errors; access, volume and render over one sample.
+# Usage: batch_test.py serial|cluster|kill|killer|crash|commands|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
 #        (PYTHONPATH: the folder holding the package shadowvol)
 import csv
 import json
@@ -40,9 +40,9 @@ def inputs():
 
 def comparable_report(report):
     """The report without what differs between two runs of the same file: timings, and the command
-    line (the module names its temporary files there)."""
+    line and access's parting_lines_file (the module names its temporary files there)."""
     if isinstance(report, dict):
-        return {k: comparable_report(v) for k, v in report.items() if k not in ("timing_ms", "command_line")}
+        return {k: comparable_report(v) for k, v in report.items() if k not in ("timing_ms", "command_line", "parting_lines_file")}
     if isinstance(report, list):
         return [comparable_report(v) for v in report]
     return report
@@ -280,6 +280,34 @@ def crash():
     check(batch.returncode == 0, "exit 0: both inputs done")
 
 
+def commands():
+    """access, volume and render over one sample (1 worker): each output the module's function
+    returns for that file, called here alone, byte for byte (the report: timings aside)."""
+    torus = os.path.join(SAMPLES, "torus_sphere.step")
+    cases = (("access", ["--dir", "0,0,1"], lambda: shadowvol.access(torus, "0,0,1", threads=1)),
+             ("volume", ["--light", LIGHT, "--with-model"], lambda: shadowvol.volume(torus, LIGHT, with_model=True, threads=1)),
+             ("render", ["--light", LIGHT, "--size", "64x48"], lambda: shadowvol.render(torus, LIGHT, size="64x48", threads=1)))
+    for command, options, call in cases:
+        out = os.path.join(WORK, "command_" + command)
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.run([sys.executable, "-m", "shadowvol.batch", command, torus, "--out", out, "--workers", "1"] + options,
+                           stderr=subprocess.PIPE, text=True, timeout=100)
+        check(p.returncode == 0, "%s: exit 0 (%s)" % (command, p.stderr.strip()[-200:]))
+        r, folder = call(), os.path.join(out, "torus_sphere.step")
+        expected = {"access": lambda: [("part.brep", r["part"]["brep"].encode())] +
+                    [("parting_lines_%d.brep" % i, l["brep"].encode()) for i, l in enumerate(r["parting_lines"], 1)],
+                    "volume": lambda: [("light_%d.brep" % i, l["brep"].encode()) for i, l in enumerate(r["lights"], 1)] +
+                    [("model.brep", r["model"]["brep"].encode())],
+                    "render": lambda: [("render.png", r["png"])]}[command]()
+        for name, data in expected:
+            with open(os.path.join(folder, name), "rb") as f:
+                check(f.read() == data, "%s: %s is the module's output for the file alone" % (command, name))
+        with open(os.path.join(folder, "report.json")) as f:
+            check(comparable_report(json.load(f)) == comparable_report(r["report"]), "%s: report.json (timings aside)" % command)
+        row = summary(out)["torus_sphere.step"]
+        check(row["status"] == "done" and row["figures"].get("faces") == 8, "%s: done, 8 faces in the figures (%s)" % (command, row["figures"]))
+
+
 def inputs_folder():
     """A folder tree with copies of samples, a garbage .step, an empty .stp, a dangling link, an
     unreadable copy and files that are not STEP."""
@@ -371,4 +399,4 @@ def inputs_case():
 
 
 if __name__ == "__main__":
-    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer, "crash": crash}[MODE]()
+    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer, "crash": crash, "commands": commands}[MODE]()
