@@ -43,7 +43,7 @@ endif()
 # samples and the real parts (SV_SHARED_STEP_DIR), against the serial run the fixture saves.
 if(SV_BUILD_TESTS)
   set(_sv_batch_work ${CMAKE_CURRENT_BINARY_DIR}/batch_work)
-  foreach(mode serial cluster kill killer crash commands inputs)
+  foreach(mode serial cluster kill killer crash commands external inputs)
     add_test(NAME batch.${mode}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/batch_test.py
               ${mode} ${CMAKE_SOURCE_DIR}/samples ${_sv_batch_work} ${SV_SHARED_STEP_DIR} $<TARGET_FILE:shadowvol>)
@@ -51,5 +51,5 @@ if(SV_BUILD_TESTS)
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   endforeach()
   set_tests_properties(batch.serial PROPERTIES FIXTURES_SETUP sv_batch_serial)
-  set_tests_properties(batch.cluster batch.kill batch.crash PROPERTIES FIXTURES_REQUIRED sv_batch_serial)
+  set_tests_properties(batch.cluster batch.kill batch.crash batch.external PROPERTIES FIXTURES_REQUIRED sv_batch_serial)
 endif()

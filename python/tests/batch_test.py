@@ -3,8 +3,9 @@
 # file alone in this process (the serial run, saved by the fixture `serial`); a rerun that does
 # nothing; a worker killed mid-run, a worker killed each time it runs an input, the child of a
 # worker killed mid-run; a folder of unreadable and non-STEP files, list files,
-# --timeout and usage errors; access, volume and render over one sample.
-# Usage: batch_test.py serial|cluster|kill|killer|crash|commands|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
+# --timeout and usage errors; access, volume and render over one sample; --scheduler to a
+# dask-scheduler and dask-worker started by the test.
+# Usage: batch_test.py serial|cluster|kill|killer|crash|commands|external|inputs SAMPLES_DIR WORK_DIR SHARED_STEP_DEFAULT SHADOWVOL_EXE
 #        (PYTHONPATH: the folder holding the package shadowvol)
 import csv
 import json
@@ -308,6 +309,40 @@ def commands():
         check(row["status"] == "done" and row["figures"].get("faces") == 8, "%s: done, 8 faces in the figures (%s)" % (command, row["figures"]))
 
 
+def external():
+    """--scheduler: a dask-scheduler and a dask-worker of 2 processes started here on loopback (as
+    a cluster runs them), over the samples: the serial run's outputs, from both workers."""
+    work = os.path.join(WORK, "external")
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    address_file = os.path.join(work, "scheduler.json")
+    logs = open(os.path.join(work, "cluster.log"), "w")
+    procs = [subprocess.Popen(["dask-scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                               "--scheduler-file", address_file], stdout=logs, stderr=logs)]
+    try:
+        procs.append(subprocess.Popen(["dask-worker", "--scheduler-file", address_file, "--nworkers", "2", "--nthreads", "1",
+                                       "--no-dashboard", "--host", "127.0.0.1", "--local-directory", work], stdout=logs, stderr=logs))
+        deadline = time.time() + 60
+        while not os.path.exists(address_file) and time.time() < deadline:
+            time.sleep(0.2)
+        with open(address_file) as f:
+            address = json.load(f)["address"]
+        check(address.startswith("tcp://127.0.0.1:"), "the scheduler listens on loopback (%s)" % address)
+        from distributed import Client
+        with Client(address, timeout="30s") as c:
+            c.wait_for_workers(2, timeout=60)
+        out = os.path.join(work, "out")
+        p = run_batch([SAMPLES, "--out", out, "--scheduler", address])
+        check(p.returncode == 0, "exit 0 through --scheduler")
+        same_as_serial(out, step_files(SAMPLES))
+        workers = {r["worker"] for r in summary(out).values()}
+        check(len(workers) == 2, "both dask-worker processes ran inputs (%s)" % sorted(workers))
+    finally:
+        for proc in reversed(procs):
+            proc.terminate()
+            proc.wait(timeout=30)
+
+
 def inputs_folder():
     """A folder tree with copies of samples, a garbage .step, an empty .stp, a dangling link, an
     unreadable copy and files that are not STEP."""
@@ -399,4 +434,4 @@ def inputs_case():
 
 
 if __name__ == "__main__":
-    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer, "crash": crash, "commands": commands}[MODE]()
+    {"serial": serial, "cluster": cluster, "kill": kill, "inputs": inputs_case, "killer": killer, "crash": crash, "commands": commands, "external": external}[MODE]()
