@@ -47,7 +47,7 @@ if(SV_BUILD_TESTS)
     add_test(NAME batch.${mode}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/batch_test.py
               ${mode} ${CMAKE_SOURCE_DIR}/samples ${_sv_batch_work} ${SV_SHARED_STEP_DIR} $<TARGET_FILE:shadowvol>)
-    set_tests_properties(batch.${mode} PROPERTIES LABELS "batch" TIMEOUT 240
+    set_tests_properties(batch.${mode} PROPERTIES LABELS "batch" TIMEOUT 240 SKIP_RETURN_CODE 77
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   endforeach()
   set_tests_properties(batch.serial PROPERTIES FIXTURES_SETUP sv_batch_serial)

@@ -22,6 +22,7 @@ MODE, SAMPLES, WORK, SHARED_DEFAULT, EXE = sys.argv[1:2] + [os.path.abspath(a) f
 SHARED = os.path.abspath(os.environ.get("SV_SHARED_STEP_DIR") or SHARED_DEFAULT)
 LIGHT = "dir:0.3,0.4,-1"  # silhouettes of one fixed light: the cheapest command (about 30 s for every file, serial)
 SERIAL = os.path.join(WORK, "serial")
+SKIPPED = 77  # ctest SKIP_RETURN_CODE
 BATCH = [sys.executable, "-m", "shadowvol.batch", "silhouettes", "--light", LIGHT]
 
 
@@ -215,13 +216,13 @@ def kill():
 
 def start_slow_and_torus(test, extra):
     """The batch over linkrods.step (about 15 s) and torus_sphere.step, 2 workers, started into
-    WORK/test: (linkrods' path, the output folder, the batch process); no process (None) when the
-    real parts are absent."""
+    WORK/test: (linkrods' path, the output folder, the batch process); the test is skipped (exit
+    SKIPPED, ctest's SKIP_RETURN_CODE) when the real parts are absent."""
     slow = os.path.join(SHARED, "linkrods.step")
     out = os.path.join(WORK, test)
     if not os.path.isfile(slow):
         print("batch_test: %s is absent: the %s test is skipped (set SV_SHARED_STEP_DIR)" % (slow, test))
-        return slow, out, None
+        sys.exit(SKIPPED)
     shutil.rmtree(out, ignore_errors=True)
     torus = os.path.join(SAMPLES, "torus_sphere.step")
     return slow, out, subprocess.Popen(BATCH + [slow, torus, "--out", out, "--workers", "2"] + extra, stderr=subprocess.PIPE, text=True)
@@ -232,8 +233,6 @@ def killer():
     linkrods.step, the slowest part): after --retries 1, that is twice, it is recorded as failed with
     the scheduler's reason, and the other input is done."""
     slow, out, batch = start_slow_and_torus("killer", ["--retries", "1"])
-    if batch is None:
-        return
     kills, deadline = set(), time.time() + 90
     while batch.poll() is None and time.time() < deadline:
         time.sleep(0.2)
@@ -258,8 +257,6 @@ def crash():
     """The child running linkrods.step dies (SIGKILL, as a crash of the command would end it): the
     worker starts another and runs the input again (attempt 2), with the serial run's result."""
     slow, out, batch = start_slow_and_torus("crash", [])
-    if batch is None:
-        return
     killed, deadline = None, time.time() + 60
     while killed is None and batch.poll() is None and time.time() < deadline:
         time.sleep(0.5)
