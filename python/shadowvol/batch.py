@@ -404,14 +404,14 @@ def run_one(request):
     result = {"status": "failed", "exit_code": 1, "message": "", "warnings": [], "figures": {}, "outputs": {}}
     try:
         try:
-            outputs, report, partial, warnings = compute(request["command"], request["path"], request["options"])
+            outputs, report, partial, lines = compute(request["command"], request["path"], request["options"])
         except shadowvol.Error as e:
             result.update(exit_code=getattr(e, "exit_code", 1), message=str(e))
         else:
             for name, data in outputs.items():
                 write_atomic(os.path.join(folder, name), data)
             result.update(status="partial" if partial else "done", exit_code=EXIT_PARTIAL if partial else EXIT_OK,
-                          message="\n".join(warnings), warnings=warnings, figures=figures(request["command"], report),
+                          message="\n".join(lines), warnings=lines, figures=figures(request["command"], report),
                           outputs={n: {"bytes": len(d), "sha256": hashlib.sha256(d).hexdigest()} for n, d in outputs.items()})
     except Exception as e:  # a failure of the call itself (e.g. a bad option value): the input's failure
         result.update(exit_code=1, message="shadowvol: %s: %s: %s" % (request["path"], type(e).__name__, e))
