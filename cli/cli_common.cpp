@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <condition_variable>
-#include <csignal>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,133 +33,16 @@ constexpr double kMaxTimeout = 1e9;
 /// default "xstep.cascade.unit" (millimetre), which converts the file's own length unit.
 constexpr const char* kLengthUnit = "mm";
 
-/// Ctrl-C sets gInterrupted, --timeout running out sets gTimedOut; either sets gStop, the flag
-/// the solver polls (faces stop at their next check, faces not started are skipped).
-std::atomic<bool> gInterrupted{false}, gTimedOut{false}, gStop{false};
-/// A second Ctrl-C ends the process (the executable only: InterruptScope(standalone)).
-std::atomic<bool> gSecondEnds{false};
-/// The first Ctrl-C stops at the next check (the command then says "interrupted"); a second
-/// one, e.g. while OpenCASCADE is still reading, ends the process at once.
-extern "C" void onSigint(int) {
-  if (gInterrupted.exchange(true) && gSecondEnds.load()) {
-    static const char kMessage[] = "shadowvol: interrupted twice; stopped at once, no output written\n";
-    (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
-    std::_Exit(kExitInterrupted);
-  }
-  gStop.store(true);
-}
+/// How often a caller waiting for a stoppable read looks at its token.
+constexpr std::chrono::milliseconds kReadPoll{20};
 
-/// While alive (the model being read), Ctrl-C ends the process at once through `stop` (exit
-/// 130): OpenCASCADE's handlers, installed while it reads (occ_bridge/src/occt_signals.h), would
-/// swallow SIGINT, so it is blocked on this thread (and on the threads started meanwhile, which
-/// inherit the mask) and taken by sigtimedwait on a thread of its own.
-class ReadingInterrupt {
- public:
-  explicit ReadingInterrupt(std::function<void()> stop) : stop_(std::move(stop)) {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
-    thread_ = std::thread([this] {
-      const timespec poll{0, 50'000'000};
-      while (!done_.load())
-        if (sigtimedwait(&set_, nullptr, &poll) == SIGINT) stop_();
-    });
-  }
-  ~ReadingInterrupt() {
-    done_.store(true);
-    thread_.join();
-    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
-  }
-  ReadingInterrupt(const ReadingInterrupt&) = delete;
-  ReadingInterrupt& operator=(const ReadingInterrupt&) = delete;
-
- private:
-  std::function<void()> stop_;
-  sigset_t set_, previous_;
-  std::atomic<bool> done_{false};
-  std::thread thread_;
-};
-
-/// Sets gTimedOut and gStop once `seconds` have passed (from construction), unless destroyed
-/// first; 0 = never. If the model is still being read then (OpenCASCADE cannot be
-/// interrupted, and some of its algorithms take minutes on broken geometry), it ends the
-/// process at once with kExitTimeout: nothing has been written yet.
-class Watchdog {
- public:
-  /// `beforeExit(code, message)` runs just before the process is ended (the report).
-  /// `standalone`: Ctrl-C while reading ends the process (ReadingInterrupt).
-  Watchdog(double seconds, const std::string& model, bool standalone, std::function<void(int, const std::string&)> beforeExit = {})
-      : seconds_(seconds), model_(model), standalone_(standalone), beforeExit_(std::move(beforeExit)) {
-    if (seconds <= 0) return;
-    thread_ = std::thread([this] {
-      sigset_t sigint;  // Ctrl-C is for the other threads (ReadingInterrupt, onSigint)
-      sigemptyset(&sigint);
-      sigaddset(&sigint, SIGINT);
-      pthread_sigmask(SIG_BLOCK, &sigint, nullptr);
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (!wake_.wait_until(lock, deadline_, [this] { return disarmed_; })) {
-        gTimedOut.store(true);
-        gStop.store(true);
-        int reading = kReading;
-        if (phase_.compare_exchange_strong(reading, kExpired)) {
-          reportError(readingMessage());
-          if (beforeExit_) beforeExit_(kExitTimeout, readingMessage());
-          std::_Exit(kExitTimeout);
-        }
-      }
-    });
-  }
-  /// Run read() as the reading phase. False when the budget ran out during it (whether the
-  /// watchdog saw it first, then it ends the process, or this thread after the read).
-  template <class F>
-  bool read(F&& read) {
-    phase_.store(kReading);
-    if (!standalone_) {
-      read();
-    } else {
-      const ReadingInterrupt sigint([this] {
-        int reading = kReading;
-        if (!phase_.compare_exchange_strong(reading, kExpired)) return;  // the timeout is ending the process
-        const std::string message = model_ + ": interrupted while reading the model; no output written";
-        reportError(message);
-        if (beforeExit_) beforeExit_(kExitInterrupted, message);
-        std::_Exit(kExitInterrupted);
-      });
-      read();
-    }
-    int reading = kReading;
-    if (!phase_.compare_exchange_strong(reading, kAfter))
-      for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // the watchdog is ending the process
-    return !(seconds_ > 0 && std::chrono::steady_clock::now() >= deadline_);
-  }
-  std::string readingMessage() const {
-    return model_ + ": --timeout " + formatNumber(seconds_) + " s ran out while reading the model; no output written";
-  }
-  ~Watchdog() {
-    if (!thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      disarmed_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  Watchdog(const Watchdog&) = delete;
-  Watchdog& operator=(const Watchdog&) = delete;
-
- private:
-  static constexpr int kBefore = 0, kReading = 1, kAfter = 2, kExpired = 3;
-  const double seconds_;
-  const std::string model_;
-  const bool standalone_;
-  const std::function<void(int, const std::string&)> beforeExit_;
-  const std::chrono::steady_clock::time_point deadline_ =
-      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds_));
-  std::atomic<int> phase_{kBefore};
-  std::thread thread_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool disarmed_ = false;
+/// What a reading thread and the caller waiting for it share; the thread holds it to the end,
+/// so the caller may stop waiting and return (see readStoppable).
+struct ReadState {
+  std::mutex mutex;
+  std::condition_variable done;
+  bool finished = false;
+  occ::ReadResult result;
 };
 
 /// The folder a file would be written to ("." for a bare name).
@@ -169,15 +52,21 @@ fs::path folderOf(const std::string& path) {
 }
 
 /// Progress on stderr, only for a terminal: one line rewritten in place.
+/// Also handed to the run's progress callback (RunContext::progress), when it has one.
 struct Progress {
-  bool enabled = ::isatty(STDERR_FILENO) == 1;
+  bool terminal = ::isatty(STDERR_FILENO) == 1;
+  const ProgressFn* callback = nullptr;
+  bool enabled = terminal || callback != nullptr;
+  explicit Progress(const RunContext* context)
+      : callback(context != nullptr && context->progress ? &context->progress : nullptr), enabled(terminal || callback != nullptr) {}
   void show(const std::string& noun, int light, int lights, const std::string& spec, int done, int total) const {
-    if (!enabled) return;
+    if (callback != nullptr) (*callback)(noun + " " + std::to_string(light) + "/" + std::to_string(lights) + " " + spec, done, total);
+    if (!terminal) return;
     std::fprintf(stderr, "\r\033[Kshadowvol: %s %d/%d %s: face %d/%d", noun.c_str(), light, lights, spec.c_str(), done, total);
     std::fflush(stderr);
   }
   void clear() const {
-    if (!enabled) return;
+    if (!terminal) return;
     std::fprintf(stderr, "\r\033[K");
     std::fflush(stderr);
   }
@@ -190,7 +79,7 @@ void explainUnfinished(ContourJob& job, const SilhouettesOptions& options, bool 
   for (LightRun& run : job.runs)
     for (FaceSilhouettes& f : run.result.interior.faces) {
       if (f.finished) continue;
-      if (timedOut && f.message.find("cancel") != std::string::npos) {
+      if (timedOut && f.cancelled) {
         f.message = "--timeout " + formatNumber(options.timeout) + " s ran out (" + f.message + ")";
         job.timedOut = true;
       } else if (f.stats.patchesVisited > options.maxPatches) {
@@ -257,9 +146,11 @@ std::string cacheWarning(const std::string& model, const occ::ReadResult& r) {
   return {};
 }
 
-int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
-                  const std::function<int(const Model&)>& afterRead, bool solve) {
-  // Check the arguments before reading anything.
+namespace {
+
+/// The arguments runContourJob checks before reading anything; fills job.lights. kExitOk to go
+/// on, else the exit code after reporting.
+int checkContourArguments(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job) {
   if (!(options.tol >= kMinCliTol && options.tol <= kMaxCliTol)) {
     reportError("--tol " + formatNumber(options.tol) + ": out of range [1e-10, 1e-3] (relative to the bounding-box diagonal)");
     return kExitUsage;
@@ -315,26 +206,34 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
       return kExitOutput;
     }
   }
+  return kExitOk;
+}
 
-  // --timeout counts from here (reading included; OpenCASCADE's reading itself cannot be
-  // stopped, the solving after it starts stopped then).
-  gTimedOut.store(false);
-  gStop.store(false);
-  Watchdog watchdog(options.timeout, options.model, options.standalone,
-                    [&options](int code, const std::string& message) { writeStopReport(options, code, message); });
-
-  // Read the model; a partial model is still processed.
+/// Read the model for runContourJob (stoppable: `timed` carries --timeout under the caller's
+/// token) and place the point lights against it. kExitOk to go on, else the exit code after
+/// reporting (6: --timeout ran out while reading, 130: the caller's token stopped).
+int readContourModel(const SilhouettesOptions& options, const CancelToken& timed, ContourJob& job) {
   // Point lights are placed against the model while it is read: one inside a solid or on the
   // faces has no meaningful shadow volume (usage error).
-  auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   occ::ReadOptions readOptions;
   readOptions.threads = options.threads;
   readOptions.cacheDir = cacheDirectory(options.cache);
   for (const LightSpec& l : job.lights)
     if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
-  if (!watchdog.read([&] { job.read = occ::readStep(options.model, readOptions); })) {
-    reportError(watchdog.readingMessage());
-    writeStopReport(options, kExitTimeout, watchdog.readingMessage());
+  if (readStoppable(options.model, readOptions, timed, options.context, job.read) == ReadEnd::Stopped) {
+    const bool interrupted = stopRequested(options.cancel);
+    const std::string message =
+        options.model + (interrupted ? ": interrupted while reading the model; no output written"
+                                     : ": --timeout " + formatNumber(options.timeout) + " s ran out while reading the model; no output written");
+    reportError(message);
+    writeStopReport(options, interrupted ? kExitInterrupted : kExitTimeout, message);
+    return interrupted ? kExitInterrupted : kExitTimeout;
+  }
+  if (timed.deadlinePassed() && !stopRequested(options.cancel)) {  // the read ended after the budget
+    const std::string message = options.model + ": --timeout " + formatNumber(options.timeout) + " s ran out while reading the model; no output written";
+    reportError(message);
+    writeStopReport(options, kExitTimeout, message);
     return kExitTimeout;
   }
   job.readMs = msSince(t0);
@@ -352,22 +251,23 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
                 (where == occ::Placement::InsideSolid ? "inside a solid of " : "on the faces of ") + options.model);
     return kExitUsage;
   }
-  const Model& model = job.read.model;
-  if (afterRead)
-    if (const int code = afterRead(model); code != kExitOk) return code;
-  if (!solve) return kExitOk;
+  return kExitOk;
+}
 
-  // Every light; Ctrl-C stops at the next face and writes nothing; --timeout stops the faces
-  // not finished, the edge contours of every light still complete.
-  const Progress progress;
-  t0 = std::chrono::steady_clock::now();
-  for (size_t li = 0; li < job.lights.size() && !gInterrupted.load(); ++li) {
+/// Every light's contours: the caller's token stops at the next face and nothing is written;
+/// --timeout (`timed`) stops the faces not finished, the edge contours of every light still
+/// complete.
+int solveContours(const SilhouettesOptions& options, const CancelToken& timed, ContourJob& job) {
+  const Model& model = job.read.model;
+  const Progress progress(options.context);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t li = 0; li < job.lights.size() && !stopRequested(options.cancel); ++li) {
     ContourOptions opt;
     opt.interior.face.tol = options.tol;
     opt.interior.face.diagonal = model.box.diagonal();
     opt.interior.face.timeBudgetMs = options.faceTimeout * 1000;
     opt.interior.threads = options.threads;
-    opt.interior.cancel = &gStop;
+    opt.interior.cancel = &timed;
     const int lightNo = static_cast<int>(li) + 1, lightCount = static_cast<int>(job.lights.size());
     opt.interior.face.maxPatches = options.maxPatches;
     const std::string spec = shortSpec(job.lights[li].light);
@@ -383,8 +283,43 @@ int runContourJob(const SilhouettesOptions& options, const std::vector<std::stri
   job.solveMs = msSince(t0);
   progress.clear();
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
-  explainUnfinished(job, options, gTimedOut.load());
+  explainUnfinished(job, options, timed.deadlinePassed());
   return kExitOk;
+}
+
+}  // namespace
+
+ReadEnd readStoppable(const std::string& path, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
+                      occ::ReadResult& result) {
+  auto state = std::make_shared<ReadState>();
+  std::thread([state, path, options] {
+    occ::ReadResult r = occ::readStep(path, options);
+    const std::lock_guard<std::mutex> lock(state->mutex);
+    state->result = std::move(r);
+    state->finished = true;
+    state->done.notify_all();
+  }).detach();
+  std::unique_lock<std::mutex> lock(state->mutex);
+  while (!state->done.wait_for(lock, kReadPoll, [&] { return state->finished; }))
+    if (token.stopped()) {
+      if (context != nullptr) context->readingAbandoned = true;
+      return ReadEnd::Stopped;
+    }
+  result = std::move(state->result);
+  return ReadEnd::Done;
+}
+
+int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
+                  const std::function<int(const Model&)>& afterRead, bool solve) {
+  if (const int code = checkContourArguments(options, outputs, job); code != kExitOk) return code;
+  // --timeout counts from here (reading included): a token of its own under the caller's.
+  CancelToken timed(options.cancel);
+  timed.setTimeout(options.timeout);
+  if (const int code = readContourModel(options, timed, job); code != kExitOk) return code;
+  if (afterRead)
+    if (const int code = afterRead(job.read.model); code != kExitOk) return code;
+  if (!solve) return kExitOk;
+  return solveContours(options, timed, job);
 }
 
 nlohmann::json contourStatsJson(const LightRun& run, const Model& model) {
@@ -490,18 +425,8 @@ std::string shortSpec(const Light& light) {
   return b;
 }
 
-InterruptScope::InterruptScope(bool standalone) {
-  gInterrupted.store(false);
-  gSecondEnds.store(standalone);
-  previous_ = std::signal(SIGINT, onSigint);
-}
-
-InterruptScope::~InterruptScope() { std::signal(SIGINT, previous_); }
-
-const std::atomic<bool>* interruptFlag() { return &gInterrupted; }
-
 int stopIfInterrupted(const SilhouettesOptions& options) {
-  if (!gInterrupted.load()) return kExitOk;
+  if (!stopRequested(options.cancel)) return kExitOk;
   reportError(options.model + ": interrupted; no output written");
   writeStopReport(options, kExitInterrupted, options.model + ": interrupted");
   return kExitInterrupted;

@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "light_spec.h"
 #include "occ_bridge/step_reader.h"
+#include "shadowvol/cancel.h"
 #include "shadowvol/contours.h"
 
 namespace sv::cli {
@@ -105,27 +106,22 @@ void reportWritten(const SilhouettesOptions& options, const ContourJob& job, con
 /// significant digits).
 std::string shortSpec(const Light& light);
 
-/// Ctrl-C for one command: while it lives (run() holds one around every computing command),
-/// SIGINT sets interruptFlag() — the solver's and access's cancel flag, checked after reading,
-/// after solving and before the outputs are written — and a second SIGINT ends the process at
-/// once (exit 130) when `standalone`. The previous handler is restored at the end (the Python
-/// module's caller's).
-class InterruptScope {
- public:
-  explicit InterruptScope(bool standalone);
-  ~InterruptScope();
-  InterruptScope(const InterruptScope&) = delete;
-  InterruptScope& operator=(const InterruptScope&) = delete;
-
- private:
-  void (*previous_)(int);
+/// How a stoppable read ended.
+enum class ReadEnd {
+  Done,       ///< the model was read (ReadResult filled)
+  Stopped     ///< the token stopped first: no result; the reading goes on, abandoned, on its own thread
 };
 
-/// Set by Ctrl-C (see InterruptScope); for the algorithms' `cancel`.
-const std::atomic<bool>* interruptFlag();
+/// occ::readStep on a thread of its own, the caller waiting until it is done or `token` stops
+/// (polled every 20 ms). OpenCASCADE cannot be interrupted, so on a stop the reading thread is
+/// detached — it owns its inputs and its result, and ends when OpenCASCADE does — and
+/// `context.readingAbandoned` is set: the process must not run static destructors while it
+/// may still run (main ends with std::_Exit then).
+ReadEnd readStoppable(const std::string& path, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
+                      occ::ReadResult& result);
 
-/// After Ctrl-C: "<model>: interrupted; no output written", the stop report, kExitInterrupted;
-/// else kExitOk.
+/// After the caller's token stopped (Ctrl-C, a button, the caller's deadline):
+/// "<model>: interrupted; no output written", the stop report, kExitInterrupted; else kExitOk.
 int stopIfInterrupted(const SilhouettesOptions& options);
 
 }  // namespace sv::cli

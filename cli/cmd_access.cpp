@@ -114,9 +114,14 @@ bool parseDirection(const std::string& text, glm::dvec3& d) {
 }
 
 /// Progress of the accessibility stages on a terminal.
-std::function<void(const std::string&, int, int)> terminalProgress(const std::string& prefix) {
-  if (::isatty(STDERR_FILENO) != 1) return {};
-  return [prefix](const std::string& stage, int done, int total) {
+/// Also handed to the run's progress callback (RunContext::progress), when it has one.
+ProgressFn terminalProgress(const std::string& prefix, const RunContext* context) {
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  const ProgressFn* callback = context != nullptr && context->progress ? &context->progress : nullptr;
+  if (!terminal && callback == nullptr) return {};
+  return [prefix, terminal, callback](const std::string& stage, int done, int total) {
+    if (callback != nullptr) (*callback)(prefix + stage, done, total);
+    if (!terminal) return;
     std::fprintf(stderr, "\r\033[Kshadowvol: %s%s %d/%d", prefix.c_str(), stage.c_str(), done, total);
     std::fflush(stderr);
   };
@@ -128,7 +133,7 @@ void clearProgress() {
 
 /// Run the core on one evaluation and total its classes.
 void evaluate(Evaluation& ev, const ContourJob& job, const SilhouettesOptions& options, bool mould, double draftAngle,
-              const std::string& prefix, const std::atomic<bool>* cancel) {
+              const std::string& prefix, const CancelToken* cancel) {
   std::vector<glm::dvec3> dirs;
   std::vector<const LightContours*> contours;
   for (size_t r : ev.runs) {
@@ -138,7 +143,7 @@ void evaluate(Evaluation& ev, const ContourJob& job, const SilhouettesOptions& o
   AccessOptions opt;
   opt.tolRel = options.tol;
   opt.threads = options.threads;
-  opt.progress = terminalProgress(prefix);
+  opt.progress = terminalProgress(prefix, options.context);
   opt.draftAngleDeg = draftAngle;
   opt.cancel = cancel;
   ev.result = accessibility(job.read.model, dirs, contours, opt);
@@ -299,10 +304,10 @@ nlohmann::json timingReport(const std::vector<Evaluation>& evals, const ContourJ
 /// Every evaluation; Ctrl-C stops them and writes nothing (false after reporting it).
 bool evaluateAll(std::vector<Evaluation>& evals, const std::vector<std::vector<size_t>>& sets, const ContourJob& job,
                  const SilhouettesOptions& options, bool mould, double draftAngle) {
-  for (size_t e = 0; e < sets.size() && !interruptFlag()->load(); ++e) {
+  for (size_t e = 0; e < sets.size() && !stopRequested(options.cancel); ++e) {
     evals[e].runs = sets[e];
     evaluate(evals[e], job, options, mould, draftAngle, sets.size() > 1 ? "candidate " + std::to_string(e + 1) + ": " : "",
-             interruptFlag());
+             options.cancel);
   }
   return stopIfInterrupted(options) == kExitOk;
 }
@@ -459,8 +464,8 @@ int runAccess(const AccessCommandOptions& ao) {
     const RayCaster rc(model);
     PullSearchOptions so;
     so.threads = options.threads;
-    so.cancel = interruptFlag();
-    so.progress = terminalProgress("");
+    so.cancel = options.cancel;
+    so.progress = terminalProgress("", options.context);
     search = searchPullDirections(model, rc, so);
     clearProgress();
     searchMs = msSince(t0);

@@ -155,7 +155,15 @@ int runInfo(const InfoOptions& options) {
   occ::ReadOptions readOptions;
   readOptions.threads = options.threads;
   readOptions.cacheDir = cacheDirectory(options.cache);
-  const occ::ReadResult r = occ::readStep(options.model, readOptions);
+  // Ctrl-C (the run's token) stops waiting for OpenCASCADE, which cannot be interrupted.
+  const CancelToken kNever;  // without a run token nothing stops the wait
+  const RunContext* context = options.context;
+  occ::ReadResult r;
+  if (readStoppable(options.model, readOptions, context != nullptr && context->cancel != nullptr ? *context->cancel : kNever,
+                    options.context, r) == ReadEnd::Stopped) {
+    reportError(options.model + ": interrupted while reading the model");
+    return kExitInterrupted;
+  }
   if (const std::string note = cacheWarning(options.model, r); !note.empty()) reportInfo(note);
   if (!occ::hasModel(r.status)) {
     reportError(r.message);

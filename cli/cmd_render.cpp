@@ -19,7 +19,8 @@
 #include "output_files.h"
 #include "render/renderer.h"
 #include "scene_file.h"
-#include "shadowvol/casting.h"
+#include "occ_bridge/shadow_volume_file.h"
+#include "shadowvol/shadow_volumes.h"
 
 namespace sv::cli {
 namespace {
@@ -239,34 +240,34 @@ int runRender(const RenderCommandOptions& o) {
     lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
   std::vector<std::string> problems;
   if (computeVolumes) {
-    const double length = castLength(model.box);
-    for (size_t li = 0; li < job.runs.size(); ++li)
-      for (const Contour& c : job.runs[li].result.contours) {
-        const CastResult r = castContour(c.xyz, job.lights[li].light, length);
-        if (r.ok) lights[li].shadows.push_back({r.surface, c.occlusion});
-        else problems.push_back("light " + std::to_string(li + 1) + ": " + r.message);
-      }
+    std::vector<Light> ls;
+    std::vector<const LightContours*> contours;
+    for (size_t li = 0; li < job.runs.size(); ++li) {
+      ls.push_back(job.lights[li].light);
+      contours.push_back(&job.runs[li].result);
+    }
+    ShadowVolumeSet set;
+    castShadowVolumes(model, ls, contours, 0, std::nullopt, nullptr, set);
+    for (const ShadowVolume& v : set.surfaces) lights[v.light].shadows.push_back({v.surface, v.occlusion});
+    for (const CastProblem& p : set.problems) problems.push_back("light " + std::to_string(p.light + 1) + ": " + p.message);
   } else if (!o.noShadows && o.shadowMap == 0) {
-    const occ::ReadResult vol = occ::readStep(o.volumes);
-    if (!occ::hasModel(vol.status)) {
-      reportError(vol.message);
+    // The file's faces with their light and occlusion count as fields (parsed by the bridge).
+    const occ::ShadowVolumeRead vol = occ::readShadowVolumesStep(o.volumes);
+    if (!occ::hasModel(vol.read.status)) {
+      reportError(vol.read.message);
       return kExitInput;
     }
-    const std::regex re(R"(^light (\d+) (silhouette|shared_edge|boundary) count (\d+))");
-    for (const Face& f : vol.model.faces) {
-      std::smatch m;
-      if (!std::regex_search(f.name, m, re)) {
-        reportError(o.volumes + ": face '" + f.name + "' is not a shadow surface of `shadowvol volume`");
-        return kExitInput;
-      }
-      const size_t li = std::stoul(m[1]) - 1;
-      if (li >= lights.size()) {
-        reportError(o.volumes + ": shadow surfaces of light " + m[1].str() + " but only " + std::to_string(lights.size()) +
+    if (!vol.notShadowSurface.empty()) {
+      reportError(o.volumes + ": face '" + vol.notShadowSurface + "' is not a shadow surface of `shadowvol volume`");
+      return kExitInput;
+    }
+    for (const ShadowVolume& v : vol.surfaces) {
+      if (v.light < 0 || static_cast<size_t>(v.light) >= lights.size()) {
+        reportError(o.volumes + ": shadow surfaces of light " + std::to_string(v.light + 1) + " but only " + std::to_string(lights.size()) +
                     " light(s) given");
         return kExitUsage;
       }
-      BSplineSurface s = f.surface;
-      lights[li].shadows.push_back({s, std::stoi(m[3])});
+      lights[v.light].shadows.push_back({v.surface, v.occlusion});
     }
   }
   const double castMs = msSince(t0);

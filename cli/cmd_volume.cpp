@@ -15,20 +15,14 @@
 #include "cli_common.h"
 #include "occ_bridge/step_writer.h"
 #include "output_files.h"
-#include "shadowvol/casting.h"
+#include "occ_bridge/shadow_volume_file.h"
+#include "shadowvol/shadow_volumes.h"
 
 namespace sv::cli {
 namespace {
 
 /// The clip box must contain the model's box up to this fraction of its diagonal.
 constexpr double kClipContainsRel = 1e-9;
-
-std::string surfaceName(int light, const Contour& c, const Model& model) {
-  std::string s = "light " + std::to_string(light) + " " + toString(c.kind) + " count " + std::to_string(c.occlusion);
-  s += " face " + std::to_string(model.faces[c.sourceFace].sourceIndex + 1);
-  if (c.sourceEdge >= 0) s += " edge " + std::to_string(c.sourceEdge + 1);
-  return s;
-}
 
 /// --clip-box X0,Y0,Z0,X1,Y1,Z1 (empty: none). False after reporting a malformed box.
 bool parseClipBox(const std::string& text, std::optional<Box>& clip) {
@@ -46,6 +40,70 @@ bool parseClipBox(const std::string& text, std::optional<Box>& clip) {
   }
   clip = Box{lo, hi};
   return true;
+}
+
+/// The report's entry of one shadow surface (face_index: 1-based, in the order written).
+nlohmann::json surfaceJson(const ShadowVolume& v, const Contour& c, const Model& model, int faceIndex) {
+  nlohmann::json j = {{"face_index", faceIndex},
+                      {"name", occ::shadowVolumeName(v, model)},
+                      {"kind", toString(v.kind)},
+                      {"occlusion_count", v.occlusion},
+                      {"source_face", model.faces[v.sourceFace].sourceIndex + 1},
+                      {"against_face_normal", c.againstFaceNormal},
+                      {"contour_degree", c.xyz.degree},
+                      {"contour_poles", c.xyz.poleCount()},
+                      {"contour_length", c.length}};
+  if (v.part >= 0) j["clip_part"] = v.part + 1;
+  const glm::dvec3 p0 = v.surface.eval(v.surface.u0(), v.surface.v0());
+  const glm::dvec3 p1 = v.surface.eval(v.surface.u1(), v.surface.v0());
+  j["contour_start"] = {p0.x, p0.y, p0.z};
+  j["contour_end"] = {p1.x, p1.y, p1.z};
+  if (v.sourceEdge >= 0) {
+    j["source_edge"] = v.sourceEdge + 1;
+    j["edge_interval"] = {c.ta, c.tb};
+  }
+  if (v.otherFace >= 0) j["other_face"] = model.faces[v.otherFace].sourceIndex + 1;
+  if (v.kind == ContourKind::Silhouette) {
+    j["max_residual"] = c.maxResidual;
+    j["max_distance"] = c.maxDistance;
+  }
+  return j;
+}
+
+/// The report's "lights": per light its contour statistics, surfaces and loops (the loops'
+/// members are the surfaces' face indices).
+nlohmann::json volumeLightsJson(const ContourJob& job, const ShadowVolumeSet& set) {
+  const Model& model = job.read.model;
+  nlohmann::json lightsJson = nlohmann::json::array();
+  int faceIndex = 0;
+  size_t next = 0;  // set.surfaces are light by light
+  for (size_t li = 0; li < job.runs.size(); ++li) {
+    const LightRun& run = job.runs[li];
+    nlohmann::json surfaces = nlohmann::json::array();
+    std::vector<std::vector<int>> facesOfContour(run.result.contours.size());
+    for (; next < set.surfaces.size() && set.surfaces[next].light == static_cast<int>(li); ++next) {
+      const ShadowVolume& v = set.surfaces[next];
+      facesOfContour[v.contour].push_back(++faceIndex);
+      surfaces.push_back(surfaceJson(v, run.result.contours[v.contour], model, faceIndex));
+    }
+    nlohmann::json loops = nlohmann::json::array();
+    int open = 0;
+    for (const ContourLoop& L : run.result.loops) {
+      nlohmann::json members = nlohmann::json::array(), ends = nlohmann::json::array();
+      for (int k : L.contours)
+        for (int f : facesOfContour[k]) members.push_back(f);
+      for (const auto& p : L.openEnds) ends.push_back({p.x, p.y, p.z});
+      if (!L.closed) ++open;
+      loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}, {"why", L.why}});
+    }
+    nlohmann::json lj = contourStatsJson(run, model);
+    lj["spec"] = run.spec.text;
+    lj["surfaces"] = surfaces;
+    lj["loops"] = loops;
+    lj["open_loops"] = open;
+    lightsJson.push_back(lj);
+  }
+  return lightsJson;
 }
 
 }  // namespace
@@ -83,79 +141,27 @@ int runVolume(const VolumeOptions& vo) {
   const Model& model = job.read.model;
   const double length = castLength(model.box);
 
-  // Cast every contour; the surfaces are numbered in the order they are written, which is the
-  // order TopExp_Explorer meets them in OUT.step (compound by compound).
+  // Cast every contour (sv::castShadowVolumes); the surfaces are numbered in the order they are
+  // written, which is the order TopExp_Explorer meets them in OUT.step (compound by compound).
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<occ::SurfaceGroup> groups;
-  nlohmann::json lightsJson = nlohmann::json::array();
-  std::vector<std::string> castProblems;
-  int faceIndex = 0;
-  for (size_t li = 0; li < job.runs.size(); ++li) {
-    const LightRun& run = job.runs[li];
-    occ::SurfaceGroup g;
-    g.name = "light " + std::to_string(li + 1) + " " + run.spec.text;
-    nlohmann::json surfaces = nlohmann::json::array();
-    std::vector<std::vector<int>> facesOfContour(run.result.contours.size());
-    for (size_t k = 0; k < run.result.contours.size(); ++k) {
-      const Contour& c = run.result.contours[k];
-      const std::vector<CastResult> casts =
-          clip ? castContourClipped(c.xyz, run.spec.light, *clip) : std::vector<CastResult>{castContour(c.xyz, run.spec.light, length)};
-      for (size_t part = 0; part < casts.size(); ++part) {
-        const CastResult& cast = casts[part];
-        std::string name = surfaceName(static_cast<int>(li) + 1, c, model);
-        if (casts.size() > 1) name += " part " + std::to_string(part + 1);
-        if (!cast.ok) {
-          castProblems.push_back(options.model + ": light " + std::to_string(li + 1) + ": " + name + ": " + cast.message);
-          continue;
-        }
-        // No per-face colour: OCCT 7.6 writes XCAF colours in an order that follows shape
-        // addresses, which would make the file depend on the thread count; the kind is in the name.
-        g.items.push_back({name, cast.surface, std::nullopt, false});
-        facesOfContour[k].push_back(++faceIndex);
-        nlohmann::json j = {{"face_index", faceIndex},
-                            {"name", name},
-                            {"kind", toString(c.kind)},
-                            {"occlusion_count", c.occlusion},
-                            {"source_face", model.faces[c.sourceFace].sourceIndex + 1},
-                            {"against_face_normal", c.againstFaceNormal},
-                            {"contour_degree", c.xyz.degree},
-                            {"contour_poles", c.xyz.poleCount()},
-                            {"contour_length", c.length}};
-        if (casts.size() > 1) j["clip_part"] = static_cast<int>(part) + 1;
-        const glm::dvec3 p0 = cast.surface.eval(cast.surface.u0(), cast.surface.v0());
-        const glm::dvec3 p1 = cast.surface.eval(cast.surface.u1(), cast.surface.v0());
-        j["contour_start"] = {p0.x, p0.y, p0.z};
-        j["contour_end"] = {p1.x, p1.y, p1.z};
-        if (c.sourceEdge >= 0) {
-          j["source_edge"] = c.sourceEdge + 1;
-          j["edge_interval"] = {c.ta, c.tb};
-        }
-        if (c.otherFace >= 0) j["other_face"] = model.faces[c.otherFace].sourceIndex + 1;
-        if (c.kind == ContourKind::Silhouette) {
-          j["max_residual"] = c.maxResidual;
-          j["max_distance"] = c.maxDistance;
-        }
-        surfaces.push_back(j);
-      }
-    }
-    nlohmann::json loops = nlohmann::json::array();
-    int open = 0;
-    for (const ContourLoop& L : run.result.loops) {
-      nlohmann::json members = nlohmann::json::array(), ends = nlohmann::json::array();
-      for (int k : L.contours)
-        for (int f : facesOfContour[k]) members.push_back(f);
-      for (const auto& p : L.openEnds) ends.push_back({p.x, p.y, p.z});
-      if (!L.closed) ++open;
-      loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}, {"why", L.why}});
-    }
-    nlohmann::json lj = contourStatsJson(run, model);
-    lj["spec"] = run.spec.text;
-    lj["surfaces"] = surfaces;
-    lj["loops"] = loops;
-    lj["open_loops"] = open;
-    lightsJson.push_back(lj);
-    groups.push_back(std::move(g));
+  ShadowVolumeSet set;
+  std::vector<Light> lights;
+  std::vector<std::string> specs;
+  std::vector<const LightContours*> contours;
+  for (const LightRun& run : job.runs) {
+    lights.push_back(run.spec.light);
+    specs.push_back(run.spec.text);
+    contours.push_back(&run.result);
   }
+  castShadowVolumes(model, lights, contours, length, clip, nullptr, set);
+  const std::vector<occ::SurfaceGroup> groups = occ::shadowVolumeGroups(set, model, specs);
+  const nlohmann::json lightsJson = volumeLightsJson(job, set);
+  std::vector<std::string> castProblems;
+  for (const CastProblem& p : set.problems) {
+    const ShadowVolume v = shadowVolumeOf(job.runs[p.light].result.contours[p.contour], p.light, p.contour, p.part);  // to name it
+    castProblems.push_back(options.model + ": light " + std::to_string(p.light + 1) + ": " + occ::shadowVolumeName(v, model) + ": " + p.message);
+  }
+  const size_t surfaceCount = set.surfaces.size();
   const double castMs = msSince(t0);
 
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
@@ -179,7 +185,7 @@ int runVolume(const VolumeOptions& vo) {
     if (const int failed = writeReport(options, report, code); failed != kExitOk) return failed;
   }
   reportWritten(options, job, options.output,
-                counted(static_cast<size_t>(faceIndex), "shadow surface") + " of " + counted(groups.size(), "light") +
+                counted(surfaceCount, "shadow surface") + " of " + counted(groups.size(), "light") +
                     (vo.withModel ? " and the model" : ""));
   if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
   reportPartial(job, options);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "shadowvol/cancel.h"
 #include "shadowvol/silhouette.h"
 
 namespace sv::cli {
@@ -26,14 +27,32 @@ enum ExitCode : int {
 };
 
 /// Print "shadowvol: <message>" as one line on stderr (line breaks in message become spaces),
-/// or hand that line to the error sink when one is set.
+/// or hand that line to the error sink of the run() in progress on this thread when it has one.
 void reportError(const std::string& message);
 
 /// Receives the lines reportError would print (the Python module turns them into its
-/// exceptions' messages). Called from the thread that reports, one line at a time.
+/// exceptions' messages). Called from the thread that runs the command, one line at a time.
 using ErrorSink = std::function<void(const std::string& line)>;
-/// Set the sink (empty: back to stderr).
-void setErrorSink(ErrorSink sink);
+
+/// What a caller of run() gives it and gets back besides the exit code. Everything a command
+/// needs beyond its arguments is here: run() is reentrant (two calls may run at once on two
+/// threads), with no process-wide mutable state.
+struct RunContext {
+  /// Stops the command at its next check (Ctrl-C in main's SIGINT handler, Python's
+  /// KeyboardInterrupt, a deadline): it then returns kExitInterrupted after reporting
+  /// "interrupted", with no output written. May be null (nothing stops it but --timeout).
+  const CancelToken* cancel = nullptr;
+  /// Lines for stderr go here instead when set (this run's lines only).
+  ErrorSink errors;
+  /// Progress of the computing stages, in order (from worker threads, serialised): e.g.
+  /// ("light 1/2 dir:0,0,-1", faces done, faces) while contours are solved, then the
+  /// accessibility stages. May be empty. The terminal's progress line is independent of it.
+  ProgressFn progress;
+  /// Set when the command stopped while OpenCASCADE was still reading on a thread of its own
+  /// (readStoppable): that thread goes on until OpenCASCADE is done; the process should end
+  /// without static destructors (main: std::_Exit) or let it finish.
+  bool readingAbandoned = false;
+};
 
 /// "shadowvol 0.1.0 (OpenCASCADE 7.6.3)": the project's and OpenCASCADE's versions.
 std::string versionText();
@@ -44,12 +63,13 @@ void reportInfo(const std::string& line);
 
 /// The whole command line without the program name, e.g. {"volume", "m.step", "--light",
 /// "dir:0,0,-1", "-o", "v.step"}: parsed and run as `shadowvol` does; returns the exit code.
-/// Not reentrant: the commands share process-wide state (Ctrl-C and --timeout flags), one call
-/// at a time. --timeout that runs out while the model is being read ends the process (exit 6).
-/// `standalone` (the executable): Ctrl-C while the model is read, or a second Ctrl-C, also ends
-/// the process at once (exit 130). Otherwise (the Python module) Ctrl-C only makes the command
-/// return 130 at its next check, and is lost while OpenCASCADE reads (its handlers take it).
-int run(const std::vector<std::string>& args, bool standalone = false);
+/// Reentrant. --timeout that runs out while the model is being read returns exit 6 at once
+/// (the reading is abandoned on its thread, see RunContext::readingAbandoned); the context's
+/// token stopping returns 130 at the next check, also while reading. No signal is handled
+/// here: main's SIGINT handler cancels the token it gives.
+int run(const std::vector<std::string>& args, RunContext& context);
+/// run() without a token or sink (errors on stderr).
+int run(const std::vector<std::string>& args);
 
 /// `shadowvol info MODEL.step [--json]`: summary of a STEP model as the project reads it.
 struct InfoOptions {
@@ -57,6 +77,7 @@ struct InfoOptions {
   bool json = false;  ///< print JSON instead of text
   int threads = 0;    ///< threads converting the faces (0 = all hardware threads)
   std::string cache;  ///< --cache DIR: the model cache (empty: SHADOWVOL_CACHE, else none)
+  RunContext* context = nullptr;  ///< the run's token (Ctrl-C while reading) and state (set by run)
 };
 CLI::App* addInfoCommand(CLI::App& app, InfoOptions& options);
 int runInfo(const InfoOptions& options);
@@ -79,7 +100,8 @@ struct SilhouettesOptions {
   bool quiet = false;               ///< -q: no summary lines on success (errors and warnings still)
   std::vector<std::string> commandLine;  ///< the whole command line, for the report (set by run)
   std::string progressNoun = "light";    ///< what a light is called in progress lines ("direction" for access)
-  bool standalone = false;               ///< run(args, true): Ctrl-C may end the process (see run)
+  RunContext* context = nullptr;         ///< the run's token, sink and reading state (set by run)
+  const CancelToken* cancel = nullptr;   ///< context->cancel (set by run; may be null)
 };
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options);
 int runSilhouettes(const SilhouettesOptions& options);

@@ -20,7 +20,6 @@
 /// (alone); its "status" is ok, partial, timed_out, cancelled respectively (statusOf).
 /// Errors go to stderr as one line "shadowvol: <file>: <reason>" (or to the error sink).
 #include <iostream>
-#include <mutex>
 
 #include "cli_common.h"
 #include "cli_help.h"
@@ -29,35 +28,46 @@
 namespace sv::cli {
 namespace {
 
-std::mutex gSinkMutex;
-ErrorSink gSink;
+/// The sink of the run() in progress on this thread (null: stderr). Per thread, set for the
+/// duration of one run() by SinkScope: two runs on two threads each report to their own.
+thread_local const ErrorSink* tSink = nullptr;
+
+class SinkScope {
+ public:
+  explicit SinkScope(const ErrorSink& sink) : previous_(tSink) { tSink = sink ? &sink : nullptr; }
+  ~SinkScope() { tSink = previous_; }
+  SinkScope(const SinkScope&) = delete;
+  SinkScope& operator=(const SinkScope&) = delete;
+
+ private:
+  const ErrorSink* previous_;
+};
 
 }  // namespace
-
-void setErrorSink(ErrorSink sink) {
-  const std::lock_guard<std::mutex> lock(gSinkMutex);
-  gSink = std::move(sink);
-}
 
 void reportError(const std::string& message) {
   std::string line = "shadowvol: " + message;
   for (char& c : line)
     if (c == '\n' || c == '\r') c = ' ';
-  const std::lock_guard<std::mutex> lock(gSinkMutex);
-  if (gSink)
-    gSink(line);
+  if (tSink != nullptr)
+    (*tSink)(line);
   else
-    std::cerr << line << '\n';
+    std::cerr << line + '\n' << std::flush;  // one write per line: lines of concurrent runs do not mix
 }
 
 std::string versionText() { return std::string("shadowvol ") + SV_VERSION + " (OpenCASCADE " + SV_OCCT_VERSION + ")"; }
 
 void reportInfo(const std::string& line) {
-  const std::lock_guard<std::mutex> lock(gSinkMutex);
-  if (!gSink) std::cerr << "shadowvol: " << line << '\n';
+  if (tSink == nullptr) std::cerr << "shadowvol: " + line + '\n' << std::flush;
 }
 
-int run(const std::vector<std::string>& args, bool standalone) {
+int run(const std::vector<std::string>& args) {
+  RunContext context;
+  return run(args, context);
+}
+
+int run(const std::vector<std::string>& args, RunContext& context) {
+  const SinkScope sink(context.errors);
   CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
   app.require_subcommand(1);
   app.set_version_flag("--version", versionText());
@@ -80,7 +90,8 @@ int run(const std::vector<std::string>& args, bool standalone) {
   commandLine.insert(commandLine.end(), args.begin(), args.end());
   for (SilhouettesOptions* o : {&silhouettes, &volume.contour, &render.contour, &access.contour}) {
     o->commandLine = commandLine;
-    o->standalone = standalone;
+    o->context = &context;
+    o->cancel = context.cancel;
   }
 
   if (const int code = preParse(app, args); code >= 0) return code;
@@ -93,8 +104,8 @@ int run(const std::vector<std::string>& args, bool standalone) {
     reportError(parseErrorMessage(app, args, e));
     return kExitUsage;
   }
+  info.context = &context;
   if (*infoCommand) return runInfo(info);
-  const InterruptScope sigint(standalone);  // Ctrl-C for the computing commands (cli_common.h)
   if (*silhouettesCommand) return runSilhouettes(silhouettes);
   if (*volumeCommand) return runVolume(volume);
   if (*renderCommand) return runRender(render);

@@ -14,6 +14,7 @@ add_library(sv_occ
   src/piece_writer.cpp
   src/point_placement.cpp
   src/brep_exchange.cpp
+  src/shadow_volume_file.cpp
 )
 add_library(sv::occ ALIAS sv_occ)
 

@@ -14,13 +14,22 @@
 /// as any object with `exportBrepToString()` (a FreeCAD `Part.Shape`): BREP goes to a STEP file
 /// through the bridge (occ_bridge/brep_exchange.h). The binding itself has no OpenCASCADE type.
 ///
-/// Not exposed: `--timeout` (when it runs out while the model is being read, the command ends
-/// the process — here the Python interpreter, e.g. FreeCAD); `--face-timeout` is.
+/// Every function takes `timeout=` (seconds for the whole call, reading included: it raises
+/// shadowvol.TimeoutError, nothing returned) and `progress=` (a callable(stage, done, total),
+/// called on the caller's thread in order), and Ctrl-C (KeyboardInterrupt) stops it within
+/// tens of milliseconds — the interpreter goes on (the command runs on a thread of its own
+/// under a cancellation token; see Call::run). Calls on several Python threads run at once.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <memory>
+#include <thread>
+#include <tuple>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -43,8 +52,25 @@ namespace {
 /// Exit codes the functions return from instead of raising (sv::cli::ExitCode).
 bool returns(int code) { return code == sv::cli::kExitOk || code == sv::cli::kExitPartial; }
 
-/// shadowvol.Error (a RuntimeError), created at import.
+/// shadowvol.Error (a RuntimeError) and shadowvol.TimeoutError (an Error and a TimeoutError),
+/// created at import (the module's types, not mutable state).
 PyObject* gErrorType = nullptr;
+PyObject* gTimeoutType = nullptr;
+
+/// How often a call waiting for its command looks at Python's signals and at the progress.
+constexpr std::chrono::milliseconds kPoll{20};
+
+/// "%.17g" (exact round trip) for numbers put on the command line and in messages.
+std::string number(double v);
+
+/// Raise shadowvol.TimeoutError(text) (exit_code 130: stopped, nothing written).
+[[noreturn]] void raiseTimeout(const std::string& text, const std::vector<std::string>& lines) {
+  py::object error = py::reinterpret_borrow<py::object>(gTimeoutType)(text);
+  error.attr("exit_code") = static_cast<int>(sv::cli::kExitInterrupted);
+  error.attr("messages") = py::cast(lines);
+  PyErr_SetObject(gTimeoutType, error.ptr());
+  throw py::error_already_set();
+}
 
 /// Raise shadowvol.Error(text) with exit_code and messages (the command's lines).
 [[noreturn]] void raiseError(int code, const std::vector<std::string>& lines) {
@@ -159,25 +185,93 @@ struct Call {
     return line;
   }
 
-  /// Run the command line (one call at a time, without the GIL); raise unless it returns 0 or 4.
-  int run(const std::vector<std::string>& args) {
-    static std::mutex one;
-    int code = sv::cli::kExitOk;
-    std::string thrown;
-    {
-      py::gil_scoped_release release;
-      const std::lock_guard<std::mutex> lock(one);
-      std::vector<std::string> collected;
-      sv::cli::setErrorSink([&collected](const std::string& line) { collected.push_back(line); });
+  /// Stops the command: KeyboardInterrupt (seen by the waiting loop), `timeout=` (a deadline).
+  sv::CancelToken token;
+  /// `progress=`: called on the calling thread with the GIL, in the order the stages come.
+  py::object progress = py::none();
+
+  /// Run the command on a thread of its own while this one, without the GIL, waits: every
+  /// kPoll it takes the GIL to hand on the progress that arrived and to run Python's signal
+  /// handlers (PyErr_CheckSignals: KeyboardInterrupt cancels the token; the command then stops
+  /// at its next check — within tens of milliseconds, also while OpenCASCADE reads, whose
+  /// reading is then left to finish on its own thread). Raises unless it returns 0 or 4:
+  /// KeyboardInterrupt, shadowvol.TimeoutError after `timeout=`, else shadowvol.Error.
+  int run(const std::vector<std::string>& args, std::optional<double> timeout) {
+    if (timeout) {
+      if (!(*timeout > 0)) throw py::value_error("timeout: must be a number of seconds > 0");
+      token.setTimeout(*timeout);
+    }
+    struct Shared {
+      std::mutex mutex;
+      std::condition_variable changed;
+      bool finished = false;
+      int code = sv::cli::kExitOk;
+      std::string thrown;
+      std::vector<std::string> lines;
+      std::vector<std::tuple<std::string, int, int>> progress;
+    };
+    auto shared = std::make_shared<Shared>();
+    sv::cli::RunContext context;
+    context.cancel = &token;
+    context.errors = [shared](const std::string& line) {
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+      shared->lines.push_back(line);
+    };
+    if (!progress.is_none())
+      context.progress = [shared](const std::string& stage, int done, int total) {
+        const std::lock_guard<std::mutex> lock(shared->mutex);
+        shared->progress.emplace_back(stage, done, total);
+        shared->changed.notify_all();
+      };
+    std::thread worker([&args, &context, shared] {
+      int code = sv::cli::kExitOk;
+      std::string thrown;
       try {
-        code = sv::cli::run(args);
+        code = sv::cli::run(args, context);
       } catch (const std::exception& e) {
         thrown = e.what();
       }
-      sv::cli::setErrorSink({});
-      for (const std::string& l : collected) lines.push_back(clean(l));
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+      shared->code = code;
+      shared->thrown = thrown;
+      shared->finished = true;
+      shared->changed.notify_all();
+    });
+    bool interrupted = false;
+    std::exception_ptr callbackError;
+    for (bool finished = false; !finished;) {
+      std::vector<std::tuple<std::string, int, int>> arrived;
+      {
+        py::gil_scoped_release release;
+        std::unique_lock<std::mutex> lock(shared->mutex);
+        shared->changed.wait_for(lock, kPoll, [&] { return shared->finished || !shared->progress.empty(); });
+        arrived.swap(shared->progress);
+        finished = shared->finished;
+      }
+      if (!interrupted && PyErr_CheckSignals() != 0) {  // KeyboardInterrupt (or the handler's own exception)
+        interrupted = true;
+        token.cancel();
+      }
+      if (!interrupted && !callbackError)
+        for (const auto& [stage, done, total] : arrived) try {
+            progress(stage, done, total);
+          } catch (...) {  // the callback raised: stop the command, raise it afterwards
+            callbackError = std::current_exception();
+            token.cancel();
+            break;
+          }
     }
-    if (!thrown.empty()) raiseError(1, {"shadowvol: " + thrown});
+    {
+      py::gil_scoped_release release;
+      worker.join();
+    }
+    for (const std::string& l : shared->lines) lines.push_back(clean(l));
+    if (interrupted) throw py::error_already_set();  // the pending KeyboardInterrupt
+    if (callbackError) std::rethrow_exception(callbackError);
+    if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
+    const int code = shared->code;
+    if (code == sv::cli::kExitInterrupted && token.reason() == sv::StopReason::TimedOut)
+      raiseTimeout("shadowvol: timeout=" + number(*timeout) + " s ran out; no output written", lines);
     if (!returns(code)) raiseError(code, lines);
     return code;
   }
@@ -290,14 +384,15 @@ py::dict shapeDict(const sv::occ::BrepShape& s) {
 }
 
 py::dict silhouettesCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
-                     std::optional<double> faceTimeout, std::optional<std::string> scene, const std::string& name) {
+                     std::optional<double> faceTimeout, std::optional<std::string> scene, std::optional<double> timeout, const py::object& progress, const std::string& name) {
   Call call;
+  call.progress = progress;
   call.setModel(model, name);
   const std::string out = call.folder.file("curves.step"), rep = call.folder.file("curves.json");
   std::vector<std::string> a{"silhouettes", call.model, "-o", out, "--report", rep};
   appendLights(a, lights, scene);
   Common{tol, faceTimeout, threads}.append(a);
-  const int code = call.run(a);
+  const int code = call.run(a, timeout);
   py::object report = call.report(rep);
   const sv::occ::StepAsBrep shapes = call.shapes(out);
   py::list perLight;
@@ -317,8 +412,9 @@ py::dict silhouettesCommand(const py::object& model, const py::object& lights, s
 
 py::dict volumeCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
                 std::optional<double> faceTimeout, std::optional<std::string> scene, const py::object& clipBox, bool withModel,
-                const std::string& name) {
+                std::optional<double> timeout, const py::object& progress, const std::string& name) {
   Call call;
+  call.progress = progress;
   call.setModel(model, name);
   const std::string out = call.folder.file("volume.step"), rep = call.folder.file("volume.json");
   std::vector<std::string> a{"volume", call.model, "-o", out, "--report", rep};
@@ -326,7 +422,7 @@ py::dict volumeCommand(const py::object& model, const py::object& lights, std::o
   Common{tol, faceTimeout, threads}.append(a);
   if (!clipBox.is_none()) a.insert(a.end(), {"--clip-box", textOrJoined(clipBox, ",", 6, false, "clip_box")});
   if (withModel) a.push_back("--with-model");
-  const int code = call.run(a);
+  const int code = call.run(a, timeout);
   py::object report = call.report(rep);
   const sv::occ::StepAsBrep shapes = call.shapes(out);
   const size_t lightCount = py::len(report["lights"]);
@@ -347,8 +443,9 @@ py::dict renderCommand(const py::object& model, const py::object& lights, const 
                 const py::object& target, const py::object& up, std::optional<double> fov, std::optional<std::string> scene,
                 std::optional<std::string> volumes, bool shadowMask, bool noShadows, std::optional<double> pixelTol,
                 std::optional<int> shadowMap, std::optional<double> tol, std::optional<int> threads,
-                std::optional<double> faceTimeout, const std::string& name) {
+                std::optional<double> faceTimeout, std::optional<double> timeout, const py::object& progress, const std::string& name) {
   Call call;
+  call.progress = progress;
   call.setModel(model, name);
   const std::string out = call.folder.file("render.png"), rep = call.folder.file("render.json"),
                     mask = call.folder.file("mask.png");
@@ -365,7 +462,7 @@ py::dict renderCommand(const py::object& model, const py::object& lights, const 
   if (noShadows) a.push_back("--no-shadows");
   if (pixelTol) a.insert(a.end(), {"--pixel-tol", number(*pixelTol)});
   if (shadowMap) a.insert(a.end(), {"--shadow-map", std::to_string(*shadowMap)});
-  const int code = call.run(a);
+  const int code = call.run(a, timeout);
   py::object report = call.report(rep);
   py::dict r = call.result(code, report);
   bool ok = false;
@@ -389,8 +486,9 @@ std::string pieceClass(const std::string& faceName) {
 }
 
 py::dict accessCommand(const py::object& model, const py::object& dirs, bool mould, bool search, std::optional<double> tol,
-                std::optional<int> threads, std::optional<double> faceTimeout, const std::string& name) {
+                std::optional<int> threads, std::optional<double> faceTimeout, std::optional<double> timeout, const py::object& progress, const std::string& name) {
   Call call;
+  call.progress = progress;
   call.setModel(model, name);
   const std::string out = call.folder.file("access.step"), rep = call.folder.file("access.json");
   const std::string linesFile = call.folder.file("access_lines.step");
@@ -399,7 +497,7 @@ py::dict accessCommand(const py::object& model, const py::object& dirs, bool mou
   if (mould) a.push_back("--mould");
   if (search) a.push_back("--search");
   Common{tol, faceTimeout, threads}.append(a);
-  const int code = call.run(a);
+  const int code = call.run(a, timeout);
   py::object report = call.report(rep);
   const sv::occ::StepAsBrep shapes = call.shapes(out);
   if (shapes.shapes.empty()) call.fail(sv::cli::kExitOutput, "the accessibility output holds no shape");
@@ -427,31 +525,38 @@ PYBIND11_MODULE(shadowvol, m) {
       "exit_code its exit code (2 usage, 3 input, 5 output), messages the lines as a list.",
       PyExc_RuntimeError, nullptr);
   m.attr("Error") = py::handle(gErrorType);
+  PyObject* timeoutBases = PyTuple_Pack(2, gErrorType, PyExc_TimeoutError);
+  gTimeoutType = PyErr_NewExceptionWithDoc("shadowvol.TimeoutError",
+                                           "The call's timeout= ran out (reading included): it stopped and returned nothing; "
+                                           "exit_code 130.",
+                                           timeoutBases, nullptr);
+  Py_DECREF(timeoutBases);
+  m.attr("TimeoutError") = py::handle(gTimeoutType);
   m.attr("__version__") = SV_VERSION;
   using py::arg;
   const py::none none;
 
   m.def("silhouettes", &silhouettesCommand,
-        "silhouettes(model, lights=None, *, tol=None, threads=None, face_timeout=None, scene=None, name='model') -> dict\n\n"
+        "silhouettes(model, lights=None, *, tol=None, threads=None, face_timeout=None, scene=None, timeout=None, progress=None, name='model') -> dict\n\n"
         "Every contour of every light (`shadowvol silhouettes`). model: a STEP/BREP path, STEP or BREP text, or an object "
         "with exportBrepToString() (FreeCAD Part.Shape). lights: 'dir:X,Y,Z' / 'point:X,Y,Z', a direction (X, Y, Z) or a "
         "list of them (or scene=FILE). Returns {'report': dict (the --report JSON), 'lights': [{'name', 'brep' (a compound "
         "of edges), 'curves' (their names, in order), 'edge_count', ...}], 'partial', 'warnings'}.",
         arg("model"), arg("lights") = none, py::kw_only(), arg("tol") = none, arg("threads") = none,
-        arg("face_timeout") = none, arg("scene") = none, arg("name") = "model");
+        arg("face_timeout") = none, arg("scene") = none, arg("timeout") = none, arg("progress") = none, arg("name") = "model");
   m.def("volume", &volumeCommand,
         "volume(model, lights=None, *, tol=None, threads=None, face_timeout=None, scene=None, clip_box=None, "
-        "with_model=False, name='model') -> dict\n\n"
+        "with_model=False, timeout=None, progress=None, name='model') -> dict\n\n"
         "The shadow surfaces of every light (`shadowvol volume`). Returns {'report', 'lights': [{'name', 'brep' (a "
         "compound of faces), 'faces' (their names in Shape.Faces order), ...}], 'model' (with with_model), 'partial', "
         "'warnings'}.",
         arg("model"), arg("lights") = none, py::kw_only(), arg("tol") = none, arg("threads") = none,
         arg("face_timeout") = none, arg("scene") = none, arg("clip_box") = none, arg("with_model") = false,
-        arg("name") = "model");
+        arg("timeout") = none, arg("progress") = none, arg("name") = "model");
   m.def("render", &renderCommand,
         "render(model, lights=None, *, size=None, eye=None, target=None, up=None, fov=None, scene=None, volumes=None, "
         "shadow_mask=False, no_shadows=False, pixel_tol=None, shadow_map=None, tol=None, threads=None, "
-        "face_timeout=None, name='model') -> dict\n\n"
+        "face_timeout=None, timeout=None, progress=None, name='model') -> dict\n\n"
         "The model rendered with exact hard shadows (`shadowvol render`). size: 'WxH' or (W, H); eye/target/up: "
         "'X,Y,Z' or three numbers. Returns {'report', 'png': bytes, 'width', 'height', 'shadow_mask': PNG bytes "
         "(every channel of a pixel: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at "
@@ -459,14 +564,14 @@ PYBIND11_MODULE(shadowvol, m) {
         arg("model"), arg("lights") = none, py::kw_only(), arg("size") = none, arg("eye") = none, arg("target") = none,
         arg("up") = none, arg("fov") = none, arg("scene") = none, arg("volumes") = none, arg("shadow_mask") = false,
         arg("no_shadows") = false, arg("pixel_tol") = none, arg("shadow_map") = none, arg("tol") = none,
-        arg("threads") = none, arg("face_timeout") = none, arg("name") = "model");
+        arg("threads") = none, arg("face_timeout") = none, arg("timeout") = none, arg("progress") = none, arg("name") = "model");
   m.def("access", &accessCommand,
         "access(model, dirs=None, *, mould=False, search=False, tol=None, threads=None, face_timeout=None, "
-        "name='model') -> dict\n\n"
+        "timeout=None, progress=None, name='model') -> dict\n\n"
         "Accessibility from directions of access (`shadowvol access`). dirs: 'X,Y,Z', a direction or a list of them. "
         "Returns {'report', 'part': {'brep' (the split part), 'faces' (piece names), 'classes' (per face of "
         "Shape.Faces: accessible, shadowed, back_facing; mould: direction1, direction2, both, undercut, zero_draft), "
         "'face_colors' (the command's RGB per class)}, 'parting_lines': [{'name', 'brep'}], 'partial', 'warnings'}.",
         arg("model"), arg("dirs") = none, py::kw_only(), arg("mould") = false, arg("search") = false, arg("tol") = none,
-        arg("threads") = none, arg("face_timeout") = none, arg("name") = "model");
+        arg("threads") = none, arg("face_timeout") = none, arg("timeout") = none, arg("progress") = none, arg("name") = "model");
 }

@@ -15,6 +15,7 @@ add_library(sv_core
   src/model_silhouettes.cpp
   src/contours.cpp
   src/casting.cpp
+  src/shadow_volumes.cpp
   src/validation.cpp
   src/ray_caster.cpp
   src/surface_area.cpp

@@ -6,10 +6,15 @@
 /// Standard_Failure, which detail::guarded catches (OCC_CATCH_SIGNALS; the bridge is compiled
 /// with OCC_CONVERT_SIGNALS, as OpenCASCADE itself is). The handlers that were there before
 /// (the application's, a sanitizer's) are put back afterwards, so nothing outside the bridge
-/// sees them. Not thread-safe: one scope at a time, on the thread that reads.
+/// sees them. SIGINT keeps the application's handler throughout (a command's Ctrl-C handler,
+/// Python's): OpenCASCADE's would swallow it. Scopes on several threads at once (two reads in
+/// parallel) share one installation: the first in installs, the last out restores (the
+/// process's signal actions are one resource; its count is guarded by a mutex). The alternate
+/// stack is per thread, per scope.
 #include <OSD.hxx>
 
 #include <csignal>
+#include <mutex>
 
 namespace sv::occ::detail {
 
@@ -25,8 +30,16 @@ inline void unblockCrashSignals() {
 class OcctSignalScope {
  public:
   OcctSignalScope() {
-    for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], nullptr, &saved_[i]);
-    OSD::SetSignal(OSD_SignalMode_Set, false);
+    {
+      Shared& shared = sharedState();
+      const std::lock_guard<std::mutex> lock(shared.mutex);
+      if (shared.scopes++ == 0) {
+        for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], nullptr, &shared.saved[i]);
+        OSD::SetSignal(OSD_SignalMode_Set, false);
+        for (int i = 0; i < kCount; ++i)
+          if (kSignals[i] == SIGINT) sigaction(SIGINT, &shared.saved[i], nullptr);  // the application's Ctrl-C
+      }
+    }
     // SIGSEGV on an alternate stack: a stack overflow (OpenCASCADE recursing along a
     // reference cycle it does not detect) then reaches the handler too.
     altStack_.ss_sp = altMemory_;
@@ -42,8 +55,11 @@ class OcctSignalScope {
   }
   ~OcctSignalScope() {
     unblockCrashSignals();
-    for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], &saved_[i], nullptr);
     sigaltstack(&savedAltStack_, nullptr);
+    Shared& shared = sharedState();
+    const std::lock_guard<std::mutex> lock(shared.mutex);
+    if (--shared.scopes == 0)
+      for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], &shared.saved[i], nullptr);
   }
   OcctSignalScope(const OcctSignalScope&) = delete;
   OcctSignalScope& operator=(const OcctSignalScope&) = delete;
@@ -53,7 +69,16 @@ class OcctSignalScope {
   static constexpr int kSignals[] = {SIGHUP, SIGINT, SIGQUIT, SIGILL, SIGTRAP, SIGABRT, SIGBUS, SIGFPE,
                                      SIGSEGV, SIGSYS, SIGXCPU, SIGXFSZ, SIGTERM, SIGPIPE, SIGALRM};
   static constexpr int kCount = sizeof kSignals / sizeof kSignals[0];
-  struct sigaction saved_[kCount];
+  /// The handlers before the first scope, and how many scopes are alive.
+  struct Shared {
+    std::mutex mutex;
+    int scopes = 0;
+    struct sigaction saved[kCount];
+  };
+  static Shared& sharedState() {
+    static Shared shared;
+    return shared;
+  }
   stack_t altStack_{}, savedAltStack_{};
   alignas(16) char altMemory_[1 << 16];
 };

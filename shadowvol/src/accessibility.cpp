@@ -704,13 +704,13 @@ AccessResult accessibility(const Model& model, const std::vector<glm::dvec3>& di
   auto t1 = std::chrono::steady_clock::now();
   const std::vector<std::vector<UvCut>> cuts = gatherCuts(model, rc, dirs, contours, opt, progress, out);
   out.stats.traceMs = msSince(t1);
-  if (opt.cancel && opt.cancel->load()) {
+  if (stopRequested(opt.cancel)) {
     out.status = AccessResult::Status::Cancelled;
     return out;
   }
   splitAndClassify(model, rc, dirs, cuts, opt, progress, out);
   if (opt.keepCuts) out.cuts = cuts;
-  if (opt.cancel && opt.cancel->load()) out.status = AccessResult::Status::Cancelled;
+  if (stopRequested(opt.cancel)) out.status = AccessResult::Status::Cancelled;
   if (!out.problems.empty() && out.status == AccessResult::Status::Ok) out.status = AccessResult::Status::Partial;
   out.stats.totalMs = msSince(t0);
   return out;

@@ -24,9 +24,10 @@ ModelSilhouettes modelSilhouettes(const Model& model, const Light& light, const 
     for (;;) {
       const int i = next.fetch_add(1);
       if (i >= n) return;
-      if (opt.cancel && opt.cancel->load()) {
+      if (stopRequested(opt.cancel)) {
         out.faces[i].finished = false;
         out.faces[i].message = "cancelled";
+        out.faces[i].cancelled = true;
       } else {
         out.faces[i] = faceSilhouettes(model.faces[i], &model, light, fo);
       }

@@ -164,7 +164,7 @@ PullSearchResult searchPullDirections(const Model& model, const RayCaster& rc, c
     const std::vector<glm::dvec3> c = capDirections(coarse[k].d, spacing, opt.refineDirections);
     caps.insert(caps.end(), c.begin(), c.end());
   }
-  if (!(opt.cancel && opt.cancel->load())) evaluate(caps, "pull search: refining");
+  if (!stopRequested(opt.cancel)) evaluate(caps, "pull search: refining");
 
   // Ranked, one entry per direction (d and −d are one mould pair: the one kept is the first).
   std::sort(all.begin(), all.end(), byArea);

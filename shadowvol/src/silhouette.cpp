@@ -886,7 +886,8 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
   res.finished = zs.finished;
   if (!zs.finished) {
     const bool late = opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline;
-    const bool cancelled = opt.cancel && opt.cancel->load();
+    const bool cancelled = stopRequested(opt.cancel);
+    res.cancelled = cancelled;
     res.message = cancelled ? "cancelled"
                   : late    ? "time budget reached during subdivision"
                             : "work bound reached (" + std::to_string(opt.maxPatches) + " patches)";
@@ -916,13 +917,14 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
   // Step 4: fit each chain with as few poles as meet the tolerance, and measure it.
   // The time budget and the cancel flag are polled between chains and between fitting rounds.
   const std::function<bool()> stopped = [&] {
-    return (opt.cancel && opt.cancel->load()) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline);
+    return stopRequested(opt.cancel) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline);
   };
   for (const auto& ch : clipped) {
     SilhouetteCurve sc;
     const FitStatus st = stopped() ? FitStatus::Stopped : fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps, stopped);
     if (st == FitStatus::Stopped) {
       res.finished = false;
+      res.cancelled = res.cancelled || stopRequested(opt.cancel);
       res.message += (res.message.empty() ? "" : "; ") + std::string("stopped before fitting every curve (time budget or cancel)");
       break;
     }

@@ -192,7 +192,7 @@ std::pair<BezierPatch<T>, BezierPatch<T>> splitDir(const BezierPatch<T>& F, bool
 
 void subdivide(const BezierPatch<double>& F, const BezierPatch<double>& E, Work& w) {
   if (!w.out.finished) return;
-  if (++w.out.visited > w.opt.maxPatches || (w.opt.cancel && w.opt.cancel->load(std::memory_order_relaxed)) ||
+  if (++w.out.visited > w.opt.maxPatches || stopRequested(w.opt.cancel) ||
       ((w.out.visited & 1023) == 0 && w.opt.deadline && std::chrono::steady_clock::now() > *w.opt.deadline)) {
     w.out.finished = false;
     return;

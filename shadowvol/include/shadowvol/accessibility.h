@@ -23,6 +23,8 @@
 /// classified once, by the definition, at a point inside it away from every cut.
 #include <array>
 #include <atomic>
+
+#include "shadowvol/cancel.h"
 #include <functional>
 #include <string>
 #include <vector>
@@ -70,10 +72,10 @@ struct AccessOptions {
   /// Worker threads of every stage (0 = all hardware threads). Results do not depend on it.
   int threads = 0;
   /// Stop early; the result then says so (status Cancelled). May be null.
-  const std::atomic<bool>* cancel = nullptr;
+  const CancelToken* cancel = nullptr;
   /// Called with (stage, done, total) as work advances (from worker threads, serialised). May
   /// be empty.
-  std::function<void(const std::string& stage, int done, int total)> progress;
+  ProgressFn progress;
   /// Time budget of one face's silhouettes (ms; 0 = none).
   double faceTimeBudgetMs = 0;
   /// Draft analysis: > 0 (degrees, below 90) also splits the faces along the isoclines of each

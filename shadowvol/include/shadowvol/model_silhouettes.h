@@ -3,6 +3,8 @@
 /// Interior silhouettes of every face of a model for one light, faces solved in parallel.
 /// Output order is the face order whatever the thread count, so results are deterministic.
 #include <atomic>
+
+#include "shadowvol/cancel.h"
 #include <functional>
 #include <vector>
 
@@ -17,7 +19,7 @@ struct ModelSilhouetteOptions {
   /// Called after each finished face with (faces done, faces total), from worker threads
   /// (serialised by a mutex). May be empty.
   std::function<void(int, int)> progress;
-  const std::atomic<bool>* cancel = nullptr;  ///< stop early (faces not started are skipped)
+  const CancelToken* cancel = nullptr;  ///< stop early (faces not started are skipped)
 };
 
 struct ModelSilhouettes {

@@ -5,6 +5,8 @@
 /// thread count.
 #include <algorithm>
 #include <atomic>
+
+#include "shadowvol/cancel.h"
 #include <thread>
 #include <vector>
 
@@ -20,11 +22,11 @@ inline int workerCount(int requested, int items) {
 /// must only write state of item i (or synchronise itself); `cancel` (may be null) stops
 /// handing out items.
 template <class Body>
-void parallelFor(int n, int threads, const Body& body, const std::atomic<bool>* cancel = nullptr) {
+void parallelFor(int n, int threads, const Body& body, const CancelToken* cancel = nullptr) {
   std::atomic<int> next{0};
   auto worker = [&]() {
     for (;;) {
-      if (cancel && cancel->load()) return;
+      if (stopRequested(cancel)) return;
       const int i = next.fetch_add(1);
       if (i >= n) return;
       body(i);

@@ -9,6 +9,8 @@
 /// first on a Fibonacci grid of directions, then on finer caps around the best; the caller
 /// evaluates the best few exactly (accessibility()).
 #include <atomic>
+
+#include "shadowvol/cancel.h"
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,8 +31,8 @@ struct PullSearchOptions {
   int samples = 2000;          ///< area-weighted points on the faces (about)
   unsigned seed = 1;           ///< jitter of the points (fixed: results are reproducible)
   int threads = 0;             ///< 0 = all hardware threads; results do not depend on it
-  const std::atomic<bool>* cancel = nullptr;
-  std::function<void(const std::string& stage, int done, int total)> progress;
+  const CancelToken* cancel = nullptr;
+  ProgressFn progress;
 };
 
 struct PullCandidate {

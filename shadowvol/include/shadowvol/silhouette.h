@@ -5,6 +5,8 @@
 /// Newton onto F = 0, linked into maximal curves, clipped to the trimmed domain and fitted as
 /// B-spline curves in (u, v) and in 3D with a measured error.
 #include <atomic>
+
+#include "shadowvol/cancel.h"
 #include <string>
 #include <vector>
 
@@ -34,8 +36,9 @@ struct SilhouetteOptions {
   /// Time budget per face in milliseconds (0 = none); beyond it the face is reported as not
   /// finished and whatever else was asked still completes.
   double timeBudgetMs = 0;
-  /// Optional flag to stop the face early (e.g. Ctrl-C); the face is reported as not finished.
-  const std::atomic<bool>* cancel = nullptr;
+  /// Optional token to stop the face early (e.g. Ctrl-C, a deadline); the face is reported as
+  /// not finished, FaceSilhouettes::cancelled set.
+  const CancelToken* cancel = nullptr;
   /// 0: silhouettes (V·n = 0). s ∈ (0, 1), directional lights only: the isoclines |V̂·n̂| = s
   /// instead (draft analysis: where the surface makes the angle asin s with V), the zero set
   /// of G = (V·N)² − s²|V|²(N·N) (normal_field.h); maxResidual then measures ||V̂·n̂| − s|.
@@ -79,6 +82,9 @@ struct FaceSilhouettes {
   bool edgeOn = false;     ///< F ≡ 0 on the whole face (e.g. a plane seen edge-on): no curves
   bool finished = true;    ///< false when the work bound was hit
   std::string message;     ///< why not finished, or notes
+  /// Not finished because SilhouetteOptions::cancel stopped (a cancel or a deadline on the
+  /// token; its reason() tells which), not because of the face's own budget or work bound.
+  bool cancelled = false;
   std::vector<SilhouetteCurve> curves;
   std::vector<SilhouettePoint> points;     ///< components shorter than the tolerance
   std::vector<glm::dvec2> singularPoints;  ///< uv of crossings / isolated points of F = 0

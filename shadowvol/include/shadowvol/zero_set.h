@@ -5,6 +5,8 @@
 /// monotone in u or in v on a patch (then each zero-set piece there is a graph over the other
 /// parameter), and trace each piece with Newton/bisection onto F = 0.
 #include <atomic>
+
+#include "shadowvol/cancel.h"
 #include <chrono>
 #include <glm/vec2.hpp>
 #include <vector>
@@ -42,7 +44,7 @@ struct ZeroSetOptions {
   double traceFlatRel = 1e-2;
   int maxSamplesPerPiece = 512;
   long maxPatches = 2'000'000;
-  const std::atomic<bool>* cancel = nullptr;  ///< optional cancellation flag
+  const CancelToken* cancel = nullptr;  ///< optional cancellation flag
   const std::chrono::steady_clock::time_point* deadline = nullptr;  ///< optional time limit
 };
 
