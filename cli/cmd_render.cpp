@@ -107,44 +107,31 @@ int checkRenderOutputs(const RenderCommandOptions& o) {
                           {o.contour.model, o.contour.scene, o.volumes});
 }
 
-/// The summary lines of the image, the mask and the report.
-void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, const render::Image& img, size_t lights,
-                         const render::RenderStats& stats, int code) {
-  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
-  reportWritten(o.contour, job, o.contour.output,
-                size + " image, " + counted(lights, "light") + ", " +
-                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
-  if (!o.shadowMask.empty()) {
-    size_t shadowed = 0;
-    for (size_t k = 0; k < img.mask.size(); ++k) shadowed += img.shadowed(k) ? 1 : 0;
-    reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
-  }
-  if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
+/// The report without its timings: head, camera, render statistics, problems.
+nlohmann::json renderReport(const ContourJob& job, const SilhouettesOptions& options, const render::Camera& cam,
+                            const render::RenderStats& stats, const std::vector<std::string>& problems) {
+  nlohmann::json report = reportHead(job, options);
+  report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                      {"target", {cam.target.x, cam.target.y, cam.target.z}},
+                      {"up", {cam.up.x, cam.up.y, cam.up.z}},
+                      {"fov", cam.fovDeg},
+                      {"size", {cam.width, cam.height}}};
+  report["stats"] = {{"faces_drawn", stats.facesDrawn},
+                     {"model_triangles", stats.modelTriangles},
+                     {"shadow_surfaces", stats.shadowSurfaces},
+                     {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
+                     {"shadow_triangles", stats.shadowTriangles},
+                     {"lights_skipped", stats.lightsSkipped},
+                     {"eye_counts", stats.eyeCounts}};
+  report["problems"] = problems;
+  return report;
 }
 
-}  // namespace
-
-CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
-  CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
-  addContourOptions(*cmd, o.contour, "Output PNG image");
-  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z or point:X,Y,Z (with --target; default: the scene's, else framed automatically)");
-  cmd->add_option("--target", o.target, "Point the camera looks at: X,Y,Z or point:X,Y,Z");
-  cmd->add_option("--up", o.up, "Up direction X,Y,Z or dir:X,Y,Z (default 0,0,1)");
-  cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
-  cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
-  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at least one light");
-  cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
-  cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
-  cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
-  cmd->add_option("--shadow-map", o.shadowMap,
-                  "Baseline for comparisons: shadows from an N x N shadow map per light instead of the shadow volumes (16..16384)");
-  return cmd;
-}
-
-int runRender(const RenderCommandOptions& o) {
+/// The camera arguments, checked before reading anything; the scene's camera fills what is
+/// missing. kExitOk, else kExitUsage after reporting. `eye` and `target` stay empty when the
+/// camera is to be framed on the model once read.
+int renderCamera(const RenderCommandOptions& o, render::Camera& cam, std::optional<glm::dvec3>& eye, std::optional<glm::dvec3>& target) {
   const SilhouettesOptions& options = o.contour;
-  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
-  // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
   Scene scene;
   if (!options.scene.empty()) {
     const SceneResult s = readSceneFile(options.scene);
@@ -154,12 +141,12 @@ int runRender(const RenderCommandOptions& o) {
     }
     scene = s.scene;
   }
-  render::Camera cam;
   cam.up = scene.up;
   cam.fovDeg = scene.fovDegrees;
   cam.width = scene.width;
   cam.height = scene.height;
-  std::optional<glm::dvec3> eye = scene.eye, target = scene.target;
+  eye = scene.eye;
+  target = scene.target;
   // --eye and --target are positions (X,Y,Z or point:X,Y,Z), --up a direction (X,Y,Z or dir:X,Y,Z).
   auto vector = [&](const std::string& flag, const std::string& text, glm::dvec3& v) {
     std::string error;
@@ -216,6 +203,88 @@ int runRender(const RenderCommandOptions& o) {
     reportError("--shadow-map " + std::to_string(o.shadowMap) + ": must be in [16, 16384] texels");
     return kExitUsage;
   }
+  return kExitOk;
+}
+
+/// Each light's shadow surfaces cast from its contours (sv::castShadowVolumes); the contours
+/// that could not be cast in `problems`.
+void castShadows(const ContourJob& job, const Model& model, std::vector<render::SceneLight>& lights, std::vector<std::string>& problems) {
+  std::vector<Light> ls;
+  std::vector<const LightContours*> contours;
+  for (size_t li = 0; li < job.runs.size(); ++li) {
+    ls.push_back(job.lights[li].light);
+    contours.push_back(&job.runs[li].result);
+  }
+  ShadowVolumeSet set;
+  castShadowVolumes(model, ls, contours, 0, std::nullopt, nullptr, set);
+  for (const ShadowVolume& v : set.surfaces) lights[v.light].shadows.push_back({v.surface, v.occlusion});
+  for (const CastProblem& p : set.problems) problems.push_back("light " + std::to_string(p.light + 1) + ": " + p.message);
+}
+
+/// Each light's shadow surfaces read from --volumes, with their light and occlusion count as
+/// fields (parsed by the bridge). kExitOk, else the exit code after reporting.
+int readShadows(const std::string& volumes, std::vector<render::SceneLight>& lights) {
+  const occ::ShadowVolumeRead vol = occ::readShadowVolumesStep(volumes);
+  if (!occ::hasModel(vol.read.status)) {
+    reportError(vol.read.message);
+    return kExitInput;
+  }
+  if (!vol.notShadowSurface.empty()) {
+    reportError(volumes + ": face '" + vol.notShadowSurface + "' is not a shadow surface of `shadowvol volume`");
+    return kExitInput;
+  }
+  for (const ShadowVolume& v : vol.surfaces) {
+    if (v.light < 0 || static_cast<size_t>(v.light) >= lights.size()) {
+      reportError(volumes + ": shadow surfaces of light " + std::to_string(v.light + 1) + " but only " + std::to_string(lights.size()) +
+                  " light(s) given");
+      return kExitUsage;
+    }
+    lights[v.light].shadows.push_back({v.surface, v.occlusion});
+  }
+  return kExitOk;
+}
+
+/// The summary lines of the image, the mask and the report.
+void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, const render::Image& img, size_t lights,
+                         const render::RenderStats& stats, int code) {
+  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
+  reportWritten(o.contour, job, o.contour.output,
+                size + " image, " + counted(lights, "light") + ", " +
+                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
+  if (!o.shadowMask.empty()) {
+    size_t shadowed = 0;
+    for (size_t k = 0; k < img.mask.size(); ++k) shadowed += img.shadowed(k) ? 1 : 0;
+    reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
+  }
+  if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
+}
+
+}  // namespace
+
+CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
+  CLI::App* cmd = app.add_subcommand("render", "Render a STEP scene to PNG with exact hard shadows from its shadow volumes");
+  addContourOptions(*cmd, o.contour, "Output PNG image");
+  cmd->add_option("--eye", o.eye, "Camera position X,Y,Z or point:X,Y,Z (with --target; default: the scene's, else framed automatically)");
+  cmd->add_option("--target", o.target, "Point the camera looks at: X,Y,Z or point:X,Y,Z");
+  cmd->add_option("--up", o.up, "Up direction X,Y,Z or dir:X,Y,Z (default 0,0,1)");
+  cmd->add_option("--fov", o.fov, "Vertical field of view in degrees, in (0, 180) (default 40)");
+  cmd->add_option("--size", o.size, "Image size WxH in pixels (default 500x350)");
+  cmd->add_option("--shadow-mask", o.shadowMask, "Also write a mask PNG: 0 no surface, 255 surface lit by every light, 100 surface in the shadow of at least one light");
+  cmd->add_option("--volumes", o.volumes, "Shadow surfaces from `shadowvol volume` (same lights, in order) instead of computing them");
+  cmd->add_flag("--no-shadows", o.noShadows, "Draw without shadows");
+  cmd->add_option("--pixel-tol", o.pixelTol, "Screen-space tessellation tolerance in pixels, in [0.05, 8] (default 0.5)");
+  cmd->add_option("--shadow-map", o.shadowMap,
+                  "Baseline for comparisons: shadows from an N x N shadow map per light instead of the shadow volumes (16..16384)");
+  return cmd;
+}
+
+int runRender(const RenderCommandOptions& o) {
+  const SilhouettesOptions& options = o.contour;
+  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
+  // Camera arguments (checked before reading anything); the scene's camera fills what is missing.
+  render::Camera cam;
+  std::optional<glm::dvec3> eye, target;
+  if (const int code = renderCamera(o, cam, eye, target); code != kExitOk) return code;
   // Contours only when they are needed (shadow volumes, not read from --volumes).
   const bool computeVolumes = !o.noShadows && o.volumes.empty() && o.shadowMap == 0;
   ContourJob job;
@@ -239,37 +308,9 @@ int runRender(const RenderCommandOptions& o) {
   for (const LightSpec& l : job.lights)
     lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
   std::vector<std::string> problems;
-  if (computeVolumes) {
-    std::vector<Light> ls;
-    std::vector<const LightContours*> contours;
-    for (size_t li = 0; li < job.runs.size(); ++li) {
-      ls.push_back(job.lights[li].light);
-      contours.push_back(&job.runs[li].result);
-    }
-    ShadowVolumeSet set;
-    castShadowVolumes(model, ls, contours, 0, std::nullopt, nullptr, set);
-    for (const ShadowVolume& v : set.surfaces) lights[v.light].shadows.push_back({v.surface, v.occlusion});
-    for (const CastProblem& p : set.problems) problems.push_back("light " + std::to_string(p.light + 1) + ": " + p.message);
-  } else if (!o.noShadows && o.shadowMap == 0) {
-    // The file's faces with their light and occlusion count as fields (parsed by the bridge).
-    const occ::ShadowVolumeRead vol = occ::readShadowVolumesStep(o.volumes);
-    if (!occ::hasModel(vol.read.status)) {
-      reportError(vol.read.message);
-      return kExitInput;
-    }
-    if (!vol.notShadowSurface.empty()) {
-      reportError(o.volumes + ": face '" + vol.notShadowSurface + "' is not a shadow surface of `shadowvol volume`");
-      return kExitInput;
-    }
-    for (const ShadowVolume& v : vol.surfaces) {
-      if (v.light < 0 || static_cast<size_t>(v.light) >= lights.size()) {
-        reportError(o.volumes + ": shadow surfaces of light " + std::to_string(v.light + 1) + " but only " + std::to_string(lights.size()) +
-                    " light(s) given");
-        return kExitUsage;
-      }
-      lights[v.light].shadows.push_back({v.surface, v.occlusion});
-    }
-  }
+  if (computeVolumes) castShadows(job, model, lights, problems);
+  else if (!o.noShadows && o.shadowMap == 0)
+    if (const int code = readShadows(o.volumes, lights); code != kExitOk) return code;
   const double castMs = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -300,20 +341,7 @@ int runRender(const RenderCommandOptions& o) {
   // Partial also with --volumes when faces of the model were not converted (they are not drawn).
   const int code = problems.empty() ? partialCode(job) : kExitPartial;
   if (!options.report.empty()) {
-    nlohmann::json report = reportHead(job, options);
-    report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
-                        {"target", {cam.target.x, cam.target.y, cam.target.z}},
-                        {"up", {cam.up.x, cam.up.y, cam.up.z}},
-                        {"fov", cam.fovDeg},
-                        {"size", {cam.width, cam.height}}};
-    report["stats"] = {{"faces_drawn", stats.facesDrawn},
-                       {"model_triangles", stats.modelTriangles},
-                       {"shadow_surfaces", stats.shadowSurfaces},
-                       {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
-                       {"shadow_triangles", stats.shadowTriangles},
-                       {"lights_skipped", stats.lightsSkipped},
-                       {"eye_counts", stats.eyeCounts}};
-    report["problems"] = problems;
+    nlohmann::json report = renderReport(job, options, cam, stats, problems);
     report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
                            {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
                            {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};

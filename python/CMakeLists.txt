@@ -24,4 +24,9 @@ if(SV_BUILD_TESTS)
             $<TARGET_FILE:shadowvol> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/test_work)
   set_tests_properties(python.module PROPERTIES LABELS "python" TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  # timeout=, Ctrl-C and progress= on long calls (label "python").
+  add_test(NAME python.cancel
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cancel_test.py ${CMAKE_SOURCE_DIR}/samples)
+  set_tests_properties(python.cancel PROPERTIES LABELS "python" TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()

@@ -473,14 +473,16 @@ DraftClass draftClass(const Face& face, const glm::dvec2& uv, const glm::dvec3& 
   return -c >= sine ? DraftClass::Sufficient : DraftClass::Insufficient;
 }
 
-/// Progress reporting from worker threads, serialised.
+/// Progress reporting from worker threads, serialised, with the count taken under the same
+/// lock: the callback sees every stage's counts in increasing order.
 class Progress {
  public:
   explicit Progress(const AccessOptions& o) : opt_(o) {}
-  void operator()(const std::string& stage, int done, int total) {
-    if (!opt_.progress) return;
+  /// One more unit of `stage` done (`done` counts them; guarded by this object's lock).
+  void step(const std::string& stage, int& done, int total) {
     std::lock_guard<std::mutex> lock(mu_);
-    opt_.progress(stage, done, total);
+    ++done;
+    if (opt_.progress) opt_.progress(stage, done, total);
   }
 
  private:
@@ -533,7 +535,7 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
     for (const Contour& c : contours[k]->contours) jobs.push_back({k, &c});
   std::vector<std::vector<Run>> runs(jobs.size());
   std::vector<long> rays(jobs.size(), 0);
-  std::atomic<int> done{0};
+  int done = 0;  // guarded by progress
   const int total = static_cast<int>(jobs.size());
   parallelFor(
       total, opt.threads,
@@ -541,7 +543,7 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
         ContourTracer tr(model, rc, *jobs[j].c, dirs[jobs[j].dir], diag, opt.tolRel);
         runs[j] = tr.trace();
         rays[j] = tr.rays;
-        progress("tracing shadow boundaries", ++done, total);
+        progress.step("tracing shadow boundaries", done, total);
       },
       opt.cancel);
   // In job order (deterministic whatever the thread count): the runs' ends joined, then fitted.
@@ -572,7 +574,7 @@ void splitAndClassify(const Model& model, const RayCaster& rc, const std::vector
   std::vector<std::vector<AccessPiece>> pieces(nf);
   UvRegionOptions ro;
   ro.tol = opt.tolRel * out.diagonal;
-  std::atomic<int> done{0};
+  int done = 0;  // guarded by progress
   std::atomic<long> classified{0};
   double splitMs = 0, classifyMs = 0;
   std::mutex timeMu;
@@ -607,7 +609,7 @@ void splitAndClassify(const Model& model, const RayCaster& rc, const std::vector
           splitMs += s;
           classifyMs += msSince(t1);
         }
-        progress("splitting faces", ++done, nf);
+        progress.step("splitting faces", done, nf);
       },
       opt.cancel);
   out.stats.splitMs = splitMs;

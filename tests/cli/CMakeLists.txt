@@ -25,3 +25,9 @@ target_compile_definitions(cli_real_files_tests PRIVATE SHADOWVOL_EXE="$<TARGET_
                                                         SV_SHARED_STEP_DIR_DEFAULT="${SV_SHARED_STEP_DIR}")
 add_dependencies(cli_real_files_tests shadowvol)
 gtest_discover_tests(cli_real_files_tests TEST_PREFIX "cli." PROPERTIES LABELS "real" TIMEOUT 1200 DISCOVERY_TIMEOUT 60)
+
+# sv::cli::run on several threads at once against the same runs one after the other (issue 20).
+add_executable(cli_run_concurrency_tests run_concurrency_test.cpp)
+target_link_libraries(cli_run_concurrency_tests PRIVATE sv::cli GTest::gtest_main sv_warnings)
+target_compile_definitions(cli_run_concurrency_tests PRIVATE SHADOWVOL_EXE="$<TARGET_FILE:shadowvol>" SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples")
+gtest_discover_tests(cli_run_concurrency_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60)
