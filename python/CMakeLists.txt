@@ -29,4 +29,10 @@ if(SV_BUILD_TESTS)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cancel_test.py ${CMAKE_SOURCE_DIR}/samples)
   set_tests_properties(python.cancel PROPERTIES LABELS "python" TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  # The typed API (Model objects, NumPy arrays) against the command's outputs (label "python").
+  add_test(NAME python.typed
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/typed_api_test.py ${CMAKE_SOURCE_DIR}/samples
+            ${CMAKE_CURRENT_BINARY_DIR}/test_work_typed)
+  set_tests_properties(python.typed PROPERTIES LABELS "python" TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()

@@ -19,6 +19,7 @@
 /// called on the caller's thread in order), and Ctrl-C (KeyboardInterrupt) stops it within
 /// tens of milliseconds — the interpreter goes on (the command runs on a thread of its own
 /// under a cancellation token; see Call::run). Calls on several Python threads run at once.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -42,7 +43,13 @@
 #include <vector>
 
 #include "commands.h"
+#include "light_spec.h"
 #include "occ_bridge/brep_exchange.h"
+#include "occ_bridge/step_reader.h"
+#include "render/renderer.h"
+#include "shadowvol/accessibility.h"
+#include "shadowvol/cancel.h"
+#include "shadowvol/shadow_volumes.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -129,6 +136,92 @@ bool looksLikeStep(const std::string& text) {
   return text.compare(p, 12, "ISO-10303-21") == 0;
 }
 
+/// What a worker thread and the Python thread waiting for it share (held by both, so the
+/// waiting thread may stop waiting first).
+struct Channel {
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool finished = false;
+  std::vector<std::tuple<std::string, int, int>> progress;
+
+  /// A progress callback for the worker: queues (stage, done, total) for the waiting thread.
+  static sv::ProgressFn progressInto(const std::shared_ptr<Channel>& ch) {
+    return [ch](const std::string& stage, int done, int total) {
+      const std::lock_guard<std::mutex> lock(ch->mutex);
+      ch->progress.emplace_back(stage, done, total);
+      ch->changed.notify_all();
+    };
+  }
+  void finish() {
+    const std::lock_guard<std::mutex> lock(mutex);
+    finished = true;
+    changed.notify_all();
+  }
+};
+
+/// How a wait ended besides the work finishing.
+struct WaitEnd {
+  bool interrupted = false;         ///< KeyboardInterrupt (or a signal handler's exception) is pending
+  bool timedOut = false;            ///< timeout= ran out (then the token was cancelled)
+  std::exception_ptr callbackError;  ///< the progress callback raised this
+};
+
+/// Wait, without the GIL, for the worker sharing `ch` to finish; every kPoll take the GIL to
+/// hand on the progress that arrived (in order) and to run Python's signal handlers
+/// (PyErr_CheckSignals). KeyboardInterrupt or a raising callback cancel `token`, and the wait
+/// goes on until the worker, stopping at its next check, finishes — or, with `abandonOnStop`
+/// (OpenCASCADE reading, which no token stops), ends at once, the worker left to finish alone.
+WaitEnd waitFor(Channel& ch, sv::CancelToken& token, const py::object& progress, bool abandonOnStop) {
+  WaitEnd end;
+  for (bool finished = false; !finished;) {
+    std::vector<std::tuple<std::string, int, int>> arrived;
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(ch.mutex);
+      ch.changed.wait_for(lock, kPoll, [&] { return ch.finished || !ch.progress.empty(); });
+      arrived.swap(ch.progress);
+      finished = ch.finished;
+    }
+    if (!end.interrupted && PyErr_CheckSignals() != 0) {
+      end.interrupted = true;
+      token.cancel();
+    }
+    // timeout= ran out: an explicit cancel too, which also stops what a deadline leaves whole
+    // for the command's --timeout (the edge contours).
+    if (!finished && !end.timedOut && token.deadlinePassed()) {
+      end.timedOut = true;
+      token.cancel();
+    }
+    if (!end.interrupted && !end.callbackError && !progress.is_none())
+      for (const auto& [stage, done, total] : arrived) try {
+          progress(stage, done, total);
+        } catch (...) {  // the callback raised: stop the work, raise it afterwards
+          end.callbackError = std::current_exception();
+          token.cancel();
+          break;
+        }
+    if ((end.interrupted || end.callbackError || token.stopped()) && abandonOnStop) break;
+  }
+  return end;
+}
+
+/// After a wait: the pending KeyboardInterrupt, the callback's exception, or
+/// shadowvol.TimeoutError when the token's deadline stopped the work; else nothing.
+void raiseIfStopped(const WaitEnd& end, std::optional<double> timeout,
+                    const std::vector<std::string>& lines) {
+  if (end.interrupted) throw py::error_already_set();
+  if (end.callbackError) std::rethrow_exception(end.callbackError);
+  if (end.timedOut)
+    raiseTimeout("shadowvol: timeout=" + number(*timeout) + " s ran out; no output written", lines);
+}
+
+/// The token of one call, with `timeout=` as its deadline.
+void startTimeout(sv::CancelToken& token, std::optional<double> timeout) {
+  if (!timeout) return;
+  if (!(*timeout > 0)) throw py::value_error("timeout: must be a number of seconds > 0");
+  token.setTimeout(*timeout);
+}
+
 /// One call: its temporary folder, the model's STEP path, and the lines the command reports.
 struct Call {
   TempFolder folder;
@@ -197,18 +290,11 @@ struct Call {
   /// reading is then left to finish on its own thread). Raises unless it returns 0 or 4:
   /// KeyboardInterrupt, shadowvol.TimeoutError after `timeout=`, else shadowvol.Error.
   int run(const std::vector<std::string>& args, std::optional<double> timeout) {
-    if (timeout) {
-      if (!(*timeout > 0)) throw py::value_error("timeout: must be a number of seconds > 0");
-      token.setTimeout(*timeout);
-    }
-    struct Shared {
-      std::mutex mutex;
-      std::condition_variable changed;
-      bool finished = false;
+    startTimeout(token, timeout);
+    struct Shared : Channel {
       int code = sv::cli::kExitOk;
       std::string thrown;
       std::vector<std::string> lines;
-      std::vector<std::tuple<std::string, int, int>> progress;
     };
     auto shared = std::make_shared<Shared>();
     sv::cli::RunContext context;
@@ -217,61 +303,24 @@ struct Call {
       const std::lock_guard<std::mutex> lock(shared->mutex);
       shared->lines.push_back(line);
     };
-    if (!progress.is_none())
-      context.progress = [shared](const std::string& stage, int done, int total) {
-        const std::lock_guard<std::mutex> lock(shared->mutex);
-        shared->progress.emplace_back(stage, done, total);
-        shared->changed.notify_all();
-      };
+    if (!progress.is_none()) context.progress = Channel::progressInto(shared);
     std::thread worker([&args, &context, shared] {
-      int code = sv::cli::kExitOk;
-      std::string thrown;
       try {
-        code = sv::cli::run(args, context);
+        shared->code = sv::cli::run(args, context);
       } catch (const std::exception& e) {
-        thrown = e.what();
+        shared->thrown = e.what();
       }
-      const std::lock_guard<std::mutex> lock(shared->mutex);
-      shared->code = code;
-      shared->thrown = thrown;
-      shared->finished = true;
-      shared->changed.notify_all();
+      shared->finish();
     });
-    bool interrupted = false;
-    std::exception_ptr callbackError;
-    for (bool finished = false; !finished;) {
-      std::vector<std::tuple<std::string, int, int>> arrived;
-      {
-        py::gil_scoped_release release;
-        std::unique_lock<std::mutex> lock(shared->mutex);
-        shared->changed.wait_for(lock, kPoll, [&] { return shared->finished || !shared->progress.empty(); });
-        arrived.swap(shared->progress);
-        finished = shared->finished;
-      }
-      if (!interrupted && PyErr_CheckSignals() != 0) {  // KeyboardInterrupt (or the handler's own exception)
-        interrupted = true;
-        token.cancel();
-      }
-      if (!interrupted && !callbackError)
-        for (const auto& [stage, done, total] : arrived) try {
-            progress(stage, done, total);
-          } catch (...) {  // the callback raised: stop the command, raise it afterwards
-            callbackError = std::current_exception();
-            token.cancel();
-            break;
-          }
-    }
+    const WaitEnd end = waitFor(*shared, token, progress, false);
     {
       py::gil_scoped_release release;
       worker.join();
     }
     for (const std::string& l : shared->lines) lines.push_back(clean(l));
-    if (interrupted) throw py::error_already_set();  // the pending KeyboardInterrupt
-    if (callbackError) std::rethrow_exception(callbackError);
+    raiseIfStopped(end, timeout, lines);
     if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
     const int code = shared->code;
-    if (code == sv::cli::kExitInterrupted && token.reason() == sv::StopReason::TimedOut)
-      raiseTimeout("shadowvol: timeout=" + number(*timeout) + " s ran out; no output written", lines);
     if (!returns(code)) raiseError(code, lines);
     return code;
   }
@@ -514,6 +563,327 @@ py::dict accessCommand(const py::object& model, const py::object& dirs, bool mou
   return r;
 }
 
+
+// ---- The typed API: Model objects and results as objects with attributes and NumPy arrays ----
+// (no argument strings, no temporary files, no names parsed: the library's calls themselves).
+
+/// A model read by read_step: shared, immutable (results refer to its faces by index).
+struct PyModel {
+  std::shared_ptr<const sv::Model> model;
+  sv::occ::ReadStatus status = sv::occ::ReadStatus::Ok;
+  std::string message;
+};
+
+/// Run work(token, progress) on a worker thread while Python waits (waitFor); stops as the
+/// token does. The work must own or outlive-proof what it uses unless !abandonOnStop.
+template <class Result, class Work>
+Result runTyped(Work work, std::optional<double> timeout, const py::object& progress, bool abandonOnStop) {
+  struct Shared : Channel {
+    sv::CancelToken token;
+    Result result;
+    std::string thrown;
+  };
+  auto shared = std::make_shared<Shared>();
+  startTimeout(shared->token, timeout);
+  const sv::ProgressFn onProgress = progress.is_none() ? sv::ProgressFn() : Channel::progressInto(shared);
+  std::thread worker([shared, work, onProgress]() mutable {
+    try {
+      shared->result = work(shared->token, onProgress);
+    } catch (const std::exception& e) {
+      shared->thrown = e.what();
+    }
+    shared->finish();
+  });
+  const WaitEnd end = waitFor(*shared, shared->token, progress, abandonOnStop);
+  bool finished;
+  {
+    const std::lock_guard<std::mutex> lock(shared->mutex);
+    finished = shared->finished;
+  }
+  if (finished || !abandonOnStop) {
+    py::gil_scoped_release release;
+    worker.join();
+  } else {
+    worker.detach();  // OpenCASCADE still reading: it finishes on its own, its result dropped
+  }
+  raiseIfStopped(end, timeout, {});
+  if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
+  return std::move(shared->result);
+}
+
+PyModel readStepTyped(const std::string& path, std::optional<int> threads, bool heal, std::optional<double> timeout) {
+  sv::occ::ReadOptions ro;
+  ro.threads = threads.value_or(0);
+  ro.heal = heal;
+  auto r = runTyped<std::shared_ptr<sv::occ::ReadResult>>(
+      [path, ro](const sv::CancelToken&, const sv::ProgressFn&) { return std::make_shared<sv::occ::ReadResult>(sv::occ::readStep(path, ro)); },
+      timeout, py::none(), true);
+  if (!sv::occ::hasModel(r->status)) raiseError(sv::cli::kExitInput, {"shadowvol: " + r->message});
+  PyModel m;
+  m.status = r->status;
+  m.message = r->message;
+  m.model = std::make_shared<const sv::Model>(std::move(r->model));
+  return m;
+}
+
+std::vector<sv::Light> typedLights(const py::handle& lights) {
+  std::vector<sv::Light> out;
+  for (const std::string& text : lightSpecs(lights)) {
+    const sv::cli::LightSpecResult l = sv::cli::parseLightSpec(text);
+    if (!l.ok) throw py::value_error("light '" + text + "': " + l.error);
+    out.push_back(l.spec.light);
+  }
+  if (out.empty()) throw py::value_error("lights: give at least one light");
+  return out;
+}
+
+/// Homogeneous poles (nu, nv, 4) of a surface; (n, 4) of a curve.
+py::array_t<double> polesArray(const sv::BSplineSurface& s) {
+  py::array_t<double> a({s.nu, s.nv, 4});
+  auto v = a.mutable_unchecked<3>();
+  for (int i = 0; i < s.nu; ++i)
+    for (int j = 0; j < s.nv; ++j)
+      for (int k = 0; k < 4; ++k) v(i, j, k) = s.hpole(i, j)[k];
+  return a;
+}
+py::array_t<double> polesArray(const sv::Curve3& c) {
+  const int n = c.poleCount();
+  py::array_t<double> a({n, 4});
+  auto v = a.mutable_unchecked<2>();
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 4; ++k) v(i, k) = c.poles[static_cast<size_t>(i)][k];
+  return a;
+}
+
+sv::ContourOptions contourOptions(const sv::Model& model, double tol, int threads, double faceTimeout) {
+  sv::ContourOptions co;
+  co.interior.face.tol = tol;
+  co.interior.face.diagonal = model.box.diagonal();
+  co.interior.face.timeBudgetMs = faceTimeout * 1000;
+  co.interior.threads = threads;
+  return co;
+}
+
+std::shared_ptr<sv::ShadowVolumeSet> shadowVolumesTyped(const PyModel& m, const py::object& lights, double tol, int threads,
+                                                        double faceTimeout, std::optional<double> timeout, const py::object& progress) {
+  sv::ShadowVolumeOptions opt;
+  opt.contours = contourOptions(*m.model, tol, threads, faceTimeout);
+  const std::vector<sv::Light> ls = typedLights(lights);
+  const std::shared_ptr<const sv::Model> model = m.model;
+  return runTyped<std::shared_ptr<sv::ShadowVolumeSet>>(
+      [model, ls, opt](const sv::CancelToken& token, const sv::ProgressFn& onProgress) mutable {
+        opt.cancel = &token;
+        opt.progress = onProgress;
+        return std::make_shared<sv::ShadowVolumeSet>(sv::shadowVolumes(*model, ls, opt));
+      },
+      timeout, progress, false);
+}
+
+/// render(Model, ...): the image as a NumPy array (height, width, 3) of uint8, and the mask.
+py::dict renderTyped(const PyModel& m, const py::object& lights, std::pair<int, int> size, const py::object& eye, const py::object& target,
+                     double fov, bool noShadows, double pixelTol, double tol, int threads, double faceTimeout,
+                     std::optional<double> timeout, const py::object& progress) {
+  const std::vector<sv::Light> ls = typedLights(lights);
+  sv::render::Camera cam = sv::render::frameBox(m.model->box, size.first, size.second, fov);
+  if (!eye.is_none() && !target.is_none()) {
+    std::string error;
+    if (!sv::cli::parseVector3(vectorText(eye, "eye"), cam.eye, error) || !sv::cli::parseVector3(vectorText(target, "target"), cam.target, error))
+      throw py::value_error("eye/target: " + error);
+  }
+  sv::render::RenderOptions ro;
+  ro.tolPixels = pixelTol;
+  ro.shadows = !noShadows;
+  ro.threads = threads;
+  sv::ShadowVolumeOptions opt;
+  opt.contours = contourOptions(*m.model, tol, threads, faceTimeout);
+  const std::shared_ptr<const sv::Model> model = m.model;
+  auto image = runTyped<std::shared_ptr<sv::render::Image>>(
+      [model, ls, opt, cam, ro, noShadows](const sv::CancelToken& token, const sv::ProgressFn& onProgress) mutable {
+        std::vector<sv::render::SceneLight> scene;
+        for (const sv::Light& l : ls) scene.push_back({l, glm::dvec3(1.0 / std::sqrt(static_cast<double>(ls.size()))), {}});
+        if (!noShadows) {
+          opt.cancel = &token;
+          opt.progress = onProgress;
+          const sv::ShadowVolumeSet set = sv::shadowVolumes(*model, ls, opt);
+          if (set.status == sv::ShadowVolumeSet::Status::Cancelled) return std::shared_ptr<sv::render::Image>();
+          for (const sv::ShadowVolume& v : set.surfaces) scene[v.light].shadows.push_back({v.surface, v.occlusion});
+        }
+        return std::make_shared<sv::render::Image>(sv::render::renderScene(*model, scene, cam, ro));
+      },
+      timeout, progress, false);
+  py::array_t<std::uint8_t> rgb({image->height, image->width, 3});
+  std::copy(image->rgb.begin(), image->rgb.end(), rgb.mutable_data());
+  py::array_t<std::uint8_t> mask({image->height, image->width});
+  std::copy(image->mask.begin(), image->mask.end(), mask.mutable_data());
+  py::dict d;
+  d["rgb"] = rgb;
+  d["mask"] = mask;
+  d["width"] = image->width;
+  d["height"] = image->height;
+  return d;
+}
+
+std::shared_ptr<sv::AccessResult> accessTyped(const PyModel& m, const py::object& dirs, double tol, int threads,
+                                              std::optional<double> timeout, const py::object& progress) {
+  std::vector<glm::dvec3> ds;
+  for (const std::string& text : directions(dirs)) {
+    glm::dvec3 d;
+    std::string error;
+    if (!sv::cli::parseVector3(text, d, error)) throw py::value_error("dir '" + text + "': " + error);
+    ds.push_back(d);
+  }
+  if (ds.empty()) throw py::value_error("dirs: give at least one direction");
+  sv::AccessOptions ao;
+  ao.tolRel = tol;
+  ao.threads = threads;
+  const std::shared_ptr<const sv::Model> model = m.model;
+  auto r = runTyped<std::shared_ptr<sv::AccessResult>>(
+      [model, ds, ao](const sv::CancelToken& token, const sv::ProgressFn& onProgress) mutable {
+        ao.cancel = &token;
+        ao.progress = onProgress;
+        return std::make_shared<sv::AccessResult>(sv::accessibility(*model, ds, ao));
+      },
+      timeout, progress, false);
+  return r;
+}
+
+const char* statusText(sv::ShadowVolumeSet::Status s) {
+  return s == sv::ShadowVolumeSet::Status::Ok ? "ok" : s == sv::ShadowVolumeSet::Status::Partial ? "partial" : "cancelled";
+}
+const char* statusText(sv::AccessResult::Status s) {
+  return s == sv::AccessResult::Status::Ok ? "ok" : s == sv::AccessResult::Status::Partial ? "partial" : "cancelled";
+}
+
+/// The typed API's classes: Model and the results.
+void bindTypedClasses(py::module_& m) {
+  using py::arg;
+  const py::none none;
+  py::class_<PyModel>(m, "Model", "A model read by read_step: faces as B-spline surfaces, names and colours as fields.")
+      .def_property_readonly("source", [](const PyModel& p) { return p.model->source; })
+      .def_property_readonly("partial", [](const PyModel& p) { return p.status == sv::occ::ReadStatus::Partial; })
+      .def_property_readonly("message", [](const PyModel& p) { return p.message; })
+      .def_property_readonly("face_count", [](const PyModel& p) { return p.model->faces.size(); })
+      .def_property_readonly("face_names", [](const PyModel& p) {
+        std::vector<std::string> n;
+        for (const sv::Face& f : p.model->faces) n.push_back(f.name);
+        return n;
+      })
+      .def_property_readonly("face_colors", [](const PyModel& p) {
+        py::list l;
+        for (const sv::Face& f : p.model->faces) l.append(f.color ? py::cast(*f.color) : py::none());
+        return l;
+      })
+      .def_property_readonly("box", [](const PyModel& p) {
+        py::array_t<double> a({2, 3});
+        auto v = a.mutable_unchecked<2>();
+        for (int k = 0; k < 3; ++k) v(0, k) = p.model->box.lo[k], v(1, k) = p.model->box.hi[k];
+        return a;
+      })
+      .def_property_readonly("problems", [](const PyModel& p) {
+        py::list l;
+        for (const sv::FaceProblem& f : p.model->problems) l.append(py::make_tuple(f.face, f.reason));
+        return l;
+      })
+      .def("face_poles", [](const PyModel& p, size_t i) { return polesArray(p.model->faces.at(i).surface); }, arg("face"),
+           "Homogeneous poles (nu, nv, 4) of face i's B-spline surface.");
+  py::class_<sv::ShadowVolume>(m, "ShadowSurface", "One shadow surface: its light, kind, occlusion count and source as fields.")
+      .def_readonly("light", &sv::ShadowVolume::light)
+      .def_property_readonly("kind", [](const sv::ShadowVolume& v) { return std::string(sv::toString(v.kind)); })
+      .def_readonly("occlusion", &sv::ShadowVolume::occlusion)
+      .def_readonly("source_face", &sv::ShadowVolume::sourceFace)
+      .def_readonly("other_face", &sv::ShadowVolume::otherFace)
+      .def_readonly("source_edge", &sv::ShadowVolume::sourceEdge)
+      .def_readonly("contour", &sv::ShadowVolume::contour)
+      .def_property_readonly("degrees", [](const sv::ShadowVolume& v) { return py::make_tuple(v.surface.degreeU, v.surface.degreeV); })
+      .def_property_readonly("knots_u", [](const sv::ShadowVolume& v) { return py::array_t<double>(v.surface.knotsU.size(), v.surface.knotsU.data()); })
+      .def_property_readonly("knots_v", [](const sv::ShadowVolume& v) { return py::array_t<double>(v.surface.knotsV.size(), v.surface.knotsV.data()); })
+      .def_property_readonly("poles", [](const sv::ShadowVolume& v) { return polesArray(v.surface); })
+      .def("eval", [](const sv::ShadowVolume& v, double u, double w) {
+        const glm::dvec3 p = v.surface.eval(u, w);
+        return py::make_tuple(p.x, p.y, p.z);
+      });
+  py::class_<sv::ShadowVolumeSet, std::shared_ptr<sv::ShadowVolumeSet>>(m, "ShadowVolumes", "shadow_volumes' result.")
+      .def_property_readonly("status", [](const sv::ShadowVolumeSet& s) { return statusText(s.status); })
+      .def_readonly("surfaces", &sv::ShadowVolumeSet::surfaces)
+      .def_property_readonly("problems", [](const sv::ShadowVolumeSet& s) {
+        py::list l;
+        for (const sv::CastProblem& p : s.problems) l.append(py::make_tuple(p.light, p.contour, p.message));
+        return l;
+      })
+      .def_property_readonly("unfinished_faces", [](const sv::ShadowVolumeSet& s) {
+        std::vector<int> n;
+        for (const sv::LightContours& c : s.contours) n.push_back(c.interior.unfinishedFaces);
+        return n;
+      })
+      .def_property_readonly("contours", [](const sv::ShadowVolumeSet& s) {
+        py::list perLight;
+        for (const sv::LightContours& lc : s.contours) {
+          py::list l;
+          for (const sv::Contour& c : lc.contours) {
+            py::dict d;
+            d["kind"] = sv::toString(c.kind);
+            d["occlusion"] = c.occlusion;
+            d["source_face"] = c.sourceFace;
+            d["degree"] = c.xyz.degree;
+            d["knots"] = py::array_t<double>(c.xyz.knots.size(), c.xyz.knots.data());
+            d["poles"] = polesArray(c.xyz);
+            l.append(d);
+          }
+          perLight.append(l);
+        }
+        return perLight;
+      });
+  py::class_<sv::AccessResult, std::shared_ptr<sv::AccessResult>>(m, "Access", "access(Model, ...)'s result.")
+      .def_property_readonly("status", [](const sv::AccessResult& r) { return statusText(r.status); })
+      .def_property_readonly("pieces", [](const sv::AccessResult& r) {
+        py::list l;
+        for (const sv::AccessPiece& p : r.pieces) {
+          py::dict d;
+          d["face"] = p.face;
+          d["area"] = p.region.area;
+          py::list classes;
+          for (sv::AccessClass c : p.classes) classes.append(sv::toString(c));
+          d["classes"] = classes;
+          d["point"] = py::make_tuple(p.point.x, p.point.y, p.point.z);
+          l.append(d);
+        }
+        return l;
+      })
+      .def_readonly("face_areas", &sv::AccessResult::faceAreas)
+      .def_readonly("problems", &sv::AccessResult::problems);
+
+}
+
+/// The typed functions (beside the command-line ones, which keep their names).
+void bindTypedFunctions(py::module_& m) {
+  using py::arg;
+  const py::none none;
+  m.def("read_step", &readStepTyped,
+        "read_step(path, *, threads=None, heal=True, timeout=None) -> Model\n\n"
+        "Read a STEP file (the bridge's readStep). Raises shadowvol.Error (exit_code 3) for a file without a model; "
+        "timeout= and Ctrl-C stop waiting for OpenCASCADE, which cannot be interrupted (its thread finishes alone).",
+        arg("path"), py::kw_only(), arg("threads") = none, arg("heal") = true, arg("timeout") = none);
+  m.def("shadow_volumes", &shadowVolumesTyped,
+        "shadow_volumes(model, lights, *, tol=1e-7, threads=0, face_timeout=60, timeout=None, progress=None) -> ShadowVolumes\n\n"
+        "sv::shadowVolumes on a Model: surfaces with light, kind, occlusion, source_face (index into the model's faces), "
+        "poles (NumPy (nu, nv, 4), homogeneous), knots.",
+        arg("model"), arg("lights"), py::kw_only(), arg("tol") = 1e-7, arg("threads") = 0, arg("face_timeout") = 60.0,
+        arg("timeout") = none, arg("progress") = none);
+  m.def("render_image", &renderTyped,
+        "render_image(model, lights, *, size=(500, 350), eye=None, target=None, fov=40, no_shadows=False, pixel_tol=0.5, "
+        "tol=1e-7, threads=0, face_timeout=60, timeout=None, progress=None) -> dict\n\n"
+        "sv::shadowVolumes + render::renderScene on a Model: {'rgb': uint8 array (height, width, 3), 'mask': (height, width), "
+        "'width', 'height'}; the camera framed on the model unless eye and target are given.",
+        arg("model"), arg("lights"), py::kw_only(), arg("size") = std::make_pair(500, 350), arg("eye") = none,
+        arg("target") = none, arg("fov") = 40.0, arg("no_shadows") = false, arg("pixel_tol") = 0.5, arg("tol") = 1e-7,
+        arg("threads") = 0, arg("face_timeout") = 60.0, arg("timeout") = none, arg("progress") = none);
+  m.def("accessibility", &accessTyped,
+        "accessibility(model, dirs, *, tol=1e-6, threads=0, timeout=None, progress=None) -> Access\n\n"
+        "sv::accessibility on a Model: pieces with face, area, classes per direction, point.",
+        arg("model"), arg("dirs"), py::kw_only(), arg("tol") = 1e-6, arg("threads") = 0, arg("timeout") = none,
+        arg("progress") = none);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(shadowvol, m) {
@@ -533,6 +903,8 @@ PYBIND11_MODULE(shadowvol, m) {
   Py_DECREF(timeoutBases);
   m.attr("TimeoutError") = py::handle(gTimeoutType);
   m.attr("__version__") = SV_VERSION;
+  bindTypedClasses(m);
+  bindTypedFunctions(m);
   using py::arg;
   const py::none none;
 

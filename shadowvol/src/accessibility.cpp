@@ -721,13 +721,22 @@ AccessResult accessibility(const Model& model, const std::vector<glm::dvec3>& di
 AccessResult accessibility(const Model& model, const std::vector<glm::dvec3>& directions, const AccessOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<LightContours> lc;
-  for (const glm::dvec3& d : directions) {
+  for (size_t k = 0; k < directions.size(); ++k) {
+    // Stopped: no further direction's contours (their edge contours take no token).
+    if (stopRequested(opt.cancel)) {
+      AccessResult r;
+      r.status = AccessResult::Status::Cancelled;
+      r.stats.contoursMs = r.stats.totalMs = msSince(t0);
+      return r;
+    }
     ContourOptions co;
     co.interior.face.tol = opt.tolRel;
     co.interior.face.timeBudgetMs = opt.faceTimeBudgetMs;
     co.interior.threads = opt.threads;
     co.interior.cancel = opt.cancel;
-    lc.push_back(modelContours(model, Light::directional(glm::normalize(d)), co));
+    if (opt.progress)
+      co.interior.progress = [&opt, k](int done, int total) { opt.progress("contours direction " + std::to_string(k + 1), done, total); };
+    lc.push_back(modelContours(model, Light::directional(glm::normalize(directions[k])), co));
   }
   std::vector<const LightContours*> ptrs;
   for (const LightContours& c : lc) ptrs.push_back(&c);

@@ -428,12 +428,17 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
   ModelSilhouetteOptions mo = opt.interior;
   if (mo.face.diagonal <= 0) mo.face.diagonal = diag;
   out.interior = modelSilhouettes(model, light, mo);
+  // Cancelled (not a deadline, which keeps the edge contours whole): no edge contours.
+  if (mo.cancel != nullptr && mo.cancel->cancelRequested()) {
+    out.problems.push_back("cancelled: no edge contours");
+    return out;
+  }
 
   // Edge contours: shared-edge silhouettes (Eq. 5) and free boundaries.
   std::vector<FaceField> fields;
   fields.reserve(model.faces.size());
   for (const Face& face : model.faces) fields.push_back(faceField(face.surface, light, diag));
-  const EdgeContours ec = edgeContours(model, fields, light);
+  const EdgeContours ec = edgeContours(model, fields, light, true, mo.cancel);
   out.edges = ec.stats;
   out.problems = ec.problems;
   // A silhouette lying along an edge of its face (F vanishes along the co-edge) is the edge's

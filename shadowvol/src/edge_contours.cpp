@@ -378,7 +378,7 @@ int facingAt(const Model& model, const FaceField& field, const CoEdgeField& cf, 
 }
 
 EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light,
-                          bool decideBySign) {
+                          bool decideBySign, const CancelToken* cancel) {
   const auto t0 = std::chrono::steady_clock::now();
   EdgeContours out;
   std::map<int, std::unique_ptr<TrimRegion>> trims;
@@ -388,6 +388,10 @@ EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fiel
     return *p;
   };
   for (int e = 0; e < static_cast<int>(model.edges.size()); ++e) {
+    if (cancel != nullptr && cancel->cancelRequested()) {
+      out.problems.push_back("edge contours: cancelled before edge " + std::to_string(e + 1));
+      break;
+    }
     const Edge& ed = model.edges[e];
     if (ed.kind == EdgeKind::Seam || ed.kind == EdgeKind::Degenerate) {
       ++out.stats.ignored;

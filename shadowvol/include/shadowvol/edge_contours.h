@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "shadowvol/bernstein_roots.h"
+#include "shadowvol/cancel.h"
 #include "shadowvol/bezier_patch.h"
 #include "shadowvol/model.h"
 #include "shadowvol/normal_field.h"
@@ -91,8 +92,10 @@ int facingAt(const Model& model, const FaceField& field, const CoEdgeField& cf, 
 /// `fields` holds faceField(...) of every face (same order as model.faces).
 /// `decideBySign` = false turns off the skips by patch signs (co-edges decided and shared edges
 /// skipped without composing): only to measure them; same contours.
+/// `cancel`: an explicit cancel() (not a deadline: a --timeout keeps the edge contours whole)
+/// stops before the next edge, with a problem saying so.
 EdgeContours edgeContours(const Model& model, const std::vector<FaceField>& fields, const Light& light,
-                          bool decideBySign = true);
+                          bool decideBySign = true, const CancelToken* cancel = nullptr);
 
 /// The direction in (u, v) from the pcurve point at t into the face of `coedge` (unit, ⟂ the
 /// pcurve's tangent): the side of the pcurve on which the trimmed face lies (`trim` is the
