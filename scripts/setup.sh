@@ -11,8 +11,9 @@ packages=(build-essential cmake ninja-build pkg-config
   libocct-data-exchange-dev libocct-ocaf-dev libocct-visualization-dev
   libglm-dev libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libpng-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev povray python3 gnuplot-nox
-  python3-dev pybind11-dev freecad)
-# python3-dev, pybind11-dev: the Python module (python/); freecad: its plugin's test (freecadcmd).
+  python3-dev pybind11-dev python3-numpy freecad)
+# python3-dev, pybind11-dev: the Python module (python/); python3-numpy: its typed calls' arrays;
+# freecad: its plugin's test (freecadcmd).
 # -DSV_FUZZ=ON: the libFuzzer build needs clang and its runtime libraries (libclang_rt.fuzzer).
 fuzz=0
 for a in "$@"; do [ "$a" = "-DSV_FUZZ=ON" ] && fuzz=1; done

@@ -10,6 +10,7 @@ add_executable(sv_core_tests
   uv_regions_test.cpp
   surface_box_test.cpp
   model_io_test.cpp
+  shadow_volumes_test.cpp
 )
 target_link_libraries(sv_core_tests PRIVATE sv::core GTest::gtest_main sv_warnings)
 gtest_discover_tests(sv_core_tests TEST_FILTER "-SilhouetteStress.*" PROPERTIES LABELS "core" DISCOVERY_TIMEOUT 60)
