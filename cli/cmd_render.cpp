@@ -319,6 +319,7 @@ int runRender(const RenderCommandOptions& o) {
   ro.shadows = !o.noShadows;
   ro.shadowMapSize = o.shadowMap;
   ro.threads = options.threads;
+  ro.cancel = options.cancel;  // Ctrl-C: stopped here too, and nothing written (stopIfInterrupted)
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
   const double renderMs = msSince(t0);

@@ -708,6 +708,7 @@ py::dict renderTyped(const PyModel& m, const py::object& lights, std::pair<int, 
           if (set.status == sv::ShadowVolumeSet::Status::Cancelled) return std::shared_ptr<sv::render::Image>();
           for (const sv::ShadowVolume& v : set.surfaces) scene[v.light].shadows.push_back({v.surface, v.occlusion});
         }
+        ro.cancel = &token;
         return std::make_shared<sv::render::Image>(sv::render::renderScene(*model, scene, cam, ro));
       },
       timeout, progress, false);

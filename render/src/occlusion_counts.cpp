@@ -304,7 +304,8 @@ std::vector<int> occlusionCounts(const std::vector<ShadowSurface>& shadows, int 
   }
   std::atomic<size_t> next{0};
   auto work = [&](Worker& w) {
-    for (size_t k; (k = next.fetch_add(1)) < shadows.size();) countSurface(shadows[k], view, visible, ext, options, w);
+    for (size_t k; !stopRequested(options.cancel) && (k = next.fetch_add(1)) < shadows.size();)
+      countSurface(shadows[k], view, visible, ext, options, w);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < nThreads; ++t) pool.emplace_back(work, std::ref(workers[t]));

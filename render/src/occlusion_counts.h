@@ -34,6 +34,7 @@ struct CountingOptions {
   double bias = 0;         ///< a crossing counts when it is this far in front of the visible point (model units)
   double band = 0;         ///< fragments within this of the visible depth are refined (model units)
   int threads = 0;         ///< worker threads (0 = all hardware threads)
+  const CancelToken* cancel = nullptr;  ///< stops before the next surface (may be null)
 };
 
 /// Per pixel, the occlusion count of its visible point for one light: eyeCount plus the signed

@@ -145,9 +145,13 @@ void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light&
 }
 
 /// The model's faces tessellated for this view (no global polygonal approximation).
-std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels) {
+std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels, const CancelToken* cancel) {
   std::vector<Mesh> meshes;
   for (const Face& f : model.faces) {
+    if (stopRequested(cancel)) {  // the faces left untessellated are not drawn
+      meshes.emplace_back();
+      continue;
+    }
     const TrimRegion trim(f, model);
     meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, tolPixels));
   }
@@ -261,7 +265,8 @@ std::vector<std::vector<std::uint8_t>> shadowPass(const Model& model, const std:
   co.bias = opt.depthBiasRel * diag;
   co.band = opt.refineBandRel * diag;
   co.threads = opt.threads;
-  for (size_t li = 0; li < lights.size(); ++li) {
+  co.cancel = opt.cancel;
+  for (size_t li = 0; li < lights.size() && !stopRequested(opt.cancel); ++li) {
     const int eyeCount = eyeOcclusionCount(caster, view.eye, lights[li].light, diag);
     stats.eyeCounts.push_back(eyeCount);
     const std::vector<int> count = occlusionCounts(lights[li].shadows, eyeCount, view, vis, co, stats);
@@ -425,7 +430,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   const View view = makeView(camera, tol::kNearRel * diag);
   // Tessellate: the model's faces, for this view.
   auto t0 = std::chrono::steady_clock::now();
-  const std::vector<Mesh> meshes = tessellateFaces(model, view, opt.tolPixels);
+  const std::vector<Mesh> meshes = tessellateFaces(model, view, opt.tolPixels, opt.cancel);
   stats.tessellateMs = msSince(t0);
   // Raster: the Z-buffer, its cracks filled, its visible points on the true surfaces.
   t0 = std::chrono::steady_clock::now();
@@ -452,6 +457,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
     img.mask[k] = inShadow ? kMaskShadowed : kMaskLit;
   }
   stats.shadeMs = msSince(t0);
+  stats.cancelled = stopRequested(opt.cancel);
   if (statsOut) *statsOut = stats;
   return img;
 }

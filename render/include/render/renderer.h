@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "shadowvol/box.h"
+#include "shadowvol/cancel.h"
 #include "shadowvol/bspline_surface.h"
 #include "shadowvol/model.h"
 #include "shadowvol/normal_field.h"
@@ -88,6 +89,10 @@ struct RenderOptions {
   /// shadow volumes (the baseline users pick today; for comparisons only).
   int shadowMapSize = 0;
   int threads = 0;  ///< worker threads of the shadow pass (0 = all hardware threads)
+  /// Stops the render at its next check (before each face is tessellated, each shadow surface
+  /// counted, each light): the image then is incomplete and RenderStats::cancelled says so.
+  /// May be null.
+  const CancelToken* cancel = nullptr;
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
@@ -113,6 +118,7 @@ struct RenderStats {
   int lightsSkipped = 0;  ///< lights none of whose shadow surfaces was drawn (all culled)
   std::vector<int> eyeCounts;  ///< per light: the count the eye starts from (shadow volumes only)
   double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
+  bool cancelled = false;  ///< RenderOptions::cancel stopped the render: the image is incomplete
 };
 
 /// The shadow mask's values (issue 18), one byte per pixel: no visible surface, a visible
