@@ -19,13 +19,43 @@ def _ask(title, label, default):
     return text.strip() if ok else None
 
 
+class _Cancelled(Exception):
+    """Raised by the progress callback when Cancel is pressed: the module then stops the call at
+    its next check and raises it again (nothing is added to the document)."""
+
+
+def _progress(title):
+    """A progress dialog with a Cancel button and the `progress=` callback that drives it (called
+    by the shadowvol module on this thread, in order, while the work runs on its own)."""
+    from PySide import QtGui
+    dialog = QtGui.QProgressDialog(title, "Cancel", 0, 0, FreeCADGui.getMainWindow())
+    dialog.setWindowTitle("shadowvol")
+    dialog.setMinimumDuration(300)
+
+    def progress(stage, done, total):
+        dialog.setLabelText("%s: %s %d/%d" % (title, stage, done, total))
+        dialog.setMaximum(total)
+        dialog.setValue(done)
+        QtGui.QApplication.processEvents()
+        if dialog.wasCanceled():
+            raise _Cancelled(title + ": cancelled")
+    return dialog, progress
+
+
 def _run(title, action):
+    dialog = None
     try:
         import shadowvol_freecad  # noqa: F401 (import errors are shown like any other)
-        action()
+        dialog, progress = _progress(title)
+        action(progress)
+    except _Cancelled:
+        FreeCAD.Console.PrintMessage("shadowvol: %s: cancelled\n" % title)
     except Exception as e:  # shown, never propagated into FreeCAD's event loop
         FreeCAD.Console.PrintError("shadowvol: %s: %s\n" % (title, e))
         _message("shadowvol: " + title, str(e))
+    finally:
+        if dialog is not None:
+            dialog.close()
 
 
 def _view_direction():
@@ -45,12 +75,12 @@ class _ShadowVolumeCommand:
         return FreeCAD.ActiveDocument is not None
 
     def Activated(self):
-        def action():
+        def action(progress):
             import shadowvol_freecad as sv
             sv._resolve(None)  # selection first: no question for a bad selection
             light = _ask("Shadow volume from light", "Light (dir:X,Y,Z travels along X,Y,Z; point:X,Y,Z):", sv.DEFAULT_LIGHT)
             if light:
-                sv.shadow_volume(None, light)
+                sv.shadow_volume(None, light, progress=progress)
         _run("Shadow volume from light", action)
 
 
@@ -64,13 +94,13 @@ class _AccessibilityCommand:
         return FreeCAD.ActiveDocument is not None
 
     def Activated(self):
-        def action():
+        def action(progress):
             import shadowvol_freecad as sv
             sv._resolve(None)
             d = _ask("Accessibility from direction", "Direction the tool travels X,Y,Z (default: the view's):",
                      _view_direction())
             if d:
-                sv.accessibility(None, d)
+                sv.accessibility(None, d, progress=progress)
         _run("Accessibility from direction", action)
 
 
@@ -83,14 +113,14 @@ class _RenderCommand:
         return FreeCAD.ActiveDocument is not None
 
     def Activated(self):
-        def action():
+        def action(progress):
             import shadowvol_freecad as sv
             _, shape, _ = sv._resolve(None)
             light = _ask("Render with shadows", "Light (dir:X,Y,Z or point:X,Y,Z):", sv.DEFAULT_LIGHT)
             if not light:
                 return
             camera = sv.view_camera(shape)
-            options = {"size": sv.DEFAULT_RENDER_SIZE}
+            options = {"size": sv.DEFAULT_RENDER_SIZE, "progress": progress}
             if camera is not None:
                 options.update(eye=camera[0], target=camera[1], up=camera[2])
             result = sv.render_with_shadows(None, light, **options)
