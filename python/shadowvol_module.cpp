@@ -202,6 +202,9 @@ WaitEnd waitFor(Channel& ch, sv::CancelToken& token, const py::object& progress,
         }
     if ((end.interrupted || end.callbackError || token.stopped()) && abandonOnStop) break;
   }
+  // The work may have seen the deadline and finished before this loop did: still a timeout
+  // (the call took longer than timeout=).
+  if (!end.interrupted && !end.callbackError && token.deadlinePassed()) end.timedOut = true;
   return end;
 }
 

@@ -407,46 +407,12 @@ double normalCurvatureAlongLightFD(const BSplineSurface& s, const Light& light, 
   return glm::dot(cpp, N / glm::length(N));
 }
 
-LightContours modelContours(const Model& model, const Light& light, const ContourOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  LightContours out;
-  // Validation (validation.h): a model or a light the solver does not accept is reported
-  // (every face not finished, the problems listed), never solved.
-  std::vector<std::string> invalid = modelProblems(model);
-  if (const std::string e = lightProblem(light); !e.empty()) invalid.insert(invalid.begin(), "light: " + e);
-  if (!invalid.empty()) {
-    out.interior.faces.resize(model.faces.size());
-    for (FaceSilhouettes& f : out.interior.faces) {
-      f.finished = false;
-      f.message = "not solved: " + invalid.front();
-    }
-    out.interior.unfinishedFaces = static_cast<int>(model.faces.size());
-    out.problems = std::move(invalid);
-    return out;
-  }
-  const double diag = model.box.diagonal() > 0 ? model.box.diagonal() : 1.0;
-  ModelSilhouetteOptions mo = opt.interior;
-  if (mo.face.diagonal <= 0) mo.face.diagonal = diag;
-  out.interior = modelSilhouettes(model, light, mo);
-  // Cancelled (not a deadline, which keeps the edge contours whole): no edge contours.
-  if (mo.cancel != nullptr && mo.cancel->cancelRequested()) {
-    out.problems.push_back("cancelled: no edge contours");
-    return out;
-  }
+namespace {
 
-  // Edge contours: shared-edge silhouettes (Eq. 5) and free boundaries.
-  std::vector<FaceField> fields;
-  fields.reserve(model.faces.size());
-  for (const Face& face : model.faces) fields.push_back(faceField(face.surface, light, diag));
-  const EdgeContours ec = edgeContours(model, fields, light, true, mo.cancel);
-  out.edges = ec.stats;
-  out.problems = ec.problems;
-  // A silhouette lying along an edge of its face (F vanishes along the co-edge) is the edge's
-  // contour, decided there by the sides of both faces: not repeated as an interior curve.
-  std::vector<std::vector<int>> zeroOnFace(model.faces.size());
-  for (int c : ec.zeroCoedges) zeroOnFace[model.coedges[c].face].push_back(c);
-
-  // Interior silhouettes: split at sign changes of c''·n (cusps), orient each piece.
+/// Every interior silhouette of out.interior split at the sign changes of c''·n (cusps, Eq. 10)
+/// and oriented (Definition 2), appended to out.contours; those lying along an edge of their
+/// face (zeroOnFace: the co-edges where F vanishes) are left to the edge's contour.
+void addInteriorSilhouettes(const Model& model, const Light& light, const std::vector<std::vector<int>>& zeroOnFace, LightContours& out) {
   for (size_t f = 0; f < model.faces.size(); ++f) {
     const Face& face = model.faces[f];
     const bool closedU = closedInU(face.surface), closedV = closedInV(face.surface);
@@ -553,6 +519,51 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
       }
     }
   }
+}
+
+}  // namespace
+
+LightContours modelContours(const Model& model, const Light& light, const ContourOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LightContours out;
+  // Validation (validation.h): a model or a light the solver does not accept is reported
+  // (every face not finished, the problems listed), never solved.
+  std::vector<std::string> invalid = modelProblems(model);
+  if (const std::string e = lightProblem(light); !e.empty()) invalid.insert(invalid.begin(), "light: " + e);
+  if (!invalid.empty()) {
+    out.interior.faces.resize(model.faces.size());
+    for (FaceSilhouettes& f : out.interior.faces) {
+      f.finished = false;
+      f.message = "not solved: " + invalid.front();
+    }
+    out.interior.unfinishedFaces = static_cast<int>(model.faces.size());
+    out.problems = std::move(invalid);
+    return out;
+  }
+  const double diag = model.box.diagonal() > 0 ? model.box.diagonal() : 1.0;
+  ModelSilhouetteOptions mo = opt.interior;
+  if (mo.face.diagonal <= 0) mo.face.diagonal = diag;
+  out.interior = modelSilhouettes(model, light, mo);
+  // Cancelled (not a deadline, which keeps the edge contours whole): no edge contours.
+  if (mo.cancel != nullptr && mo.cancel->cancelRequested()) {
+    out.problems.push_back("cancelled: no edge contours");
+    return out;
+  }
+
+  // Edge contours: shared-edge silhouettes (Eq. 5) and free boundaries.
+  std::vector<FaceField> fields;
+  fields.reserve(model.faces.size());
+  for (const Face& face : model.faces) fields.push_back(faceField(face.surface, light, diag));
+  const EdgeContours ec = edgeContours(model, fields, light, true, mo.cancel);
+  out.edges = ec.stats;
+  out.problems = ec.problems;
+  // A silhouette lying along an edge of its face (F vanishes along the co-edge) is the edge's
+  // contour, decided there by the sides of both faces: not repeated as an interior curve.
+  std::vector<std::vector<int>> zeroOnFace(model.faces.size());
+  for (int c : ec.zeroCoedges) zeroOnFace[model.coedges[c].face].push_back(c);
+
+  // Interior silhouettes: split at sign changes of c''·n (cusps), orient each piece.
+  addInteriorSilhouettes(model, light, zeroOnFace, out);
 
   std::map<int, std::unique_ptr<TrimRegion>> trims;
   const double tolAbs = mo.face.tol * diag;
