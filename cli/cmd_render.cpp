@@ -23,7 +23,8 @@
 #include "output_files.h"
 #include "render/renderer.h"
 #include "scene_file.h"
-#include "shadowvol/casting.h"
+#include "occ_bridge/shadow_volume_file.h"
+#include "shadowvol/shadow_volumes.h"
 
 namespace sv::cli {
 namespace {
@@ -110,21 +111,6 @@ int checkRenderOutputs(const RenderCommandOptions& o) {
                           {o.contour.model, o.contour.scene, o.volumes});
 }
 
-/// The summary lines of the image, the mask and the report.
-void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, const render::Image& img, size_t lights,
-                         const render::RenderStats& stats, int code) {
-  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
-  reportWritten(o.contour, job, o.contour.output,
-                size + " image, " + counted(lights, "light") + ", " +
-                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
-  if (!o.shadowMask.empty()) {
-    size_t shadowed = 0;
-    for (size_t k = 0; k < img.mask.size(); ++k) shadowed += img.shadowed(k) ? 1 : 0;
-    reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
-  }
-  if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
-}
-
 /// The camera from the scene file and the flags (checked before reading anything); eye and
 /// target stay empty when neither is given (framed automatically once the model is read).
 /// Returns kExitOk or kExitUsage after reporting.
@@ -208,45 +194,40 @@ int checkRenderNumbers(const RenderCommandOptions& o) {
   return kExitOk;
 }
 
-/// Shadow surfaces per light: cast from the job's contours, or read from --volumes (the face
-/// names tell light and count). Cast failures go to problems; a bad volume file returns
-/// kExitInput or kExitUsage after reporting.
-int shadowSurfaces(const RenderCommandOptions& o, const ContourJob& job, bool computeVolumes,
-                   std::vector<render::SceneLight>& lights, std::vector<std::string>& problems) {
-  const Model& model = job.read.model;
-  // Equal white lights whose sum stays about as bright as one.
-  for (const LightSpec& l : job.lights)
-    lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
-  if (computeVolumes) {
-    const double length = castLength(model.box);
-    for (size_t li = 0; li < job.runs.size(); ++li)
-      for (const Contour& c : job.runs[li].result.contours) {
-        const CastResult r = castContour(c.xyz, job.lights[li].light, length);
-        if (r.ok) lights[li].shadows.push_back({r.surface, c.occlusion});
-        else problems.push_back("light " + std::to_string(li + 1) + ": " + r.message);
-      }
-    return kExitOk;
+/// Each light's shadow surfaces cast from its contours (sv::castShadowVolumes); the contours
+/// that could not be cast in `problems`.
+void castShadows(const ContourJob& job, const Model& model, std::vector<render::SceneLight>& lights, std::vector<std::string>& problems) {
+  std::vector<Light> ls;
+  std::vector<const LightContours*> contours;
+  for (size_t li = 0; li < job.runs.size(); ++li) {
+    ls.push_back(job.lights[li].light);
+    contours.push_back(&job.runs[li].result);
   }
-  if (o.noShadows || o.shadowMap != 0) return kExitOk;
-  const occ::ReadResult vol = occ::readStep(o.volumes);
-  if (!occ::hasModel(vol.status)) {
-    reportError(vol.message);
+  ShadowVolumeSet set;
+  castShadowVolumes(model, ls, contours, 0, std::nullopt, nullptr, set);
+  for (const ShadowVolume& v : set.surfaces) lights[v.light].shadows.push_back({v.surface, v.occlusion});
+  for (const CastProblem& p : set.problems) problems.push_back("light " + std::to_string(p.light + 1) + ": " + p.message);
+}
+
+/// Each light's shadow surfaces read from --volumes, with their light and occlusion count as
+/// fields (parsed by the bridge). kExitOk, else the exit code after reporting.
+int readShadows(const std::string& volumes, std::vector<render::SceneLight>& lights) {
+  const occ::ShadowVolumeRead vol = occ::readShadowVolumesStep(volumes);
+  if (!occ::hasModel(vol.read.status)) {
+    reportError(vol.read.message);
     return kExitInput;
   }
-  const std::regex re(R"(^light (\d+) (silhouette|shared_edge|boundary) count (\d+))");
-  for (const Face& f : vol.model.faces) {
-    std::smatch m;
-    if (!std::regex_search(f.name, m, re)) {
-      reportError(o.volumes + ": face '" + f.name + "' is not a shadow surface of `shadowvol volume`");
-      return kExitInput;
-    }
-    const size_t li = std::stoul(m[1]) - 1;
-    if (li >= lights.size()) {
-      reportError(o.volumes + ": shadow surfaces of light " + m[1].str() + " but only " + std::to_string(lights.size()) +
+  if (!vol.notShadowSurface.empty()) {
+    reportError(volumes + ": face '" + vol.notShadowSurface + "' is not a shadow surface of `shadowvol volume`");
+    return kExitInput;
+  }
+  for (const ShadowVolume& v : vol.surfaces) {
+    if (v.light < 0 || static_cast<size_t>(v.light) >= lights.size()) {
+      reportError(volumes + ": shadow surfaces of light " + std::to_string(v.light + 1) + " but only " + std::to_string(lights.size()) +
                   " light(s) given");
       return kExitUsage;
     }
-    lights[li].shadows.push_back({f.surface, std::stoi(m[3])});
+    lights[v.light].shadows.push_back({v.surface, v.occlusion});
   }
   return kExitOk;
 }
@@ -305,6 +286,21 @@ std::function<void(const std::string&, int, int)> renderProgress(const Silhouett
   };
 }
 
+/// The summary lines of the image, the mask and the report.
+void reportRenderWritten(const RenderCommandOptions& o, const ContourJob& job, const render::Image& img, size_t lights,
+                         const render::RenderStats& stats, int code) {
+  const std::string size = std::to_string(img.width) + "x" + std::to_string(img.height);
+  reportWritten(o.contour, job, o.contour.output,
+                size + " image, " + counted(lights, "light") + ", " +
+                    (o.noShadows ? std::string("no shadows") : counted(static_cast<size_t>(stats.shadowSurfaces), "shadow surface")));
+  if (!o.shadowMask.empty()) {
+    size_t shadowed = 0;
+    for (size_t k = 0; k < img.mask.size(); ++k) shadowed += img.shadowed(k) ? 1 : 0;
+    reportWritten(o.contour, job, o.shadowMask, size + " shadow mask, " + counted(shadowed, "pixel") + " in shadow");
+  }
+  if (!o.contour.report.empty()) reportWritten(o.contour, job, o.contour.report, std::string("report, status ") + statusOf(code));
+}
+
 }  // namespace
 
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
@@ -356,7 +352,12 @@ int runRender(const RenderCommandOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
   std::vector<render::SceneLight> lights;
   std::vector<std::string> problems;
-  if (const int code = shadowSurfaces(o, job, computeVolumes, lights, problems); code != kExitOk) return code;
+  // Equal white lights whose sum stays about as bright as one.
+  for (const LightSpec& l : job.lights)
+    lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
+  if (computeVolumes) castShadows(job, model, lights, problems);
+  else if (!o.noShadows && o.shadowMap == 0)
+    if (const int code = readShadows(o.volumes, lights); code != kExitOk) return code;
   const double castMs = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -368,6 +369,7 @@ int runRender(const RenderCommandOptions& o) {
   ro.samplesPerPixel = o.spp;
   ro.ground = o.ground == "on" || (o.ground == "auto" && !eye);
   ro.progress = renderProgress(options);
+  ro.cancel = options.cancel;  // Ctrl-C: stopped here too, and nothing written (stopIfInterrupted)
   render::RenderStats stats;
   const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
   if (ro.progress) std::fprintf(stderr, "\r\033[K");

@@ -146,9 +146,13 @@ void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light&
 }
 
 /// The model's faces tessellated for this view (no global polygonal approximation).
-std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels) {
+std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels, const CancelToken* cancel) {
   std::vector<Mesh> meshes;
   for (const Face& f : model.faces) {
+    if (stopRequested(cancel)) {  // the faces left untessellated are not drawn
+      meshes.emplace_back();
+      continue;
+    }
     const TrimRegion trim(f, model);
     meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, tolPixels));
   }
@@ -276,7 +280,8 @@ std::vector<std::vector<std::uint8_t>> shadowPass(const Model& model, const std:
   co.bias = opt.depthBiasRel * diag;
   co.band = opt.refineBandRel * diag;
   co.threads = opt.threads;
-  for (size_t li = 0; li < lights.size(); ++li) {
+  co.cancel = opt.cancel;
+  for (size_t li = 0; li < lights.size() && !stopRequested(opt.cancel); ++li) {
     if (opt.progress) opt.progress("shadows", static_cast<int>(li), static_cast<int>(lights.size()));
     const std::vector<int> count = occlusionCounts(lights[li].shadows, eyeCount[li], view, vis, co, stats);
     for (size_t k = 0; k < vis.size(); ++k) occluded[li][k] = vis.face[k] >= 0 && count[k] > 0;
@@ -604,7 +609,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   // offsets change no projected chord by more than a pixel's fraction).
   auto t0 = std::chrono::steady_clock::now();
   if (o.progress) o.progress("tessellate", 0, 1);
-  const std::vector<Mesh> meshes = tessellateFaces(scene, view, o.tolPixels);
+  const std::vector<Mesh> meshes = tessellateFaces(scene, view, o.tolPixels, o.cancel);
   stats.tessellateMs = msSince(t0);
   // Raster, counts and shading of the pixels' centres; the eye's counts are the same for every
   // sample (the eye does not move).
@@ -631,6 +636,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
     img.mask[k] = inShadow ? kMaskShadowed : kMaskLit;
   }
   stats.shadeMs += msSince(t0);
+  stats.cancelled = stopRequested(opt.cancel);
   if (statsOut) *statsOut = stats;
   return img;
 }

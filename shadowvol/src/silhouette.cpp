@@ -909,7 +909,8 @@ ZeroSetResult solveZeroSet(const Ctx& c, const std::vector<FieldPatch>& fps, con
   res.finished = zs.finished;
   if (!zs.finished) {
     const bool late = opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline;
-    const bool cancelled = opt.cancel && opt.cancel->load();
+    const bool cancelled = stopRequested(opt.cancel);
+    res.cancelled = cancelled;
     res.message = cancelled ? "cancelled"
                   : late    ? "time budget reached during subdivision"
                             : "work bound reached (" + std::to_string(opt.maxPatches) + " patches)";
@@ -943,13 +944,14 @@ void fitChains(const Ctx& c, const std::vector<Chain>& clipped, double tolAbs, c
                const std::chrono::steady_clock::time_point& deadline, FaceSilhouettes& res) {
   const BSplineSurface& s = c.s;
   const std::function<bool()> stopped = [&] {
-    return (opt.cancel && opt.cancel->load()) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline);
+    return stopRequested(opt.cancel) || (opt.timeBudgetMs > 0 && std::chrono::steady_clock::now() > deadline);
   };
   for (const auto& ch : clipped) {
     SilhouetteCurve sc;
     const FitStatus st = stopped() ? FitStatus::Stopped : fitChain(c, ch, tolAbs, opt.tol, sc, res.stats.newtonSteps, stopped);
     if (st == FitStatus::Stopped) {
       res.finished = false;
+      res.cancelled = res.cancelled || stopRequested(opt.cancel);
       res.message += (res.message.empty() ? "" : "; ") + std::string("stopped before fitting every curve (time budget or cancel)");
       break;
     }

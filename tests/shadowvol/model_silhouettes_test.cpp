@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "analytic_surfaces.h"
+#include "shadowvol/cancel.h"
 #include "shadowvol/model_silhouettes.h"
 
 namespace sv {
@@ -63,7 +64,8 @@ TEST(ModelSilhouettes, EachSphereGivesItsGreatCircleInFaceOrder) {
 
 TEST(ModelSilhouettes, ACancelledRunReportsEveryFaceUnfinished) {
   const Model m = spheres();
-  std::atomic<bool> cancel{true};
+  CancelToken cancel;
+  cancel.cancel();
   ModelSilhouetteOptions o;
   o.cancel = &cancel;
   const ModelSilhouettes r = modelSilhouettes(m, Light::directional({0, 0, -1}), o);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "shadowvol/box.h"
+#include "shadowvol/cancel.h"
 #include "shadowvol/bspline_surface.h"
 #include "shadowvol/model.h"
 #include "shadowvol/normal_field.h"
@@ -120,6 +121,10 @@ struct RenderOptions {
   /// light, "shade"; anti-aliasing's passes as "sample K/N shadows" ...) with the work done and
   /// the total (may be empty).
   std::function<void(const std::string& stage, int done, int total)> progress;
+  /// Stops the render at its next check (before each face is tessellated, each shadow surface
+  /// counted, each light): the image then is incomplete and RenderStats::cancelled says so.
+  /// May be null.
+  const CancelToken* cancel = nullptr;
   glm::dvec3 ambient{0.12};
   double diffuse = 0.75, specular = 0.25, shininess = 40;
   glm::dvec3 defaultColour{0.8, 0.8, 0.78};
@@ -155,6 +160,7 @@ struct RenderStats {
   std::vector<int> eyeCounts;  ///< per light: the count the eye starts from (shadow volumes only)
   /// Stage times (all samples); the counts above are those of the centre sample.
   double tessellateMs = 0, rasterMs = 0, shadowMs = 0, shadeMs = 0;
+  bool cancelled = false;  ///< RenderOptions::cancel stopped the render: the image is incomplete
 };
 
 /// The shadow mask's values (issue 18), one byte per pixel: no visible surface, a visible
