@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   for (const sv::Light& l : lights) scene.push_back({l, glm::dvec3(1 / std::sqrt(2.0)), {}});
   for (const sv::ShadowVolume& v : volumes.surfaces) scene[v.light].shadows.push_back({v.surface, v.occlusion});
   const sv::render::Camera camera = sv::render::frameBox(read.model.box, 400, 300);
-  const sv::render::Image image = sv::render::renderScene(read.model, scene, camera, {});
+  sv::render::RenderOptions ro;
+  ro.ground = true;  // a plane under the part for its shadows, as the command draws when it frames
+  const sv::render::Image image = sv::render::renderScene(read.model, scene, camera, ro);
   const std::string problem = sv::render::writePng(argv[2], image.width, image.height, image.rgb);
   if (!problem.empty()) return std::fprintf(stderr, "%s: %s\n", argv[2], problem.c_str()), 5;
   std::fprintf(stderr, "\n%s: %zu shadow surfaces, 2 lights\n", argv[2], volumes.surfaces.size());

@@ -685,7 +685,8 @@ std::shared_ptr<sv::ShadowVolumeSet> shadowVolumesTyped(const PyModel& m, const 
 /// render(Model, ...): the image as a NumPy array (height, width, 3) of uint8, and the mask.
 py::dict renderTyped(const PyModel& m, const py::object& lights, std::pair<int, int> size, const py::object& eye, const py::object& target,
                      double fov, bool noShadows, double pixelTol, double tol, int threads, double faceTimeout,
-                     std::optional<double> timeout, const py::object& progress) {
+                     const std::string& ground, std::optional<double> timeout, const py::object& progress) {
+  if (ground != "on" && ground != "off" && ground != "auto") throw py::value_error("ground: '" + ground + "' is not on, off or auto");
   const std::vector<sv::Light> ls = typedLights(lights);
   sv::render::Camera cam = sv::render::frameBox(m.model->box, size.first, size.second, fov);
   if (!eye.is_none() && !target.is_none()) {
@@ -697,6 +698,8 @@ py::dict renderTyped(const PyModel& m, const py::object& lights, std::pair<int, 
   ro.tolPixels = pixelTol;
   ro.shadows = !noShadows;
   ro.threads = threads;
+  // As the command's --ground: auto draws it when the camera is framed on the model.
+  ro.ground = ground == "on" || (ground == "auto" && (eye.is_none() || target.is_none()));
   sv::ShadowVolumeOptions opt;
   opt.contours = contourOptions(*m.model, tol, threads, faceTimeout);
   const std::shared_ptr<const sv::Model> model = m.model;
@@ -875,12 +878,13 @@ void bindTypedFunctions(py::module_& m) {
         arg("timeout") = none, arg("progress") = none);
   m.def("render_image", &renderTyped,
         "render_image(model, lights, *, size=(500, 350), eye=None, target=None, fov=40, no_shadows=False, pixel_tol=0.5, "
-        "tol=1e-7, threads=0, face_timeout=60, timeout=None, progress=None) -> dict\n\n"
+        "tol=1e-7, threads=0, face_timeout=60, ground='auto', timeout=None, progress=None) -> dict\n\n"
         "sv::shadowVolumes + render::renderScene on a Model: {'rgb': uint8 array (height, width, 3), 'mask': (height, width), "
-        "'width', 'height'}; the camera framed on the model unless eye and target are given.",
+        "'width', 'height'}; the camera framed on the model unless eye and target are given; ground: a plane under the part "
+        "that shows its shadows, 'on', 'off' or 'auto' (on when the camera is framed), as the command's --ground.",
         arg("model"), arg("lights"), py::kw_only(), arg("size") = std::make_pair(500, 350), arg("eye") = none,
         arg("target") = none, arg("fov") = 40.0, arg("no_shadows") = false, arg("pixel_tol") = 0.5, arg("tol") = 1e-7,
-        arg("threads") = 0, arg("face_timeout") = 60.0, arg("timeout") = none, arg("progress") = none);
+        arg("threads") = 0, arg("face_timeout") = 60.0, arg("ground") = "auto", arg("timeout") = none, arg("progress") = none);
   m.def("accessibility", &accessTyped,
         "accessibility(model, dirs, *, tol=1e-6, threads=0, timeout=None, progress=None) -> Access\n\n"
         "sv::accessibility on a Model: pieces with face, area, classes per direction, point.",
