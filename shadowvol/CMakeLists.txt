@@ -9,6 +9,7 @@ add_library(sv_core
   src/bernstein_roots.cpp
   src/zero_set.cpp
   src/curve_fit.cpp
+  src/segment_bands.cpp
   src/trim.cpp
   src/edge_contours.cpp
   src/silhouette.cpp

@@ -88,30 +88,7 @@ TrimRegion::TrimRegion(const Face& face, const Model& model, int samplesPerSpan)
     }
   }
   whole_ = allOnBorder || polys_.empty();
-  if (!whole_) buildBands();
-}
-
-void TrimRegion::buildBands() {
-  double lo = INFINITY, hi = -INFINITY;
-  size_t n = 0;
-  for (const auto& poly : polys_)
-    for (const glm::dvec2& q : poly) lo = std::min(lo, q.y), hi = std::max(hi, q.y), ++n;
-  const int count = hi > lo ? std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n))), 1, kMaxBands) : 1;
-  bandLo_ = lo;
-  bandH_ = hi > lo ? (hi - lo) / count : 1;
-  bands_.assign(static_cast<size_t>(count), {});
-  for (const auto& poly : polys_)
-    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-      for (int b = bandOf(std::min(poly[j].y, poly[i].y)); b <= bandOf(std::max(poly[j].y, poly[i].y)); ++b)
-        bands_[b].emplace_back(poly[j], poly[i]);
-}
-
-int TrimRegion::bandOf(double v) const {
-  // In doubles before the cast: v may be far outside the loops (or NaN: band 0, where no
-  // segment's v-range holds it, so the point is outside as before).
-  const double k = std::floor((v - bandLo_) / bandH_);
-  if (!(k > 0)) return 0;
-  return k >= static_cast<double>(bands_.size()) ? static_cast<int>(bands_.size()) - 1 : static_cast<int>(k);
+  if (!whole_) bands_.emplace(polys_, kMaxBands);
 }
 
 glm::dvec2 TrimRegion::wrap(glm::dvec2 uv) const {
@@ -153,27 +130,22 @@ TrimRegion::Nearest TrimRegion::nearestBoundary(glm::dvec2 uv) const {
   return best;
 }
 
+bool TrimRegion::onSegment(glm::dvec2 uv, glm::dvec2 a, glm::dvec2 b) const {
+  const glm::dvec2 ab = b - a;
+  const double L2 = glm::dot(ab, ab);
+  const double t = L2 > 0 ? std::clamp(glm::dot(uv - a, ab) / L2, 0.0, 1.0) : 0.0;
+  return glm::length(uv - (a + t * ab)) <= eps_;
+}
+
 bool TrimRegion::inside(glm::dvec2 uv) const {
   if (whole_) return true;
   uv = wrap(uv);
   // Near a loop (within eps of a segment, in the bands of [v − eps, v + eps]): inside.
-  auto near = [&](const glm::dvec2& a, const glm::dvec2& b) {
-    const glm::dvec2 ab = b - a;
-    const double L2 = glm::dot(ab, ab);
-    const double t = L2 > 0 ? std::clamp(glm::dot(uv - a, ab) / L2, 0.0, 1.0) : 0.0;
-    return glm::length(uv - (a + t * ab)) <= eps_;
-  };
-  for (int b = bandOf(uv.y - eps_); b <= bandOf(uv.y + eps_); ++b)
-    for (const auto& [a, c] : bands_[b])
-      if (near(a, c)) return true;
-  // Even–odd rule over all loops (independent of their orientation): the segments of v's band.
-  bool in = false;
-  for (const auto& [a, b] : bands_[bandOf(uv.y)])
-    if ((a.y > uv.y) != (b.y > uv.y)) {
-      const double x = a.x + (uv.y - a.y) * (b.x - a.x) / (b.y - a.y);
-      if (uv.x < x) in = !in;
-    }
-  return in;
+  for (int b = bands_->of(uv.y - eps_); b <= bands_->of(uv.y + eps_); ++b)
+    for (const auto& [a, c] : bands_->at(b))
+      if (onSegment(uv, a, c)) return true;
+  // Even–odd rule over all loops (independent of their orientation).
+  return bands_->evenOdd(uv);
 }
 
 void TrimRegion::insideRow(double v, const std::vector<double>& us, std::vector<std::uint8_t>& in) const {
@@ -194,17 +166,11 @@ void TrimRegion::insideRow(double v, const std::vector<double>& us, std::vector<
     const glm::dvec2 uv(wrap({us[k], v}).x, wv);
     bool odd = false, onLoop = false;
     for (const auto& [a, b] : near) {
-      const glm::dvec2 ab = b - a;
-      const double L2 = glm::dot(ab, ab);
-      const double t = L2 > 0 ? std::clamp(glm::dot(uv - a, ab) / L2, 0.0, 1.0) : 0.0;
-      if (glm::length(uv - (a + t * ab)) <= eps_) {
+      if (onSegment(uv, a, b)) {
         onLoop = true;
         break;
       }
-      if ((a.y > uv.y) != (b.y > uv.y)) {
-        const double x = a.x + (uv.y - a.y) * (b.x - a.x) / (b.y - a.y);
-        if (uv.x < x) odd = !odd;
-      }
+      if (crossesRightOf(uv, a, b)) odd = !odd;
     }
     in[k] = onLoop || odd;
   }

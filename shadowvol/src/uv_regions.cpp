@@ -24,6 +24,7 @@
 #include <tuple>
 
 #include "shadowvol/knots.h"
+#include "shadowvol/segment_bands.h"
 #include "shadowvol/trim.h"
 #include "surface_area.h"
 
@@ -146,64 +147,42 @@ bool insideEvenOdd(const std::vector<P2>& poly, P2 p) {
   bool in = false;
   for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const P2 a = poly[j], b = poly[i];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+    if (crossesRightOf(p, a, b)) in = !in;
   }
   return in;
 }
 
-/// Polygons' edges in horizontal bands (an edge in every band its y-range meets), for the
-/// even–odd rule and the signed distance (inside ? 1 : −1) × (the distance from p to the nearest
-/// edge) with the same values as a scan of every edge: the even–odd test only toggles on edges
-/// whose y-range holds p.y (all in p's band: the band index is monotone in y), and the distance
-/// is the minimum of squared distances (the square root is monotone) over the bands nearest p,
-/// stopping once a band is farther than the best by more than `slack_` (squared, far above the
-/// rounding of squared distances).
+/// Polygons' edges in horizontal bands (SegmentBands), for the even–odd rule and the signed
+/// distance (inside ? 1 : −1) × (the distance from p to the nearest edge) with the same values
+/// as a scan of every edge: the distance is the minimum of squared distances (the square root
+/// is monotone) over the bands nearest p, stopping once a band is farther than the best by more
+/// than `slack_` (squared, far above the rounding of squared distances).
 class BandedPolys {
  public:
-  explicit BandedPolys(const std::vector<std::vector<P2>>& polys) {
-    // Step 1: the y-range, the band count, the rounding margin.
-    lo_ = INFINITY;
-    double hi = -INFINITY, reach = 0;
-    size_t n = 0;
+  explicit BandedPolys(const std::vector<std::vector<P2>>& polys) : bands_(polys, kMaxBands) {
+    // The rounding margin of the pruning.
+    double reach = 0;
     for (const auto& poly : polys)
-      for (const P2& q : poly) {
-        lo_ = std::min(lo_, q.y), hi = std::max(hi, q.y), ++n;
-        reach = std::max({reach, std::abs(q.x), std::abs(q.y)});
-      }
+      for (const P2& q : poly) reach = std::max({reach, std::abs(q.x), std::abs(q.y)});
     slack_ = kPruneSlackRel * reach * reach;
-    bands_ = hi > lo_ ? std::clamp(static_cast<int>(std::sqrt(static_cast<double>(n))), 1, kMaxBands) : 1;
-    h_ = hi > lo_ ? (hi - lo_) / bands_ : 1;
-    // Step 2: each edge into the bands it meets.
-    edges_.resize(static_cast<size_t>(bands_));
-    for (const auto& poly : polys)
-      for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-        for (int b = band(std::min(poly[j].y, poly[i].y)); b <= band(std::max(poly[j].y, poly[i].y)); ++b)
-          edges_[b].push_back({poly[j], poly[i]});
   }
   /// The even–odd rule over all polygons, on p's band.
-  bool inside(P2 p) const {
-    if (edges_.empty()) return false;
-    bool in = false;
-    for (const auto& [a, b] : edges_[band(p.y)])
-      if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
-    return in;
-  }
+  bool inside(P2 p) const { return bands_.evenOdd(p); }
   double signedDist(P2 p) const {
-    if (edges_.empty()) return -double(INFINITY);
     // Step 1: even–odd on p's band.
-    const int k = band(p.y);
+    const int k = bands_.of(p.y), n = bands_.count();
     const bool in = inside(p);
     // Step 2: the nearest edge, band by band outwards from p's.
     double d2 = INFINITY;
-    for (int r = 0; r < bands_; ++r) {
+    for (int r = 0; r < n; ++r) {
       bool any = false;
       for (int side = 0; side < (r == 0 ? 1 : 2); ++side) {
         const int b = side == 0 ? k - r : k + r;
-        if (b < 0 || b >= bands_) continue;
-        const double gap = std::max({lo_ + b * h_ - p.y, p.y - (lo_ + (b + 1) * h_), 0.0});
+        if (b < 0 || b >= n) continue;
+        const double gap = std::max({bands_.bottom(b) - p.y, p.y - bands_.top(b), 0.0});
         if (gap * gap > d2 + slack_ && r > 0) continue;
         any = true;
-        for (const auto& [a, c] : edges_[b]) d2 = std::min(d2, sqSegDist(p, a, c));
+        for (const auto& [a, c] : bands_.at(b)) d2 = std::min(d2, sqSegDist(p, a, c));
       }
       if (!any && r > 0) break;
     }
@@ -211,11 +190,6 @@ class BandedPolys {
   }
 
  private:
-  int band(double y) const {
-    // In doubles before the cast (y far away, or NaN: band 0, where no edge toggles).
-    const double k = std::floor((y - lo_) / h_);
-    return !(k > 0) ? 0 : k >= bands_ ? bands_ - 1 : static_cast<int>(k);
-  }
   /// segDist(p, a, b)², in the same operations.
   static double sqSegDist(P2 p, P2 a, P2 b) {
     const P2 ab = b - a;
@@ -224,9 +198,8 @@ class BandedPolys {
     const P2 e = p - (a + s * ab);
     return glm::dot(e, e);
   }
-  double lo_ = 0, h_ = 1, slack_ = 0;
-  int bands_ = 1;
-  std::vector<std::vector<std::pair<P2, P2>>> edges_;
+  SegmentBands bands_;
+  double slack_ = 0;
 };
 
 Curve2 translated(Curve2 c, P2 s) {

@@ -15,6 +15,7 @@ add_executable(sv_core_tests
   curve_fit_test.cpp
   knots_test.cpp
   bezier_extraction_test.cpp
+  segment_bands_test.cpp
   trim_test.cpp
   zero_set_test.cpp
   edge_contours_test.cpp

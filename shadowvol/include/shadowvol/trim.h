@@ -4,10 +4,12 @@
 #include <glm/vec2.hpp>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "shadowvol/model.h"
+#include "shadowvol/segment_bands.h"
 
 namespace sv {
 
@@ -49,13 +51,11 @@ class TrimRegion {
 
  private:
   glm::dvec2 wrap(glm::dvec2 uv) const;
-  /// The loops' segments in horizontal bands (each in every band its v-range meets), so that
-  /// inside() looks at the segments near the point's v only: the even–odd rule toggles only on
-  /// segments whose v-range holds v, and a segment within eps lies in a band of [v − eps, v + eps].
-  void buildBands();
-  int bandOf(double v) const;
-  std::vector<std::vector<std::pair<glm::dvec2, glm::dvec2>>> bands_;
-  double bandLo_ = 0, bandH_ = 1;
+  /// Within eps of the segment [a, b] (inside()'s margin).
+  bool onSegment(glm::dvec2 uv, glm::dvec2 a, glm::dvec2 b) const;
+  /// The loops' segments in horizontal bands (built unless the region is the whole domain), so
+  /// that inside() looks at the segments near the point's v only.
+  std::optional<SegmentBands> bands_;
   std::vector<std::vector<glm::dvec2>> polys_;
   /// Per polygon vertex: the co-edge and pcurve parameter it was sampled at.
   std::vector<std::vector<std::pair<int, double>>> origin_;
