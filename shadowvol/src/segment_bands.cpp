@@ -5,6 +5,22 @@
 
 namespace sv {
 
+bool insideEvenOdd(const std::vector<glm::dvec2>& poly, glm::dvec2 p) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if (crossesRightOf(p, poly[j], poly[i])) in = !in;
+  return in;
+}
+
+bool insidePolygon(const std::vector<glm::dvec2>& outer, const std::vector<glm::dvec2>& loop) {
+  if (outer.empty() || loop.empty()) return false;
+  const size_t n = std::min<size_t>(9, loop.size());
+  size_t in = 0;
+  for (size_t k = 0; k < n; ++k)
+    if (insideEvenOdd(outer, loop[k * loop.size() / n])) ++in;
+  return 2 * in > n;
+}
+
 SegmentBands::SegmentBands(const std::vector<std::vector<glm::dvec2>>& polys, int maxBands) {
   // Step 1: the y-range and the band count.
   lo_ = INFINITY;

@@ -2,6 +2,7 @@
 /// Surface area by Green's theorem on exact (u, v) boundary curves (see surface_area.h); the
 /// idea of occ_bridge/src/face_area.cpp on the project's own types.
 #include "surface_area.h"
+#include "shadowvol/segment_bands.h"
 
 #include <algorithm>
 #include <array>
@@ -368,15 +369,6 @@ std::vector<glm::dvec2> polygonOf(const std::vector<Curve2>& cs) {
   return poly;
 }
 
-bool insidePolygon(const std::vector<glm::dvec2>& poly, glm::dvec2 p) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const glm::dvec2 a = poly[j], b = poly[i];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
-  }
-  return in;
-}
-
 }  // namespace
 
 double trimmedFaceArea(const Model& model, int face, double areaRel) {
@@ -414,7 +406,7 @@ double trimmedFaceArea(const Model& model, int face, double areaRel) {
   for (size_t k = 0; k < area.size(); ++k) {
     int depth = 0;
     for (size_t j = 0; j < area.size(); ++j)
-      if (j != k && insidePolygon(polys[j], polys[k].front())) ++depth;
+      if (j != k && insidePolygon(polys[j], polys[k])) ++depth;
     const double enclosed = uv[k] < 0 ? -area[k] : area[k];
     total += depth % 2 == 0 ? enclosed : -enclosed;
   }

@@ -142,15 +142,6 @@ double shoelace(const std::vector<P2>& poly) {
   return 0.5 * a;
 }
 
-/// Even–odd rule over one polygon.
-bool insideEvenOdd(const std::vector<P2>& poly, P2 p) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const P2 a = poly[j], b = poly[i];
-    if (crossesRightOf(p, a, b)) in = !in;
-  }
-  return in;
-}
 
 /// Polygons' edges in horizontal bands (SegmentBands), for the even–odd rule and the signed
 /// distance (inside ? 1 : −1) × (the distance from p to the nearest edge) with the same values
@@ -346,6 +337,7 @@ class Arrangement {
     return static_cast<int>(events_.size()) - 1;
   }
   bool dropSlivers(const std::vector<int>& cycleOf, const std::vector<std::vector<int>>& cycles);
+  P2 tailDirection(int h) const;
   std::vector<P2> halfPoly(int h) const {
     std::vector<P2> p = edges_[h / 2].poly;
     if (h % 2) std::reverse(p.begin(), p.end());
@@ -519,7 +511,11 @@ void Arrangement::findCrossings() {
         auto a = cell[i], b = cell[j];
         if (b < a) std::swap(a, b);
         if (a.first == b.first && std::abs(a.second - b.second) <= 1) continue;
-        if (a.first == b.first && srcs_[a.first].kind != UvStretch::Source::Cut) continue;
+        // Trims meet only where the loops are given to (consecutive co-edges, shared
+        // vertices): two loops tangent at a vertex (a hole touching the outer boundary,
+        // ec_turbine-A face 2) have chords that cross within the tolerance on either side of
+        // the touch, and nodes there order their edges by angles the tangency leaves undefined.
+        if (srcs_[a.first].isTrim() && srcs_[b.first].isTrim()) continue;
         if (!chordsCross(srcs_[a.first], a.second, srcs_[b.first], b.second)) continue;
         pairs.push_back((offset[a.first] + a.second) * total + offset[b.first] + b.second);
       }
@@ -852,6 +848,37 @@ void Arrangement::dropOutsideAndDuplicates() {
   }
 }
 
+/// The direction of half-edge h at its tail: from the node towards the curve's point at arc
+/// length r. That point is taken on the exact curve: curves tangent at a node (a hole touching
+/// the outer loop, ec_turbine-A face 2) part there only at second order, below the chord error
+/// of their independently sampled polylines, which ordered them the wrong way round. On the
+/// polyline where the curve does not move there (a singular end).
+P2 Arrangement::tailDirection(int h) const {
+  const GraphEdge& g = edges_[h / 2];
+  const Source& S = srcs_[g.src];
+  const P2 node = nodePos_[h % 2 ? g.n1 : g.n0];
+  const std::vector<P2> poly = halfPoly(h);
+  const double len = polylineLength(poly);
+  const double r = std::min(len / 3, std::max(kDirRadiusRel * extent_, kDirTolFactor * tol_));
+  const double from = h % 2 ? g.tb : g.ta, to = h % 2 ? g.ta : g.tb;
+  const double speed = glm::length(S.tangent(from));
+  if (speed > 0) {
+    const double dt = std::min(r / speed, std::abs(to - from) / 3);
+    return S.at(from + (to > from ? dt : -dt)) - node;
+  }
+  P2 q = poly.back();
+  double acc = 0;
+  for (size_t i = 0; i + 1 < poly.size(); ++i) {
+    const double l = glm::length(poly[i + 1] - poly[i]);
+    if (acc + l >= r && l > 0) {
+      q = poly[i] + (poly[i + 1] - poly[i]) * ((r - acc) / l);
+      break;
+    }
+    acc += l;
+  }
+  return q - node;
+}
+
 /// Faces of the planar graph: at each node the outgoing half-edges sorted counter-clockwise;
 /// the face to the left of h continues with the half-edge preceding twin(h). Cut edges with one
 /// face on both sides (dangling trees, bridges between loops) are dropped; true if any was.
@@ -861,21 +888,7 @@ bool Arrangement::traceFaces(std::vector<int>& cycleOf, std::vector<std::vector<
   std::vector<std::vector<std::pair<double, int>>> out(nodePos_.size());
   for (int h = 0; h < H; ++h) {
     if (!edges_[h / 2].alive) continue;
-    const std::vector<P2> poly = halfPoly(h);
-    const double len = polylineLength(poly);
-    const double r = std::min(len / 3, std::max(kDirRadiusRel * extent_, kDirTolFactor * tol_));
-    // The point at arc length r along the half-edge.
-    P2 q = poly.back();
-    double acc = 0;
-    for (size_t i = 0; i + 1 < poly.size(); ++i) {
-      const double l = glm::length(poly[i + 1] - poly[i]);
-      if (acc + l >= r && l > 0) {
-        q = poly[i] + (poly[i + 1] - poly[i]) * ((r - acc) / l);
-        break;
-      }
-      acc += l;
-    }
-    const P2 d = q - nodePos_[tail(h)];
+    const P2 d = tailDirection(h);
     out[tail(h)].push_back({std::atan2(d.y, d.x), h});
   }
   std::vector<int> pos(H, -1);
@@ -1079,7 +1092,7 @@ void Arrangement::buildRegions(const std::vector<std::vector<int>>& cycles, UvRe
     if (area[c] > 0) continue;
     size_t best = cycles.size();
     for (size_t r = 0; r < cycles.size(); ++r)
-      if (area[r] > 0 && compOf(r) != compOf(c) && insideEvenOdd(polys[r], polys[c].front()) &&
+      if (area[r] > 0 && compOf(r) != compOf(c) && insidePolygon(polys[r], polys[c]) &&
           (best == cycles.size() || area[r] < area[best]))
         best = r;
     if (best < cycles.size()) holes[best].push_back(c);

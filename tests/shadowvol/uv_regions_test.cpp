@@ -252,6 +252,45 @@ TEST(UvRegions, FaceWithAHole) {
   }
 }
 
+/// The area of the circular segment of a circle of radius r beyond a chord at distance h from
+/// its centre.
+double segmentArea(double r, double h) { return r * r * std::acos(h / r) - h * std::sqrt(r * r - h * h); }
+
+/// A disc with a hole touching its boundary at one point (ec_turbine-A.stp face 2: a hole
+/// whose loop starts at a vertex of the outer loop and is tangent to it there). The loops
+/// are tangent at the touch, so their chords cross there within the tolerance and the edges'
+/// directions at the node differ only at second order; the even–odd rule at the hole's first
+/// point, which lies on the outer loop, decides nothing. Oracle: the areas of discs and
+/// circular segments.
+TEST(UvRegions, AHoleTouchingTheOuterLoop) {
+  const P2 c(0.5, 0.5);
+  const double R = 0.4, rr = 0.15;
+  // The touch at a vertex of both loops (each circle starts at angle 0), and at a point of
+  // the outer loop that is none of its vertices (the top), the hole starting elsewhere.
+  for (const P2 hc : {c + P2(R - rr, 0), c + P2(0, R - rr)}) {
+    Model m;
+    m.faces.push_back({});
+    m.faces[0].surface = tiltedPlane();
+    addLoop(m, 0, {circle(c, R)}, true);
+    addLoop(m, 0, {circle(hc, rr)}, false, true);
+    const double A = kJ * kPi * (R * R - rr * rr);
+    EXPECT_NEAR(trimmedFaceArea(m, 0), A, 1e-11) << hc.x;
+    const UvRegions whole = splitFaceUv(m, 0, {});
+    ASSERT_EQ(whole.regions.size(), 1u) << hc.x;
+    commonChecks(whole, A);
+    EXPECT_NEAR(whole.regions[0].uvArea, A / kJ, 1e-11) << hc.x;
+    EXPECT_GT(glm::length(whole.regions[0].interior - hc), rr) << "interior point in the hole";
+    // A line u = 0.3 across the disc, missing the hole: the segment left of it and the rest.
+    const UvRegions r = splitFaceUv(m, 0, {{line({0.3, -0.1}, {0.3, 1.1}), 0}});
+    ASSERT_EQ(r.regions.size(), 2u) << hc.x;
+    commonChecks(r, A);
+    const double left = kJ * segmentArea(R, c.x - 0.3);
+    const double small = std::min(r.regions[0].area, r.regions[1].area);
+    EXPECT_NEAR(small, left, 1e-11) << hc.x;
+    EXPECT_NEAR(r.regions[0].area + r.regions[1].area - small, A - left, 1e-11) << hc.x;
+  }
+}
+
 TEST(UvRegions, CylinderPatchStrips) {
   // Cylinder r = 2, h = 3; the face is the quarter u ∈ [0, 0.25] (90°); z = h v.
   const double R = 2, h = 3;

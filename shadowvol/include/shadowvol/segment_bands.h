@@ -17,6 +17,15 @@ inline bool crossesRightOf(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b) {
   return (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
 }
 
+/// The even–odd rule over one closed polygon (the closing segment included).
+bool insideEvenOdd(const std::vector<glm::dvec2>& poly, glm::dvec2 p);
+
+/// Whether the closed polygon `loop`, which does not cross `outer`, lies inside it: the verdict
+/// of most of up to 9 of its vertices spread along it. Loops of a face may touch at a vertex
+/// (a hole tangent to the outer boundary), where the even–odd rule of that one point decides
+/// nothing; every other vertex is strictly inside or strictly outside.
+bool insidePolygon(const std::vector<glm::dvec2>& outer, const std::vector<glm::dvec2>& loop);
+
 class SegmentBands {
  public:
   using Segment = std::pair<glm::dvec2, glm::dvec2>;
