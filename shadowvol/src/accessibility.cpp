@@ -43,6 +43,9 @@ constexpr double kSelfRel = 1e-7;
 /// the ray's angle with the face (at least kSliverMinSine): a file's edge lies up to its
 /// tolerance off the faces, so a ray from it can cross a sliver of its own face.
 constexpr double kOwnTolFactor = 2, kSliverMinSine = 0.25;
+/// A first hit leaving its face (n̂·d̂ ≥ 0) below this is retried from kOwnTolFactor times the
+/// face's largest edge tolerance off the shadow surface (ContourTracer::at).
+constexpr double kGrazeExit = 1e-2;
 using tol::kFacing;
 using tol::kGraze;
 /// Initial samples along a contour: one per this length, within [kMinSamples, kMaxSamples].
@@ -55,6 +58,8 @@ constexpr double kPolylineRel = 1e-5;
 /// one point (two runs of neighbouring contours meet within their polyline tolerance of each
 /// other, not of the true corner): both move to their midpoint.
 constexpr double kJoinFactor = 2;
+/// ... and ends that are shadows of one contour end point, up to this far apart (relative).
+constexpr double kContourEndReachRel = 1e-2;
 /// Longest chord of a traced polyline.
 constexpr double kMaxChordRel = 2e-2;
 /// A chord shorter than kChordDone polyline tolerances is not refined further.
@@ -121,6 +126,9 @@ struct Run {
   /// point (start) and after the last (end): put there by applyExtensions unless the step to it
   /// crosses another run.
   std::optional<glm::dvec2> extendStart, extendEnd;
+  /// The contour's end points C(t0) (fromStart) and C(t1) (toEnd): the runs of contours that
+  /// meet there are shadows of one point and meet too (joinRunEnds).
+  glm::dvec3 startX{0.0}, endX{0.0};
 };
 
 /// Traces the first front-facing hits of one contour's rulings (the shadow boundary it casts).
@@ -165,8 +173,8 @@ class ContourTracer {
     // rim's rulings meeting its own curved face, tangentially at the end) ends on the contour:
     // the hit runs into the origin there, where rays graze and roots are ill-conditioned.
     for (Run& r : runs_) {
-      if (r.fromStart) extendToContour(r, t0, true);
-      if (r.toEnd) extendToContour(r, t1, false);
+      if (r.fromStart) extendToContour(r, t0, true), r.startX = c_.xyz.eval(t0);
+      if (r.toEnd) extendToContour(r, t1, false), r.endX = c_.xyz.eval(t1);
     }
     return std::move(runs_);
   }
@@ -208,12 +216,32 @@ class ContourTracer {
     // Behind the origin by up to the contour's own tolerance too: a file's edge on another face
     // lies within it of that face, on either side.
     const double touch = kTouchRel * diag_ + kOwnTolFactor * ownTol_ / kSliverMinSine;
-    const std::optional<RayHit> h = rc_.firstHit(o, d_, -touch, INFINITY, accept);
+    std::optional<RayHit> h = rc_.firstHit(o, d_, -touch, INFINITY, accept);
+    // A first hit leaving a face at a grazing angle, from a ray that started outside: the ray
+    // ran within the file's tolerance of a wall into a face that continues it (a fillet
+    // tangent to the wall, standing out of it by up to their edge's tolerance: ec_turbine-A's
+    // hub wall under +z, whose rulings ended on the fillet above it). The same ruling moved
+    // off by that tolerance decides; a sheet met from behind is met by it too.
+    if (h && h->cosine >= -kFacing && h->cosine < kGrazeExit) {
+      const double lift = kOwnTolFactor * maxEdgeTolerance(h->face);
+      if (lift > offset_) {
+        const std::optional<RayHit> h2 = rc_.firstHit(D[0] + lift * side, d_, -touch, INFINITY, accept);
+        if (h2 && h2->cosine < -kFacing) h = h2;
+      }
+    }
     if (!h || !(h->cosine < -kFacing)) return s;
     s.face = h->face;
     s.uv = h->uv;
     s.p = h->p;
     return s;
+  }
+
+  /// The largest tolerance of face f's edges (model units).
+  double maxEdgeTolerance(int f) const {
+    double t = 0;
+    for (const Loop& L : m_.faces[f].loops)
+      for (int c : L.coedges) t = std::max(t, m_.edges[m_.coedges[c].edge].tolerance);
+    return t;
   }
 
   /// Refine between two samples: points where the trace is smooth, a run's end where the first
@@ -392,14 +420,23 @@ void applyExtensions(std::vector<std::pair<Run*, int>>& runs) {
   for (auto& [r, uv] : ends) r->uv.push_back(uv);
 }
 
-/// Ends of different runs of one face within `tol` (model units) of each other, and of one
-/// direction, moved to their midpoint in (u, v) (on the periodic copy nearest the first).
-void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& runs, double tol) {
+/// Ends of different runs of one face and one direction moved to their midpoint in (u, v) (on
+/// the periodic copy nearest the first): ends within `tol` (model units) of each other, and
+/// ends that are shadows of one contour end point (within `tol` of each other in space) up to
+/// `reach` apart on the face. Rulings of two contours meeting at a point leave it on different
+/// sides (each offset along its own C' × d), and where they graze the face they land on, the
+/// hits part by the offset over the grazing sine (ec_turbine-A face 33 along −z: a silhouette's
+/// run and the next edge's 0.03 apart in u, so the shadow's outline on the face was open).
+void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& runs, double tol, double reach) {
   struct End {
     Run* r;
     int dir;
     bool front;
     glm::dvec2& uv() const { return front ? r->uv.front() : r->uv.back(); }
+    const glm::dvec3* contourPoint() const {
+      if (front) return r->fromStart ? &r->startX : nullptr;
+      return r->toEnd ? &r->endX : nullptr;
+    }
   };
   std::vector<End> ends;
   for (auto& [r, dir] : runs) {
@@ -415,7 +452,12 @@ void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& run
       if (cv) pb.y += (S.v1() - S.v0()) * std::round((pa.y - pb.y) / (S.v1() - S.v0()));
       const glm::dvec2 wa = wrapIntoDomain(S, cu, cv, pa), wb = wrapIntoDomain(S, cu, cv, pb);
       const double gap = glm::length(S.eval(wa.x, wa.y) - S.eval(wb.x, wb.y));
-      if (!(gap > 0 && gap <= tol)) continue;
+      const glm::dvec3 *xa = ends[a].contourPoint(), *xb = ends[b].contourPoint();
+      // (Not when either end is that point itself, the contour lying on the face: the other
+      // ruling crossed the air before it landed — the teapot's spout under +z.)
+      const bool onePoint = xa && xb && glm::length(*xa - *xb) <= tol &&
+                            glm::length(S.eval(wa.x, wa.y) - *xa) > tol && glm::length(S.eval(wb.x, wb.y) - *xa) > tol;
+      if (!(gap > 0 && (gap <= tol || (onePoint && gap <= reach)))) continue;
       const glm::dvec2 mid = 0.5 * (pa + pb);
       ends[a].uv() = mid;
       ends[b].uv() = mid + (ends[b].uv() - pb);  // back on b's own periodic copy
@@ -555,7 +597,7 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
   }
   for (int f = 0; f < nf; ++f) {
     applyExtensions(byFace[f]);
-    joinRunEnds(model.faces[f].surface, byFace[f], kJoinFactor * polyTol);
+    joinRunEnds(model.faces[f].surface, byFace[f], kJoinFactor * polyTol, kContourEndReachRel * diag);
     for (const auto& [r, dir] : byFace[f]) {
       cuts[f].push_back({fitRun(model.faces[f].surface, r->uv, fitTol, polyTol), dir});
       ++out.stats.traces;

@@ -558,8 +558,20 @@ void edgeContourList(const Model& model, const EdgeContours& ec, const Light& li
                        foldHidden(model, p.coedge, c.xyz, 0.5 * (p.ta + p.tb), trimOf(c.sourceFace), light, diag,
                                   kHiddenFoldRel * diag)))
         crossings.push_back(static_cast<int>(out.contours.size()));
-      const glm::dvec3 nrm = side.normal;
+      glm::dvec3 nrm = side.normal;
       if (side.m > 0) c.xyz = reverseCurve(c.xyz);
+      if (side.m == 0 && !p.shared) {
+        // A free edge of a face that runs along the light at every order (a wall along the
+        // light, its edge across it): nothing on the face decides, the shadow lies behind the
+        // face, on its material side, so C' × V points along the outward normal (ec_turbine-A's
+        // open hub wall under +z: the rulings of its lower edge ran up inside the wall, met the
+        // fillet above it from behind and ended there, leaving the shadow on the blade root open).
+        const double tm = 0.5 * (p.ta + p.tb);
+        const glm::dvec2 uv = model.coedges[p.coedge].pcurve.eval(tm);
+        nrm = model.faces[c.sourceFace].surface.normal(uv.x, uv.y);
+        const glm::dvec3 outward = (model.faces[c.sourceFace].reversed ? -1.0 : 1.0) * nrm;
+        if (glm::dot(shadowNormal(c.xyz, light, tm), outward) < 0) c.xyz = reverseCurve(c.xyz);
+      }
       // The shadow normal is ±(C' × V); compare it with the source face's outward normal.
       const double tm = 0.5 * (c.xyz.firstParam() + c.xyz.lastParam());
       const auto d = c.xyz.derivs(tm, 1);

@@ -82,5 +82,62 @@ TEST(Contours, SphereUnderAPointLightGivesTheCircleOfTangency) {
   EXPECT_NEAR(length, 2 * M_PI * rho, 1e-4 * 2 * M_PI * rho);  // 256 chords per curve, as above
 }
 
+/// A vertical wall x = 0, 0 ≤ y, z ≤ 1 (S(u, v) = (0, u, v), outward normal +x) as a sheet with
+/// four free edges; the bottom one's 3D curve runs along +y or, with `reversedBottom`, along −y
+/// (its co-edge then traversed against it).
+Model wallSheet(bool reversedBottom) {
+  Model m;
+  Face f;
+  f.surface = BSplineSurface::fromPoles(1, 1, {0, 0, 1, 1}, {0, 0, 1, 1}, 2, 2, {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 1, 1}});
+  m.faces.push_back(f);
+  const glm::dvec2 c[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  Loop loop;
+  loop.outer = true;
+  for (int k = 0; k < 4; ++k) {
+    glm::dvec2 a = c[k], b = c[(k + 1) % 4];
+    const bool rev = reversedBottom && k == 0;
+    if (rev) std::swap(a, b);
+    Edge e;
+    e.kind = EdgeKind::Free;
+    e.t0 = 0, e.t1 = 1;
+    e.curve = Curve3::fromPoles(1, {0, 0, 1, 1}, {glm::dvec3(0, a.x, a.y), glm::dvec3(0, b.x, b.y)});
+    e.coedges.push_back(k);
+    CoEdge ce;
+    ce.edge = k, ce.face = 0, ce.reversed = rev;
+    ce.pcurve = Curve2::fromPoles(1, {0, 0, 1, 1}, {a, b});
+    m.edges.push_back(e);
+    m.coedges.push_back(ce);
+    loop.coedges.push_back(k);
+  }
+  m.faces[0].loops.push_back(loop);
+  m.box.add(glm::dvec3(0, 0, 0));
+  m.box.add(glm::dvec3(0, 1, 1));
+  return m;
+}
+
+/// A free edge of a face that runs along the light at every order (the wall under a light
+/// along z: its inside is along V from the edge, and a step inside too) has no side on the face
+/// that decides; the shadow lies behind the wall, so C' × V must point along the outward normal
+/// (+x), whichever way the edge's curve runs (ec_turbine-A's open hub wall under +z had its
+/// lower edge's rulings on the material side). Oracle: the wall's normal, analytic.
+TEST(Contours, AFreeEdgeOfAWallAlongTheLightIsOrientedOutOfItsMaterial) {
+  for (bool reversedBottom : {false, true})
+    for (double vz : {1.0, -1.0}) {
+      const Model m = wallSheet(reversedBottom);
+      const glm::dvec3 V(0, 0, vz);
+      const LightContours lc = modelContours(m, Light::directional(V));
+      int across = 0;
+      for (const Contour& c : lc.contours) {
+        if (c.kind != ContourKind::Boundary) continue;
+        const double tm = 0.5 * (c.xyz.firstParam() + c.xyz.lastParam());
+        const auto d = c.xyz.derivs(tm, 1);
+        if (std::abs(d[1].z) > 0.5 * glm::length(d[1])) continue;  // a vertical side: along V
+        ++across;
+        EXPECT_GT(glm::cross(d[1], V).x, 0.0) << "bottom reversed " << reversedBottom << ", V.z " << vz << ", edge at z " << d[0].z;
+      }
+      EXPECT_EQ(across, 2) << reversedBottom << " " << vz;  // the bottom and the top
+    }
+}
+
 }  // namespace
 }  // namespace sv
