@@ -5,6 +5,7 @@
 add_library(sv_occ
   src/geom_conversion.cpp
   src/step_loading.cpp
+  src/heal_screen.cpp
   src/shape_conversion.cpp
   src/pcurve_fit.cpp
   src/elementary_reparam.cpp

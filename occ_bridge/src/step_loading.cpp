@@ -42,6 +42,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "heal_screen.h"
 #include "occt_guard.h"
 #include "shadowvol/tolerances.h"
 
@@ -350,13 +351,21 @@ void collectShapes(const Handle(TDocStd_Document)& doc, LoadedStep& out, Attribu
 
 /// Heals the shape (ShapeFix_Shape); the attributes follow the faces through the healing
 /// history. A healing failure keeps the shape as transferred (conversion may still succeed).
-void healShape(TopoDS_Shape& shape, FaceAttributeMap& attributes) {
+/// With `topological` false, ShapeFix_Shape's solid, shell, face and wire fixes are switched
+/// off: it runs only what follows them (same parameter, vertex tolerances; heal_screen.h).
+void healShape(TopoDS_Shape& shape, FaceAttributeMap& attributes, bool topological) {
   std::string error;
   TopoDS_Shape healed;
   Handle(ShapeBuild_ReShape) history;
   const bool ok = guarded(
       [&] {
         Handle(ShapeFix_Shape) fix = new ShapeFix_Shape(shape);
+        if (!topological) {
+          fix->FixSolidMode() = 0;
+          fix->FixFreeShellMode() = 0;
+          fix->FixFreeFaceMode() = 0;
+          fix->FixFreeWireMode() = 0;
+        }
         fix->Perform();
         healed = fix->Shape();
         history = fix->Context();
@@ -383,7 +392,7 @@ void healShape(TopoDS_Shape& shape, FaceAttributeMap& attributes) {
 }
 }  // namespace
 
-LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
+LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPass pass) {
   LoadedStep out;
   const auto t0 = std::chrono::steady_clock::now();
   auto [status, message] = checkStepFile(path);
@@ -475,10 +484,15 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options) {
 
   out.transferMs += msSince(tCollect);
 
-  // Heal; attributes follow the faces through the healing history.
+  // Heal; attributes follow the faces through the healing history. The topological fixes run
+  // only when the screen finds what they would fix (heal_screen.h) or when asked for.
   const auto tHeal = std::chrono::steady_clock::now();
   FaceAttributeMap attributes = attributesOf(shape, collector);
-  if (options.heal) healShape(shape, attributes);
+  if (options.heal) {
+    if (pass == HealPass::Screened && !guarded([&] { out.healDefect = healDefect(shape); }, error))
+      out.healDefect = "the screen failed: " + error;
+    healShape(shape, attributes, pass == HealPass::Full || !out.healDefect.empty());
+  }
   out.shape = shape;
   out.attributes = std::move(attributes);
   out.status = ReadStatus::Ok;

@@ -35,15 +35,24 @@ struct LoadedStep {
   std::vector<std::string> rootNames;
   double readMs = 0;
   double parseMs = 0, transferMs = 0, healMs = 0;  ///< the stages of readMs (ReadResult)
+  /// What the heal screen found (heal_screen.h), "" when ShapeFix_Shape's topological fixes
+  /// were not needed (and not run) or not screened (HealPass::Full, options.heal false).
+  std::string healDefect;
 };
+
+/// How much of ShapeFix_Shape loadStep runs when options.heal: Screened (the default) runs its
+/// solid, shell, face and wire fixes only when healDefect finds what they would fix, and
+/// always the same-parameter and vertex-tolerance passes after them; Full runs all of it on
+/// every shape (what the reader did before the screen; the tests compare the two).
+enum class HealPass { Screened, Full };
 
 /// Check that path is a readable, complete ISO-10303-21 file (header and trailer) without
 /// OpenCASCADE. Returns Ok or the failing status with its message.
 std::pair<ReadStatus, std::string> checkStepFile(const std::string& path);
 
 /// checkStepFile, then STEPCAFControl_Reader into an XCAF document, then ShapeFix_Shape when
-/// options.heal. status is Ok, or the error status (NoShape when the transfer gives nothing;
-/// NoFaces is left to the caller).
-LoadedStep loadStep(const std::string& path, const ReadOptions& options);
+/// options.heal (as much of it as `pass` says). status is Ok, or the error status (NoShape when
+/// the transfer gives nothing; NoFaces is left to the caller).
+LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPass pass = HealPass::Screened);
 
 }  // namespace sv::occ::detail

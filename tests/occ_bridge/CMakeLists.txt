@@ -11,6 +11,7 @@ add_executable(occ_bridge_tests
   samples_read_test.cpp
   piece_writer_test.cpp
   conversion_paths_test.cpp
+  heal_screen_test.cpp
 )
 target_include_directories(occ_bridge_tests PRIVATE ${CMAKE_SOURCE_DIR}/occ_bridge/src ${CMAKE_SOURCE_DIR}/tests)
 target_include_directories(occ_bridge_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
