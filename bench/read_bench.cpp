@@ -10,6 +10,9 @@
 /// process for the one-thread runs too, which the other load of a shared machine disturbs
 /// less). Prints a Markdown table and writes CSV rows; the last column leaves out the project's
 /// heal stage (ShapeFix_Shape after the transfer, which OpenCASCADE's bare read does not run).
+/// The heal is timed as readStep runs it (screened: heal_screen.h) and in full (every fix of
+/// ShapeFix_Shape on every shape, as the reader ran it before the screen). The load average
+/// (/proc/loadavg) before and after the run is printed: the machine may be shared.
 /// --read-only: the project's readStep alone (for profiling it: perf record sv_read_bench
 /// --read-only FILE).
 /// Usage: sv_read_bench [--repeats R] [--threads N] [--csv OUT.csv] [--read-only] FILE.step...
@@ -76,11 +79,20 @@ bool bareRead(const std::string& path) {
   return ok;
 }
 
+// The 1-, 5- and 15-minute load averages, or "?".
+std::string loadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  if (!(in >> a >> b >> c)) return "?";
+  return a + " " + b + " " + c;
+}
+
 struct Row {
   std::string file;
   int faces = 0;
   Timing bare, readNow;              ///< bare OCCT; the project's readStep (read + convert, 1 thread)
   double parse = 0, transfer = 0, heal = 0;  ///< the stages of the best readStep run (wall)
+  double healFull = std::numeric_limits<double>::infinity();  ///< the heal stage with HealPass::Full (least)
   Timing before, now, nowThreads;    ///< the conversion alone: NurbsConvert, direct (1 thread), direct (N)
 };
 
@@ -110,6 +122,7 @@ int main(int argc, char** argv) {
   }
   const sv::occ::detail::QuietMessages quiet(Message_Alarm);
   std::vector<Row> rows;
+  const std::string loadBefore = loadAverage();
   for (const std::string& path : files) {
     Row row;
     row.file = std::filesystem::path(path).filename().string();
@@ -141,6 +154,8 @@ int main(int argc, char** argv) {
       continue;
     }
     const sv::occ::detail::LoadedStep loaded = sv::occ::detail::loadStep(path, {});
+    for (int k = 0; k < repeats; ++k)
+      row.healFull = std::min(row.healFull, sv::occ::detail::loadStep(path, {}, sv::occ::detail::HealPass::Full).healMs);
     auto convert = [&](int n, bool direct) {
       return best(repeats, [&] { sv::occ::detail::convertShape(loaded.shape, loaded.attributes, true, n, direct); });
     };
@@ -151,23 +166,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s done\n", row.file.c_str());
   }
 
-  std::printf("| file | faces | OCCT read+transfer (ms) | parse | transfer | heal | convert before | convert now | "
-              "convert now, %d threads | read+convert now (ms) | ratio to OCCT, wall | ratio, CPU | "
+  std::printf("load average before %s, after %s\n\n", loadBefore.c_str(), loadAverage().c_str());
+  std::printf("| file | faces | OCCT read+transfer (ms) | parse | transfer | heal (full) | heal | convert before | "
+              "convert now | convert now, %d threads | read+convert now (ms) | ratio to OCCT, wall | ratio, CPU | "
               "ratio without the heal, wall |\n",
               threads);
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& w : rows)
-    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f |\n",
-                w.file.c_str(), w.faces, w.bare.wall, w.parse, w.transfer, w.heal, w.before.wall, w.now.wall,
+    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f |\n",
+                w.file.c_str(), w.faces, w.bare.wall, w.parse, w.transfer, w.healFull, w.heal, w.before.wall, w.now.wall,
                 w.nowThreads.wall, w.readNow.wall, w.readNow.wall / w.bare.wall, w.readNow.cpu / w.bare.cpu,
                 (w.readNow.wall - w.heal) / w.bare.wall);
   if (!csv.empty()) {
     std::ofstream out(csv);
-    out << "file,faces,occt_wall_ms,occt_cpu_ms,parse_ms,transfer_ms,heal_ms,convert_before_ms,convert_now_ms,"
+    out << "file,faces,occt_wall_ms,occt_cpu_ms,parse_ms,transfer_ms,heal_full_ms,heal_ms,convert_before_ms,convert_now_ms,"
            "convert_now_threads_ms,threads,read_convert_wall_ms,read_convert_cpu_ms,ratio_wall,ratio_cpu\n";
     for (const Row& w : rows)
       out << w.file << ',' << w.faces << ',' << w.bare.wall << ',' << w.bare.cpu << ',' << w.parse << ',' << w.transfer
-          << ',' << w.heal << ',' << w.before.wall << ',' << w.now.wall << ',' << w.nowThreads.wall << ',' << threads
+          << ',' << w.healFull << ',' << w.heal << ',' << w.before.wall << ',' << w.now.wall << ',' << w.nowThreads.wall << ',' << threads
           << ',' << w.readNow.wall << ',' << w.readNow.cpu << ',' << w.readNow.wall / w.bare.wall << ','
           << w.readNow.cpu / w.bare.cpu << '\n';
   }

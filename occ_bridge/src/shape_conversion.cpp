@@ -107,6 +107,13 @@ double originalGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, 
   return C.IsNull() || p.IsNull() ? 0.0 : sameParameterGap(C, p, BRep_Tool::Surface(originalFace), t0, t1);
 }
 
+// originalGap of co-edge e of the converted face cf (its original edge, e's orientation, on the
+// FORWARD original face), measured on the first call for the co-edge (gap < 0) and kept in gap.
+double coedgeGap(const ConvertedFace& cf, const TopoDS_Edge& e, const TopoDS_Face& originalFwd, double& gap) {
+  if (gap < 0) gap = originalGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd);
+  return gap;
+}
+
 // The gap a co-edge may have after conversion: that of the original co-edge (or the edge's
 // tolerance, whichever is larger), grown by kGapGrowth, floored by kConvertedGapRelative of
 // the face's size. A direct conversion (convertFaceDirect) keeps the original pcurve up to an
@@ -114,9 +121,9 @@ double originalGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, 
 // closer one (directPcurve): its allowance is the measured gap grown by kGapGrowth plus that
 // fit, without the tolerance or the floor (a pcurve off its curve's parameter stays well
 // inside those).
-double allowedGap(const TopoDS_Edge& original, TopAbs_Orientation orientation, const TopoDS_Face& originalFace,
-                  double faceSize, bool direct) {
-  const double gap = originalGap(original, orientation, originalFace);
+// gap: originalGap of the co-edge.
+double allowedGap(double gap, const TopoDS_Edge& original, TopAbs_Orientation orientation, double faceSize,
+                  bool direct) {
   if (direct) return kGapGrowth * gap + Precision::Confusion() + kPcurveFitRelative * faceSize;
   const double tolerance = BRep_Tool::Tolerance(TopoDS::Edge(original.Oriented(orientation)));
   return std::max(kGapGrowth * std::max(gap, tolerance) + Precision::Confusion(), kConvertedGapRelative * faceSize);
@@ -914,8 +921,9 @@ struct ShapeConversion {
     Handle(Geom2d_BSplineCurve) pc;
     double a = 0, b = 0;
     Handle(Geom2d_Curve) c2;
-    if (!facePcurve(cf, e, degenerate, originalFwd, c3, t0, t1, dom, out, pc, c2, a, b)) return false;
-    if (!checkPcurve(cf, e, edgeIndex, originalFwd, c3, c2, a, b, t0, t1, dom, out, pc)) return false;
+    double measuredGap = -1;  // the original co-edge's gap, measured once when needed (coedgeGap)
+    if (!facePcurve(cf, e, degenerate, originalFwd, c3, t0, t1, dom, out, pc, c2, a, b, measuredGap)) return false;
+    if (!checkPcurve(cf, e, edgeIndex, originalFwd, c3, c2, a, b, t0, t1, dom, out, pc, measuredGap)) return false;
 
     CoEdge ce;
     ce.edge = edgeIndex;
@@ -971,7 +979,8 @@ struct ShapeConversion {
   /// converted face's own pcurve). False (out.error) when there is none or it cannot be made.
   bool facePcurve(const ConvertedFace& cf, const TopoDS_Edge& e, bool degenerate, const TopoDS_Face& originalFwd,
                   const Handle(Geom_Curve) & c3, double t0, double t1, const std::array<double, 4>& dom, FaceBuild& out,
-                  Handle(Geom2d_BSplineCurve) & pc, Handle(Geom2d_Curve) & c2, double& a, double& b) const {
+                  Handle(Geom2d_BSplineCurve) & pc, Handle(Geom2d_Curve) & c2, double& a, double& b,
+                  double& measuredGap) const {
     const double u0 = dom[0], u1 = dom[1], v0 = dom[2], v1 = dom[3];
     c2 = BRep_Tool::CurveOnSurface(e, cf.converted, a, b);
     if (c2.IsNull()) {
@@ -981,7 +990,7 @@ struct ShapeConversion {
     if (cf.direct) {
       double f = 0, l = 0;
       const Handle(Geom_Curve) curve = degenerate ? Handle(Geom_Curve)() : BRep_Tool::Curve(e, f, l);
-      const double gap = originalGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd);
+      const double gap = coedgeGap(cf, e, originalFwd, measuredGap);
       pc = directPcurve(cf, curve, Handle(Geom_BSplineCurve)::DownCast(c3), c2, a, b, t0, t1, gap, out.error);
       if (pc.IsNull()) return false;
     }
@@ -1008,12 +1017,13 @@ struct ShapeConversion {
   bool checkPcurve(const ConvertedFace& cf, const TopoDS_Edge& e, int edgeIndex, const TopoDS_Face& originalFwd,
                    const Handle(Geom_Curve) & c3, const Handle(Geom2d_Curve) & c2, double a, double b, double t0,
                    double t1, const std::array<double, 4>& dom, FaceBuild& out,
-                   Handle(Geom2d_BSplineCurve) & pc) const {
+                   Handle(Geom2d_BSplineCurve) & pc, double& measuredGap) const {
     const double u0 = dom[0], u1 = dom[1], v0 = dom[2], v1 = dom[3];
     const bool seam = BRep_Tool::IsClosed(e, cf.converted);
     if (!c3.IsNull()) {
       const double allowed =
-          allowedGap(TopoDS::Edge(cf.origin.Find(e)), e.Orientation(), originalFwd, cf.size, cf.direct);
+          allowedGap(coedgeGap(cf, e, originalFwd, measuredGap), TopoDS::Edge(cf.origin.Find(e)), e.Orientation(),
+                     cf.size, cf.direct);
       double gap = pc.IsNull() ? 2 * allowed + 1 : sameParameterGap(c3, pc, cf.surface, t0, t1);
       if (gap > allowed && cf.direct) {
         out.error = "the pcurve of edge " + std::to_string(edgeIndex + 1) + " is " + std::to_string(gap) +
