@@ -6,10 +6,11 @@
 /// - the project's read (sv::occ::readStep's stages: parse, transfer, heal) and conversion, on
 ///   one thread, by the conversion it has now and by the NurbsConvert conversion it replaced
 ///   (convertShape(…, direct = false)), and the conversion on `threads` threads.
-/// Each is run `repeats` times and the least time kept (wall clock; the CPU time of the
+/// Each is run `repeats` times (the bare read and readStep alternating) and the least time kept (wall clock; the CPU time of the
 /// process for the one-thread runs too, which the other load of a shared machine disturbs
-/// less). Prints a Markdown table and writes CSV rows; the last column leaves out the project's
-/// heal stage (ShapeFix_Shape after the transfer, which OpenCASCADE's bare read does not run).
+/// less). Prints a Markdown table and writes CSV rows; the last columns leave out the project's
+/// heal stage (ShapeFix_Shape after the transfer, which OpenCASCADE's bare read does not run),
+/// or put the full heal in its place (the reader before the screen, in the same run).
 /// The heal is timed as readStep runs it (screened: heal_screen.h) and in full (every fix of
 /// ShapeFix_Shape on every shape, as the reader ran it before the screen). The load average
 /// (/proc/loadavg) before and after the run is printed: the machine may be shared.
@@ -63,6 +64,8 @@ Timing best(int repeats, F&& f) {
   }
   return t;
 }
+
+Timing least(const Timing& a, const Timing& b) { return {std::min(a.wall, b.wall), std::min(a.cpu, b.cpu)}; }
 
 // OpenCASCADE's bare read and transfer of the file into an XCAF document.
 bool bareRead(const std::string& path) {
@@ -127,15 +130,19 @@ int main(int argc, char** argv) {
     Row row;
     row.file = std::filesystem::path(path).filename().string();
     bool ok = true;
-    if (!readOnly) row.bare = best(repeats, [&] { ok = bareRead(path) && ok; });
     sv::occ::ReadOptions one;
     one.threads = 1;
     sv::occ::ReadResult r;
     double bestTotal = std::numeric_limits<double>::infinity();
-    row.readNow = best(repeats, [&] {
-      sv::occ::ReadResult x = sv::occ::readStep(path, one);
-      if (x.readMs + x.convertMs < bestTotal) bestTotal = x.readMs + x.convertMs, r = std::move(x);
-    });
+    // The bare read and readStep alternate, run by run, so that a burst of other load on the
+    // machine falls on both alike.
+    for (int k = 0; k < repeats; ++k) {
+      if (!readOnly) row.bare = least(row.bare, best(1, [&] { ok = bareRead(path) && ok; }));
+      row.readNow = least(row.readNow, best(1, [&] {
+                            sv::occ::ReadResult x = sv::occ::readStep(path, one);
+                            if (x.readMs + x.convertMs < bestTotal) bestTotal = x.readMs + x.convertMs, r = std::move(x);
+                          }));
+    }
     if (!ok || !sv::occ::hasModel(r.status)) {
       std::fprintf(stderr, "%s: skipped (%s)\n", path.c_str(), r.message.c_str());
       continue;
@@ -169,14 +176,14 @@ int main(int argc, char** argv) {
   std::printf("load average before %s, after %s\n\n", loadBefore.c_str(), loadAverage().c_str());
   std::printf("| file | faces | OCCT read+transfer (ms) | parse | transfer | heal (full) | heal | convert before | "
               "convert now | convert now, %d threads | read+convert now (ms) | ratio to OCCT, wall | ratio, CPU | "
-              "ratio without the heal, wall |\n",
+              "ratio without the heal, wall | ratio with the full heal, wall |\n",
               threads);
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& w : rows)
-    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f |\n",
+    std::printf("| %s | %d | %.0f | %.0f | %.0f | %.0f | %.1f | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f |\n",
                 w.file.c_str(), w.faces, w.bare.wall, w.parse, w.transfer, w.healFull, w.heal, w.before.wall, w.now.wall,
                 w.nowThreads.wall, w.readNow.wall, w.readNow.wall / w.bare.wall, w.readNow.cpu / w.bare.cpu,
-                (w.readNow.wall - w.heal) / w.bare.wall);
+                (w.readNow.wall - w.heal) / w.bare.wall, (w.readNow.wall - w.heal + w.healFull) / w.bare.wall);
   if (!csv.empty()) {
     std::ofstream out(csv);
     out << "file,faces,occt_wall_ms,occt_cpu_ms,parse_ms,transfer_ms,heal_full_ms,heal_ms,convert_before_ms,convert_now_ms,"
