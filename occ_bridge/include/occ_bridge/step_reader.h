@@ -30,7 +30,10 @@ inline bool hasModel(ReadStatus s) { return s == ReadStatus::Ok || s == ReadStat
 
 /// Options of readStep.
 struct ReadOptions {
-  /// Heal the transferred shape with ShapeFix_Shape before conversion (default true).
+  /// Heal the transferred shape with ShapeFix_Shape before conversion (default true). Its
+  /// solid, shell, face and wire fixes run only when a screen of the shape finds what they
+  /// would fix (OpenCASCADE's transfer has run them once already); its same-parameter and
+  /// vertex-tolerance passes always run.
   bool heal = true;
   /// Bounding box from BRepBndLib::AddOptimal (tight, exact on the geometry; default true).
   /// When false, or when AddOptimal fails, BRepBndLib::Add (may be loose for B-splines).
