@@ -58,8 +58,11 @@ constexpr double kPolylineRel = 1e-5;
 /// one point (two runs of neighbouring contours meet within their polyline tolerance of each
 /// other, not of the true corner): both move to their midpoint.
 constexpr double kJoinFactor = 2;
-/// ... and ends that are shadows of one contour end point, up to this far apart (relative).
-constexpr double kContourEndReachRel = 1e-2;
+/// ... and ends that are shadows of one contour end point, from kBridgeMinFactor join
+/// tolerances up to kContourEndReachRel (relative) apart, are bridged by a segment (closer ones
+/// are the trace's own scatter: bridged, the teapot's face 28 under (−0.6, 0.2, −0.75) went
+/// from 0.0678 to 0.0643 against the oracle's 0.0673).
+constexpr double kContourEndReachRel = 1e-2, kBridgeMinFactor = 10;
 /// Longest chord of a traced polyline.
 constexpr double kMaxChordRel = 2e-2;
 /// A chord shorter than kChordDone polyline tolerances is not refined further.
@@ -420,10 +423,10 @@ void applyExtensions(std::vector<std::pair<Run*, int>>& runs) {
   for (auto& [r, uv] : ends) r->uv.push_back(uv);
 }
 
-/// Ends of different runs of one face and one direction moved to their midpoint in (u, v) (on
-/// the periodic copy nearest the first): ends within `tol` (model units) of each other, and
-/// ends that are shadows of one contour end point (within `tol` of each other in space) up to
-/// `reach` apart on the face. Rulings of two contours meeting at a point leave it on different
+/// Ends of different runs of one face and one direction within `tol` (model units) of each
+/// other moved to their midpoint in (u, v) (on the periodic copy nearest the first); ends that
+/// are shadows of one contour end point (within `tol` of each other in space), from
+/// kBridgeMinFactor·tol up to `reach` apart on the face, joined by a segment. Rulings of two contours meeting at a point leave it on different
 /// sides (each offset along its own C' × d), and where they graze the face they land on, the
 /// hits part by the offset over the grazing sine (ec_turbine-A face 33 along −z: a silhouette's
 /// run and the next edge's 0.03 apart in u, so the shadow's outline on the face was open).
@@ -457,7 +460,22 @@ void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& run
       // ruling crossed the air before it landed — the teapot's spout under +z.)
       const bool onePoint = xa && xb && glm::length(*xa - *xb) <= tol &&
                             glm::length(S.eval(wa.x, wa.y) - *xa) > tol && glm::length(S.eval(wb.x, wb.y) - *xa) > tol;
-      if (!(gap > 0 && (gap <= tol || (onePoint && gap <= reach)))) continue;
+      if (!(gap > 0 && (gap <= tol || (onePoint && gap > kBridgeMinFactor * tol && gap <= reach)))) continue;
+      if (gap > tol) {
+        // Bridged, neither end moved (an end may lie on another curve it met, a trim or a
+        // silhouette), unless the bridge would cross another run.
+        Run& ra = *ends[a].r;
+        const bool crosses = std::any_of(runs.begin(), runs.end(), [&](const std::pair<Run*, int>& o) {
+          if (o.first == ends[a].r || o.first == ends[b].r) return false;
+          for (size_t i = 0; i + 1 < o.first->uv.size(); ++i)
+            if (segmentsCross(pa, pb, o.first->uv[i], o.first->uv[i + 1])) return true;
+          return false;
+        });
+        if (crosses) continue;
+        if (ends[a].front) ra.uv.insert(ra.uv.begin(), pb);
+        else ra.uv.push_back(pb);
+        continue;
+      }
       const glm::dvec2 mid = 0.5 * (pa + pb);
       ends[a].uv() = mid;
       ends[b].uv() = mid + (ends[b].uv() - pb);  // back on b's own periodic copy

@@ -379,6 +379,15 @@ TEST(AccessReal, Wrenchnut) {
   SV_REAL_PART("wrenchnut.stp");
   checkAgainstOracle(path, {0.3, 0.5, -0.8}, "wrenchnut");
 }
+/// Pulled straight down: the slab under the hub has a hole touching its outer loop (face 2,
+/// once one region over the hole, wholly shadowed against the oracle's 100 % accessible), and
+/// the blade root's face 33 is split by a shadow whose outline passes where a silhouette and an
+/// edge meet (their runs landed 0.03 apart in u: the face was one region, 0.0001 accessible
+/// against 0.640).
+TEST(AccessReal, EcTurbineAlongMinusZ) {
+  SV_REAL_PART("ec_turbine-A.stp");
+  checkAgainstOracle(path, {0, 0, -1}, "ec_turbine_A");
+}
 
 }  // namespace
 
