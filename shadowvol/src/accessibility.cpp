@@ -627,8 +627,8 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
 
 /// Split every face by its cuts and classify its regions for every direction.
 void splitAndClassify(const Model& model, const RayCaster& rc, const std::vector<glm::dvec3>& dirs,
-                      const std::vector<std::vector<UvCut>>& cuts, const AccessOptions& opt, Progress& progress,
-                      AccessResult& out) {
+                      const std::vector<std::vector<UvCut>>& cuts, const std::vector<std::vector<glm::dvec4>>& junctions,
+                      const AccessOptions& opt, Progress& progress, AccessResult& out) {
   const int nf = static_cast<int>(model.faces.size());
   std::vector<UvRegions> split(nf);
   std::vector<std::vector<AccessPiece>> pieces(nf);
@@ -643,7 +643,9 @@ void splitAndClassify(const Model& model, const RayCaster& rc, const std::vector
       opt.threads,
       [&](int f) {
         const auto t0 = std::chrono::steady_clock::now();
-        split[f] = splitFaceUv(model, f, cuts[f], ro);
+        UvRegionOptions fo = ro;
+        fo.junctions = junctions[f];
+        split[f] = splitFaceUv(model, f, cuts[f], fo);
         const double s = msSince(t0);
         const auto t1 = std::chrono::steady_clock::now();
         const BSplineSurface& S = model.faces[f].surface;
@@ -770,7 +772,13 @@ AccessResult accessibility(const Model& model, const std::vector<glm::dvec3>& di
     out.status = AccessResult::Status::Cancelled;
     return out;
   }
-  splitAndClassify(model, rc, dirs, cuts, opt, progress, out);
+  // The solver's boxes around singular points of every direction's silhouettes: where they
+  // cross (UvRegionOptions::junctions).
+  std::vector<std::vector<glm::dvec4>> junctions(nf);
+  for (size_t k = 0; k < dirs.size(); ++k)
+    for (int f = 0; f < nf && f < static_cast<int>(contours[k]->interior.faces.size()); ++f)
+      for (const glm::dvec4& b : contours[k]->interior.faces[f].singularBoxes) junctions[f].push_back(b);
+  splitAndClassify(model, rc, dirs, cuts, junctions, opt, progress, out);
   if (opt.keepCuts) out.cuts = cuts;
   if (stopRequested(opt.cancel)) out.status = AccessResult::Status::Cancelled;
   if (!out.problems.empty() && out.status == AccessResult::Status::Ok) out.status = AccessResult::Status::Partial;

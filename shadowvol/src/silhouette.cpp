@@ -924,7 +924,10 @@ std::vector<Chain> clippedChains(const Ctx& c, const ZeroSetResult& zs, const Tr
                                  const SilhouetteOptions& opt, FaceSilhouettes& res) {
   std::vector<glm::dvec2> crossings;
   std::vector<Chain> chains = linkPieces(c, zs.pieces, zs.singularBoxes, crossings);
-  for (const auto& x : crossings) res.singularPoints.push_back(x);
+  for (const auto& x : crossings) {
+    res.singularPoints.push_back(x);
+    res.singularBoxes.emplace_back(x.x, x.y, x.x, x.y);
+  }
   std::vector<Chain> clipped;
   for (auto& ch : chains) {
     if (ch.pts.size() < 2) continue;
@@ -1015,7 +1018,10 @@ FaceSilhouettes solve(const BSplineSurface& s, const TrimRegion* trim, const Mod
     res.stats.millis = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return res;
   }
-  for (const auto& b : zs.singularBoxes) res.singularPoints.emplace_back(0.5 * (b.x + b.z), 0.5 * (b.y + b.w));
+  for (const auto& b : zs.singularBoxes) {
+    res.singularPoints.emplace_back(0.5 * (b.x + b.z), 0.5 * (b.y + b.w));
+    res.singularBoxes.push_back(b);
+  }
 
   // Step 3: link into maximal chains, orient, clip to the trims.
   const std::vector<Chain> clipped = clippedChains(c, zs, trim, model, opt, res);

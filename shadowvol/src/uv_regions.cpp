@@ -606,6 +606,33 @@ void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
     if (!joinedEnd[2 * sa + 1] && !overshoots(sa, A.tb, A.pts.back())) loose.push_back({sa, A.tb, A.pts.back()});
   }
   std::vector<bool> paired(loose.size(), false);
+  // Cut ends in one junction box (grown by the reach) are one node: silhouettes crossing at a
+  // singular point end on the solver's box around it, up to its size apart, and those that
+  // met each other within the tolerance made a node of their own a little way from the
+  // others' (the teapot mug's handle under −z: its four arms in two nodes 4e-5 apart in (u, v),
+  // and the regions on either side of the broken arm one).
+  for (const glm::dvec4& box : opt_.junctions) {
+    int first = -1;
+    double firstT = 0;
+    for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
+      const Source& A = srcs_[sa];
+      if (A.isTrim()) continue;
+      for (const auto& [t, p] : {std::pair<double, P2>(A.ta, A.pts.front()), std::pair<double, P2>(A.tb, A.pts.back())}) {
+        const P2 w = wrapIntoDomain(S_, closedU_, closedV_, p);
+        if (w.x < box.x - reach || w.x > box.z + reach || w.y < box.y - reach || w.y > box.w + reach) continue;
+        if (first < 0) {
+          first = sa, firstT = t;
+          continue;
+        }
+        unions_.emplace_back(addEvent(first, firstT), addEvent(sa, t));
+      }
+    }
+    if (first < 0) continue;
+    for (size_t a = 0; a < loose.size(); ++a) {
+      const P2 w = wrapIntoDomain(S_, closedU_, closedV_, loose[a].p);
+      if (!(w.x < box.x - reach || w.x > box.z + reach || w.y < box.y - reach || w.y > box.w + reach)) paired[a] = true;
+    }
+  }
   for (size_t a = 0; a < loose.size(); ++a)
     for (size_t b = a + 1; b < loose.size(); ++b)
       if (loose[a].src != loose[b].src && glm::length(loose[a].p - loose[b].p) <= reach) {

@@ -380,6 +380,28 @@ TEST(UvRegions, FourArmsEndingShortOfTheirCrossing) {
     EXPECT_NEAR(regionWith(r, q)->area, 0.25 * kJ, 1e-6 * kJ) << q.x << "," << q.y;
 }
 
+/// Four arms of a cross meeting at a singular point in two nodes a little apart (the teapot
+/// mug's handle under −z): the left and lower arms end at the centre together, the right and
+/// upper ones start 4e-7 off it (more than the tolerance from the other two, within the
+/// end-snapping reach of each other). Alone they leave a gap between the nodes through which
+/// two opposite quadrants are one; the solver's box around the singular point (a point here)
+/// makes every end in it one node. Oracle: the quadrants' areas.
+TEST(UvRegions, ArmsEndingInTheBoxOfTheirSingularPointAreOneNode) {
+  const Model m = faceModel(tiltedPlane());
+  const double off = 4e-7;
+  const std::vector<UvCut> cuts{{line({-0.1, 0.5}, {0.5, 0.5}), 0},
+                                {line({0.5, -0.1}, {0.5, 0.5}), 1},
+                                {line({0.5 + off, 0.5}, {1.1, 0.5}), 2},
+                                {line({0.5 + off, 0.5 + 0.5 * off}, {0.5 + off, 1.1}), 3}};
+  EXPECT_LT(splitFaceUv(m, 0, cuts).regions.size(), 4u) << "the case no longer needs the junction";
+  UvRegionOptions o;
+  o.junctions.push_back({0.5, 0.5, 0.5, 0.5});
+  const UvRegions r = splitFaceUv(m, 0, cuts, o);
+  ASSERT_EQ(r.regions.size(), 4u);
+  commonChecks(r, kJ);
+  for (const UvRegion& g : r.regions) EXPECT_NEAR(g.area, 0.25 * kJ, 1e-5 * kJ);
+}
+
 TEST(UvRegions, AnEndRunningPastACrossingIsASpur) {
   // A traced run overshoots the curve it ends on by about its own accuracy (here 12 uv
   // tolerances, within the loose-end reach): it crosses that curve, and the bit past the

@@ -7,6 +7,7 @@
 #include <atomic>
 
 #include "shadowvol/cancel.h"
+#include <glm/vec4.hpp>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,10 @@ struct FaceSilhouettes {
   std::vector<SilhouetteCurve> curves;
   std::vector<SilhouettePoint> points;     ///< components shorter than the tolerance
   std::vector<glm::dvec2> singularPoints;  ///< uv of crossings / isolated points of F = 0
+  /// The (u, v) boxes (u0, v0, u1, v1) the solver left unresolved around singular points
+  /// (curves meeting there end on the box, not at one point); crossings found while linking
+  /// as boxes of no size.
+  std::vector<glm::dvec4> singularBoxes;
   SilhouetteStats stats;
 };
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 
 #include "shadowvol/bspline_curve.h"
 #include "shadowvol/model.h"
@@ -68,6 +69,11 @@ struct UvRegionOptions {
   double tol = 1e-7;
   /// Relative accuracy of the area integration.
   double areaRel = 1e-11;
+  /// (u, v) boxes (u0, v0, u1, v1) around the face's singular points (FaceSilhouettes::
+  /// singularBoxes): cut ends that met nothing and lie in one box (grown by the end-snapping
+  /// reach) are one node — silhouettes crossing at a singular point end on its box, up to its
+  /// size apart.
+  std::vector<glm::dvec4> junctions;
 };
 
 struct UvRegions {
