@@ -30,6 +30,10 @@ constexpr int kAlongPcurveSamples = 4096;
 constexpr int kSmoothSamples = 3;
 /// Chords measuring whether an edge piece is shorter than the tolerance.
 constexpr int kShortPieceSamples = 16;
+/// A silhouette runs alongside an edge piece when it passes within this share of the piece's
+/// length of its midpoint (silhouetteAlongside; measured on this many chords of the silhouette).
+constexpr double kAlongsideShare = 0.25;
+constexpr int kAlongsideChords = 512;
 
 double orientationMeasure(const Curve3& c, const Light& light, double t, const glm::dvec3& shadowSide);
 
@@ -152,6 +156,34 @@ bool smoothAcross(const Model& model, const EdgeContourPiece& p) {
     if (glm::dot(n[0], n[1]) <= 0 || glm::length(glm::cross(n[0], n[1])) > kSmoothEdgeSine) return false;
   }
   return true;
+}
+
+/// True iff a silhouette of either face of shared-edge piece cs[k], seen from the light, passes
+/// within kAlongsideShare of the piece's length of its midpoint (on kAlongsideChords chords):
+/// it runs beside the piece rather than meeting it at an end. Such a piece is one sheet of a
+/// bundle — the edge, and the faces' silhouettes where they fold back beside it (teapot_mug's
+/// spout joint, wrenchnut.stp's edges 17 and 22) — each sheet oriented on its own, the edge's by
+/// the lit face's side.
+bool silhouetteAlongside(const std::vector<Contour>& cs, int k, const Light& light) {
+  const Contour& c = cs[k];
+  const glm::dvec3 p = c.xyz.eval(0.5 * (c.xyz.firstParam() + c.xyz.lastParam()));
+  const glm::dvec3 V = glm::normalize(lightDirectionAt(light, p));
+  const double reach = kAlongsideShare * c.length;
+  // Seen from the light: points projected across V onto the plane through the midpoint.
+  auto across = [&](const glm::dvec3& q) { return q - glm::dot(q - p, V) * V; };
+  for (const Contour& s : cs) {
+    if (s.kind != ContourKind::Silhouette || (s.sourceFace != c.sourceFace && s.sourceFace != c.otherFace)) continue;
+    glm::dvec3 a = s.xyz.eval(s.xyz.firstParam());
+    for (int j = 1; j <= kAlongsideChords; ++j) {
+      const glm::dvec3 b = s.xyz.eval(s.xyz.firstParam() + (s.xyz.lastParam() - s.xyz.firstParam()) * j / kAlongsideChords);
+      const glm::dvec3 a2 = across(a), ab = across(b) - a2;
+      const double l2 = glm::dot(ab, ab);
+      const double u = l2 > 0 ? std::clamp(glm::dot(p - a2, ab) / l2, 0.0, 1.0) : 0.0;
+      if (glm::length(p - (a2 + u * ab)) < reach) return true;
+      a = b;
+    }
+  }
+  return false;
 }
 
 /// Shared-edge pieces on a smooth edge (`crossings`, indices into cs; smoothAcross) are no
@@ -516,9 +548,11 @@ Contour orientedSilhouettePiece(const Model& model, size_t f, const SilhouetteCu
 
 /// Contours of the shared-edge and boundary pieces (kinds, counts, orientation by the face's
 /// side); `crossings` gets the indices of the shared-edge pieces oriented later, after the
-/// silhouettes meeting them (alignCrossingPieces).
+/// silhouettes meeting them (alignCrossingPieces), and `unlitFolds` those of the pieces whose
+/// unlit face folds back across their shadow surface within the sliver (foldHidden), which are
+/// crossings unless a silhouette runs alongside (silhouetteAlongside).
 void edgeContourList(const Model& model, const EdgeContours& ec, const Light& light, double diag, double tolAbs,
-                     LightContours& out, std::vector<int>& crossings) {
+                     LightContours& out, std::vector<int>& crossings, std::vector<int>& unlitFolds) {
   std::map<int, std::unique_ptr<TrimRegion>> trims;
   const std::set<int> zeroCoedge(ec.zeroCoedges.begin(), ec.zeroCoedges.end());
   for (const EdgeContourPiece& p : ec.pieces) {
@@ -554,10 +588,14 @@ void edgeContourList(const Model& model, const EdgeContours& ec, const Light& li
       // no crossing: its side is the lit face's, a finite step inside (edgeSide's second order).
       const bool alongSilhouette = p.shared && zeroCoedge.count(p.coedge) && zeroCoedge.count(p.otherCoedge);
       const EdgeSide side = edgeSide(model, p.coedge, c.xyz, p.ta, p.tb, trimOf(c.sourceFace), light);
-      if (p.shared && !alongSilhouette && (smoothAcross(model, p) ||
-                       foldHidden(model, p.coedge, c.xyz, 0.5 * (p.ta + p.tb), trimOf(c.sourceFace), light, diag,
-                                  kHiddenFoldRel * diag)))
-        crossings.push_back(static_cast<int>(out.contours.size()));
+      const double tMid = 0.5 * (p.ta + p.tb);
+      if (p.shared && !alongSilhouette) {
+        if (smoothAcross(model, p) ||
+            foldHidden(model, p.coedge, c.xyz, tMid, trimOf(c.sourceFace), light, diag, kHiddenFoldRel * diag))
+          crossings.push_back(static_cast<int>(out.contours.size()));
+        else if (foldHidden(model, p.otherCoedge, c.xyz, tMid, trimOf(c.otherFace), light, diag, kHiddenFoldRel * diag))
+          unlitFolds.push_back(static_cast<int>(out.contours.size()));
+      }
       const glm::dvec3 nrm = side.normal;
       if (side.m > 0) c.xyz = reverseCurve(c.xyz);
       // The shadow normal is ±(C' × V); compare it with the source face's outward normal.
@@ -626,7 +664,10 @@ LightContours modelContours(const Model& model, const Light& light, const Contou
 
   const double tolAbs = mo.face.tol * diag;
   std::vector<int> crossings;  // shared-edge pieces whose faces straddle their shadow surface
-  edgeContourList(model, ec, light, diag, tolAbs, out, crossings);
+  std::vector<int> unlitFolds;
+  edgeContourList(model, ec, light, diag, tolAbs, out, crossings, unlitFolds);
+  for (int k : unlitFolds)
+    if (!silhouetteAlongside(out.contours, k, light)) crossings.push_back(k);
 
   alignCrossingPieces(out.contours, crossings, model, light, tolAbs);
   out.crossingPieces = static_cast<int>(crossings.size());

@@ -26,7 +26,10 @@
 ///    reaches the edge on one face and leaves it on the other, and d's side holds only in that
 ///    sliver. Such a piece is oriented after the silhouettes meeting its ends (their shadow
 ///    surfaces' normals and its own point the same way; LightContours::crossingPieces counts
-///    the pieces looked at).
+///    the pieces looked at). The same holds where the *unlit* face folds back across the shadow
+///    surface within that width, unless a silhouette of either face runs beside the piece seen
+///    from the light: then the piece is one sheet of a bundle (the edge and the faces' own
+///    silhouettes where they fold back beside it), each sheet keeping its own side.
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,7 +86,7 @@ struct LightContours {
   int onEdgeDropped = 0;            ///< interior silhouettes lying along an edge (the edge's contour)
   int tinyEdgePiecesDropped = 0;    ///< edge pieces shorter than the tolerance (one point)
   /// Shared-edge pieces where a silhouette crosses the edge (see above), oriented after the
-  /// silhouettes meeting them.
+  /// silhouettes meeting them (those where only the unlit face folds back included).
   int crossingPieces = 0;
   double millis = 0;
 };
