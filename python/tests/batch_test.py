@@ -403,12 +403,14 @@ def inputs_case():
         f.write("# two inputs\ninputs_in/TORUS.STP\n\ninputs_in/sub/deeper/pawn.step\n")
     out2 = os.path.join(WORK, "inputs_timeout")
     shutil.rmtree(out2, ignore_errors=True)
-    p = run_batch([listed, "--out", out2, "--workers", "1", "--timeout", "0.05"])
+    # (1 ms: less than reading any part takes; 0.05 s was more than the torus takes since the
+    # heal screen made reading faster.)
+    p = run_batch([listed, "--out", out2, "--workers", "1", "--timeout", "0.001"])
     with open(os.path.join(out2, "summary.json")) as f:
         rows = json.load(f)
     check([r["output"] for r in rows] == ["TORUS.STP", "pawn.step"], "the list file's two inputs, in its order")
-    check(all(r["status"] == "failed" and r["exit_code"] == 6 and "timed out after 0.05 s" in r["message"] for r in rows),
-          "--timeout 0.05: both recorded as timed out (exit code 6)")
+    check(all(r["status"] == "failed" and r["exit_code"] == 6 and "timed out after 0.001 s" in r["message"] for r in rows),
+          "--timeout 0.001: both recorded as timed out (exit code 6)")
     # Usage and input errors: one line, documented exit codes, no summary.
     for args, code, says in (([root, "--dir", "0,0,1"], 2, "--dir is not an option of silhouettes"),
                              ([os.path.join(root, "sub", "nothing")], 3, "no such file or folder"),
