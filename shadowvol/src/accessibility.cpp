@@ -405,19 +405,22 @@ bool segmentsCross(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c
 /// step from the run's last point to the contour crosses another run on the face: the ruling
 /// crossed the air before it landed, and the contour's point is off the trace (teapot_mug along
 /// +z: the extension crossed another trace and pinched a region no writer can orient).
+/// Whether the segment [a, b] crosses a run other than `self` and `also`.
+bool crossesOtherRun(const std::vector<std::pair<Run*, int>>& runs, const Run* self, const Run* also, const glm::dvec2& a,
+                     const glm::dvec2& b) {
+  for (const auto& [o, dir] : runs) {
+    if (o == self || o == also) continue;
+    for (size_t i = 0; i + 1 < o->uv.size(); ++i)
+      if (segmentsCross(a, b, o->uv[i], o->uv[i + 1])) return true;
+  }
+  return false;
+}
+
 void applyExtensions(std::vector<std::pair<Run*, int>>& runs) {
-  auto crossesOther = [&](const Run* self, const glm::dvec2& a, const glm::dvec2& b) {
-    for (const auto& [o, dir] : runs) {
-      if (o == self) continue;
-      for (size_t i = 0; i + 1 < o->uv.size(); ++i)
-        if (segmentsCross(a, b, o->uv[i], o->uv[i + 1])) return true;
-    }
-    return false;
-  };
   std::vector<std::pair<Run*, glm::dvec2>> starts, ends;
   for (const auto& [r, dir] : runs) {
-    if (r->extendStart && !crossesOther(r, *r->extendStart, r->uv.front())) starts.push_back({r, *r->extendStart});
-    if (r->extendEnd && !crossesOther(r, r->uv.back(), *r->extendEnd)) ends.push_back({r, *r->extendEnd});
+    if (r->extendStart && !crossesOtherRun(runs, r, r, *r->extendStart, r->uv.front())) starts.push_back({r, *r->extendStart});
+    if (r->extendEnd && !crossesOtherRun(runs, r, r, r->uv.back(), *r->extendEnd)) ends.push_back({r, *r->extendEnd});
   }
   for (auto& [r, uv] : starts) r->uv.insert(r->uv.begin(), uv);
   for (auto& [r, uv] : ends) r->uv.push_back(uv);
@@ -426,9 +429,9 @@ void applyExtensions(std::vector<std::pair<Run*, int>>& runs) {
 /// Ends of different runs of one face and one direction within `tol` (model units) of each
 /// other moved to their midpoint in (u, v) (on the periodic copy nearest the first); ends that
 /// are shadows of one contour end point (within `tol` of each other in space), from
-/// kBridgeMinFactor·tol up to `reach` apart on the face, joined by a segment. Rulings of two contours meeting at a point leave it on different
-/// sides (each offset along its own C' × d), and where they graze the face they land on, the
-/// hits part by the offset over the grazing sine (ec_turbine-A face 33 along −z: a silhouette's
+/// kBridgeMinFactor·tol up to `reach` apart on the face, joined by a segment. Rulings of two
+/// contours meeting at a point leave it on different sides (each offset along its own C' × d),
+/// and where they graze the face they land on, the hits part by the offset over the grazing sine (ec_turbine-A face 33 along −z: a silhouette's
 /// run and the next edge's 0.03 apart in u, so the shadow's outline on the face was open).
 void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& runs, double tol, double reach) {
   struct End {
@@ -465,13 +468,7 @@ void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& run
         // Bridged, neither end moved (an end may lie on another curve it met, a trim or a
         // silhouette), unless the bridge would cross another run.
         Run& ra = *ends[a].r;
-        const bool crosses = std::any_of(runs.begin(), runs.end(), [&](const std::pair<Run*, int>& o) {
-          if (o.first == ends[a].r || o.first == ends[b].r) return false;
-          for (size_t i = 0; i + 1 < o.first->uv.size(); ++i)
-            if (segmentsCross(pa, pb, o.first->uv[i], o.first->uv[i + 1])) return true;
-          return false;
-        });
-        if (crosses) continue;
+        if (crossesOtherRun(runs, ends[a].r, ends[b].r, pa, pb)) continue;
         if (ends[a].front) ra.uv.insert(ra.uv.begin(), pb);
         else ra.uv.push_back(pb);
         continue;

@@ -612,14 +612,17 @@ void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
   // others' (the teapot mug's handle under −z: its four arms in two nodes 4e-5 apart in (u, v),
   // and the regions on either side of the broken arm one).
   for (const glm::dvec4& box : opt_.junctions) {
+    auto inBox = [&](const P2& p) {
+      const P2 w = wrapIntoDomain(S_, closedU_, closedV_, p);
+      return w.x >= box.x - reach && w.x <= box.z + reach && w.y >= box.y - reach && w.y <= box.w + reach;
+    };
     int first = -1;
     double firstT = 0;
     for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
       const Source& A = srcs_[sa];
       if (A.isTrim()) continue;
       for (const auto& [t, p] : {std::pair<double, P2>(A.ta, A.pts.front()), std::pair<double, P2>(A.tb, A.pts.back())}) {
-        const P2 w = wrapIntoDomain(S_, closedU_, closedV_, p);
-        if (w.x < box.x - reach || w.x > box.z + reach || w.y < box.y - reach || w.y > box.w + reach) continue;
+        if (!inBox(p)) continue;
         if (first < 0) {
           first = sa, firstT = t;
           continue;
@@ -628,10 +631,8 @@ void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
       }
     }
     if (first < 0) continue;
-    for (size_t a = 0; a < loose.size(); ++a) {
-      const P2 w = wrapIntoDomain(S_, closedU_, closedV_, loose[a].p);
-      if (!(w.x < box.x - reach || w.x > box.z + reach || w.y < box.y - reach || w.y > box.w + reach)) paired[a] = true;
-    }
+    for (size_t a = 0; a < loose.size(); ++a)
+      if (inBox(loose[a].p)) paired[a] = true;
   }
   for (size_t a = 0; a < loose.size(); ++a)
     for (size_t b = a + 1; b < loose.size(); ++b)
