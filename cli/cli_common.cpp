@@ -291,6 +291,8 @@ int solveContours(const SilhouettesOptions& options, const CancelToken& timed, C
 
 ReadEnd readStoppable(const std::string& path, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
                       occ::ReadResult& result) {
+  // A token stopped before the read starts no reading thread (nothing left running).
+  if (token.stopped()) return ReadEnd::Stopped;
   auto state = std::make_shared<ReadState>();
   std::thread([state, path, options] {
     occ::ReadResult r = occ::readStep(path, options);

@@ -113,7 +113,8 @@ enum class ReadEnd {
 };
 
 /// occ::readStep on a thread of its own, the caller waiting until it is done or `token` stops
-/// (polled every 20 ms). OpenCASCADE cannot be interrupted, so on a stop the reading thread is
+/// (polled every 20 ms); a token stopped before the call starts no reading (Stopped, nothing
+/// abandoned). OpenCASCADE cannot be interrupted, so on a later stop the reading thread is
 /// detached — it owns its inputs and its result, and ends when OpenCASCADE does — and
 /// `context.readingAbandoned` is set: the process must not run static destructors while it
 /// may still run (main ends with std::_Exit then).

@@ -33,6 +33,7 @@ struct Produced {
   std::string output;                 ///< DATA section (STEP) or whole bytes (PNG)
   nlohmann::json report;              ///< timings and command line removed
   std::vector<std::string> lines;     ///< the run's error lines, its folder removed
+  bool readingAbandoned = false;      ///< OpenCASCADE left reading on its thread
 };
 
 const std::vector<Job>& jobs() {
@@ -59,6 +60,7 @@ Produced runOne(const Job& job, const std::string& folder, const CancelToken* to
     p.lines.push_back(l);
   };
   p.code = cli::run(args, context);
+  p.readingAbandoned = context.readingAbandoned;
   p.output = job.ext == ".step" ? stepDataSection(out) : slurp(out);
   if (std::filesystem::exists(rep)) {
     p.report = nlohmann::json::parse(slurp(rep));
@@ -94,7 +96,8 @@ TEST(RunConcurrency, ThreeCommandsAtOnceEqualThemOneAfterTheOther) {
 }
 
 /// A token cancelled before the run stops that run only (130, nothing written), while another
-/// run on another thread completes as it does alone.
+/// run on another thread completes as it does alone. The stopped run starts no reading: a
+/// reading abandoned on its thread would outlive this process's main and crash its exit.
 TEST(RunConcurrency, ACancelledTokenStopsOnlyItsRun) {
   const std::string base = cliFolder() + "/concurrency_cancel";
   const Produced alone = runOne(jobs()[0], base + "/alone");
@@ -106,6 +109,7 @@ TEST(RunConcurrency, ACancelledTokenStopsOnlyItsRun) {
   a.join();
   b.join();
   EXPECT_EQ(stopped.code, 130);
+  EXPECT_FALSE(stopped.readingAbandoned);
   EXPECT_TRUE(stopped.output.empty());
   EXPECT_EQ(stopped.report["status"], "cancelled");
   ASSERT_EQ(stopped.lines.size(), 1u);
