@@ -63,6 +63,11 @@ constexpr double kJoinFactor = 2;
 /// are the trace's own scatter: bridged, the teapot's face 28 under (−0.6, 0.2, −0.75) went
 /// from 0.0678 to 0.0643 against the oracle's 0.0673).
 constexpr double kContourEndReachRel = 1e-2, kBridgeMinFactor = 10;
+/// A run's end within kConvergeFactor polyline tolerances of a silhouette of its face ends on it
+/// (endOnSilhouettes).
+constexpr double kConvergeFactor = 2;
+/// ... when at least this many of its points besides the end lie that near it.
+constexpr size_t kConvergeMinPoints = 3;
 /// Longest chord of a traced polyline.
 constexpr double kMaxChordRel = 2e-2;
 /// A chord shorter than kChordDone polyline tolerances is not refined further.
@@ -479,6 +484,92 @@ void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& run
     }
 }
 
+/// Runs converging on a silhouette of their own face and direction (a self-shadow's trace,
+/// whose rulings re-hit the face ever nearer their origin) end on it: when a run's last
+/// kConvergeMinPoints + 1 points or more lie within `reach` (model units) of the silhouette, they are replaced by the
+/// silhouette's point nearest the last one kept. Left alone, the trace's fit ran alongside the silhouette within its tolerance and
+/// crossed it and back (wrenchnut face 12 along −x: two nodes 3e-3 apart joined by tiny
+/// pieces, around which face tracing went the wrong way, and the face was one region).
+void endOnSilhouettes(const BSplineSurface& S, const std::vector<UvCut>& silhouettes, std::vector<std::pair<Run*, int>>& runs,
+                      double reach) {
+  constexpr int kSamples = 512;
+  struct Sampled {
+    int dir;
+    const Curve2* curve;
+    std::vector<double> t;
+    std::vector<glm::dvec2> uv;
+    std::vector<glm::dvec3> xyz;
+  };
+  std::vector<Sampled> sil;
+  for (const UvCut& c : silhouettes) {
+    Sampled s{c.tag, &c.curve, {}, {}, {}};
+    const double a = c.curve.firstParam(), b = c.curve.lastParam();
+    for (int k = 0; k <= kSamples; ++k) {
+      s.t.push_back(a + (b - a) * k / kSamples);
+      const glm::dvec2 q = c.curve.eval(s.t.back());
+      s.uv.push_back(q);
+      s.xyz.push_back(evalWrapped(S, q.x, q.y));
+    }
+    sil.push_back(std::move(s));
+  }
+  // The nearest silhouette sample to X of direction dir within reach: (silhouette, sample).
+  auto nearest = [&](const glm::dvec3& X, int dir) {
+    std::pair<int, int> best{-1, -1};
+    double bd = reach;
+    for (size_t i = 0; i < sil.size(); ++i) {
+      if (sil[i].dir != dir) continue;
+      for (size_t k = 0; k + 1 < sil[i].xyz.size(); ++k) {
+        const double d = distanceToSegment(X, sil[i].xyz[k], sil[i].xyz[k + 1]);
+        if (d <= bd) bd = d, best = {static_cast<int>(i), static_cast<int>(k)};
+      }
+    }
+    return best;
+  };
+  for (auto& [r, dir] : runs)
+    for (bool front : {true, false}) {
+      std::vector<glm::dvec2>& uv = r->uv;
+      if (uv.size() < 3) continue;
+      const glm::dvec2 end = front ? uv.front() : uv.back();
+      const auto at = nearest(evalWrapped(S, end.x, end.y), dir);
+      if (at.first < 0) continue;
+      // Drop the end's points within reach (keeping at least two), then end on the sample.
+      size_t drop = 0;
+      while (drop + 2 < uv.size()) {
+        const glm::dvec2 q = front ? uv[drop + 1] : uv[uv.size() - 2 - drop];
+        if (nearest(evalWrapped(S, q.x, q.y), dir).first < 0) break;
+        ++drop;
+      }
+      // A few points near the silhouette: a run ending on it (or on a trim where it ends: the
+      // drafted part's face 13 from the side), not running alongside it.
+      if (drop < kConvergeMinPoints) continue;
+      // The silhouette's point nearest the run's last kept point, by golden sections between
+      // the neighbouring samples.
+      const Sampled& sc = sil[at.first];
+      const glm::dvec2 keep = front ? uv[drop] : uv[uv.size() - 1 - drop];
+      const glm::dvec3 K = evalWrapped(S, keep.x, keep.y);
+      double lo = sc.t[std::max(at.second - 1, 0)], hi = sc.t[std::min<size_t>(at.second + 2, sc.t.size() - 1)];
+      auto dist = [&](double t) {
+        const glm::dvec2 q = sc.curve->eval(t);
+        return glm::length(evalWrapped(S, q.x, q.y) - K);
+      };
+      for (int it = 0; it < 100 && hi - lo > 1e-15 * (1 + std::abs(hi)); ++it) {
+        const double m1 = lo + 0.382 * (hi - lo), m2 = lo + 0.618 * (hi - lo);
+        (dist(m1) < dist(m2) ? hi : lo) = dist(m1) < dist(m2) ? m2 : m1;
+      }
+      glm::dvec2 p = sc.curve->eval(0.5 * (lo + hi));
+      const glm::dvec2 ref = front ? uv.front() : uv.back();
+      if (closedInU(S)) p.x += (S.u1() - S.u0()) * std::round((ref.x - p.x) / (S.u1() - S.u0()));
+      if (closedInV(S)) p.y += (S.v1() - S.v0()) * std::round((ref.y - p.y) / (S.v1() - S.v0()));
+      if (front) {
+        uv.erase(uv.begin(), uv.begin() + static_cast<long>(drop));
+        uv.front() = p;
+      } else {
+        uv.resize(uv.size() - drop);
+        uv.back() = p;
+      }
+    }
+}
+
 /// Σ tolerance × length over the face's edges (model units²).
 double areaUncertainty(const Model& m, int face) {
   constexpr int kLengthSamples = 64;
@@ -613,6 +704,7 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
   for (int f = 0; f < nf; ++f) {
     applyExtensions(byFace[f]);
     joinRunEnds(model.faces[f].surface, byFace[f], kJoinFactor * polyTol, kContourEndReachRel * diag);
+    endOnSilhouettes(model.faces[f].surface, cuts[f], byFace[f], kConvergeFactor * polyTol);
     for (const auto& [r, dir] : byFace[f]) {
       cuts[f].push_back({fitRun(model.faces[f].surface, r->uv, fitTol, polyTol), dir});
       ++out.stats.traces;

@@ -384,6 +384,14 @@ TEST(AccessReal, Wrenchnut) {
 /// the blade root's face 33 is split by a shadow whose outline passes where a silhouette and an
 /// edge meet (their runs landed 0.03 apart in u: the face was one region, 0.0001 accessible
 /// against 0.640).
+/// Along −x a self-shadow on face 12 is bounded by a trace that converges on the face's
+/// silhouette at its start; its fit dipped through the silhouette and back, face tracing went
+/// round the sliver the wrong way, and the wedge was one region with the lit part (0.938
+/// accessible against the oracle's 0.591).
+TEST(AccessReal, WrenchnutAlongMinusX) {
+  SV_REAL_PART("wrenchnut.stp");
+  checkAgainstOracle(path, {-1, 0, 0}, "wrenchnut_minus_x");
+}
 TEST(AccessReal, EcTurbineAlongMinusZ) {
   SV_REAL_PART("ec_turbine-A.stp");
   checkAgainstOracle(path, {0, 0, -1}, "ec_turbine_A");
