@@ -68,6 +68,8 @@ constexpr double kContourEndReachRel = 1e-2, kBridgeMinFactor = 10;
 constexpr double kConvergeFactor = 2;
 /// ... when at least this many of its points besides the end lie that near it.
 constexpr size_t kConvergeMinPoints = 3;
+/// ... and at most 1/kConvergeMaxShare of them (more: the run lies along the silhouette).
+constexpr size_t kConvergeMaxShare = 5;
 /// Longest chord of a traced polyline.
 constexpr double kMaxChordRel = 2e-2;
 /// A chord shorter than kChordDone polyline tolerances is not refined further.
@@ -540,8 +542,13 @@ void endOnSilhouettes(const BSplineSurface& S, const std::vector<UvCut>& silhoue
         ++drop;
       }
       // A few points near the silhouette: a run ending on it (or on a trim where it ends: the
-      // drafted part's face 13 from the side), not running alongside it.
-      if (drop < kConvergeMinPoints) continue;
+      // drafted part's face 13 from the side), not converging on it. Most of the run near it:
+      // a shadow boundary lying along the silhouette (the teapot mug's handle under −z), kept.
+      if (drop < kConvergeMinPoints || drop * kConvergeMaxShare > uv.size()) continue;
+      // Nor where the silhouette itself ends (on a trim: the run ends there too, on the trim —
+      // the teapot mug's handle under −z, whose traces meet its silhouettes at the bottom trim).
+      const glm::dvec3 E = evalWrapped(S, end.x, end.y);
+      if (glm::length(sil[at.first].xyz.front() - E) <= reach || glm::length(sil[at.first].xyz.back() - E) <= reach) continue;
       // The silhouette's point nearest the run's last kept point, by golden sections between
       // the neighbouring samples.
       const Sampled& sc = sil[at.first];
