@@ -486,6 +486,13 @@ void joinRunEnds(const BSplineSurface& S, std::vector<std::pair<Run*, int>>& run
     }
 }
 
+/// Whether a run other than `self` begins or ends at `at` (after joinRunEnds: the same point).
+bool sharedEnd(const std::vector<std::pair<Run*, int>>& runs, const Run* self, const glm::dvec2& at) {
+  for (const auto& [o, dir] : runs)
+    if (o != self && !o->uv.empty() && (o->uv.front() == at || o->uv.back() == at)) return true;
+  return false;
+}
+
 /// Runs converging on a silhouette of their own face and direction (a self-shadow's trace,
 /// whose rulings re-hit the face ever nearer their origin) end on it: when a run's last
 /// kConvergeMinPoints + 1 points or more lie within `reach` (model units) of the silhouette, they are replaced by the
@@ -549,6 +556,9 @@ void endOnSilhouettes(const BSplineSurface& S, const std::vector<UvCut>& silhoue
       // the teapot mug's handle under −z, whose traces meet its silhouettes at the bottom trim).
       const glm::dvec3 E = evalWrapped(S, end.x, end.y);
       if (glm::length(sil[at.first].xyz.front() - E) <= reach || glm::length(sil[at.first].xyz.back() - E) <= reach) continue;
+      // Nor an end another run shares (joinRunEnds met them there: moving one splits the node —
+      // ec_turbine-A face 11 along −z, two runs met 3e-4 off its silhouette).
+      if (sharedEnd(runs, r, end)) continue;
       // The silhouette's point nearest the run's last kept point, by golden sections between
       // the neighbouring samples.
       const Sampled& sc = sil[at.first];
@@ -567,6 +577,7 @@ void endOnSilhouettes(const BSplineSurface& S, const std::vector<UvCut>& silhoue
       const glm::dvec2 ref = front ? uv.front() : uv.back();
       if (closedInU(S)) p.x += (S.u1() - S.u0()) * std::round((ref.x - p.x) / (S.u1() - S.u0()));
       if (closedInV(S)) p.y += (S.v1() - S.v0()) * std::round((ref.y - p.y) / (S.v1() - S.v0()));
+      if (crossesOtherRun(runs, r, r, keep, p)) continue;  // the new last segment crosses no run
       if (front) {
         uv.erase(uv.begin(), uv.begin() + static_cast<long>(drop));
         uv.front() = p;
