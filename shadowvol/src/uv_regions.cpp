@@ -55,6 +55,10 @@ constexpr double kDirTolFactor = 10;
 /// kDuplicateTolFactor uv tolerances of the other.
 constexpr double kDuplicateTolFactor = 4;
 constexpr int kDuplicateSamples = 7;
+/// A cut edge within kDuplicateTolFactor tolerances of other curves all along is still kept
+/// when one of its end nodes lies farther than this many tolerances from them (a short
+/// connector, not a copy: dropOutsideAndDuplicates' step 3).
+constexpr double kConnectorTolFactor = 2;
 /// A closed edge (both ends on one node) shorter than this many uv tolerances is a point.
 constexpr double kMinLoopTolFactor = 4;
 /// Pole-of-inaccessibility precision, relative to the region's bounding box.
@@ -872,6 +876,16 @@ void Arrangement::dropOutsideAndDuplicates() {
       const P2 p = srcs_[g.src].at(g.ta + (g.tb - g.ta) * k / (kDuplicateSamples + 1));
       along = std::any_of(near.begin(), near.end(), [&](size_t f) { return distToEdge(edges_[f], p) <= reach; });
     }
+    // Not an edge with an end node off the curves it lies near (beyond the joining tolerance, with
+    // slack): a connector shorter than the reach, from a crossing of two cuts to the trim, not a
+    // copy of a curve. Dropped, the cuts ending there dangled and the face was one region
+    // (ec_turbine-A face 29 under (0.45, −0.7, 0.55): 0.93 accessible, the oracle 0.50).
+    if (along)
+      for (const int n : {g.n0, g.n1}) {
+        double d = INFINITY;
+        for (size_t f : near) d = std::min(d, distToEdge(edges_[f], nodePos_[n]));
+        if (d > kConnectorTolFactor * tol_) along = false;
+      }
     if (along) g.alive = false;
   }
 }

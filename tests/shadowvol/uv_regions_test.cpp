@@ -447,6 +447,32 @@ TEST(UvRegions, ACutEndingWhereTheFaceEndsMeetsATrimStrayingByItsTolerance) {
   EXPECT_NEAR(regionWith(r, {0.5, 0.25})->area, 0.5 * kJ * (1 + out), 1e-6 * kJ);
 }
 
+TEST(UvRegions, TwoCutsCrossingJustOffATrimStillReachIt) {
+  // Two cuts cross 3 uv tolerances short of the trim u = 1 and end on it: the bits from the
+  // crossing to the trim lie within the duplicate reach (4 tolerances) of the trim all along,
+  // yet they are connectors, not copies of it — dropped, both cuts dangled from the crossing
+  // and the face above and below them was one region (ec_turbine-A face 29 under
+  // (0.45, −0.7, 0.55): two traces nearly coincident, crossing 1.5e-4 in u from the trim).
+  // Oracle: the polygons' areas (shoelace) on the plane of constant Jacobian.
+  const double tolUv = 1e-7 / std::sqrt(10.0);  // the default model tolerance over |Sv|
+  const double d = 3 * tolUv;
+  const P2 P(1 - d, 0.5), a0(0, 0.3), b0(0, 0.7);
+  const P2 a1 = P + (P - a0) * (d / (1 - d)), b1 = P + (P - b0) * (d / (1 - d));  // on u = 1
+  const Model m = faceModel(tiltedPlane());
+  const UvRegions r = splitFaceUv(m, 0, {{line(a0 - 0.1 * (P - a0), a1), 0}, {line(b0 - 0.1 * (P - b0), b1), 1}});
+  ASSERT_GE(r.regions.size(), 3u);
+  commonChecks(r, kJ);
+  auto polygonArea = [](const std::vector<P2>& q) {
+    double a = 0;
+    for (size_t i = 0; i < q.size(); ++i) a += q[i].x * q[(i + 1) % q.size()].y - q[(i + 1) % q.size()].x * q[i].y;
+    return 0.5 * a;
+  };
+  EXPECT_NEAR(regionWith(r, {0.5, 0.1})->area, kJ * polygonArea({{0, 0}, {1, 0}, b1, P, a0}), 1e-9 * kJ);
+  EXPECT_NEAR(regionWith(r, {0.5, 0.9})->area, kJ * polygonArea({b0, P, a1, {1, 1}, {0, 1}}), 1e-9 * kJ);
+  EXPECT_NEAR(regionWith(r, {0.2, 0.5})->area, kJ * polygonArea({a0, P, b0}), 1e-9 * kJ);
+  EXPECT_EQ(r.cutsDangling, 0);
+}
+
 TEST(UvRegions, PolylineCutOf500Points) {
   const Model m = faceModel(tiltedPlane());
   std::vector<P2> p;
