@@ -55,10 +55,6 @@ constexpr double kDirTolFactor = 10;
 /// kDuplicateTolFactor uv tolerances of the other.
 constexpr double kDuplicateTolFactor = 4;
 constexpr int kDuplicateSamples = 7;
-/// A cut edge within kDuplicateTolFactor tolerances of other curves all along is still kept
-/// when one of its end nodes lies farther than this many tolerances from them (a short
-/// connector, not a copy: dropOutsideAndDuplicates' step 3).
-constexpr double kConnectorTolFactor = 2;
 /// A closed edge (both ends on one node) shorter than this many uv tolerances is a point.
 constexpr double kMinLoopTolFactor = 4;
 /// Pole-of-inaccessibility precision, relative to the region's bounding box.
@@ -620,21 +616,24 @@ void Arrangement::snapLooseEnds(const std::vector<bool>& joinedEnd) {
       const P2 w = wrapIntoDomain(S_, closedU_, closedV_, p);
       return w.x >= box.x - reach && w.x <= box.z + reach && w.y >= box.y - reach && w.y <= box.w + reach;
     };
-    int first = -1;
-    double firstT = 0;
+    // Ends in the same periodic copy of the box only: a box on a seam is met at u0 and at u1
+    // by different ends, and one node at both places joined the two sides of the domain (the
+    // ec_turbine-A torus fillet, face 9, under ±y: its silhouette meridian on the seam ends at
+    // the box where the top circle meets it, and the face was one region).
+    std::map<std::pair<long long, long long>, std::pair<int, double>> firstInCopy;
     for (int sa = 0; sa < static_cast<int>(srcs_.size()); ++sa) {
       const Source& A = srcs_[sa];
       if (A.isTrim()) continue;
       for (const auto& [t, p] : {std::pair<double, P2>(A.ta, A.pts.front()), std::pair<double, P2>(A.tb, A.pts.back())}) {
         if (!inBox(p)) continue;
-        if (first < 0) {
-          first = sa, firstT = t;
-          continue;
-        }
-        unions_.emplace_back(addEvent(first, firstT), addEvent(sa, t));
+        const P2 shift = p - wrapIntoDomain(S_, closedU_, closedV_, p);
+        const std::pair<long long, long long> copy{std::llround(shift.x / std::max(S_.u1() - S_.u0(), 1e-300)),
+                                                   std::llround(shift.y / std::max(S_.v1() - S_.v0(), 1e-300))};
+        const auto [at, isNew] = firstInCopy.insert({copy, {sa, t}});
+        if (!isNew) unions_.emplace_back(addEvent(at->second.first, at->second.second), addEvent(sa, t));
       }
     }
-    if (first < 0) continue;
+    if (firstInCopy.empty()) continue;
     for (size_t a = 0; a < loose.size(); ++a)
       if (inBox(loose[a].p)) paired[a] = true;
   }
@@ -859,6 +858,9 @@ void Arrangement::dropOutsideAndDuplicates() {
     box[e] = glm::dvec4(lo, hi);
   }
   const double reach = kDuplicateTolFactor * tol_;
+  std::vector<int> degree(nodePos_.size(), 0);  // alive edges at each node
+  for (const GraphEdge& g : edges_)
+    if (g.alive) ++degree[g.n0], ++degree[g.n1];
   for (size_t e = 0; e < edges_.size(); ++e) {
     GraphEdge& g = edges_[e];
     if (!g.alive || srcs_[g.src].isTrim()) continue;
@@ -876,17 +878,18 @@ void Arrangement::dropOutsideAndDuplicates() {
       const P2 p = srcs_[g.src].at(g.ta + (g.tb - g.ta) * k / (kDuplicateSamples + 1));
       along = std::any_of(near.begin(), near.end(), [&](size_t f) { return distToEdge(edges_[f], p) <= reach; });
     }
-    // Not an edge with an end node off the curves it lies near (beyond the joining tolerance, with
-    // slack): a connector shorter than the reach, from a crossing of two cuts to the trim, not a
-    // copy of a curve. Dropped, the cuts ending there dangled and the face was one region
-    // (ec_turbine-A face 29 under (0.45, −0.7, 0.55): 0.93 accessible, the oracle 0.50).
+    // Not an edge joining the rest of the graph to the curves it lies near at a node that is
+    // none of theirs: a connector shorter than the reach (from a crossing of two cuts just off
+    // the trim to the trim), not a copy of a curve. Dropped, the cuts through that node were
+    // cut off from the trim and the face was one region (ec_turbine-A face 29 under
+    // (0.45, −0.7, 0.55): two nearly coincident traces crossing 3 tolerances off the trim,
+    // 0.93 accessible where the oracle says 0.50; face 19 under +z, 1.1 tolerances off it).
     if (along)
       for (const int n : {g.n0, g.n1}) {
-        double d = INFINITY;
-        for (size_t f : near) d = std::min(d, distToEdge(edges_[f], nodePos_[n]));
-        if (d > kConnectorTolFactor * tol_) along = false;
+        const bool theirs = std::any_of(near.begin(), near.end(), [&](size_t f) { return edges_[f].n0 == n || edges_[f].n1 == n; });
+        if (!theirs && degree[n] > 1) along = false;
       }
-    if (along) g.alive = false;
+    if (along) g.alive = false, --degree[g.n0], --degree[g.n1];
   }
 }
 

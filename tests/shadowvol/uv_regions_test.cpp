@@ -386,6 +386,26 @@ TEST(UvRegions, FourArmsEndingShortOfTheirCrossing) {
 /// end-snapping reach of each other). Alone they leave a gap between the nodes through which
 /// two opposite quadrants are one; the solver's box around the singular point (a point here)
 /// makes every end in it one node. Oracle: the quadrants' areas.
+TEST(UvRegions, AJunctionBoxOnTheSeamJoinsEndsOnOneSideOfItOnly) {
+  // A periodic cylinder: a circle v = 0.5 all round, a meridian on the seam u = 1 and one at
+  // u = 0.5 above it, and a singular point's box on the seam where they meet (the silhouettes
+  // of a torus fillet under a light across its axis: ec_turbine-A face 9 under ±y). The box is
+  // met at u = 0 by the circle's start and at u = 1 by its end and the seam meridian; one node
+  // for all of them joined both sides of the domain, and the face was one region. Oracle: the
+  // rectangles' areas (the cylinder's area is linear in u and v).
+  const double R = 2, h = 3;
+  const Model m = faceModel(test::cylinder(R, h));
+  const double A = 2 * kPi * R * h;
+  UvRegionOptions o;
+  o.junctions.push_back({0, 0.5, 0, 0.5});
+  const UvRegions r = splitFaceUv(m, 0, {{line({0, 0.5}, {1, 0.5}), 0}, {line({1, 0.5}, {1, 1}), 1}, {line({0.5, 0.5}, {0.5, 1}), 2}}, o);
+  ASSERT_EQ(r.regions.size(), 3u);
+  commonChecks(r, A);
+  EXPECT_NEAR(regionWith(r, {0.5, 0.25})->area, 0.5 * A, 1e-9 * A);
+  EXPECT_NEAR(regionWith(r, {0.25, 0.75})->area, 0.25 * A, 1e-9 * A);
+  EXPECT_NEAR(regionWith(r, {0.75, 0.75})->area, 0.25 * A, 1e-9 * A);
+}
+
 TEST(UvRegions, ArmsEndingInTheBoxOfTheirSingularPointAreOneNode) {
   const Model m = faceModel(tiltedPlane());
   const double off = 4e-7;
@@ -471,6 +491,23 @@ TEST(UvRegions, TwoCutsCrossingJustOffATrimStillReachIt) {
   EXPECT_NEAR(regionWith(r, {0.5, 0.9})->area, kJ * polygonArea({b0, P, a1, {1, 1}, {0, 1}}), 1e-9 * kJ);
   EXPECT_NEAR(regionWith(r, {0.2, 0.5})->area, kJ * polygonArea({a0, P, b0}), 1e-9 * kJ);
   EXPECT_EQ(r.cutsDangling, 0);
+}
+
+TEST(UvRegions, CutsRunningAlongATrimToACrossingJustOffItStayJoinedToIt) {
+  // Two cuts leave the trim u = 0 running nearly along it and cross 1.1 uv tolerances off it;
+  // one ends inside the face (dangling), the other goes on to the far side. Their first
+  // stretches lie within the duplicate reach of the trim all along, but the crossing is none
+  // of the trim's nodes and other edges meet there: they join the rest to the trim and stay
+  // (ec_turbine-A face 19 under +z, where the face was one region without them). Oracle: the
+  // area below the through cut, a polygon (shoelace), up to the tolerances' slivers.
+  const double tolUv = 1e-7 / std::sqrt(10.0);
+  const P2 P(1.1 * tolUv, 0.5), end(1, 0.2);
+  const Model m = faceModel(tiltedPlane());
+  const UvRegions r = splitFaceUv(m, 0, {{polyline({{0, 0.3}, P, {0.5, 0.9}}), 0}, {polyline({{0, 0.7}, P, end}), 1}});
+  ASSERT_EQ(r.regions.size(), 2u);
+  commonChecks(r, kJ);
+  const double below = 0.5 * (0.5 + 0.2);  // the trapezoid under the line from (0, 0.5) to (1, 0.2)
+  EXPECT_NEAR(regionWith(r, {0.5, 0.1})->area, kJ * below, 1e-6 * kJ);
 }
 
 TEST(UvRegions, PolylineCutOf500Points) {
