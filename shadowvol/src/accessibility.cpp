@@ -946,7 +946,7 @@ AccessResult accessibility(const Model& model, const std::vector<glm::dvec3>& di
   std::vector<std::vector<glm::dvec4>> junctions(nf);
   for (size_t k = 0; k < dirs.size(); ++k)
     for (int f = 0; f < nf && f < static_cast<int>(contours[k]->interior.faces.size()); ++f)
-      for (const glm::dvec4& b : contours[k]->interior.faces[f].singularBoxes) if (!getenv("SVNOJ")) junctions[f].push_back(b);
+      for (const glm::dvec4& b : contours[k]->interior.faces[f].singularBoxes) junctions[f].push_back(b);
   splitAndClassify(model, rc, dirs, cuts, junctions, opt, progress, out);
   if (opt.keepCuts) out.cuts = cuts;
   if (stopRequested(opt.cancel)) out.status = AccessResult::Status::Cancelled;
