@@ -8,6 +8,7 @@ add_library(sv_cli STATIC
   cmd_info.cpp
   cli_common.cpp
   cmd_silhouettes.cpp
+  report_json.cpp
   cmd_volume.cpp
   cmd_render.cpp
   cmd_access.cpp

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "report_json.h"
 #include "scene_file.h"
 
 namespace sv::cli {
@@ -171,14 +172,10 @@ int checkContourArguments(const SilhouettesOptions& options, const std::vector<s
     reportError("--timeout " + formatNumber(options.timeout) + ": must be a number of seconds in [0, 1e9] (0 = no limit)");
     return kExitUsage;
   }
-  for (const std::string& text : options.lights) {
-    const LightSpecResult l = parseLightSpec(text);
-    if (!l.ok) {
-      reportError("--light '" + text + "': " + l.error);
-      return kExitUsage;
-    }
-    job.lights.push_back(l.spec);
-  }
+  for (const LightSpecResult& l : options.lightValues)
+    if (!acceptLight(l.spec.text, l, job.lights)) return kExitUsage;
+  for (const std::string& text : options.lightValues.empty() ? options.lights : std::vector<std::string>{})
+    if (!acceptLight(text, parseLightSpec(text), job.lights)) return kExitUsage;
   if (!options.scene.empty()) {
     const SceneResult s = readSceneFile(options.scene);
     if (!s.ok) {
@@ -221,7 +218,9 @@ int readContourModel(const SilhouettesOptions& options, const CancelToken& timed
   readOptions.cacheDir = cacheDirectory(options.cache);
   for (const LightSpec& l : job.lights)
     if (l.light.kind == Light::Kind::Point) readOptions.probes.push_back(l.light.v);
-  if (readStoppable(options.model, readOptions, timed, options.context, job.read) == ReadEnd::Stopped) {
+  const occ::ModelSource file{occ::ModelSource::Kind::StepFile, options.model, {}};
+  if (readStoppable(options.source != nullptr ? *options.source : file, readOptions, timed, options.context, job.read) ==
+      ReadEnd::Stopped) {
     const bool interrupted = stopRequested(options.cancel);
     const std::string message =
         options.model + (interrupted ? ": interrupted while reading the model; no output written"
@@ -289,13 +288,13 @@ int solveContours(const SilhouettesOptions& options, const CancelToken& timed, C
 
 }  // namespace
 
-ReadEnd readStoppable(const std::string& path, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
+ReadEnd readStoppable(const occ::ModelSource& source, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
                       occ::ReadResult& result) {
   // A token stopped before the read starts no reading thread (nothing left running).
   if (token.stopped()) return ReadEnd::Stopped;
   auto state = std::make_shared<ReadState>();
-  std::thread([state, path, options] {
-    occ::ReadResult r = occ::readStep(path, options);
+  std::thread([state, source, options] {
+    occ::ReadResult r = occ::readModel(source, options);
     const std::lock_guard<std::mutex> lock(state->mutex);
     state->result = std::move(r);
     state->finished = true;
@@ -309,6 +308,15 @@ ReadEnd readStoppable(const std::string& path, const occ::ReadOptions& options, 
     }
   result = std::move(state->result);
   return ReadEnd::Done;
+}
+
+bool acceptLight(const std::string& text, const LightSpecResult& light, std::vector<LightSpec>& lights) {
+  if (!light.ok) {
+    reportError("--light '" + text + "': " + light.error);
+    return false;
+  }
+  lights.push_back(light.spec);
+  return true;
 }
 
 int runContourJob(const SilhouettesOptions& options, const std::vector<std::string>& outputs, ContourJob& job,
@@ -389,8 +397,7 @@ const char* statusOf(int exitCode) {
 }
 
 int writeReport(const SilhouettesOptions& options, nlohmann::json& report, int exitCode) {
-  report["status"] = statusOf(exitCode);
-  report["exit_code"] = exitCode;
+  stampReport(report, exitCode);
   const std::string problem = writeFileAtomically(options.report, report.dump(2) + "\n");
   if (problem.empty()) return kExitOk;
   std::remove(options.output.c_str());  // both outputs or neither
@@ -456,7 +463,7 @@ int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
     const auto& problems = job.runs[li].result.problems;
     if (!problems.empty()) {
       reportError(options.model + ": " + label(li) + ": " + std::to_string(problems.size()) + " contour problem(s), first: " + problems.front() +
-                  (options.report.empty() ? "" : " (listed in the report)"));
+                  (options.report.empty() && !options.reportReturned ? "" : " (listed in the report)"));
       code = kExitPartial;
     }
     const int n = job.runs[li].result.interior.unfinishedFaces;
@@ -469,7 +476,7 @@ int reportPartial(const ContourJob& job, const SilhouettesOptions& options) {
         why = job.runs[li].result.interior.faces[i].message;
       }
     reportError(options.model + ": " + label(li) + ": " + std::to_string(n) + " face(s) not finished, first face " + std::to_string(first) + ": " + why +
-                (options.report.empty() ? "" : " (listed in the report)"));
+                (options.report.empty() && !options.reportReturned ? "" : " (listed in the report)"));
     code = kExitPartial;
   }
   if (code != partialCode(job)) reportError("internal error: the exit code and the report's status disagree");

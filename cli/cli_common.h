@@ -51,6 +51,10 @@ struct ContourJob {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();  ///< the command's start
 };
 
+/// Append a parsed --light to `lights`; when it did not parse, report "--light '<text>': <why>"
+/// and return false.
+bool acceptLight(const std::string& text, const LightSpecResult& light, std::vector<LightSpec>& lights);
+
 /// Check the common arguments (tolerance, threads, timeout, lights or scene, output paths),
 /// read the model and compute every light's contours. Returns kExitOk to go on, or the exit
 /// code after having reported the error (nothing written).
@@ -112,13 +116,13 @@ enum class ReadEnd {
   Stopped     ///< the token stopped first: no result; the reading goes on, abandoned, on its own thread
 };
 
-/// occ::readStep on a thread of its own, the caller waiting until it is done or `token` stops
+/// occ::readModel on a thread of its own, the caller waiting until it is done or `token` stops
 /// (polled every 20 ms); a token stopped before the call starts no reading (Stopped, nothing
 /// abandoned). OpenCASCADE cannot be interrupted, so on a later stop the reading thread is
 /// detached — it owns its inputs and its result, and ends when OpenCASCADE does — and
 /// `context.readingAbandoned` is set: the process must not run static destructors while it
 /// may still run (main ends with std::_Exit then).
-ReadEnd readStoppable(const std::string& path, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
+ReadEnd readStoppable(const occ::ModelSource& source, const occ::ReadOptions& options, const CancelToken& token, RunContext* context,
                       occ::ReadResult& result);
 
 /// After the caller's token stopped (Ctrl-C, a button, the caller's deadline):

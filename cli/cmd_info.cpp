@@ -159,7 +159,7 @@ int runInfo(const InfoOptions& options) {
   const CancelToken kNever;  // without a run token nothing stops the wait
   const RunContext* context = options.context;
   occ::ReadResult r;
-  if (readStoppable(options.model, readOptions, context != nullptr && context->cancel != nullptr ? *context->cancel : kNever,
+  if (readStoppable(occ::ModelSource{occ::ModelSource::Kind::StepFile, options.model, {}}, readOptions, context != nullptr && context->cancel != nullptr ? *context->cancel : kNever,
                     options.context, r) == ReadEnd::Stopped) {
     reportError(options.model + ": interrupted while reading the model");
     return kExitInterrupted;

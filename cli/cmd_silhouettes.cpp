@@ -11,58 +11,13 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "command_runs.h"
+#include "report_json.h"
 #include "occ_bridge/step_writer.h"
 #include "output_files.h"
 
 namespace sv::cli {
 namespace {
-
-std::string edgeContourName(const Contour& c, int k) {
-  return "edge " + std::to_string(c.sourceEdge + 1) + " " + toString(c.kind) + " " + std::to_string(k);
-}
-
-nlohmann::json lightReport(const LightRun& run, const Model& model, double diagonal) {
-  nlohmann::json curves = nlohmann::json::array();
-  for (size_t i = 0; i < run.result.interior.faces.size(); ++i) {
-    const FaceSilhouettes& f = run.result.interior.faces[i];
-    const int sourceFace = model.faces[i].sourceIndex + 1;  // 1-based, as in the file
-    for (size_t k = 0; k < f.curves.size(); ++k) {
-      const SilhouetteCurve& c = f.curves[k];
-      curves.push_back({{"kind", "silhouette"},
-                        {"name", "face " + std::to_string(sourceFace) + " silhouette " + std::to_string(k + 1)},
-                        {"source_face", sourceFace},
-                        {"source_type", toString(model.faces[i].originalType)},
-                        {"degree", c.xyz.degree},
-                        {"poles", c.xyz.poleCount()},
-                        {"closed", c.closed},
-                        {"start", c.closed ? "closed" : toString(c.startEnd)},
-                        {"end", c.closed ? "closed" : toString(c.endEnd)},
-                        {"max_residual", c.maxResidual},
-                        {"max_distance", c.maxDistance},
-                        {"max_distance_rel", diagonal > 0 ? c.maxDistance / diagonal : 0.0},
-                        {"length", c.length}});
-    }
-  }
-  int k = 0;
-  for (const Contour& c : run.result.contours) {
-    if (c.kind == ContourKind::Silhouette) continue;
-    nlohmann::json j = {{"kind", toString(c.kind)},
-                        {"name", edgeContourName(c, ++k)},
-                        {"source_edge", c.sourceEdge + 1},
-                        {"source_face", model.faces[c.sourceFace].sourceIndex + 1},
-                        {"edge_interval", {c.ta, c.tb}},
-                        {"occlusion_count", c.occlusion},
-                        {"degree", c.xyz.degree},
-                        {"poles", c.xyz.poleCount()},
-                        {"length", c.length}};
-    if (c.otherFace >= 0) j["other_face"] = model.faces[c.otherFace].sourceIndex + 1;
-    curves.push_back(j);
-  }
-  nlohmann::json r = contourStatsJson(run, model);
-  r["spec"] = run.spec.text;
-  r["curves"] = curves;
-  return r;
-}
 
 occ::CurveGroup curveGroup(const LightRun& run, int lightIndex, const Model& model) {
   occ::CurveGroup g;
@@ -80,6 +35,20 @@ occ::CurveGroup curveGroup(const LightRun& run, int lightIndex, const Model& mod
 }
 
 }  // namespace
+
+std::string edgeContourName(const Contour& c, int k) {
+  return "edge " + std::to_string(c.sourceEdge + 1) + " " + toString(c.kind) + " " + std::to_string(k);
+}
+
+int computeSilhouettes(const SilhouettesOptions& options, ContourJob& job) {
+  return runContourJob(options, {options.output, options.report}, job);
+}
+
+std::vector<occ::CurveGroup> silhouetteCurveGroups(const ContourJob& job) {
+  std::vector<occ::CurveGroup> groups;
+  for (size_t li = 0; li < job.runs.size(); ++li) groups.push_back(curveGroup(job.runs[li], static_cast<int>(li), job.read.model));
+  return groups;
+}
 
 CLI::App* addSilhouettesCommand(CLI::App& app, SilhouettesOptions& options) {
   CLI::App* cmd = app.add_subcommand("silhouettes", "Contour curves (silhouettes, shared-edge silhouettes, boundaries) for one or more lights");
@@ -124,15 +93,12 @@ int runSilhouettes(const SilhouettesOptions& options) {
       code != kExitOk)
     return code;
   ContourJob job;
-  if (const int code = runContourJob(options, {options.output, options.report}, job); code != kExitOk) return code;
-  const Model& model = job.read.model;
-  const double diagonal = model.box.diagonal();
+  if (const int code = computeSilhouettes(options, job); code != kExitOk) return code;
 
   // Write the curves, then the report (each through a temporary file and a rename).
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<occ::CurveGroup> groups;
-  for (size_t li = 0; li < job.runs.size(); ++li) groups.push_back(curveGroup(job.runs[li], static_cast<int>(li), model));
+  const std::vector<occ::CurveGroup> groups = silhouetteCurveGroups(job);
   const occ::WriteResult written = occ::writeCurvesStep(options.output, groups);
   if (!written.ok()) {
     reportError(written.message);
@@ -141,11 +107,7 @@ int runSilhouettes(const SilhouettesOptions& options) {
   const double writeMs = msSince(t0);
   const int code = partialCode(job);
   if (!options.report.empty()) {
-    nlohmann::json lightsJson = nlohmann::json::array();
-    for (const LightRun& run : job.runs) lightsJson.push_back(lightReport(run, model, diagonal));
-    nlohmann::json report = reportHead(job, options);
-    report["lights"] = lightsJson;
-    report["timing_ms"] = {{"read", job.readMs}, {"solve", job.solveMs}, {"write", writeMs}};
+    nlohmann::json report = silhouettesReport(job, options, writeMs);
     if (const int failed = writeReport(options, report, code); failed != kExitOk) return failed;
   }
   size_t curves = 0;

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "command_runs.h"
+#include "report_json.h"
 #include "occ_bridge/step_writer.h"
 #include "output_files.h"
 #include "occ_bridge/shadow_volume_file.h"
@@ -42,70 +44,6 @@ bool parseClipBox(const std::string& text, std::optional<Box>& clip) {
   return true;
 }
 
-/// The report's entry of one shadow surface (face_index: 1-based, in the order written).
-nlohmann::json surfaceJson(const ShadowVolume& v, const Contour& c, const Model& model, int faceIndex) {
-  nlohmann::json j = {{"face_index", faceIndex},
-                      {"name", occ::shadowVolumeName(v, model)},
-                      {"kind", toString(v.kind)},
-                      {"occlusion_count", v.occlusion},
-                      {"source_face", model.faces[v.sourceFace].sourceIndex + 1},
-                      {"against_face_normal", c.againstFaceNormal},
-                      {"contour_degree", c.xyz.degree},
-                      {"contour_poles", c.xyz.poleCount()},
-                      {"contour_length", c.length}};
-  if (v.part >= 0) j["clip_part"] = v.part + 1;
-  const glm::dvec3 p0 = v.surface.eval(v.surface.u0(), v.surface.v0());
-  const glm::dvec3 p1 = v.surface.eval(v.surface.u1(), v.surface.v0());
-  j["contour_start"] = {p0.x, p0.y, p0.z};
-  j["contour_end"] = {p1.x, p1.y, p1.z};
-  if (v.sourceEdge >= 0) {
-    j["source_edge"] = v.sourceEdge + 1;
-    j["edge_interval"] = {c.ta, c.tb};
-  }
-  if (v.otherFace >= 0) j["other_face"] = model.faces[v.otherFace].sourceIndex + 1;
-  if (v.kind == ContourKind::Silhouette) {
-    j["max_residual"] = c.maxResidual;
-    j["max_distance"] = c.maxDistance;
-  }
-  return j;
-}
-
-/// The report's "lights": per light its contour statistics, surfaces and loops (the loops'
-/// members are the surfaces' face indices).
-nlohmann::json volumeLightsJson(const ContourJob& job, const ShadowVolumeSet& set) {
-  const Model& model = job.read.model;
-  nlohmann::json lightsJson = nlohmann::json::array();
-  int faceIndex = 0;
-  size_t next = 0;  // set.surfaces are light by light
-  for (size_t li = 0; li < job.runs.size(); ++li) {
-    const LightRun& run = job.runs[li];
-    nlohmann::json surfaces = nlohmann::json::array();
-    std::vector<std::vector<int>> facesOfContour(run.result.contours.size());
-    for (; next < set.surfaces.size() && set.surfaces[next].light == static_cast<int>(li); ++next) {
-      const ShadowVolume& v = set.surfaces[next];
-      facesOfContour[v.contour].push_back(++faceIndex);
-      surfaces.push_back(surfaceJson(v, run.result.contours[v.contour], model, faceIndex));
-    }
-    nlohmann::json loops = nlohmann::json::array();
-    int open = 0;
-    for (const ContourLoop& L : run.result.loops) {
-      nlohmann::json members = nlohmann::json::array(), ends = nlohmann::json::array();
-      for (int k : L.contours)
-        for (int f : facesOfContour[k]) members.push_back(f);
-      for (const auto& p : L.openEnds) ends.push_back({p.x, p.y, p.z});
-      if (!L.closed) ++open;
-      loops.push_back({{"surfaces", members}, {"closed", L.closed}, {"max_gap", L.maxGap}, {"open_ends", ends}, {"why", L.why}});
-    }
-    nlohmann::json lj = contourStatsJson(run, model);
-    lj["spec"] = run.spec.text;
-    lj["surfaces"] = surfaces;
-    lj["loops"] = loops;
-    lj["open_loops"] = open;
-    lightsJson.push_back(lj);
-  }
-  return lightsJson;
-}
-
 }  // namespace
 
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
@@ -117,15 +55,11 @@ CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
   return cmd;
 }
 
-int runVolume(const VolumeOptions& vo) {
+int computeVolume(const VolumeOptions& vo, VolumeRun& run) {
   const SilhouettesOptions& options = vo.contour;
-  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}}, {"--report", options.report, {}}},
-                                        {options.model, options.scene});
-      code != kExitOk)
-    return code;
   // --clip-box: six numbers, lo < hi, checked before reading; containing the model, after.
-  std::optional<Box> clip;
-  if (!parseClipBox(vo.clipBox, clip)) return kExitUsage;
+  if (!parseClipBox(vo.clipBox, run.clip)) return kExitUsage;
+  const std::optional<Box>& clip = run.clip;
   auto checkClip = [&](const Model& m) {
     if (clip && !(clip->contains(m.box.lo, kClipContainsRel * m.box.diagonal()) &&
                   clip->contains(m.box.hi, kClipContainsRel * m.box.diagonal()))) {
@@ -136,60 +70,62 @@ int runVolume(const VolumeOptions& vo) {
     }
     return static_cast<int>(kExitOk);
   };
-  ContourJob job;
+  ContourJob& job = run.job;
   if (const int code = runContourJob(options, {options.output, options.report}, job, checkClip); code != kExitOk) return code;
   const Model& model = job.read.model;
-  const double length = castLength(model.box);
+  run.length = castLength(model.box);
 
   // Cast every contour (sv::castShadowVolumes); the surfaces are numbered in the order they are
   // written, which is the order TopExp_Explorer meets them in OUT.step (compound by compound).
   auto t0 = std::chrono::steady_clock::now();
-  ShadowVolumeSet set;
   std::vector<Light> lights;
   std::vector<std::string> specs;
   std::vector<const LightContours*> contours;
-  for (const LightRun& run : job.runs) {
-    lights.push_back(run.spec.light);
-    specs.push_back(run.spec.text);
-    contours.push_back(&run.result);
+  for (const LightRun& r : job.runs) {
+    lights.push_back(r.spec.light);
+    specs.push_back(r.spec.text);
+    contours.push_back(&r.result);
   }
-  castShadowVolumes(model, lights, contours, length, clip, nullptr, set);
-  const std::vector<occ::SurfaceGroup> groups = occ::shadowVolumeGroups(set, model, specs);
-  const nlohmann::json lightsJson = volumeLightsJson(job, set);
-  std::vector<std::string> castProblems;
-  for (const CastProblem& p : set.problems) {
+  castShadowVolumes(model, lights, contours, run.length, clip, nullptr, run.set);
+  run.groups = occ::shadowVolumeGroups(run.set, model, specs);
+  for (const CastProblem& p : run.set.problems) {
     const ShadowVolume v = shadowVolumeOf(job.runs[p.light].result.contours[p.contour], p.light, p.contour, p.part);  // to name it
-    castProblems.push_back(options.model + ": light " + std::to_string(p.light + 1) + ": " + occ::shadowVolumeName(v, model) + ": " + p.message);
+    run.castProblems.push_back(options.model + ": light " + std::to_string(p.light + 1) + ": " + occ::shadowVolumeName(v, model) + ": " + p.message);
   }
-  const size_t surfaceCount = set.surfaces.size();
-  const double castMs = msSince(t0);
+  run.castMs = msSince(t0);
+  return kExitOk;
+}
+
+int runVolume(const VolumeOptions& vo) {
+  const SilhouettesOptions& options = vo.contour;
+  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}}, {"--report", options.report, {}}},
+                                        {options.model, options.scene});
+      code != kExitOk)
+    return code;
+  VolumeRun run;
+  if (const int code = computeVolume(vo, run); code != kExitOk) return code;
+  const ContourJob& job = run.job;
 
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
-  t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   const occ::WriteResult written =
-      occ::writeSurfacesStep(options.output, groups, vo.withModel ? options.model : std::string());
+      occ::writeSurfacesStep(options.output, run.groups, vo.withModel ? options.model : std::string());
   if (!written.ok()) {
     reportError(written.message);
     return kExitOutput;
   }
   const double writeMs = msSince(t0);
-  const int code = castProblems.empty() ? partialCode(job) : kExitPartial;
+  const int code = run.code();
   if (!options.report.empty()) {
-    nlohmann::json report = reportHead(job, options);
-    if (clip) report["clip_box"] = {clip->lo.x, clip->lo.y, clip->lo.z, clip->hi.x, clip->hi.y, clip->hi.z};
-    else report["ruling_length"] = length;
-    report["with_model"] = vo.withModel;
-    report["cast_problems"] = castProblems;
-    report["lights"] = lightsJson;
-    report["timing_ms"] = {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", castMs}, {"write", writeMs}};
+    nlohmann::json report = volumeReport(run, vo, writeMs);
     if (const int failed = writeReport(options, report, code); failed != kExitOk) return failed;
   }
   reportWritten(options, job, options.output,
-                counted(surfaceCount, "shadow surface") + " of " + counted(groups.size(), "light") +
+                counted(run.set.surfaces.size(), "shadow surface") + " of " + counted(run.groups.size(), "light") +
                     (vo.withModel ? " and the model" : ""));
   if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
   reportPartial(job, options);
-  for (const std::string& p : castProblems) reportError(p);
+  for (const std::string& p : run.castProblems) reportError(p);
   return code;
 }
 

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "light_spec.h"
+#include "occ_bridge/step_reader.h"
 #include "shadowvol/cancel.h"
 #include "shadowvol/silhouette.h"
 
@@ -54,6 +56,19 @@ struct RunContext {
   bool readingAbandoned = false;
 };
 
+/// Sends this thread's reportError lines to `sink` (none: stderr) while it lives: run() holds
+/// one for its call; a caller of a command's typed run (command_runs.h) holds its own.
+class ErrorSinkScope {
+ public:
+  explicit ErrorSinkScope(const ErrorSink& sink);
+  ~ErrorSinkScope();
+  ErrorSinkScope(const ErrorSinkScope&) = delete;
+  ErrorSinkScope& operator=(const ErrorSinkScope&) = delete;
+
+ private:
+  const ErrorSink* previous_;
+};
+
 /// "shadowvol 0.1.0 (OpenCASCADE 7.6.3)": the project's and OpenCASCADE's versions.
 std::string versionText();
 
@@ -86,11 +101,17 @@ int runInfo(const InfoOptions& options);
 /// [--report R.json] [--threads N] [--scene FILE]`: interior silhouettes of every face for
 /// every light, written as one STEP curve group per light plus an optional JSON report.
 struct SilhouettesOptions {
-  std::string model;                ///< path of the STEP file
+  std::string model;                ///< path of the STEP file (with `source`: the name of the text)
+  /// The model as text (the Python module's STEP or BREP text); null: the file `model`.
+  const occ::ModelSource* source = nullptr;
   std::vector<std::string> lights;  ///< light specs from the command line (override the scene's)
+  /// Lights parsed by the caller (the Python module: spec strings and directions given as
+  /// numbers), used instead of `lights` when not empty; one not ok is reported as --light's.
+  std::vector<LightSpecResult> lightValues;
   std::string output;               ///< CURVES.step
   double tol = 1e-7;                ///< relative to the model's bounding-box diagonal
   std::string report;               ///< R.json; empty = none
+  bool reportReturned = false;      ///< the report is returned as a value (messages say "listed in the report")
   int threads = 0;                  ///< 0 = all hardware threads
   std::string cache;                ///< --cache DIR: the model cache (empty: SHADOWVOL_CACHE, else none)
   std::string scene;                ///< scene preset; its lights are used when no --light is given

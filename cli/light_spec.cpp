@@ -87,6 +87,12 @@ LightSpecResult parseLightSpec(const std::string& text) {
     r.ok = true;
     return r;
   }
+  return directionalLightSpec(v, t);
+}
+
+LightSpecResult directionalLightSpec(const glm::dvec3& v, const std::string& text) {
+  LightSpecResult r;
+  r.spec.text = text;
   // Scale by the largest component first so that the length neither overflows nor underflows.
   const double m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
   if (!(m > 0.0)) {

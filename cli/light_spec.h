@@ -29,6 +29,10 @@ struct LightSpecResult {
 /// Parse one light spec. Never throws.
 LightSpecResult parseLightSpec(const std::string& text);
 
+/// The directional light travelling along v (any non-zero length, scaled to unit length) as
+/// parseLightSpec gives "dir:X,Y,Z", with `text` as its spec (a caller holding the numbers).
+LightSpecResult directionalLightSpec(const glm::dvec3& v, const std::string& text);
+
 /// Parse "X,Y,Z" (three finite decimal numbers). On failure returns false and sets error.
 bool parseVector3(const std::string& text, glm::dvec3& out, std::string& error);
 

@@ -29,21 +29,13 @@ namespace sv::cli {
 namespace {
 
 /// The sink of the run() in progress on this thread (null: stderr). Per thread, set for the
-/// duration of one run() by SinkScope: two runs on two threads each report to their own.
+/// duration of one run() by ErrorSinkScope: two runs on two threads each report to their own.
 thread_local const ErrorSink* tSink = nullptr;
 
-class SinkScope {
- public:
-  explicit SinkScope(const ErrorSink& sink) : previous_(tSink) { tSink = sink ? &sink : nullptr; }
-  ~SinkScope() { tSink = previous_; }
-  SinkScope(const SinkScope&) = delete;
-  SinkScope& operator=(const SinkScope&) = delete;
-
- private:
-  const ErrorSink* previous_;
-};
-
 }  // namespace
+
+ErrorSinkScope::ErrorSinkScope(const ErrorSink& sink) : previous_(tSink) { tSink = sink ? &sink : nullptr; }
+ErrorSinkScope::~ErrorSinkScope() { tSink = previous_; }
 
 void reportError(const std::string& message) {
   std::string line = "shadowvol: " + message;
@@ -67,7 +59,7 @@ int run(const std::vector<std::string>& args) {
 }
 
 int run(const std::vector<std::string>& args, RunContext& context) {
-  const SinkScope sink(context.errors);
+  const ErrorSinkScope sink(context.errors);
   CLI::App app{"shadowvol: silhouettes and shadow volumes of trimmed B-spline models", "shadowvol"};
   app.require_subcommand(1);
   app.set_version_flag("--version", versionText());

@@ -24,6 +24,9 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
 #include <cctype>
 #include <chrono>
 #include <condition_variable>
@@ -42,7 +45,9 @@
 #include <string>
 #include <vector>
 
+#include "command_runs.h"
 #include "commands.h"
+#include "report_json.h"
 #include "light_spec.h"
 #include "occ_bridge/brep_exchange.h"
 #include "occ_bridge/step_reader.h"
@@ -382,12 +387,28 @@ std::string textOrJoined(const py::handle& v, const char* sep, size_t count, boo
 
 bool isNumber(const py::handle& h) { return py::isinstance<py::float_>(h) || py::isinstance<py::int_>(h); }
 
-/// Light specs from a spec string, a direction (three numbers: dir:X,Y,Z), or a list of them.
-std::vector<std::string> lightSpecs(const py::handle& lights) {
-  std::vector<std::string> out;
+/// A light argument as the worker turns it into a LightSpec: a spec string, or three numbers
+/// (a direction, "dir:X,Y,Z" in the report).
+struct LightArgument {
+  std::string text;
+  std::optional<glm::dvec3> direction;
+};
+
+/// "X,Y,Z" of a vector ("%.17g": exact round trip), as the command's spec of a direction.
+std::string vectorText(const glm::dvec3& v) { return number(v.x) + "," + number(v.y) + "," + number(v.z); }
+
+/// The lights argument: a spec string, a direction (three numbers), or a list of them.
+std::vector<LightArgument> lightArguments(const py::handle& lights) {
+  std::vector<LightArgument> out;
   if (lights.is_none()) return out;
-  auto one = [](const py::handle& l) { return py::isinstance<py::str>(l) ? py::cast<std::string>(l) : "dir:" + vectorText(l, "light"); };
-  if (py::isinstance<py::str>(lights)) return {py::cast<std::string>(lights)};
+  auto one = [](const py::handle& l) {
+    if (py::isinstance<py::str>(l)) return LightArgument{py::cast<std::string>(l), std::nullopt};
+    const py::sequence v = py::reinterpret_borrow<py::sequence>(l);
+    if (!py::isinstance<py::sequence>(l) || py::len(v) != 3)
+      throw py::type_error("light: expected 'X,Y,Z' or a sequence of three numbers");
+    return LightArgument{{}, glm::dvec3(py::cast<double>(v[0]), py::cast<double>(v[1]), py::cast<double>(v[2]))};
+  };
+  if (py::isinstance<py::str>(lights)) return {one(lights)};
   const py::sequence s = py::reinterpret_borrow<py::sequence>(lights);
   if (!py::isinstance<py::sequence>(lights)) throw py::type_error("lights: expected a spec string, a direction or a list of them");
   if (py::len(s) == 3 && isNumber(s[0])) return {one(lights)};
@@ -407,6 +428,144 @@ std::vector<std::string> directions(const py::handle& dirs) {
   return out;
 }
 
+/// A report (nlohmann::json) as Python values: objects as dicts, arrays as lists, numbers as
+/// int or float as json.loads would give them (a non-finite number as None, as it is written).
+py::object toPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: {
+      const double v = j.get<double>();
+      return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+    }
+    case nlohmann::json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const nlohmann::json& v : j) l.append(toPython(v));
+      return std::move(l);
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = toPython(it.value());
+      return std::move(d);
+    }
+    default: return py::none();
+  }
+}
+
+/// One call of a command function on the commands' typed runs (command_runs.h): the model's
+/// source, the token, the progress callback and the lines the command reported.
+struct CommandCall {
+  sv::occ::ModelSource source;
+  std::vector<std::string> lines;  ///< the command's error and warning lines
+  sv::CancelToken token;           ///< stops the run: KeyboardInterrupt, timeout= (a deadline)
+  py::object progress = py::none();  ///< progress=: called on the calling thread, in order
+
+  /// The model argument (see the file comment): a STEP path as it is (the file's checks and
+  /// messages), STEP text named "<name>.step", BREP text or a BREP file or a shape named `name`.
+  void setModel(const py::handle& input, const std::string& name) {
+    using Kind = sv::occ::ModelSource::Kind;
+    if (py::hasattr(input, "exportBrepToString")) {
+      source = {Kind::BrepText, py::cast<std::string>(input.attr("exportBrepToString")()), name};
+      return;
+    }
+    std::string text;
+    if (py::isinstance<py::bytes>(input))
+      text = py::cast<std::string>(input);
+    else if (py::isinstance<py::str>(input) || py::hasattr(input, "__fspath__"))
+      text = py::cast<std::string>(py::module_::import("os").attr("fsdecode")(input));
+    else
+      throw py::type_error("model: expected a path, STEP or BREP text, or an object with exportBrepToString() (got " +
+                           py::cast<std::string>(py::str(input.get_type())) + ")");
+    if (text.find('\n') != std::string::npos) {
+      source = looksLikeStep(text) ? sv::occ::ModelSource{Kind::StepText, std::move(text), name + ".step"}
+                                   : sv::occ::ModelSource{Kind::BrepText, std::move(text), name};
+      return;
+    }
+    if (!(endsWithNoCase(text, ".brep") || endsWithNoCase(text, ".brp"))) {
+      source = {Kind::StepFile, text, {}};
+      return;
+    }
+    std::error_code ec;
+    if (!fs::is_regular_file(text, ec))
+      raiseError(sv::cli::kExitInput, {"shadowvol: " + text + ": " + (fs::exists(text, ec) ? "not a regular file" : "no such file")});
+    bool ok = false;
+    std::string brep = readFile(text, ok);
+    if (!ok) raiseError(sv::cli::kExitInput, {"shadowvol: " + text + ": cannot open the file for reading"});
+    source = {Kind::BrepText, std::move(brep), name};
+  }
+
+  /// The options every contour command shares, for `command` (named in the report's
+  /// command_line): the model, the lights (spec strings or directions), scene, tol, threads,
+  /// face_timeout; the report returned, not written.
+  void contourOptions(sv::cli::SilhouettesOptions& o, const std::string& command, const std::vector<LightArgument>& lights,
+                      const std::optional<std::string>& scene, std::optional<double> tol, std::optional<int> threads,
+                      std::optional<double> faceTimeout) const {
+    o.model = source.name();
+    if (source.kind != sv::occ::ModelSource::Kind::StepFile) o.source = &source;
+    o.commandLine = {"python", "shadowvol." + command, o.model};
+    if (scene) o.scene = *scene;
+    if (tol) o.tol = *tol;
+    if (threads) o.threads = *threads;
+    if (faceTimeout) o.faceTimeout = *faceTimeout;
+    o.reportReturned = true;
+    o.quiet = true;
+    for (const LightArgument& l : lights)
+      o.lightValues.push_back(l.direction ? sv::cli::directionalLightSpec(*l.direction, "dir:" + vectorText(*l.direction))
+                                          : sv::cli::parseLightSpec(l.text));
+  }
+
+  /// Run `body` (a command's typed run, given the run's context) on a thread of its own while
+  /// this one, without the GIL, waits (waitFor: progress handed on in order, KeyboardInterrupt
+  /// and timeout= cancel the token; the run stops at its next check, also while OpenCASCADE
+  /// reads, whose reading is then left to finish on its own thread). The body's reportError
+  /// lines go to `lines`. Raises unless it returns 0 or 4.
+  int run(const std::function<int(sv::cli::RunContext&)>& body, std::optional<double> timeout) {
+    startTimeout(token, timeout);
+    struct Shared : Channel {
+      int code = sv::cli::kExitOk;
+      std::string thrown;
+      std::vector<std::string> lines;
+    };
+    auto shared = std::make_shared<Shared>();
+    sv::cli::RunContext context;
+    context.cancel = &token;
+    context.errors = [shared](const std::string& line) {
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+      shared->lines.push_back(line);
+    };
+    if (!progress.is_none()) context.progress = Channel::progressInto(shared);
+    std::thread worker([&body, &context, shared] {
+      try {
+        const sv::cli::ErrorSinkScope sink(context.errors);
+        shared->code = body(context);
+      } catch (const std::exception& e) {
+        shared->thrown = e.what();
+      }
+      shared->finish();
+    });
+    const WaitEnd end = waitFor(*shared, token, progress, false);
+    {
+      py::gil_scoped_release release;
+      worker.join();
+    }
+    lines = shared->lines;
+    raiseIfStopped(end, timeout, lines);
+    if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
+    if (!returns(shared->code)) raiseError(shared->code, lines);
+    return shared->code;
+  }
+
+  py::dict result(int code, const nlohmann::json& report) const {
+    py::dict d;
+    d["report"] = toPython(report);
+    d["partial"] = code == sv::cli::kExitPartial;
+    d["warnings"] = lines;
+    return d;
+  }
+};
+
 /// The options every command shares, appended when given (absent: the command's defaults).
 struct Common {
   std::optional<double> tol, faceTimeout;
@@ -419,8 +578,15 @@ struct Common {
 };
 
 void appendLights(std::vector<std::string>& a, const py::handle& lights, const std::optional<std::string>& scene) {
-  for (const std::string& l : lightSpecs(lights)) a.insert(a.end(), {"--light", l});
+  for (const LightArgument& l : lightArguments(lights)) a.insert(a.end(), {"--light", l.direction ? "dir:" + vectorText(*l.direction) : l.text});
   if (scene) a.insert(a.end(), {"--scene", *scene});
+}
+
+/// A BREP output that could not be made: reported as the command reports an output it could
+/// not write (exit 5).
+int outputFailed(const std::string& message) {
+  sv::cli::reportError(message);
+  return sv::cli::kExitOutput;
 }
 
 py::dict shapeDict(const sv::occ::BrepShape& s) {
@@ -437,23 +603,35 @@ py::dict shapeDict(const sv::occ::BrepShape& s) {
 
 py::dict silhouettesCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
                      std::optional<double> faceTimeout, std::optional<std::string> scene, std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("curves.step"), rep = call.folder.file("curves.json");
-  std::vector<std::string> a{"silhouettes", call.model, "-o", out, "--report", rep};
-  appendLights(a, lights, scene);
-  Common{tol, faceTimeout, threads}.append(a);
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  const sv::occ::StepAsBrep shapes = call.shapes(out);
+  sv::cli::SilhouettesOptions o;
+  call.contourOptions(o, "silhouettes", lightArguments(lights), scene, tol, threads, faceTimeout);
+  // `shadowvol silhouettes` to its outputs (computeSilhouettes); the curves as BREP shapes.
+  sv::cli::ContourJob job;
+  sv::occ::StepAsBrep shapes;
+  nlohmann::json report;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeSilhouettes(o, job); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        const auto t0 = std::chrono::steady_clock::now();
+        shapes = sv::occ::curvesAsBrep(sv::cli::silhouetteCurveGroups(job));
+        if (!shapes.ok()) return outputFailed(shapes.message);
+        report = sv::cli::silhouettesReport(job, o, sv::cli::msSince(t0));
+        sv::cli::stampReport(report, sv::cli::partialCode(job));
+        return sv::cli::reportPartial(job, o);
+      },
+      timeout);
   py::list perLight;
-  const py::list lightReports = report["lights"];
   for (size_t i = 0; i < shapes.shapes.size(); ++i) {
     py::dict d = shapeDict(shapes.shapes[i]);
     py::list names;
-    if (i < py::len(lightReports))
-      for (const py::handle c : lightReports[i]["curves"]) names.append(c["name"]);
+    if (i < report["lights"].size())
+      for (const nlohmann::json& c : report["lights"][i]["curves"]) names.append(c["name"].get<std::string>());
     d["curves"] = names;  // the report's curves, in the compound's order
     perLight.append(d);
   }
@@ -465,24 +643,39 @@ py::dict silhouettesCommand(const py::object& model, const py::object& lights, s
 py::dict volumeCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
                 std::optional<double> faceTimeout, std::optional<std::string> scene, const py::object& clipBox, bool withModel,
                 std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("volume.step"), rep = call.folder.file("volume.json");
-  std::vector<std::string> a{"volume", call.model, "-o", out, "--report", rep};
-  appendLights(a, lights, scene);
-  Common{tol, faceTimeout, threads}.append(a);
-  if (!clipBox.is_none()) a.insert(a.end(), {"--clip-box", textOrJoined(clipBox, ",", 6, false, "clip_box")});
-  if (withModel) a.push_back("--with-model");
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  const sv::occ::StepAsBrep shapes = call.shapes(out);
-  const size_t lightCount = py::len(report["lights"]);
+  sv::cli::VolumeOptions vo;
+  call.contourOptions(vo.contour, "volume", lightArguments(lights), scene, tol, threads, faceTimeout);
+  if (!clipBox.is_none()) vo.clipBox = textOrJoined(clipBox, ",", 6, false, "clip_box");
+  vo.withModel = withModel;
+  // `shadowvol volume` to its outputs (computeVolume); the surfaces (and the model) as BREP.
+  sv::cli::VolumeRun run;
+  sv::occ::StepAsBrep shapes;
+  nlohmann::json report;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        sv::cli::SilhouettesOptions& o = vo.contour;
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeVolume(vo, run); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        const auto t0 = std::chrono::steady_clock::now();
+        shapes = sv::occ::surfacesAsBrep(run.groups, withModel ? &call.source : nullptr);
+        if (!shapes.ok()) return outputFailed(shapes.message);
+        report = sv::cli::volumeReport(run, vo, sv::cli::msSince(t0));
+        sv::cli::stampReport(report, run.code());
+        sv::cli::reportPartial(run.job, o);
+        for (const std::string& p : run.castProblems) sv::cli::reportError(p);
+        return run.code();
+      },
+      timeout);
   py::list perLight;
   py::dict r = call.result(code, report);
   for (size_t i = 0; i < shapes.shapes.size(); ++i) {
     py::dict d = shapeDict(shapes.shapes[i]);
-    if (i < lightCount)
+    if (i < run.groups.size())
       perLight.append(d);
     else
       r["model"] = d;
@@ -631,9 +824,10 @@ PyModel readStepTyped(const std::string& path, std::optional<int> threads, bool 
 
 std::vector<sv::Light> typedLights(const py::handle& lights) {
   std::vector<sv::Light> out;
-  for (const std::string& text : lightSpecs(lights)) {
-    const sv::cli::LightSpecResult l = sv::cli::parseLightSpec(text);
-    if (!l.ok) throw py::value_error("light '" + text + "': " + l.error);
+  for (const LightArgument& a : lightArguments(lights)) {
+    const sv::cli::LightSpecResult l = a.direction ? sv::cli::directionalLightSpec(*a.direction, "dir:" + vectorText(*a.direction))
+                                                   : sv::cli::parseLightSpec(a.text);
+    if (!l.ok) throw py::value_error("light '" + l.spec.text + "': " + l.error);
     out.push_back(l.spec.light);
   }
   if (out.empty()) throw py::value_error("lights: give at least one light");

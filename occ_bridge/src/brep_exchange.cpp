@@ -8,6 +8,10 @@
 #include <TopTools_FormatVersion.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS_Shape.hxx>
+#include <TCollection_ExtendedString.hxx>
+#include <TDocStd_Document.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
 
 #include <sstream>
@@ -21,36 +25,10 @@ namespace sv::occ {
 
 using detail::guarded;
 
-namespace {
-/// Every BREP text of BRepTools::Write starts with this header (after an optional
-/// "DBRep_DrawableShape" line, as Draw writes), within its first bytes.
-constexpr const char* kBrepHeader = "CASCADE Topology V";
-constexpr size_t kBrepHeaderProbe = 256;
-}  // namespace
-
 WriteResult writeBrepAsStep(const std::string& brep, const std::string& path, const std::string& label) {
-  // BRepTools::Read prints to std::cout and accepts anything without its header: check it here.
-  if (brep.substr(0, kBrepHeaderProbe).find(kBrepHeader) == std::string::npos)
-    return {WriteStatus::InvalidInput, label + ": not BREP text (no '" + std::string(kBrepHeader) + "' header)"};
-
-  // Parse the text; a shape with neither a face nor an edge has nothing to compute on.
   TopoDS_Shape shape;
-  std::string error;
-  bool hasGeometry = false;
-  const bool parsed = guarded(
-      [&] {
-        const detail::QuietMessages quiet;
-        std::istringstream in(brep);
-        BRep_Builder builder;
-        BRepTools::Read(shape, in, builder);
-        hasGeometry = !shape.IsNull() && (TopExp_Explorer(shape, TopAbs_FACE).More() ||
-                                          TopExp_Explorer(shape, TopAbs_EDGE).More());
-      },
-      error);
-  if (!parsed) return {WriteStatus::InvalidInput, label + ": not BREP text (" + error + ")"};
-  if (shape.IsNull()) return {WriteStatus::InvalidInput, label + ": not BREP text (no shape in it)"};
-  if (!hasGeometry) return {WriteStatus::InvalidInput, label + ": the BREP shape has no face and no edge"};
-
+  if (const std::string problem = detail::parseBrepText(brep, label, shape); !problem.empty())
+    return {WriteStatus::InvalidInput, problem};
   // Write it as one top-level shape.
   return detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)&,
                                          std::string&) {
@@ -59,16 +37,15 @@ WriteResult writeBrepAsStep(const std::string& brep, const std::string& path, co
   });
 }
 
-StepAsBrep readStepAsBrep(const std::string& path) {
+namespace {
+
+/// Every top-level shape of `loaded` as BREP text with the attributes of its faces in map
+/// order (readStepAsBrep, documentAsBrep); `label` names the input in messages.
+StepAsBrep brepShapes(const detail::LoadedStep& loaded, const std::string& label) {
   StepAsBrep out;
-  ReadOptions options;
-  options.heal = false;  // the commands' outputs, read as written
-  detail::LoadedStep loaded = detail::loadStep(path, options);
   out.status = loaded.status;
   out.message = loaded.message;
   if (loaded.status != ReadStatus::Ok) return out;
-
-  // Every top-level shape as text, with the attributes of its faces in map order.
   std::string error;
   const bool ran = guarded(
       [&] {
@@ -95,9 +72,63 @@ StepAsBrep readStepAsBrep(const std::string& path) {
   if (!ran) {
     out.status = ReadStatus::Failed;
     out.shapes.clear();
-    out.message = path + ": writing the shapes as BREP text failed: " + error;
+    out.message = label + ": writing the shapes as BREP text failed: " + error;
   }
   return out;
+}
+
+}  // namespace
+
+StepAsBrep readStepAsBrep(const std::string& path) {
+  ReadOptions options;
+  options.heal = false;  // the commands' outputs, read as written
+  return brepShapes(detail::loadStep(path, options), path);
+}
+
+namespace detail {
+
+StepAsBrep documentAsBrep(const DocumentFiller& fill, const std::string& label) {
+  Handle(XCAFApp_Application) app;
+  Handle(TDocStd_Document) doc;
+  std::string error, inputError;
+  bool filled = false;
+  StepAsBrep out;
+  LoadedStep loaded;
+  const bool ran = guarded(
+      [&] {
+        app = XCAFApp_Application::GetApplication();
+        app->NewDocument(TCollection_ExtendedString("MDTV-XCAF"), doc);
+        filled = fill(XCAFDoc_DocumentTool::ShapeTool(doc->Main()), XCAFDoc_DocumentTool::ColorTool(doc->Main()), inputError);
+        if (filled) loaded = collectDocument(doc, label);
+      },
+      error);
+  if (ran && filled) out = brepShapes(loaded, label);
+  std::string ignored;
+  guarded([&] { if (!app.IsNull() && !doc.IsNull()) app->Close(doc); }, ignored);
+  if (!ran) out.message = label + ": building the shapes failed: " + error;
+  else if (!filled) out.message = label + ": " + inputError;
+  return out;
+}
+
+}  // namespace detail
+
+StepAsBrep curvesAsBrep(const std::vector<CurveGroup>& groups) {
+  return detail::documentAsBrep(detail::curveGroupsFiller(groups), "curves");
+}
+
+StepAsBrep surfacesAsBrep(const std::vector<SurfaceGroup>& groups, const ModelSource* appendModel,
+                          const std::string& appendModelName) {
+  detail::LoadedStep model;
+  if (appendModel != nullptr) {
+    model = detail::loadSource(*appendModel, ReadOptions{});
+    if (model.status != ReadStatus::Ok) {
+      StepAsBrep out;
+      out.status = model.status;
+      out.message = "cannot add the model: " + model.message;
+      return out;
+    }
+  }
+  return detail::documentAsBrep(detail::surfaceGroupsFiller(groups, model, appendModelName), "surfaces");
 }
 
 }  // namespace sv::occ

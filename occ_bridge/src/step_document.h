@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "occ_bridge/brep_exchange.h"
 #include "occ_bridge/step_writer.h"
+#include "step_loading.h"
 
 namespace sv::occ::detail {
 
@@ -41,5 +43,17 @@ void nameSubShape(const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_
 /// after it, one part (an edge on the B-spline curve) per curve named after the curve. Sets
 /// `error` and returns false on an invalid curve. Callers run UpdateAssemblies afterwards.
 bool addCurveGroups(const Handle(XCAFDoc_ShapeTool)& shapes, const std::vector<CurveGroup>& groups, std::string& error);
+
+/// What writeCurvesStep puts in its document (the groups must outlive the filler).
+DocumentFiller curveGroupsFiller(const std::vector<CurveGroup>& groups);
+
+/// What writeSurfacesStep puts in its document: one compound of faces per group, then the
+/// model's shape (when loaded: not null) named `modelName`, its faces keeping their names and
+/// colours. The arguments must outlive the filler.
+DocumentFiller surfaceGroupsFiller(const std::vector<SurfaceGroup>& groups, const LoadedStep& model, const std::string& modelName);
+
+/// Fill a document in memory and give its top-level shapes as readStepAsBrep gives those of a
+/// file, without writing one; `label` names the output in messages.
+StepAsBrep documentAsBrep(const DocumentFiller& fill, const std::string& label);
 
 }  // namespace sv::occ::detail

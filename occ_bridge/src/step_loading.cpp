@@ -1,6 +1,7 @@
 /// \file step_loading.cpp
 #include "step_loading.h"
 
+#include <BRepTools.hxx>
 #include <BRep_Builder.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Check.hxx>
@@ -37,6 +38,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <iterator>
 #include <system_error>
 #include <unordered_map>
@@ -44,6 +47,7 @@
 
 #include "heal_screen.h"
 #include "occt_guard.h"
+#include "quiet_messages.h"
 #include "shadowvol/tolerances.h"
 
 namespace sv::occ::detail {
@@ -277,6 +281,23 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+namespace {
+/// The header and trailer checks of checkStepFile on the first and last kStepProbeBytes of a
+/// text of `size` bytes, named `path` in messages.
+std::pair<ReadStatus, std::string> checkHeadAndTail(const std::string& path, const std::string& head,
+                                                    const std::string& tail) {
+  // Header: "ISO-10303-21" after an optional UTF-8 BOM and white space.
+  size_t p = head.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
+  if (head.compare(p, 12, "ISO-10303-21") != 0)
+    return {ReadStatus::NotStep, fail(path, "not a STEP file (no ISO-10303-21 header)")};
+  // Trailer: "END-ISO-10303-21" near the end; a file cut short has none.
+  if (tail.find("END-ISO-10303-21") == std::string::npos)
+    return {ReadStatus::Truncated, fail(path, "truncated STEP file (no END-ISO-10303-21 trailer)")};
+  return {ReadStatus::Ok, {}};
+}
+}  // namespace
+
 std::pair<ReadStatus, std::string> checkStepFile(const std::string& path) {
   // Existence and kind.
   std::error_code ec;
@@ -290,25 +311,23 @@ std::pair<ReadStatus, std::string> checkStepFile(const std::string& path) {
   if (size < 0) return {ReadStatus::FileUnreadable, fail(path, "cannot read the file")};
   if (size == 0) return {ReadStatus::NotStep, fail(path, "empty file, not a STEP file")};
 
-  // Header: "ISO-10303-21" after an optional UTF-8 BOM and white space.
+  // The first and last bytes.
   in.seekg(0);
   std::string head(static_cast<size_t>(std::min(size, kStepProbeBytes)), '\0');
   if (!in.read(head.data(), static_cast<std::streamsize>(head.size())))
     return {ReadStatus::FileUnreadable, fail(path, "cannot read the file")};
-  size_t p = head.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
-  while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p]))) ++p;
-  if (head.compare(p, 12, "ISO-10303-21") != 0)
-    return {ReadStatus::NotStep, fail(path, "not a STEP file (no ISO-10303-21 header)")};
-
-  // Trailer: "END-ISO-10303-21" near the end; a file cut short has none.
   const std::streamoff tailSize = std::min(size, kStepProbeBytes);
   in.seekg(size - tailSize);
   std::string tail(static_cast<size_t>(tailSize), '\0');
   if (!in.read(tail.data(), static_cast<std::streamsize>(tail.size())))
     return {ReadStatus::FileUnreadable, fail(path, "cannot read the file")};
-  if (tail.find("END-ISO-10303-21") == std::string::npos)
-    return {ReadStatus::Truncated, fail(path, "truncated STEP file (no END-ISO-10303-21 trailer)")};
-  return {ReadStatus::Ok, {}};
+  return checkHeadAndTail(path, head, tail);
+}
+
+std::pair<ReadStatus, std::string> checkStepText(const std::string& text, const std::string& label) {
+  if (text.empty()) return {ReadStatus::NotStep, fail(label, "empty text, not STEP")};
+  const size_t n = std::min(text.size(), static_cast<size_t>(kStepProbeBytes));
+  return checkHeadAndTail(label, text.substr(0, n), text.substr(text.size() - n));
 }
 
 namespace {
@@ -392,24 +411,30 @@ void healShape(TopoDS_Shape& shape, FaceAttributeMap& attributes, bool topologic
 }
 }  // namespace
 
-LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPass pass) {
-  LoadedStep out;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto [status, message] = checkStepFile(path);
-  if (status != ReadStatus::Ok) {
-    out.status = status;
-    out.message = message;
-    return out;
+namespace {
+/// Heal `shape` as loadStep does (options.heal, `pass`) — the attributes follow the faces
+/// through the healing history; the topological fixes run only when the screen finds what they
+/// would fix (heal_screen.h) or when asked for — and store it in `out` with status Ok.
+void healInto(LoadedStep& out, TopoDS_Shape shape, FaceAttributeMap attributes, const ReadOptions& options, HealPass pass) {
+  const auto tHeal = std::chrono::steady_clock::now();
+  std::string error;
+  if (options.heal) {
+    if (pass == HealPass::Screened && !guarded([&] { out.healDefect = healDefect(shape); }, error))
+      out.healDefect = "the screen failed: " + error;
+    healShape(shape, attributes, pass == HealPass::Full || !out.healDefect.empty());
   }
+  out.shape = shape;
+  out.attributes = std::move(attributes);
+  out.status = ReadStatus::Ok;
+  out.healMs = msSince(tHeal);
+}
+}  // namespace
 
-  // Reference cycles, from the text, before OpenCASCADE follows them.
-  if (const long id = fileReferenceCycle(path); id != 0) {
-    out.status = ReadStatus::ReadFailed;
-    out.message = fail(path, "malformed STEP file, not transferred: entity #" + std::to_string(id) +
-                                 " refers back to itself (a reference cycle)");
-    return out;
-  }
-
+namespace {
+/// loadStep's and loadStepText's parse (`read` fills the reader), transfer, collection and
+/// healing, after their checks; `path` names the input in messages, t0 is the read's start.
+LoadedStep parseStep(const std::string& path, const std::function<IFSelect_ReturnStatus(STEPCAFControl_Reader&)>& read,
+                     const ReadOptions& options, HealPass pass, std::chrono::steady_clock::time_point t0, LoadedStep out) {
   Handle(XCAFApp_Application) app;
   Handle(TDocStd_Document) doc;
   std::string error;
@@ -426,7 +451,7 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPas
         reader.SetColorMode(true);
         reader.SetNameMode(true);
         reader.SetLayerMode(false);
-        readStatus = reader.ReadFile(path.c_str());
+        readStatus = read(reader);
         if (readStatus == IFSelect_RetDone) broken = brokenStructure(reader.Reader().Model());
         out.parseMs = msSince(t0);
         const auto tTransfer = std::chrono::steady_clock::now();
@@ -484,20 +509,127 @@ LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPas
 
   out.transferMs += msSince(tCollect);
 
-  // Heal; attributes follow the faces through the healing history. The topological fixes run
-  // only when the screen finds what they would fix (heal_screen.h) or when asked for.
-  const auto tHeal = std::chrono::steady_clock::now();
-  FaceAttributeMap attributes = attributesOf(shape, collector);
-  if (options.heal) {
-    if (pass == HealPass::Screened && !guarded([&] { out.healDefect = healDefect(shape); }, error))
-      out.healDefect = "the screen failed: " + error;
-    healShape(shape, attributes, pass == HealPass::Full || !out.healDefect.empty());
+  healInto(out, shape, attributesOf(shape, collector), options, pass);
+  out.readMs = msSince(t0);
+  return out;
+}
+}  // namespace
+
+namespace {
+/// The checks before OpenCASCADE: false, `out` holding the failure, when `check` failed or the
+/// text has a reference cycle (`cycle`: the entity's id, 0 for none), which OpenCASCADE would
+/// follow without end; `what` is "file" or "text".
+bool passesChecks(LoadedStep& out, const std::pair<ReadStatus, std::string>& check, const std::function<long()>& cycle,
+                  const std::string& label, const std::string& what) {
+  if (check.first != ReadStatus::Ok) {
+    out.status = check.first;
+    out.message = check.second;
+    return false;
+  }
+  if (const long id = cycle(); id != 0) {
+    out.status = ReadStatus::ReadFailed;
+    out.message = fail(label, "malformed STEP " + what + ", not transferred: entity #" + std::to_string(id) +
+                                  " refers back to itself (a reference cycle)");
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPass pass) {
+  LoadedStep out;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!passesChecks(out, checkStepFile(path), [&path] { return fileReferenceCycle(path); }, path, "file")) return out;
+  return parseStep(path, [&path](STEPCAFControl_Reader& reader) { return reader.ReadFile(path.c_str()); }, options, pass, t0,
+                   std::move(out));
+}
+
+LoadedStep loadStepText(const std::string& text, const std::string& label, const ReadOptions& options, HealPass pass) {
+  LoadedStep out;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!passesChecks(out, checkStepText(text, label), [&text] { return referenceCycle(text); }, label, "text")) return out;
+  return parseStep(label,
+                   [&](STEPCAFControl_Reader& reader) {
+                     std::istringstream in(text);
+                     return reader.ChangeReader().ReadStream(label.c_str(), in);
+                   },
+                   options, pass, t0, std::move(out));
+}
+
+namespace {
+/// Every BREP text of BRepTools::Write starts with this header (after an optional
+/// "DBRep_DrawableShape" line, as Draw writes), within its first bytes.
+constexpr const char* kBrepHeader = "CASCADE Topology V";
+constexpr size_t kBrepHeaderProbe = 256;
+}  // namespace
+
+std::string parseBrepText(const std::string& brep, const std::string& label, TopoDS_Shape& shape) {
+  // BRepTools::Read prints to std::cout and accepts anything without its header: check it here.
+  if (brep.substr(0, kBrepHeaderProbe).find(kBrepHeader) == std::string::npos)
+    return label + ": not BREP text (no '" + std::string(kBrepHeader) + "' header)";
+
+  // Parse the text; a shape with neither a face nor an edge has nothing to compute on.
+  std::string error;
+  bool hasGeometry = false;
+  const bool parsed = guarded(
+      [&] {
+        const QuietMessages quiet;
+        std::istringstream in(brep);
+        BRep_Builder builder;
+        BRepTools::Read(shape, in, builder);
+        hasGeometry = !shape.IsNull() && (TopExp_Explorer(shape, TopAbs_FACE).More() ||
+                                          TopExp_Explorer(shape, TopAbs_EDGE).More());
+      },
+      error);
+  if (!parsed) return label + ": not BREP text (" + error + ")";
+  if (shape.IsNull()) return label + ": not BREP text (no shape in it)";
+  if (!hasGeometry) return label + ": the BREP shape has no face and no edge";
+  return {};
+}
+
+LoadedStep loadBrepText(const std::string& brep, const std::string& label, const ReadOptions& options) {
+  LoadedStep out;
+  const auto t0 = std::chrono::steady_clock::now();
+  TopoDS_Shape shape;
+  out.message = parseBrepText(brep, label, shape);
+  if (!out.message.empty()) {
+    out.status = ReadStatus::ReadFailed;
+    return out;
+  }
+  out.parseMs = msSince(t0);
+  out.roots = {shape};
+  out.rootNames = {std::string()};
+  healInto(out, shape, FaceAttributeMap(), options, HealPass::Screened);
+  out.readMs = msSince(t0);
+  return out;
+}
+
+LoadedStep loadSource(const ModelSource& source, const ReadOptions& options) {
+  switch (source.kind) {
+    case ModelSource::Kind::StepText: return loadStepText(source.data, source.label, options);
+    case ModelSource::Kind::BrepText: return loadBrepText(source.data, source.label, options);
+    case ModelSource::Kind::StepFile: break;
+  }
+  return loadStep(source.data, options);
+}
+
+LoadedStep collectDocument(const Handle(TDocStd_Document)& doc, const std::string& label) {
+  LoadedStep out;
+  TopoDS_Shape shape;
+  AttributeCollector collector{Handle(XCAFDoc_ShapeTool)(), Handle(XCAFDoc_ColorTool)()};
+  std::string error;
+  if (!guarded([&] { collectShapes(doc, out, collector, shape); }, error)) {
+    out.message = fail(label, "collecting the shapes failed: " + error);
+    return out;
+  }
+  if (shape.IsNull()) {
+    out.status = ReadStatus::NoShape;
+    out.message = fail(label, "no shape");
+    return out;
   }
   out.shape = shape;
-  out.attributes = std::move(attributes);
+  out.attributes = attributesOf(shape, collector);
   out.status = ReadStatus::Ok;
-  out.healMs = msSince(tHeal);
-  out.readMs = msSince(t0);
   return out;
 }
 

@@ -4,6 +4,7 @@
 /// for its faces (private to the bridge; the tests use it as the OpenCASCADE-side oracle).
 #include <NCollection_DataMap.hxx>
 #include <TopTools_ShapeMapHasher.hxx>
+#include <TDocStd_Document.hxx>
 #include <TopoDS_Shape.hxx>
 
 #include <array>
@@ -54,5 +55,28 @@ std::pair<ReadStatus, std::string> checkStepFile(const std::string& path);
 /// options.heal (as much of it as `pass` says). status is Ok, or the error status (NoShape when
 /// the transfer gives nothing; NoFaces is left to the caller).
 LoadedStep loadStep(const std::string& path, const ReadOptions& options, HealPass pass = HealPass::Screened);
+
+/// checkStepFile's header and trailer checks on STEP text held in memory, `label` naming it.
+std::pair<ReadStatus, std::string> checkStepText(const std::string& text, const std::string& label);
+
+/// loadStep on STEP text held in memory (STEPCAFControl_Reader reading a stream), `label`
+/// naming it in messages (in place of a path).
+LoadedStep loadStepText(const std::string& text, const std::string& label, const ReadOptions& options,
+                        HealPass pass = HealPass::Screened);
+
+/// Parse BREP text (BRepTools::Read) into `shape`: "" when it holds a face or an edge, else the
+/// one-line reason "<label>: not BREP text (...)" / "<label>: the BREP shape has no face and no edge".
+std::string parseBrepText(const std::string& brep, const std::string& label, TopoDS_Shape& shape);
+
+/// BREP text as loadStep gives a STEP file: one root without a name, no attributes, healed as
+/// options.heal says. ReadFailed with parseBrepText's reason for text that is not BREP.
+LoadedStep loadBrepText(const std::string& brep, const std::string& label, const ReadOptions& options);
+
+/// loadStep, loadStepText or loadBrepText, as `source` says (a file: no cache).
+LoadedStep loadSource(const ModelSource& source, const ReadOptions& options);
+
+/// The free shapes of an XCAF document built in memory, with their names and the attributes
+/// of their faces, as loadStep collects them from a file (no healing). Inside or outside guarded().
+LoadedStep collectDocument(const Handle(TDocStd_Document)& doc, const std::string& label);
 
 }  // namespace sv::occ::detail

@@ -1,6 +1,8 @@
 /// \file step_reader.cpp
 #include "occ_bridge/step_reader.h"
 
+#include <functional>
+
 #include <chrono>
 
 #include "model_cache.h"
@@ -41,14 +43,15 @@ const char* toString(CacheUse c) {
 
 namespace {
 
-ReadResult readStepFile(const std::string& path, const ReadOptions& options) {
+/// What `load` loads (a STEP file, STEP or BREP text; `path` names it) converted to the model.
+ReadResult readLoaded(const std::function<detail::LoadedStep()>& load, const std::string& path, const ReadOptions& options) {
   ReadResult r;
   // A crash inside OpenCASCADE becomes a reported failure (occt_signals.h); its own reports
   // (e.g. the parser's syntax errors) stay off stdout: the message says what matters.
   const detail::OcctSignalScope signals;
   const detail::QuietMessages quiet(Message_Alarm);
   // Read, transfer and heal.
-  detail::LoadedStep loaded = detail::loadStep(path, options);
+  detail::LoadedStep loaded = load();
   r.readMs = loaded.readMs;
   r.parseMs = loaded.parseMs;
   r.transferMs = loaded.transferMs;
@@ -97,7 +100,22 @@ ReadResult readStepFile(const std::string& path, const ReadOptions& options) {
   return r;
 }
 
+ReadResult readStepFile(const std::string& path, const ReadOptions& options) {
+  return readLoaded([&] { return detail::loadStep(path, options); }, path, options);
+}
+
 }  // namespace
+
+ReadResult readModel(const ModelSource& source, const ReadOptions& options) {
+  switch (source.kind) {
+    case ModelSource::Kind::StepText:
+      return readLoaded([&] { return detail::loadStepText(source.data, source.label, options); }, source.label, options);
+    case ModelSource::Kind::BrepText:
+      return readLoaded([&] { return detail::loadBrepText(source.data, source.label, options); }, source.label, options);
+    case ModelSource::Kind::StepFile: break;
+  }
+  return readStep(source.data, options);
+}
 
 ReadResult readStep(const std::string& path, const ReadOptions& options) {
   if (options.cacheDir.empty() || !options.probes.empty()) return readStepFile(path, options);

@@ -189,27 +189,19 @@ const char* toString(WriteStatus s) {
   return "?";
 }
 
-WriteResult writeCurvesStep(const std::string& path, const std::vector<CurveGroup>& groups) {
-  if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
-  return detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)&,
-                                 std::string& error) {
-    if (!detail::addCurveGroups(shapes, groups, error)) return false;
+namespace detail {
+
+DocumentFiller curveGroupsFiller(const std::vector<CurveGroup>& groups) {
+  return [&groups](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)&, std::string& error) {
+    if (!addCurveGroups(shapes, groups, error)) return false;
     shapes->UpdateAssemblies();
     return true;
-  });
+  };
 }
 
-WriteResult writeSurfacesStep(const std::string& path, const std::vector<SurfaceGroup>& groups,
-                              const std::string& appendModelFrom, const std::string& appendModelName) {
-  if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
-  detail::LoadedStep model;
-  if (!appendModelFrom.empty()) {
-    model = detail::loadStep(appendModelFrom, ReadOptions{});
-    if (model.status != ReadStatus::Ok && model.status != ReadStatus::Partial)
-      return failure(WriteStatus::InvalidInput, path, "cannot add the model: " + model.message);
-  }
-  return detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
-                                 std::string& error) {
+DocumentFiller surfaceGroupsFiller(const std::vector<SurfaceGroup>& groups, const LoadedStep& model, const std::string& modelName) {
+  return [&groups, &model, &modelName](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
+                                       std::string& error) {
     for (size_t g = 0; g < groups.size(); ++g) {
       // One compound of faces per group, each face on the natural domain of its surface.
       BRep_Builder builder;
@@ -222,7 +214,7 @@ WriteResult writeSurfacesStep(const std::string& path, const std::vector<Surface
           error = itemLabel(g, i, item.name) + ": invalid B-spline surface";
           return false;
         }
-        BRepBuilderAPI_MakeFace make(detail::toOcct(item.surface), Precision::Confusion());
+        BRepBuilderAPI_MakeFace make(toOcct(item.surface), Precision::Confusion());
         if (!make.IsDone()) {
           error = itemLabel(g, i, item.name) + ": cannot make a face of the surface";
           return false;
@@ -235,18 +227,37 @@ WriteResult writeSurfacesStep(const std::string& path, const std::vector<Surface
       const TDF_Label label = shapes->AddShape(compound, /*makeAssembly=*/false);
       setName(label, groups[g].name);
       for (size_t i = 0; i < faces.size(); ++i)
-        detail::nameSubShape(shapes, colors, label, faces[i], groups[g].items[i].name, groups[g].items[i].color);
+        nameSubShape(shapes, colors, label, faces[i], groups[g].items[i].name, groups[g].items[i].color);
     }
     if (!model.shape.IsNull()) {
       const TDF_Label label = shapes->AddShape(model.shape, /*makeAssembly=*/false);
-      setName(label, appendModelName);
+      setName(label, modelName);
       for (TopExp_Explorer ex(model.shape, TopAbs_FACE); ex.More(); ex.Next()) {
-        const detail::FaceAttributes* a = model.attributes.Seek(ex.Current());
-        if (a) detail::nameSubShape(shapes, colors, label, ex.Current(), a->name, a->color);
+        const FaceAttributes* a = model.attributes.Seek(ex.Current());
+        if (a) nameSubShape(shapes, colors, label, ex.Current(), a->name, a->color);
       }
     }
     return true;
-  });
+  };
+}
+
+}  // namespace detail
+
+WriteResult writeCurvesStep(const std::string& path, const std::vector<CurveGroup>& groups) {
+  if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
+  return detail::writeDocument(path, detail::curveGroupsFiller(groups));
+}
+
+WriteResult writeSurfacesStep(const std::string& path, const std::vector<SurfaceGroup>& groups,
+                              const std::string& appendModelFrom, const std::string& appendModelName) {
+  if (groups.empty()) return failure(WriteStatus::InvalidInput, path, "nothing to write (no group)");
+  detail::LoadedStep model;
+  if (!appendModelFrom.empty()) {
+    model = detail::loadStep(appendModelFrom, ReadOptions{});
+    if (model.status != ReadStatus::Ok && model.status != ReadStatus::Partial)
+      return failure(WriteStatus::InvalidInput, path, "cannot add the model: " + model.message);
+  }
+  return detail::writeDocument(path, detail::surfaceGroupsFiller(groups, model, appendModelName));
 }
 
 }  // namespace sv::occ

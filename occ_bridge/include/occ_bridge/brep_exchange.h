@@ -44,4 +44,14 @@ struct StepAsBrep {
 /// colours. Never throws.
 StepAsBrep readStepAsBrep(const std::string& path);
 
+/// The shapes writeCurvesStep writes for `groups`, as readStepAsBrep would give them back from
+/// the file — one compound of edges per group, named after it — built in memory: no file.
+StepAsBrep curvesAsBrep(const std::vector<CurveGroup>& groups);
+
+/// The shapes writeSurfacesStep writes for `groups` (and, when given, the model of `appendModel`
+/// after them, named `appendModelName`), as readStepAsBrep would give them back, built in
+/// memory: no file. Never throws.
+StepAsBrep surfacesAsBrep(const std::vector<SurfaceGroup>& groups, const ModelSource* appendModel = nullptr,
+                          const std::string& appendModelName = "model");
+
 }  // namespace sv::occ

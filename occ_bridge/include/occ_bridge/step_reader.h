@@ -104,4 +104,20 @@ struct ReadResult {
 /// Never throws for bad input.
 ReadResult readStep(const std::string& path, const ReadOptions& options = {});
 
+/// Where a model comes from: a STEP file, or STEP or BREP text held in memory (the Python
+/// module's inputs: text it was given, FreeCAD's `Part.Shape.exportBrepToString()`).
+struct ModelSource {
+  enum class Kind { StepFile, StepText, BrepText };
+  Kind kind = Kind::StepFile;
+  std::string data;   ///< the path (StepFile) or the text
+  std::string label;  ///< names a text in messages and in Model::source (a file: its path)
+  /// The name messages give the model: the path of a file, the label of a text.
+  const std::string& name() const { return kind == Kind::StepFile ? data : label; }
+};
+
+/// readStep for a file (the cache included); for text, the same checks, transfer, healing and
+/// conversion without any file (BREP text: one unnamed shape, no colours, a ReadFailed
+/// "<label>: not BREP text (...)" when it is not BREP). Never throws for bad input.
+ReadResult readModel(const ModelSource& source, const ReadOptions& options = {});
+
 }  // namespace sv::occ
