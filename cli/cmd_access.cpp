@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "command_runs.h"
+#include "report_json.h"
 #include "commands.h"
 #include "occ_bridge/piece_writer.h"
 #include "output_files.h"
@@ -40,8 +42,6 @@ constexpr double kSameDirection = 1e-6;
 constexpr int kExactCandidates = 3;
 /// --search: the estimated ranking entries written to the report.
 constexpr int kReportedEstimates = 20;
-/// The default cut-line tolerance of `access` (relative to the diagonal).
-constexpr double kAccessTol = 1e-6;
 
 const std::array<double, 3> kGreen{0.20, 0.72, 0.30}, kRed{0.85, 0.18, 0.16}, kBlue{0.20, 0.45, 0.90},
     kCyan{0.30, 0.80, 0.85}, kYellow{0.95, 0.80, 0.20}, kGrey{0.55, 0.55, 0.55};
@@ -200,7 +200,7 @@ nlohmann::json directionsReport(const Evaluation& ev, const ContourJob& job, std
 /// Per face: areas by class, the pieces, the pieces' sum against the face's own area; the
 /// pieces to write (named and coloured by class).
 nlohmann::json facesReport(const Evaluation& ev, const Model& model, bool mould, std::vector<occ::PieceFace>& write,
-                           nlohmann::json& undercutFaces, double& worstSum) {
+                           std::vector<std::string>& writeClasses, nlohmann::json& undercutFaces, double& worstSum) {
   const AccessResult& R = ev.result;
   std::vector<std::vector<size_t>> byFace(R.faceAreas.size());
   for (size_t i = 0; i < R.pieces.size(); ++i) byFace[R.pieces[i].face].push_back(i);
@@ -218,7 +218,7 @@ nlohmann::json facesReport(const Evaluation& ev, const Model& model, bool mould,
       byClass[c] += p.region.area;
       if (!inaccessible(c)) accessibleArea += p.region.area;
       nlohmann::json pj = {{"area", p.region.area}, {"class", c}, {"point", vec(p.point)}, {"clearance_uv", p.region.clearance}};
-      std::string label = c;
+      std::string label = c, named = c;
       std::array<double, 3> color = classColor(c);
       if (!p.draft.empty()) {
         // Draft analysis: the first direction's draft class names and colours the piece.
@@ -226,8 +226,10 @@ nlohmann::json facesReport(const Evaluation& ev, const Model& model, bool mould,
         pj["draft"] = dc;
         byDraft[dc] += p.region.area;
         label += " " + dc;
+        named = dc;
         color = draftColor(p.draft[0]);
       }
+      writeClasses.push_back(named);
       pieces.push_back(pj);
       write.push_back({p.face, p.region.loops, "face " + std::to_string(index) + " piece " + std::to_string(pieces.size()) + " " + label,
                        color});
@@ -313,49 +315,42 @@ bool evaluateAll(std::vector<Evaluation>& evals, const std::vector<std::vector<s
 }
 
 /// OUT.step, the parting lines and the report (all or none), the problems on stderr; the exit code.
-int writeOutputs(const SilhouettesOptions& options, bool solids, const std::string& partingPath, const ContourJob& job,
-                 const AccessResult& R, const std::vector<occ::PieceFace>& pieces,
-                 const std::vector<occ::CurveGroup>& curveGroups, nlohmann::json& report) {
+int writeOutputs(const AccessCommandOptions& ao, AccessRun& run) {
+  const SilhouettesOptions& options = ao.contour;
+  const ContourJob& job = run.job;
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
   std::error_code ec;
-  std::vector<std::string> warnings = R.problems, writeWarnings;
-  warnings.insert(warnings.end(), R.warnings.begin(), R.warnings.end());
-  const occ::WriteResult written = occ::writePiecesStep(options.output, job.read.model,
-                                                        std::filesystem::path(options.model).stem().string(), pieces, {}, solids,
-                                                        &writeWarnings);
+  std::vector<std::string> writeWarnings;
+  const occ::WriteResult written = occ::writePiecesStep(options.output, job.read.model, accessPartName(options), run.pieces, {},
+                                                        ao.solids, &writeWarnings);
   if (!written.ok()) {
     reportError(written.message);
     return kExitOutput;
   }
-  warnings.insert(warnings.end(), writeWarnings.begin(), writeWarnings.end());
-  report["warnings"] = warnings;
-  const occ::WriteResult lines = occ::writeCurvesStep(partingPath, curveGroups);
+  const occ::WriteResult lines = occ::writeCurvesStep(run.partingPath, run.partingLines);
   if (!lines.ok()) {
     std::filesystem::remove(options.output, ec);  // both outputs or neither
     reportError(lines.message);
     return kExitOutput;
   }
-  report["parting_lines_file"] = partingPath;
-  const int code = R.problems.empty() && writeWarnings.empty() ? partialCode(job) : kExitPartial;
+  const int code = finishAccessReport(run, writeWarnings, run.partingPath);
   if (!options.report.empty())
-    if (const int failed = writeReport(options, report, code); failed != kExitOk) {
-      std::filesystem::remove(partingPath, ec);
+    if (const int failed = writeReport(options, run.report, code); failed != kExitOk) {
+      std::filesystem::remove(run.partingPath, ec);
       return failed;
     }
   size_t curves = 0;
-  for (const occ::CurveGroup& g : curveGroups) curves += g.items.size();
+  for (const occ::CurveGroup& g : run.partingLines) curves += g.items.size();
   char share[32];
-  const double total = report.value("total_area", 0.0), accessible = report.value("accessible_area", 0.0);
+  const double total = run.report.value("total_area", 0.0), accessible = run.report.value("accessible_area", 0.0);
   std::snprintf(share, sizeof share, "%.1f%%", total > 0 ? 100 * accessible / total : 0.0);
   reportWritten(options, job, options.output,
-                counted(pieces.size(), "piece") + " of " + counted(job.read.model.faces.size(), "face") + ", " +
+                counted(run.pieces.size(), "piece") + " of " + counted(job.read.model.faces.size(), "face") + ", " +
                     share + " of the area accessible");
-  reportWritten(options, job, partingPath,
-                counted(curves, "parting-line curve") + " of " + counted(curveGroups.size(), "direction"));
+  reportWritten(options, job, run.partingPath,
+                counted(curves, "parting-line curve") + " of " + counted(run.partingLines.size(), "direction"));
   if (!options.report.empty()) reportWritten(options, job, options.report, std::string("report, status ") + statusOf(code));
-  for (const std::string& w : R.problems) reportError(options.model + ": " + w);
-  for (const std::string& w : writeWarnings) reportError(w);
-  reportPartial(job, options);
+  reportAccessProblems(options, run, writeWarnings);
   return code;
 }
 
@@ -376,6 +371,73 @@ std::vector<std::vector<size_t>> addSets(const std::vector<glm::dvec3>& dirs, bo
   else if (!dirs.empty())
     add(dirs);
   return sets;
+}
+
+/// A direction given as numbers (the Python module): non-zero, unit on success; `text` names it.
+bool checkDirection(const std::string& text, glm::dvec3& d) {
+  if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d))) {
+    reportError("--dir '" + text + "': zero-length direction");
+    return false;
+  }
+  d = glm::normalize(d);
+  return true;
+}
+
+/// -o, --parting-lines (default: OUT's name + "_parting_lines.step") and --report: checked
+/// before reading; the parting lines' path in `partingPath`.
+int checkAccessOutputs(const AccessCommandOptions& ao, std::string& partingPath) {
+  const SilhouettesOptions& options = ao.contour;
+  partingPath = ao.partingLines;
+  if (partingPath.empty()) {
+    const std::filesystem::path o(options.output);
+    partingPath = (o.parent_path() / (o.stem().string() + "_parting_lines.step")).string();
+  }
+  if (const std::string problem = outputProblem(partingPath); !problem.empty()) {
+    reportError(partingPath + ": " + problem);
+    return kExitOutput;
+  }
+  return checkOutputFiles({{"-o", options.output, {OutputFormat::Step}},
+                           {"--parting-lines", partingPath, {OutputFormat::Step}},
+                           {"--report", options.report, {}}},
+                          {options.model});
+}
+
+/// The report of the evaluation written (evals[best]) and, with --search, of every evaluation;
+/// without the write's warnings, parting_lines_file and status (finishAccessReport). Fills the
+/// pieces, their classes and the parting lines of `run` too.
+void accessReport(AccessRun& run, const AccessCommandOptions& ao, const SilhouettesOptions& options,
+                  const std::vector<Evaluation>& evals, size_t best, const PullSearchResult& search, double searchMs) {
+  const ContourJob& job = run.job;
+  const Model& model = job.read.model;
+  const Evaluation& ev = evals[best];
+  const AccessResult& R = ev.result;
+  const bool mould = ao.mould || ao.search;
+  nlohmann::json undercutFaces = nlohmann::json::array();
+  double worstSum = 0;
+  const nlohmann::json directionsJson = directionsReport(ev, job, run.partingLines);
+  const nlohmann::json faces = facesReport(ev, model, mould, run.pieces, run.pieceClasses, undercutFaces, worstSum);
+
+  nlohmann::json& report = run.report;
+  report = reportHead(job, options);
+  report["mode"] = mould ? "mould" : "access";
+  report["direction"] = vec(job.runs[ev.runs[0]].spec.light.v);
+  report["directions"] = directionsJson;
+  report["total_area"] = ev.totalArea;
+  report["accessible_area"] = ev.accessibleArea;
+  report["faces"] = faces;
+  report["parting_lines"] = directionsJson[0]["parting_lines"];
+  report["pieces_area_max_relative_difference"] = worstSum;
+  if (ao.draftAngle > 0) {
+    report["draft_angle"] = ao.draftAngle;
+    report["areas_by_draft"] = draftTotals(faces);
+  }
+  if (mould) {
+    report["undercut_area"] = ev.undercutArea;
+    report["undercut_faces"] = undercutFaces;
+  }
+  if (ao.search) searchReport(evals, job, search, report);
+  report["stats"] = statsReport(R.stats);
+  report["timing_ms"] = timingReport(evals, job, searchMs);
 }
 
 }  // namespace
@@ -415,11 +477,16 @@ CLI::App* addAccessCommand(CLI::App& app, AccessCommandOptions& options) {
   return cmd;
 }
 
-int runAccess(const AccessCommandOptions& ao) {
+int computeAccess(const AccessCommandOptions& ao, AccessRun& run) {
   SilhouettesOptions options = ao.contour;
   // Directions and outputs: checked before reading.
   std::vector<glm::dvec3> given;
-  for (const std::string& text : ao.dirs) {
+  for (const VectorArgument& a : ao.dirValues) {
+    glm::dvec3 d = a.value.value_or(glm::dvec3(0));
+    if (!(a.value ? checkDirection(a.text, d) : parseDirection(a.text, d))) return kExitUsage;
+    given.push_back(d);
+  }
+  for (const std::string& text : ao.dirValues.empty() ? ao.dirs : std::vector<std::string>{}) {
     glm::dvec3 d;
     if (!parseDirection(text, d)) return kExitUsage;
     given.push_back(d);
@@ -437,25 +504,13 @@ int runAccess(const AccessCommandOptions& ao) {
     reportError("--mould takes one --dir (the pull direction; its opposite is added)");
     return kExitUsage;
   }
-  std::string partingPath = ao.partingLines;
-  if (partingPath.empty()) {
-    const std::filesystem::path o(options.output);
-    partingPath = (o.parent_path() / (o.stem().string() + "_parting_lines.step")).string();
-  }
-  if (const std::string problem = outputProblem(partingPath); !problem.empty()) {
-    reportError(partingPath + ": " + problem);
-    return kExitOutput;
-  }
-  if (const int code = checkOutputFiles({{"-o", options.output, {OutputFormat::Step}},
-                                         {"--parting-lines", partingPath, {OutputFormat::Step}},
-                                         {"--report", options.report, {}}},
-                                        {options.model});
-      code != kExitOk)
-    return code;
+  // The outputs (none when the caller takes them as values: the Python module).
+  if (!options.output.empty())
+    if (const int code = checkAccessOutputs(ao, run.partingPath); code != kExitOk) return code;
   std::vector<std::vector<size_t>> sets = addSets(given, mould, options);
 
   // --search: the sphere ranked on the model once read; the best few become mould pairs.
-  ContourJob job;
+  ContourJob& job = run.job;
   PullSearchResult search;
   double searchMs = 0;
   auto afterRead = [&](const Model& model) {
@@ -506,34 +561,34 @@ int runAccess(const AccessCommandOptions& ao) {
   const Evaluation& ev = evals[best];
   const AccessResult& R = ev.result;
 
-  std::vector<occ::CurveGroup> curveGroups;
-  std::vector<occ::PieceFace> pieces;
-  nlohmann::json undercutFaces = nlohmann::json::array();
-  double worstSum = 0;
-  const nlohmann::json directionsJson = directionsReport(ev, job, curveGroups);
-  const nlohmann::json faces = facesReport(ev, model, mould, pieces, undercutFaces, worstSum);
+  run.result = R;
+  accessReport(run, ao, options, evals, best, search, searchMs);
+  return kExitOk;
+}
 
-  nlohmann::json report = reportHead(job, options);
-  report["mode"] = mould ? "mould" : "access";
-  report["direction"] = vec(job.runs[ev.runs[0]].spec.light.v);
-  report["directions"] = directionsJson;
-  report["total_area"] = ev.totalArea;
-  report["accessible_area"] = ev.accessibleArea;
-  report["faces"] = faces;
-  report["parting_lines"] = directionsJson[0]["parting_lines"];
-  report["pieces_area_max_relative_difference"] = worstSum;
-  if (ao.draftAngle > 0) {
-    report["draft_angle"] = ao.draftAngle;
-    report["areas_by_draft"] = draftTotals(faces);
-  }
-  if (mould) {
-    report["undercut_area"] = ev.undercutArea;
-    report["undercut_faces"] = undercutFaces;
-  }
-  if (ao.search) searchReport(evals, job, search, report);
-  report["stats"] = statsReport(R.stats);
-  report["timing_ms"] = timingReport(evals, job, searchMs);
-  return writeOutputs(options, ao.solids, partingPath, job, R, pieces, curveGroups, report);
+std::string accessPartName(const SilhouettesOptions& options) { return std::filesystem::path(options.model).stem().string(); }
+
+int finishAccessReport(AccessRun& run, const std::vector<std::string>& writeWarnings, const std::string& partingPath) {
+  std::vector<std::string> warnings = run.result.problems;
+  warnings.insert(warnings.end(), run.result.warnings.begin(), run.result.warnings.end());
+  warnings.insert(warnings.end(), writeWarnings.begin(), writeWarnings.end());
+  run.report["warnings"] = warnings;
+  run.report["parting_lines_file"] = partingPath;
+  const int code = run.result.problems.empty() && writeWarnings.empty() ? partialCode(run.job) : kExitPartial;
+  stampReport(run.report, code);
+  return code;
+}
+
+void reportAccessProblems(const SilhouettesOptions& options, const AccessRun& run, const std::vector<std::string>& writeWarnings) {
+  for (const std::string& w : run.result.problems) reportError(options.model + ": " + w);
+  for (const std::string& w : writeWarnings) reportError(w);
+  reportPartial(run.job, options);
+}
+
+int runAccess(const AccessCommandOptions& ao) {
+  AccessRun run;
+  if (const int code = computeAccess(ao, run); code != kExitOk) return code;
+  return writeOutputs(ao, run);
 }
 
 }  // namespace sv::cli

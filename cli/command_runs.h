@@ -10,7 +10,10 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "occ_bridge/piece_writer.h"
 #include "occ_bridge/step_writer.h"
+#include "shadowvol/accessibility.h"
+#include <nlohmann/json.hpp>
 #include "shadowvol/shadow_volumes.h"
 
 namespace sv::cli {
@@ -42,5 +45,32 @@ struct VolumeRun {
 /// `volume` up to its outputs: the clip box checked, the contours (computeSilhouettes' steps)
 /// and their casting. kExitOk to go on, else the exit code after reporting.
 int computeVolume(const VolumeOptions& options, VolumeRun& run);
+
+/// What `access` computes: the contours of its directions, the evaluation written (the given
+/// directions, or the least undercut --search candidate), its pieces and parting lines.
+struct AccessRun {
+  ContourJob job;
+  AccessResult result;                        ///< the evaluation written
+  std::vector<occ::PieceFace> pieces;         ///< its pieces, named and coloured by class
+  std::vector<std::string> pieceClasses;      ///< per piece: the class naming it (the draft class with --draft-angle)
+  std::vector<occ::CurveGroup> partingLines;  ///< one compound per direction
+  std::string partingPath;                    ///< --parting-lines (resolved; empty without -o)
+  nlohmann::json report;                      ///< without warnings, parting_lines_file, status (finishAccessReport)
+};
+
+/// `access` up to its outputs: directions and numbers checked (the outputs too when -o is
+/// given), the model read, the contours, --search, every evaluation, the report. kExitOk to go
+/// on, else the exit code after reporting.
+int computeAccess(const AccessCommandOptions& options, AccessRun& run);
+
+/// The split part's name in the output: the model's file stem.
+std::string accessPartName(const SilhouettesOptions& options);
+
+/// Complete run.report with the warnings (the core's problems and warnings, then the writer's),
+/// parting_lines_file and the status; returns the exit code (partial with problems or warnings).
+int finishAccessReport(AccessRun& run, const std::vector<std::string>& writeWarnings, const std::string& partingPath);
+
+/// The core's problems, the writer's warnings and the partial model on stderr (reportError).
+void reportAccessProblems(const SilhouettesOptions& options, const AccessRun& run, const std::vector<std::string>& writeWarnings);
 
 }  // namespace sv::cli

@@ -164,9 +164,15 @@ int runRender(const RenderCommandOptions& options);
 
 /// `shadowvol access PART.step --dir X,Y,Z [--dir ...] -o OUT.step [--report R.json] [--mould]
 /// [--search] [--tol T] ...`: faces split into accessible and inaccessible regions.
+/// The default cut-line tolerance of `access` (relative to the diagonal).
+constexpr double kAccessTol = 1e-6;
+
 struct AccessCommandOptions {
   SilhouettesOptions contour;     ///< model, -o, --report, --tol, --threads, timeouts (lights: from --dir)
   std::vector<std::string> dirs;  ///< "X,Y,Z" directions the tool travels
+  /// Directions given by the caller (the Python module: strings or numbers), used instead of
+  /// `dirs` when not empty; `text` names a direction given as numbers in messages.
+  std::vector<VectorArgument> dirValues;
   bool mould = false;             ///< each direction with its opposite
   bool search = false;            ///< rank candidate pull directions by undercut area
   double draftAngle = 0;          ///< --draft-angle A (degrees; 0 = no draft analysis)

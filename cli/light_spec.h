@@ -5,6 +5,7 @@
 ///                length; it is scaled to unit length)
 ///   point:X,Y,Z  point light at (X, Y, Z), in model units
 /// Numbers are decimal (strtod syntax, C locale), finite; spaces around them are ignored.
+#include <optional>
 #include <string>
 
 #include "shadowvol/normal_field.h"
@@ -15,6 +16,13 @@ namespace sv::cli {
 struct LightSpec {
   Light light;
   std::string text;  ///< the spec as written, surrounding blanks removed
+};
+
+/// A vector argument given either as text ("X,Y,Z", parsed by the command's rules) or, by a
+/// caller holding numbers (the Python module), as a value with `text` naming it in messages.
+struct VectorArgument {
+  std::string text;
+  std::optional<glm::dvec3> value;
 };
 
 /// Outcome of parseLightSpec: ok, or a one-line reason naming what is wrong ("expected

@@ -387,44 +387,26 @@ std::string textOrJoined(const py::handle& v, const char* sep, size_t count, boo
 
 bool isNumber(const py::handle& h) { return py::isinstance<py::float_>(h) || py::isinstance<py::int_>(h); }
 
-/// A light argument as the worker turns it into a LightSpec: a spec string, or three numbers
-/// (a direction, "dir:X,Y,Z" in the report).
-struct LightArgument {
-  std::string text;
-  std::optional<glm::dvec3> direction;
-};
-
 /// "X,Y,Z" of a vector ("%.17g": exact round trip), as the command's spec of a direction.
 std::string vectorText(const glm::dvec3& v) { return number(v.x) + "," + number(v.y) + "," + number(v.z); }
 
-/// The lights argument: a spec string, a direction (three numbers), or a list of them.
-std::vector<LightArgument> lightArguments(const py::handle& lights) {
-  std::vector<LightArgument> out;
-  if (lights.is_none()) return out;
-  auto one = [](const py::handle& l) {
-    if (py::isinstance<py::str>(l)) return LightArgument{py::cast<std::string>(l), std::nullopt};
+/// A lights or dirs argument: a string (a light spec, or "X,Y,Z"), three numbers, or a list of
+/// them; `what` names the argument in type errors.
+std::vector<sv::cli::VectorArgument> vectorArguments(const py::handle& arg, const std::string& what) {
+  std::vector<sv::cli::VectorArgument> out;
+  if (arg.is_none()) return out;
+  auto one = [&what](const py::handle& l) {
+    if (py::isinstance<py::str>(l)) return sv::cli::VectorArgument{py::cast<std::string>(l), std::nullopt};
     const py::sequence v = py::reinterpret_borrow<py::sequence>(l);
     if (!py::isinstance<py::sequence>(l) || py::len(v) != 3)
-      throw py::type_error("light: expected 'X,Y,Z' or a sequence of three numbers");
-    return LightArgument{{}, glm::dvec3(py::cast<double>(v[0]), py::cast<double>(v[1]), py::cast<double>(v[2]))};
+      throw py::type_error(what + ": expected a string or a sequence of three numbers");
+    return sv::cli::VectorArgument{{}, glm::dvec3(py::cast<double>(v[0]), py::cast<double>(v[1]), py::cast<double>(v[2]))};
   };
-  if (py::isinstance<py::str>(lights)) return {one(lights)};
-  const py::sequence s = py::reinterpret_borrow<py::sequence>(lights);
-  if (!py::isinstance<py::sequence>(lights)) throw py::type_error("lights: expected a spec string, a direction or a list of them");
-  if (py::len(s) == 3 && isNumber(s[0])) return {one(lights)};
+  if (py::isinstance<py::str>(arg)) return {one(arg)};
+  if (!py::isinstance<py::sequence>(arg)) throw py::type_error(what + ": expected a string, a direction or a list of them");
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(arg);
+  if (py::len(s) == 3 && isNumber(s[0])) return {one(arg)};
   for (const py::handle l : s) out.push_back(one(l));
-  return out;
-}
-
-/// Access directions from "X,Y,Z", three numbers, or a list of them.
-std::vector<std::string> directions(const py::handle& dirs) {
-  std::vector<std::string> out;
-  if (dirs.is_none()) return out;
-  if (py::isinstance<py::str>(dirs)) return {py::cast<std::string>(dirs)};
-  const py::sequence s = py::reinterpret_borrow<py::sequence>(dirs);
-  if (!py::isinstance<py::sequence>(dirs)) throw py::type_error("dirs: expected 'X,Y,Z', a direction or a list of them");
-  if (py::len(s) == 3 && isNumber(s[0])) return {vectorText(dirs, "dir")};
-  for (const py::handle d : s) out.push_back(vectorText(d, "dir"));
   return out;
 }
 
@@ -499,7 +481,7 @@ struct CommandCall {
   /// The options every contour command shares, for `command` (named in the report's
   /// command_line): the model, the lights (spec strings or directions), scene, tol, threads,
   /// face_timeout; the report returned, not written.
-  void contourOptions(sv::cli::SilhouettesOptions& o, const std::string& command, const std::vector<LightArgument>& lights,
+  void contourOptions(sv::cli::SilhouettesOptions& o, const std::string& command, const std::vector<sv::cli::VectorArgument>& lights,
                       const std::optional<std::string>& scene, std::optional<double> tol, std::optional<int> threads,
                       std::optional<double> faceTimeout) const {
     o.model = source.name();
@@ -511,8 +493,8 @@ struct CommandCall {
     if (faceTimeout) o.faceTimeout = *faceTimeout;
     o.reportReturned = true;
     o.quiet = true;
-    for (const LightArgument& l : lights)
-      o.lightValues.push_back(l.direction ? sv::cli::directionalLightSpec(*l.direction, "dir:" + vectorText(*l.direction))
+    for (const sv::cli::VectorArgument& l : lights)
+      o.lightValues.push_back(l.value ? sv::cli::directionalLightSpec(*l.value, "dir:" + vectorText(*l.value))
                                           : sv::cli::parseLightSpec(l.text));
   }
 
@@ -578,7 +560,7 @@ struct Common {
 };
 
 void appendLights(std::vector<std::string>& a, const py::handle& lights, const std::optional<std::string>& scene) {
-  for (const LightArgument& l : lightArguments(lights)) a.insert(a.end(), {"--light", l.direction ? "dir:" + vectorText(*l.direction) : l.text});
+  for (const sv::cli::VectorArgument& l : vectorArguments(lights, "lights")) a.insert(a.end(), {"--light", l.value ? "dir:" + vectorText(*l.value) : l.text});
   if (scene) a.insert(a.end(), {"--scene", *scene});
 }
 
@@ -607,7 +589,7 @@ py::dict silhouettesCommand(const py::object& model, const py::object& lights, s
   call.progress = progress;
   call.setModel(model, name);
   sv::cli::SilhouettesOptions o;
-  call.contourOptions(o, "silhouettes", lightArguments(lights), scene, tol, threads, faceTimeout);
+  call.contourOptions(o, "silhouettes", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
   // `shadowvol silhouettes` to its outputs (computeSilhouettes); the curves as BREP shapes.
   sv::cli::ContourJob job;
   sv::occ::StepAsBrep shapes;
@@ -647,7 +629,7 @@ py::dict volumeCommand(const py::object& model, const py::object& lights, std::o
   call.progress = progress;
   call.setModel(model, name);
   sv::cli::VolumeOptions vo;
-  call.contourOptions(vo.contour, "volume", lightArguments(lights), scene, tol, threads, faceTimeout);
+  call.contourOptions(vo.contour, "volume", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
   if (!clipBox.is_none()) vo.clipBox = textOrJoined(clipBox, ",", 6, false, "clip_box");
   vo.withModel = withModel;
   // `shadowvol volume` to its outputs (computeVolume); the surfaces (and the model) as BREP.
@@ -723,42 +705,50 @@ py::dict renderCommand(const py::object& model, const py::object& lights, const 
   return r;
 }
 
-/// The class of an `access` piece from its name "face F piece K CLASS".
-std::string pieceClass(const std::string& faceName) {
-  const size_t piece = faceName.find(" piece ");
-  const size_t last = faceName.rfind(' ');
-  return piece == std::string::npos || last == std::string::npos ? std::string() : faceName.substr(last + 1);
-}
-
 py::dict accessCommand(const py::object& model, const py::object& dirs, bool mould, bool search, std::optional<double> tol,
                 std::optional<int> threads, std::optional<double> faceTimeout, std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("access.step"), rep = call.folder.file("access.json");
-  const std::string linesFile = call.folder.file("access_lines.step");
-  std::vector<std::string> a{"access", call.model, "-o", out, "--report", rep, "--parting-lines", linesFile};
-  for (const std::string& d : directions(dirs)) a.insert(a.end(), {"--dir", d});
-  if (mould) a.push_back("--mould");
-  if (search) a.push_back("--search");
-  Common{tol, faceTimeout, threads}.append(a);
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  const sv::occ::StepAsBrep shapes = call.shapes(out);
-  if (shapes.shapes.empty()) call.fail(sv::cli::kExitOutput, "the accessibility output holds no shape");
-  py::dict r = call.result(code, report);
-  // The split part; the parting lines (one compound per direction) come in their own file.
-  py::dict part = shapeDict(shapes.shapes.front());
+  sv::cli::AccessCommandOptions ao;
+  sv::cli::SilhouettesOptions& o = ao.contour;
+  o.tol = sv::cli::kAccessTol;  // as `shadowvol access`
+  o.progressNoun = "direction";
+  call.contourOptions(o, "access", {}, std::nullopt, tol, threads, faceTimeout);
+  ao.dirValues = vectorArguments(dirs, "dirs");
+  ao.mould = mould;
+  ao.search = search;
+  // `shadowvol access` to its outputs (computeAccess); the split part and the parting lines as BREP.
+  sv::cli::AccessRun run;
+  sv::occ::PiecesAsBrep part;
+  sv::occ::StepAsBrep partingLines;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeAccess(ao, run); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        part = sv::occ::piecesAsBrep(run.job.read.model, sv::cli::accessPartName(o), run.pieces, ao.solids);
+        if (!part.shapes.ok() || part.shapes.shapes.empty()) return outputFailed(part.shapes.message);
+        partingLines = sv::occ::curvesAsBrep(run.partingLines);
+        if (!partingLines.ok()) return outputFailed(partingLines.message);
+        const int c = sv::cli::finishAccessReport(run, part.warnings, "");
+        sv::cli::reportAccessProblems(o, run, part.warnings);
+        return c;
+      },
+      timeout);
+  py::dict r = call.result(code, run.report);
+  // The split part: per face of Shape.Faces its piece's class (the typed pieces, in face order).
+  py::dict partDict = shapeDict(part.shapes.shapes.front());
   py::list classes;
-  for (const std::string& n : shapes.shapes.front().faceNames) classes.append(pieceClass(n));
-  part["classes"] = classes;
-  r["part"] = part;
+  for (const int k : part.facePieces) classes.append(k >= 0 ? run.pieceClasses[static_cast<size_t>(k)] : std::string());
+  partDict["classes"] = classes;
+  r["part"] = partDict;
   py::list lines;
-  for (const auto& shape : call.shapes(linesFile).shapes) lines.append(shapeDict(shape));
+  for (const auto& shape : partingLines.shapes) lines.append(shapeDict(shape));
   r["parting_lines"] = lines;
   return r;
 }
-
 
 // ---- The typed API: Model objects and results as objects with attributes and NumPy arrays ----
 // (no argument strings, no temporary files, no names parsed: the library's calls themselves).
@@ -824,8 +814,8 @@ PyModel readStepTyped(const std::string& path, std::optional<int> threads, bool 
 
 std::vector<sv::Light> typedLights(const py::handle& lights) {
   std::vector<sv::Light> out;
-  for (const LightArgument& a : lightArguments(lights)) {
-    const sv::cli::LightSpecResult l = a.direction ? sv::cli::directionalLightSpec(*a.direction, "dir:" + vectorText(*a.direction))
+  for (const sv::cli::VectorArgument& a : vectorArguments(lights, "lights")) {
+    const sv::cli::LightSpecResult l = a.value ? sv::cli::directionalLightSpec(*a.value, "dir:" + vectorText(*a.value))
                                                    : sv::cli::parseLightSpec(a.text);
     if (!l.ok) throw py::value_error("light '" + l.spec.text + "': " + l.error);
     out.push_back(l.spec.light);
@@ -927,10 +917,10 @@ py::dict renderTyped(const PyModel& m, const py::object& lights, std::pair<int, 
 std::shared_ptr<sv::AccessResult> accessTyped(const PyModel& m, const py::object& dirs, double tol, int threads,
                                               std::optional<double> timeout, const py::object& progress) {
   std::vector<glm::dvec3> ds;
-  for (const std::string& text : directions(dirs)) {
-    glm::dvec3 d;
+  for (const sv::cli::VectorArgument& a : vectorArguments(dirs, "dirs")) {
+    glm::dvec3 d = a.value.value_or(glm::dvec3(0));
     std::string error;
-    if (!sv::cli::parseVector3(text, d, error)) throw py::value_error("dir '" + text + "': " + error);
+    if (!a.value && !sv::cli::parseVector3(a.text, d, error)) throw py::value_error("dir '" + a.text + "': " + error);
     ds.push_back(d);
   }
   if (ds.empty()) throw py::value_error("dirs: give at least one direction");

@@ -19,7 +19,9 @@
 #include <Precision.hxx>
 #include <ShapeFix_Face.hxx>
 #include <ShapeFix_Wire.hxx>
+#include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Edge.hxx>
@@ -468,40 +470,94 @@ bool buildPart(const Model& model, const std::vector<PieceFace>& pieces, bool se
 
 }  // namespace
 
-WriteResult writePiecesStep(const std::string& path, const Model& model, const std::string& partName,
-                            const std::vector<PieceFace>& pieces, const std::vector<CurveGroup>& curves, bool sew,
-                            std::vector<std::string>* warningsOut) {
-  if (pieces.empty()) return {WriteStatus::InvalidInput, path + ": nothing to write (no piece)"};
-  for (size_t i = 0; i < pieces.size(); ++i)
-    if (const std::string problem = checkPiece(model, i, pieces[i]); !problem.empty())
-      return {WriteStatus::InvalidInput, path + ": " + problem};
-  // The faces are built before the document, so that a piece that cannot be built is reported
-  // as such (WriteFailed naming it) and not as a failure of the STEP writer.
+namespace {
+
+/// The part of writePiecesStep and piecesAsBrep, built before any document so that a piece that
+/// cannot be built is reported as such (WriteFailed naming it) and not as a failure of the writer.
+struct BuiltPart {
+  WriteResult result{WriteStatus::Ok, {}};
   TopoDS_Compound part;
-  std::vector<TopoDS_Face> faces;
-  std::string error;
+  std::vector<TopoDS_Face> faces;  ///< per piece, as in the part
   std::vector<std::string> warnings;
+};
+
+BuiltPart buildPieces(const std::string& label, const Model& model, const std::vector<PieceFace>& pieces, bool sew) {
+  BuiltPart b;
+  if (pieces.empty()) {
+    b.result = {WriteStatus::InvalidInput, label + ": nothing to write (no piece)"};
+    return b;
+  }
+  for (size_t i = 0; i < pieces.size(); ++i)
+    if (const std::string problem = checkPiece(model, i, pieces[i]); !problem.empty()) {
+      b.result = {WriteStatus::InvalidInput, label + ": " + problem};
+      return b;
+    }
+  std::string error;
   bool built = false;
   const bool ran = guarded(
       [&] {
         const detail::QuietMessages quiet;
-        built = buildPart(model, pieces, sew, part, faces, error, warnings);
+        built = buildPart(model, pieces, sew, b.part, b.faces, error, b.warnings);
       },
       error);
-  if (!ran || !built) return {WriteStatus::WriteFailed, path + ": " + (error.empty() ? "OpenCASCADE failed" : error)};
-  WriteResult result = detail::writeDocument(path, [&](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
-                                         std::string& fillError) {
-    const TDF_Label label = shapes->AddShape(part, /*makeAssembly=*/false);
+  if (!ran || !built) b.result = {WriteStatus::WriteFailed, label + ": " + (error.empty() ? "OpenCASCADE failed" : error)};
+  return b;
+}
+
+/// The document of a built part: the part named partName, its pieces named and coloured, then
+/// the curve groups. The arguments must outlive the filler.
+detail::DocumentFiller partFiller(const BuiltPart& b, const std::string& partName, const std::vector<PieceFace>& pieces,
+                                  const std::vector<CurveGroup>& curves) {
+  return [&b, &partName, &pieces, &curves](const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors,
+                                           std::string& fillError) {
+    const TDF_Label label = shapes->AddShape(b.part, /*makeAssembly=*/false);
     detail::setName(label, partName);
-    for (size_t i = 0; i < pieces.size(); ++i)
-      detail::nameSubShape(shapes, colors, label, faces[i], pieces[i].name, pieces[i].color);
+    for (size_t i = 0; i < pieces.size(); ++i) detail::nameSubShape(shapes, colors, label, b.faces[i], pieces[i].name, pieces[i].color);
     if (!detail::addCurveGroups(shapes, curves, fillError)) return false;
     shapes->UpdateAssemblies();
     return true;
-  });
+  };
+}
+
+}  // namespace
+
+WriteResult writePiecesStep(const std::string& path, const Model& model, const std::string& partName,
+                            const std::vector<PieceFace>& pieces, const std::vector<CurveGroup>& curves, bool sew,
+                            std::vector<std::string>* warningsOut) {
+  const BuiltPart b = buildPieces(path, model, pieces, sew);
+  if (!b.result.ok()) return b.result;
+  WriteResult result = detail::writeDocument(path, partFiller(b, partName, pieces, curves));
   if (warningsOut && result.ok())
-    for (const std::string& w : warnings) warningsOut->push_back(path + ": " + w);
+    for (const std::string& w : b.warnings) warningsOut->push_back(path + ": " + w);
   return result;
+}
+
+PiecesAsBrep piecesAsBrep(const Model& model, const std::string& partName, const std::vector<PieceFace>& pieces, bool sew) {
+  PiecesAsBrep out;
+  const BuiltPart b = buildPieces(partName, model, pieces, sew);
+  if (!b.result.ok()) {
+    out.shapes.message = b.result.message;
+    return out;
+  }
+  out.shapes = detail::documentAsBrep(partFiller(b, partName, pieces, {}), partName);
+  if (!out.shapes.ok()) return out;
+  for (const std::string& w : b.warnings) out.warnings.push_back(partName + ": " + w);
+  // Which piece each face of the part is, in Shape.Faces order (TopExp::MapShapes).
+  std::string error;
+  const bool mapped = guarded(
+      [&] {
+        TopTools_IndexedMapOfShape faces;
+        TopExp::MapShapes(b.part, TopAbs_FACE, faces);
+        out.facePieces.assign(static_cast<size_t>(faces.Extent()), -1);
+        for (size_t i = 0; i < b.faces.size(); ++i)
+          if (const int k = faces.FindIndex(b.faces[i]); k > 0) out.facePieces[static_cast<size_t>(k - 1)] = static_cast<int>(i);
+      },
+      error);
+  if (!mapped) {
+    out.shapes.status = ReadStatus::Failed;
+    out.shapes.message = partName + ": mapping the pieces to the faces failed: " + error;
+  }
+  return out;
 }
 
 }  // namespace sv::occ

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "occ_bridge/brep_exchange.h"
 #include "occ_bridge/step_writer.h"
 #include "shadowvol/model.h"
 #include "shadowvol/uv_regions.h"
@@ -49,5 +50,17 @@ struct PieceFace {
 WriteResult writePiecesStep(const std::string& path, const Model& model, const std::string& partName,
                             const std::vector<PieceFace>& pieces, const std::vector<CurveGroup>& curves = {},
                             bool sew = true, std::vector<std::string>* warnings = nullptr);
+
+/// piecesAsBrep's result: the part as readStepAsBrep would give it back from writePiecesStep's
+/// file (one shape; faces named and coloured per piece), and which piece each face is.
+struct PiecesAsBrep {
+  StepAsBrep shapes;
+  std::vector<int> facePieces;        ///< per face of the part, in Shape.Faces order: its index into pieces
+  std::vector<std::string> warnings;  ///< writePiecesStep's warnings ("<partName>: ...")
+};
+
+/// The part writePiecesStep writes (without curve groups), built in memory: no file; the
+/// messages name `partName`. Never throws.
+PiecesAsBrep piecesAsBrep(const Model& model, const std::string& partName, const std::vector<PieceFace>& pieces, bool sew = true);
 
 }  // namespace sv::occ
