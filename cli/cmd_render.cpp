@@ -20,6 +20,8 @@
 #include <unistd.h>
 
 #include "cli_common.h"
+#include "command_runs.h"
+#include "report_json.h"
 #include "output_files.h"
 #include "render/renderer.h"
 #include "scene_file.h"
@@ -133,7 +135,9 @@ int parseCamera(const RenderCommandOptions& o, render::Camera& cam, std::optiona
   target = scene.target;
   // --eye and --target are positions (X,Y,Z or point:X,Y,Z), --up a direction (X,Y,Z or dir:X,Y,Z).
   auto vector = [&](const std::string& flag, const std::string& text, std::optional<glm::dvec3>& out) {
-    if (text.empty()) return true;
+    const std::optional<glm::dvec3>& value = flag == "--eye" ? o.eyeValue : flag == "--target" ? o.targetValue : o.upValue;
+    if (value) out = *value;
+    if (value || text.empty()) return true;
     std::string error;
     glm::dvec3 v;
     if (!parseTaggedVector(text, flag == "--up" ? "dir" : "point", v, error)) {
@@ -151,7 +155,10 @@ int parseCamera(const RenderCommandOptions& o, render::Camera& cam, std::optiona
     reportError("--fov " + formatNumber(cam.fovDeg) + ": must be in (0, 180) degrees");
     return kExitUsage;
   }
-  if (!o.size.empty() && !parseSize(o.size, cam.width, cam.height)) {
+  if (o.sizeValue) {
+    cam.width = o.sizeValue->first;
+    cam.height = o.sizeValue->second;
+  } else if (!o.size.empty() && !parseSize(o.size, cam.width, cam.height)) {
     reportError("--size '" + o.size + "': expected WxH, e.g. 500x350");
     return kExitUsage;
   }
@@ -240,39 +247,13 @@ int writeRenderImages(const RenderCommandOptions& o, const render::Image& img) {
     return kExitOutput;
   }
   if (o.shadowMask.empty()) return kExitOk;
-  std::vector<std::uint8_t> mask(img.rgb.size());
-  for (size_t k = 0; k < img.mask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.mask[k];
-  problem = render::writePng(o.shadowMask, img.width, img.height, mask);
+  problem = render::writePng(o.shadowMask, img.width, img.height, maskRgb(img));
   if (!problem.empty()) {
     std::remove(o.contour.output.c_str());
     reportError(o.shadowMask + ": " + problem);
     return kExitOutput;
   }
   return kExitOk;
-}
-
-/// The report's camera, counts and stage times.
-void fillRenderReport(nlohmann::json& report, const render::Camera& cam, const render::RenderStats& stats,
-                      const std::vector<std::string>& problems, const ContourJob& job, double castMs, double renderMs) {
-  report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
-                      {"target", {cam.target.x, cam.target.y, cam.target.z}},
-                      {"up", {cam.up.x, cam.up.y, cam.up.z}},
-                      {"fov", cam.fovDeg},
-                      {"size", {cam.width, cam.height}}};
-  report["stats"] = {{"faces_drawn", stats.facesDrawn},
-                     {"model_triangles", stats.modelTriangles},
-                     {"shadow_surfaces", stats.shadowSurfaces},
-                     {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
-                     {"shadow_triangles", stats.shadowTriangles},
-                     {"lights_skipped", stats.lightsSkipped},
-                     {"eye_counts", stats.eyeCounts},
-                     {"fragments_refined", stats.fragmentsRefined},
-                     {"samples_per_pixel", stats.samplesPerPixel},
-                     {"pixels_resampled", stats.pixelsResampled}};
-  report["problems"] = problems;
-  report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
-                         {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
-                         {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
 }
 
 /// The renderer's stages on a terminal (stderr, one line rewritten; not with -q, not when
@@ -325,17 +306,22 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& o) {
   return cmd;
 }
 
-int runRender(const RenderCommandOptions& o) {
+std::vector<std::uint8_t> maskRgb(const render::Image& img) {
+  std::vector<std::uint8_t> mask(img.rgb.size());
+  for (size_t k = 0; k < img.mask.size(); ++k) mask[3 * k] = mask[3 * k + 1] = mask[3 * k + 2] = img.mask[k];
+  return mask;
+}
+
+int computeRender(const RenderCommandOptions& o, RenderRun& run) {
   const SilhouettesOptions& options = o.contour;
-  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
   // Camera arguments and numbers (checked before reading anything).
-  render::Camera cam;
+  render::Camera& cam = run.camera;
   std::optional<glm::dvec3> eye, target;
   if (const int code = parseCamera(o, cam, eye, target); code != kExitOk) return code;
   if (const int code = checkRenderNumbers(o); code != kExitOk) return code;
   // Contours only when they are needed (shadow volumes, not read from --volumes).
   const bool computeVolumes = !o.noShadows && o.volumes.empty() && o.shadowMap == 0;
-  ContourJob job;
+  ContourJob& job = run.job;
   std::vector<std::string> outputs{options.output, o.shadowMask, options.report};
   // Lights and outputs are checked, the model read, and its contours computed when needed.
   const bool readVolumes = !o.noShadows && !o.volumes.empty() && o.shadowMap == 0;
@@ -350,15 +336,14 @@ int runRender(const RenderCommandOptions& o) {
   }
   // Shadow surfaces per light: cast here, or read from --volumes.
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<render::SceneLight> lights;
-  std::vector<std::string> problems;
+  std::vector<render::SceneLight>& lights = run.lights;
   // Equal white lights whose sum stays about as bright as one.
   for (const LightSpec& l : job.lights)
     lights.push_back({l.light, glm::dvec3(1.0 / std::sqrt(static_cast<double>(job.lights.size()))), {}});
-  if (computeVolumes) castShadows(job, model, lights, problems);
+  if (computeVolumes) castShadows(job, model, lights, run.problems);
   else if (!o.noShadows && o.shadowMap == 0)
     if (const int code = readShadows(o.volumes, lights); code != kExitOk) return code;
-  const double castMs = msSince(t0);
+  run.castMs = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
   render::RenderOptions ro;
@@ -368,29 +353,38 @@ int runRender(const RenderCommandOptions& o) {
   ro.threads = options.threads;
   ro.samplesPerPixel = o.spp;
   ro.ground = o.ground == "on" || (o.ground == "auto" && !eye);
+  run.ground = ro.ground;
   ro.progress = renderProgress(options);
   ro.cancel = options.cancel;  // Ctrl-C: stopped here too, and nothing written (stopIfInterrupted)
-  render::RenderStats stats;
-  const render::Image img = render::renderScene(model, lights, cam, ro, &stats);
+  run.image = render::renderScene(model, lights, cam, ro, &run.stats);
   if (ro.progress) std::fprintf(stderr, "\r\033[K");
-  const double renderMs = msSince(t0);
+  run.renderMs = msSince(t0);
+  return kExitOk;
+}
+
+int runRender(const RenderCommandOptions& o) {
+  const SilhouettesOptions& options = o.contour;
+  if (const int code = checkRenderOutputs(o); code != kExitOk) return code;
+  RenderRun run;
+  if (const int code = computeRender(o, run); code != kExitOk) return code;
   if (const int code = stopIfInterrupted(options); code != kExitOk) return code;
-  if (const int code = writeRenderImages(o, img); code != kExitOk) return code;
-  // Partial also with --volumes when faces of the model were not converted (they are not drawn).
-  const int code = problems.empty() ? partialCode(job) : kExitPartial;
+  if (const int code = writeRenderImages(o, run.image); code != kExitOk) return code;
+  const int code = run.code();
   if (!options.report.empty()) {
-    nlohmann::json report = reportHead(job, options);
-    fillRenderReport(report, cam, stats, problems, job, castMs, renderMs);
-    report["ground"] = ro.ground;
+    nlohmann::json report = renderReport(run, options);
     if (const int failed = writeReport(options, report, code); failed != kExitOk) {
       std::remove(o.shadowMask.c_str());
       return failed;
     }
   }
-  reportRenderWritten(o, job, img, lights.size(), stats, code);
-  reportPartial(job, options);
-  for (const std::string& p : problems) reportError(options.model + ": " + p);
+  reportRenderWritten(o, run.job, run.image, run.lights.size(), run.stats, code);
+  reportRenderProblems(options, run);
   return code;
+}
+
+void reportRenderProblems(const SilhouettesOptions& options, const RenderRun& run) {
+  reportPartial(run.job, options);
+  for (const std::string& p : run.problems) reportError(options.model + ": " + p);
 }
 
 }  // namespace sv::cli

@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "occ_bridge/piece_writer.h"
 #include "occ_bridge/step_writer.h"
+#include "render/renderer.h"
 #include "shadowvol/accessibility.h"
 #include <nlohmann/json.hpp>
 #include "shadowvol/shadow_volumes.h"
@@ -45,6 +46,30 @@ struct VolumeRun {
 /// `volume` up to its outputs: the clip box checked, the contours (computeSilhouettes' steps)
 /// and their casting. kExitOk to go on, else the exit code after reporting.
 int computeVolume(const VolumeOptions& options, VolumeRun& run);
+
+/// What `render` computes: the camera, the lights with their shadow surfaces, the image.
+struct RenderRun {
+  ContourJob job;
+  render::Camera camera;
+  std::vector<render::SceneLight> lights;
+  std::vector<std::string> problems;  ///< contours that could not be cast ("light N: ...")
+  bool ground = false;                ///< the ground plane was drawn
+  render::RenderStats stats;
+  render::Image image;
+  double castMs = 0, renderMs = 0;
+  /// Partial with cast problems, also with --volumes when faces were not converted.
+  int code() const { return problems.empty() ? partialCode(job) : static_cast<int>(kExitPartial); }
+};
+
+/// `render` up to its outputs: camera and numbers checked, the model read, the shadow surfaces
+/// cast (or read from --volumes), the image rendered. kExitOk to go on, else the exit code.
+int computeRender(const RenderCommandOptions& options, RenderRun& run);
+
+/// The shadow mask as an RGB image (every channel the mask's value), as --shadow-mask writes it.
+std::vector<std::uint8_t> maskRgb(const render::Image& img);
+
+/// The partial model and the cast problems on stderr (reportError).
+void reportRenderProblems(const SilhouettesOptions& options, const RenderRun& run);
 
 /// What `access` computes: the contours of its directions, the evaluation written (the given
 /// directions, or the least undercut --search candidate), its pieces and parting lines.

@@ -158,6 +158,9 @@ struct RenderCommandOptions {
   int shadowMap = 0;            ///< > 0: shadow-map baseline of this size instead of the volumes
   int spp = 1;                  ///< anti-aliasing samples per pixel (render::RenderOptions::samplesPerPixel)
   std::string ground = "auto";  ///< on, off, or auto: on when the camera is framed automatically
+  /// The camera given as values (the Python module), used instead of eye, target, up, size.
+  std::optional<glm::dvec3> eyeValue, targetValue, upValue;
+  std::optional<std::pair<int, int>> sizeValue;
 };
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
 int runRender(const RenderCommandOptions& options);

@@ -117,6 +117,30 @@ nlohmann::json volumeLightsJson(const ContourJob& job, const ShadowVolumeSet& se
   return lightsJson;
 }
 
+/// The report's camera, counts and stage times.
+void fillRenderReport(nlohmann::json& report, const render::Camera& cam, const render::RenderStats& stats,
+                      const std::vector<std::string>& problems, const ContourJob& job, double castMs, double renderMs) {
+  report["camera"] = {{"eye", {cam.eye.x, cam.eye.y, cam.eye.z}},
+                      {"target", {cam.target.x, cam.target.y, cam.target.z}},
+                      {"up", {cam.up.x, cam.up.y, cam.up.z}},
+                      {"fov", cam.fovDeg},
+                      {"size", {cam.width, cam.height}}};
+  report["stats"] = {{"faces_drawn", stats.facesDrawn},
+                     {"model_triangles", stats.modelTriangles},
+                     {"shadow_surfaces", stats.shadowSurfaces},
+                     {"shadow_surfaces_culled", stats.shadowSurfacesCulled},
+                     {"shadow_triangles", stats.shadowTriangles},
+                     {"lights_skipped", stats.lightsSkipped},
+                     {"eye_counts", stats.eyeCounts},
+                     {"fragments_refined", stats.fragmentsRefined},
+                     {"samples_per_pixel", stats.samplesPerPixel},
+                     {"pixels_resampled", stats.pixelsResampled}};
+  report["problems"] = problems;
+  report["timing_ms"] = {{"read", job.readMs},     {"contours", job.solveMs},       {"cast", castMs},
+                         {"render", renderMs},     {"tessellate", stats.tessellateMs}, {"raster", stats.rasterMs},
+                         {"shadows", stats.shadowMs}, {"shade", stats.shadeMs}};
+}
+
 }  // namespace
 
 void stampReport(nlohmann::json& report, int exitCode) {
@@ -143,6 +167,13 @@ nlohmann::json volumeReport(const VolumeRun& run, const VolumeOptions& options, 
   report["cast_problems"] = run.castProblems;
   report["lights"] = volumeLightsJson(job, run.set);
   report["timing_ms"] = {{"read", job.readMs}, {"contours", job.solveMs}, {"cast", run.castMs}, {"write", writeMs}};
+  return report;
+}
+
+nlohmann::json renderReport(const RenderRun& run, const SilhouettesOptions& options) {
+  nlohmann::json report = reportHead(run.job, options);
+  fillRenderReport(report, run.camera, run.stats, run.problems, run.job, run.castMs, run.renderMs);
+  report["ground"] = run.ground;
   return report;
 }
 

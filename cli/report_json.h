@@ -19,4 +19,8 @@ nlohmann::json silhouettesReport(const ContourJob& job, const SilhouettesOptions
 /// statistics, surfaces and loops, the timings. Without status (stampReport).
 nlohmann::json volumeReport(const VolumeRun& run, const VolumeOptions& options, double writeMs);
 
+/// `render`: the common head, the camera, the renderer's counts, the cast problems, the
+/// timings, the ground. Without status (stampReport).
+nlohmann::json renderReport(const RenderRun& run, const SilhouettesOptions& options);
+
 }  // namespace sv::cli

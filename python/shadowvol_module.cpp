@@ -1,24 +1,27 @@
 /// \file shadowvol_module.cpp
 /// The Python module `shadowvol` (pybind11): the `shadowvol` commands `silhouettes`, `volume`,
-/// `render` and `access` as functions. Each call builds the command line from its arguments and
-/// runs it through sv::cli::run — the same parsing, checks, algorithms, reports and messages
-/// as the command — in a temporary folder, then returns the outputs as Python objects: shapes
-/// as OpenCASCADE BREP text (FreeCAD: `Part.Shape().importBrepFromString(text)`), with the
-/// names (and, for `access`, classes and colours) of their faces in `Shape.Faces` order, the
-/// JSON report as a dict, images as PNG bytes. A failure raises `shadowvol.Error` whose text
-/// is the command's own error lines ("shadowvol: <input>: <what is wrong>") and whose
+/// `render` and `access` as functions. Each call fills the command's typed options and runs
+/// its typed run (cli/command_runs.h: computeSilhouettes, computeVolume, computeRender,
+/// computeAccess — the same checks, algorithms and messages as the command), then takes the
+/// results as values: the report from the command's own builder (cli/report_json.h) as a dict,
+/// shapes as OpenCASCADE BREP text built by the bridge in memory (FreeCAD:
+/// `Part.Shape().importBrepFromString(text)`) with the names (and, for `access`, the pieces'
+/// classes as fields and colours) of their faces in `Shape.Faces` order, images as PNG bytes.
+/// No command line, no temporary file, no name parsed. A failure raises `shadowvol.Error` whose
+/// text is the command's own error lines ("shadowvol: <input>: <what is wrong>") and whose
 /// `exit_code` is the command's exit code; exit 4 (partial) returns with `partial` True and the
-/// lines in `warnings`.
+/// lines in `warnings`. The report's command_line is ["python", "shadowvol.<function>", model]
+/// and access's parting_lines_file is "" (no file).
 ///
 /// Models are given as a path (STEP, or BREP with a .brep/.brp name), as STEP or BREP text, or
-/// as any object with `exportBrepToString()` (a FreeCAD `Part.Shape`): BREP goes to a STEP file
-/// through the bridge (occ_bridge/brep_exchange.h). The binding itself has no OpenCASCADE type.
+/// as any object with `exportBrepToString()` (a FreeCAD `Part.Shape`): text is read by the
+/// bridge from memory (occ::readModel). The binding itself has no OpenCASCADE type.
 ///
 /// Every function takes `timeout=` (seconds for the whole call, reading included: it raises
 /// shadowvol.TimeoutError, nothing returned) and `progress=` (a callable(stage, done, total),
 /// called on the caller's thread in order), and Ctrl-C (KeyboardInterrupt) stops it within
 /// tens of milliseconds — the interpreter goes on (the command runs on a thread of its own
-/// under a cancellation token; see Call::run). Calls on several Python threads run at once.
+/// under a cancellation token; see CommandCall::run). Calls on several Python threads run at once.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -99,28 +102,6 @@ std::string number(double v);
   PyErr_SetObject(gErrorType, error.ptr());
   throw py::error_already_set();
 }
-
-/// A folder for one call's files, removed with its content at the end of the call.
-class TempFolder {
- public:
-  TempFolder() {
-    std::string pattern = (fs::temp_directory_path() / "shadowvol-py-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) raiseError(sv::cli::kExitOutput, {"shadowvol: cannot create a temporary folder in " + fs::temp_directory_path().string()});
-    path_ = pattern;
-  }
-  ~TempFolder() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  /// The folder's path with a trailing separator (stripped from messages).
-  std::string prefix() const { return path_.string() + "/"; }
-
- private:
-  fs::path path_;
-};
 
 std::string readFile(const std::string& path, bool& ok) {
   std::ifstream in(path, std::ios::binary);
@@ -229,133 +210,6 @@ void startTimeout(sv::CancelToken& token, std::optional<double> timeout) {
   if (!(*timeout > 0)) throw py::value_error("timeout: must be a number of seconds > 0");
   token.setTimeout(*timeout);
 }
-
-/// One call: its temporary folder, the model's STEP path, and the lines the command reports.
-struct Call {
-  TempFolder folder;
-  std::string model;               ///< the STEP path given to the command
-  std::vector<std::string> lines;  ///< the command's error and warning lines, temporary folder removed
-
-  /// Resolve the model argument to a STEP file (see the file comment). `name` names text
-  /// inputs in messages and is the temporary file's stem.
-  void setModel(const py::handle& input, const std::string& name) {
-    const std::string label = name + ".step";
-    std::string brep;
-    if (py::hasattr(input, "exportBrepToString")) {
-      brep = py::cast<std::string>(input.attr("exportBrepToString")());
-    } else {
-      std::string text;
-      if (py::isinstance<py::bytes>(input))
-        text = py::cast<std::string>(input);
-      else if (py::isinstance<py::str>(input) || py::hasattr(input, "__fspath__"))
-        text = py::cast<std::string>(py::module_::import("os").attr("fsdecode")(input));
-      else
-        throw py::type_error("model: expected a path, STEP or BREP text, or an object with exportBrepToString() (got " +
-                             py::cast<std::string>(py::str(input.get_type())) + ")");
-      if (text.find('\n') == std::string::npos) {
-        // A path: STEP goes to the command as it is (its checks, its messages).
-        if (!(endsWithNoCase(text, ".brep") || endsWithNoCase(text, ".brp"))) {
-          model = text;
-          return;
-        }
-        bool ok = false;
-        std::error_code ec;
-        if (!fs::is_regular_file(text, ec)) fail(sv::cli::kExitInput, text + ": " + (fs::exists(text, ec) ? "not a regular file" : "no such file"));
-        brep = readFile(text, ok);
-        if (!ok) fail(sv::cli::kExitInput, text + ": cannot open the file for reading");
-      } else if (looksLikeStep(text)) {
-        model = folder.file(label);
-        std::ofstream out(model, std::ios::binary);
-        out << text;
-        if (!out.flush()) fail(sv::cli::kExitOutput, label + ": cannot write the temporary STEP file");
-        return;
-      } else {
-        brep = std::move(text);
-      }
-    }
-    model = folder.file(label);
-    const sv::occ::WriteResult w = sv::occ::writeBrepAsStep(brep, model, name);
-    if (!w.ok()) fail(w.status == sv::occ::WriteStatus::InvalidInput ? sv::cli::kExitInput : sv::cli::kExitOutput, clean(w.message));
-  }
-
-  [[noreturn]] void fail(int code, const std::string& message) { raiseError(code, {"shadowvol: " + message}); }
-
-  std::string clean(std::string line) const {
-    const std::string p = folder.prefix();
-    for (size_t at; (at = line.find(p)) != std::string::npos;) line.erase(at, p.size());
-    return line;
-  }
-
-  /// Stops the command: KeyboardInterrupt (seen by the waiting loop), `timeout=` (a deadline).
-  sv::CancelToken token;
-  /// `progress=`: called on the calling thread with the GIL, in the order the stages come.
-  py::object progress = py::none();
-
-  /// Run the command on a thread of its own while this one, without the GIL, waits: every
-  /// kPoll it takes the GIL to hand on the progress that arrived and to run Python's signal
-  /// handlers (PyErr_CheckSignals: KeyboardInterrupt cancels the token; the command then stops
-  /// at its next check — within tens of milliseconds, also while OpenCASCADE reads, whose
-  /// reading is then left to finish on its own thread). Raises unless it returns 0 or 4:
-  /// KeyboardInterrupt, shadowvol.TimeoutError after `timeout=`, else shadowvol.Error.
-  int run(const std::vector<std::string>& args, std::optional<double> timeout) {
-    startTimeout(token, timeout);
-    struct Shared : Channel {
-      int code = sv::cli::kExitOk;
-      std::string thrown;
-      std::vector<std::string> lines;
-    };
-    auto shared = std::make_shared<Shared>();
-    sv::cli::RunContext context;
-    context.cancel = &token;
-    context.errors = [shared](const std::string& line) {
-      const std::lock_guard<std::mutex> lock(shared->mutex);
-      shared->lines.push_back(line);
-    };
-    if (!progress.is_none()) context.progress = Channel::progressInto(shared);
-    std::thread worker([&args, &context, shared] {
-      try {
-        shared->code = sv::cli::run(args, context);
-      } catch (const std::exception& e) {
-        shared->thrown = e.what();
-      }
-      shared->finish();
-    });
-    const WaitEnd end = waitFor(*shared, token, progress, false);
-    {
-      py::gil_scoped_release release;
-      worker.join();
-    }
-    for (const std::string& l : shared->lines) lines.push_back(clean(l));
-    raiseIfStopped(end, timeout, lines);
-    if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
-    const int code = shared->code;
-    if (!returns(code)) raiseError(code, lines);
-    return code;
-  }
-
-  /// The report file as a dict.
-  py::object report(const std::string& path) {
-    bool ok = false;
-    const std::string text = readFile(path, ok);
-    if (!ok) fail(sv::cli::kExitOutput, "the report was not written");
-    return py::module_::import("json").attr("loads")(text);
-  }
-
-  /// A STEP output of the command as BREP shapes.
-  sv::occ::StepAsBrep shapes(const std::string& path) {
-    sv::occ::StepAsBrep s = sv::occ::readStepAsBrep(path);
-    if (!s.ok()) fail(sv::cli::kExitOutput, "reading the command's output back: " + clean(s.message));
-    return s;
-  }
-
-  py::dict result(int code, py::object report) const {
-    py::dict d;
-    d["report"] = std::move(report);
-    d["partial"] = code == sv::cli::kExitPartial;
-    d["warnings"] = lines;
-    return d;
-  }
-};
 
 /// "%.17g" (exact round trip) for numbers put on the command line.
 std::string number(double v) {
@@ -548,22 +402,6 @@ struct CommandCall {
   }
 };
 
-/// The options every command shares, appended when given (absent: the command's defaults).
-struct Common {
-  std::optional<double> tol, faceTimeout;
-  std::optional<int> threads;
-  void append(std::vector<std::string>& a) const {
-    if (tol) a.insert(a.end(), {"--tol", number(*tol)});
-    if (threads) a.insert(a.end(), {"--threads", std::to_string(*threads)});
-    if (faceTimeout) a.insert(a.end(), {"--face-timeout", number(*faceTimeout)});
-  }
-};
-
-void appendLights(std::vector<std::string>& a, const py::handle& lights, const std::optional<std::string>& scene) {
-  for (const sv::cli::VectorArgument& l : vectorArguments(lights, "lights")) a.insert(a.end(), {"--light", l.value ? "dir:" + vectorText(*l.value) : l.text});
-  if (scene) a.insert(a.end(), {"--scene", *scene});
-}
-
 /// A BREP output that could not be made: reported as the command reports an output it could
 /// not write (exit 5).
 int outputFailed(const std::string& message) {
@@ -666,42 +504,69 @@ py::dict volumeCommand(const py::object& model, const py::object& lights, std::o
   return r;
 }
 
+/// A camera argument: "X,Y,Z" text as the command reads it, or three numbers as a value.
+void cameraVector(const py::object& v, const char* what, std::string& text, std::optional<glm::dvec3>& value) {
+  if (v.is_none()) return;
+  const std::vector<sv::cli::VectorArgument> a = vectorArguments(v, what);
+  if (a.size() != 1) throw py::type_error(std::string(what) + ": expected 'X,Y,Z' or a sequence of three numbers");
+  text = a[0].text;
+  value = a[0].value;
+}
+
+/// The PNG of an image (kExitOutput after reporting when libpng fails).
+int encodeImage(const sv::render::Image& img, const std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>& png) {
+  const std::string problem = sv::render::encodePng(img.width, img.height, rgb, png);
+  return problem.empty() ? static_cast<int>(sv::cli::kExitOk) : outputFailed("the image: " + problem);
+}
+
 py::dict renderCommand(const py::object& model, const py::object& lights, const py::object& size, const py::object& eye,
                 const py::object& target, const py::object& up, std::optional<double> fov, std::optional<std::string> scene,
                 std::optional<std::string> volumes, bool shadowMask, bool noShadows, std::optional<double> pixelTol,
                 std::optional<int> shadowMap, std::optional<double> tol, std::optional<int> threads,
                 std::optional<double> faceTimeout, std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("render.png"), rep = call.folder.file("render.json"),
-                    mask = call.folder.file("mask.png");
-  std::vector<std::string> a{"render", call.model, "-o", out, "--report", rep};
-  appendLights(a, lights, scene);
-  Common{tol, faceTimeout, threads}.append(a);
-  if (!size.is_none()) a.insert(a.end(), {"--size", textOrJoined(size, "x", 2, true, "size")});
-  if (!eye.is_none()) a.insert(a.end(), {"--eye", vectorText(eye, "eye")});
-  if (!target.is_none()) a.insert(a.end(), {"--target", vectorText(target, "target")});
-  if (!up.is_none()) a.insert(a.end(), {"--up", vectorText(up, "up")});
-  if (fov) a.insert(a.end(), {"--fov", number(*fov)});
-  if (volumes) a.insert(a.end(), {"--volumes", *volumes});
-  if (shadowMask) a.insert(a.end(), {"--shadow-mask", mask});
-  if (noShadows) a.push_back("--no-shadows");
-  if (pixelTol) a.insert(a.end(), {"--pixel-tol", number(*pixelTol)});
-  if (shadowMap) a.insert(a.end(), {"--shadow-map", std::to_string(*shadowMap)});
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  py::dict r = call.result(code, report);
-  bool ok = false;
-  r["png"] = py::bytes(readFile(out, ok));
-  if (!ok) call.fail(sv::cli::kExitOutput, "the image was not written");
-  r["width"] = report["camera"]["size"][py::int_(0)];
-  r["height"] = report["camera"]["size"][py::int_(1)];
-  r["shadow_mask"] = py::none();
-  if (shadowMask) {
-    r["shadow_mask"] = py::bytes(readFile(mask, ok));
-    if (!ok) call.fail(sv::cli::kExitOutput, "the shadow mask was not written");
+  sv::cli::RenderCommandOptions ro;
+  call.contourOptions(ro.contour, "render", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
+  if (py::isinstance<py::str>(size)) ro.size = py::cast<std::string>(size);
+  else if (!size.is_none()) {
+    if (!py::isinstance<py::sequence>(size) || py::len(size) != 2) throw py::type_error("size: expected 'WxH' or (W, H)");
+    ro.sizeValue = std::make_pair(py::cast<int>(size[py::int_(0)]), py::cast<int>(size[py::int_(1)]));
   }
+  cameraVector(eye, "eye", ro.eye, ro.eyeValue);
+  cameraVector(target, "target", ro.target, ro.targetValue);
+  cameraVector(up, "up", ro.up, ro.upValue);
+  ro.fov = fov;
+  if (volumes) ro.volumes = *volumes;
+  ro.noShadows = noShadows;
+  if (pixelTol) ro.pixelTol = *pixelTol;
+  if (shadowMap) ro.shadowMap = *shadowMap;
+  // `shadowvol render` to its outputs (computeRender); the image and the mask as PNG bytes.
+  sv::cli::RenderRun run;
+  std::vector<std::uint8_t> png, mask;
+  nlohmann::json report;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        sv::cli::SilhouettesOptions& o = ro.contour;
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeRender(ro, run); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        if (const int c = encodeImage(run.image, run.image.rgb, png); c != sv::cli::kExitOk) return c;
+        if (shadowMask)
+          if (const int c = encodeImage(run.image, sv::cli::maskRgb(run.image), mask); c != sv::cli::kExitOk) return c;
+        report = sv::cli::renderReport(run, o);
+        sv::cli::stampReport(report, run.code());
+        sv::cli::reportRenderProblems(o, run);
+        return run.code();
+      },
+      timeout);
+  py::dict r = call.result(code, report);
+  r["png"] = py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
+  r["width"] = run.image.width;
+  r["height"] = run.image.height;
+  r["shadow_mask"] = shadowMask ? py::object(py::bytes(reinterpret_cast<const char*>(mask.data()), mask.size())) : py::object(py::none());
   return r;
 }
 

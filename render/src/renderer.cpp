@@ -1,6 +1,5 @@
 #include "render/renderer.h"
 
-#include <png.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -642,25 +641,13 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
 }
 
 std::string writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
+  std::vector<std::uint8_t> bytes;
+  if (std::string problem = encodePng(width, height, rgb, bytes); !problem.empty()) return problem;
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   FILE* fp = std::fopen(tmp.c_str(), "wb");
   if (!fp) return "cannot create '" + tmp + "'";
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(fp);
-    std::remove(tmp.c_str());
-    return "libpng failed to write the image";
-  }
-  png_init_io(png, fp);
-  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int j = 0; j < height; ++j) png_write_row(png, const_cast<png_bytep>(&rgb[static_cast<size_t>(j) * width * 3]));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fclose(fp) != 0) {
+  const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), fp) == bytes.size();
+  if (std::fclose(fp) != 0 || !wrote) {
     std::remove(tmp.c_str());
     return "cannot write '" + tmp + "'";
   }

@@ -190,4 +190,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
 /// Write an 8-bit RGB PNG (libpng) through a temporary file renamed onto path; "" or the reason.
 std::string writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
 
+/// The same PNG in memory (the bytes writePng writes): "" and `out` filled, or the reason.
+std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>& out);
+
 }  // namespace sv::render
