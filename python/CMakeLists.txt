@@ -37,6 +37,12 @@ if(SV_BUILD_TESTS)
             $<TARGET_FILE:shadowvol> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/test_work)
   set_tests_properties(python.module PROPERTIES LABELS "python" TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  # The command functions in memory (no temporary files) against the command's own outputs.
+  add_test(NAME python.dict
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/dict_api_test.py
+            $<TARGET_FILE:shadowvol> ${CMAKE_SOURCE_DIR}/samples ${CMAKE_CURRENT_BINARY_DIR}/test_work_dict)
+  set_tests_properties(python.dict PROPERTIES LABELS "python" TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   # timeout=, Ctrl-C and progress= on long calls (label "python").
   add_test(NAME python.cancel
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cancel_test.py ${CMAKE_SOURCE_DIR}/samples)
