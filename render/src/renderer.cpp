@@ -18,6 +18,9 @@
 
 namespace sv::render {
 
+/// The raster stage looks at the cancellation token once per this many triangles of a face.
+constexpr size_t kTrianglesPerCheck = 1024;
+
 /// Clip a triangle against the near plane z > near (view depth) — the part behind the eye is
 /// cut off, so rulings that pass the eye still rasterise their visible part.
 std::vector<std::array<SV, 3>> clipNear(const View& v, const Mesh& mesh, const std::array<int, 3>& tri) {
@@ -153,14 +156,14 @@ std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double t
       continue;
     }
     const TrimRegion trim(f, model);
-    meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, tolPixels));
+    meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, tolPixels, 512, 1.0, 0.0, cancel));
   }
   return meshes;
 }
 
 /// The faces' triangles scan-converted into the Z-buffer: per pixel the nearest fragment's
 /// depth, face, and interpolated position, normal and (u, v).
-VisibleSurface rasterFaces(const std::vector<Mesh>& meshes, const View& view, RenderStats& stats) {
+VisibleSurface rasterFaces(const std::vector<Mesh>& meshes, const View& view, RenderStats& stats, const CancelToken* cancel) {
   const int W = view.width, H = view.height;
   const size_t npix = static_cast<size_t>(W) * H;
   VisibleSurface vis;
@@ -171,12 +174,12 @@ VisibleSurface rasterFaces(const std::vector<Mesh>& meshes, const View& view, Re
   vis.pos.resize(npix);
   vis.nrm.resize(npix);
   vis.uv.resize(npix);
-  for (size_t fi = 0; fi < meshes.size(); ++fi) {
+  for (size_t fi = 0; fi < meshes.size() && !stopRequested(cancel); ++fi) {
     const Mesh& m = meshes[fi];
     stats.modelTriangles += static_cast<long>(m.tri.size());
     if (!m.tri.empty()) ++stats.facesDrawn;
-    for (const auto& t : m.tri)
-      for (const auto& st : clipNear(view, m, t))
+    for (size_t ti = 0; ti < m.tri.size() && !(ti % kTrianglesPerCheck == 0 && stopRequested(cancel)); ++ti)
+      for (const auto& st : clipNear(view, m, m.tri[ti]))
         scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3& w) {
           const size_t k = static_cast<size_t>(j) * W + i;
           if (z >= vis.depth[k]) return;
@@ -350,7 +353,11 @@ Sample renderSample(const Model& model, const std::vector<Mesh>& meshes, const s
   Sample s;
   // Raster: the Z-buffer, its cracks filled, its visible points on the true surfaces.
   auto t0 = std::chrono::steady_clock::now();
-  s.vis = rasterFaces(meshes, view, stats);
+  s.vis = rasterFaces(meshes, view, stats, opt.cancel);
+  if (stopRequested(opt.cancel)) {  // stopped: no refinement, counts or shading (the image is not used)
+    s.colour.assign(s.vis.size(), glm::dvec3(0));
+    return s;
+  }
   fillCracks(model, s.vis, stats);
   if (only)
     for (size_t k = 0; k < s.vis.size(); ++k)
@@ -510,7 +517,7 @@ Face groundFace(const Box& partBox, const glm::dvec3& colour) {
 }
 
 Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels, int maxCells,
-                double vFraction, double vStart) {
+                double vFraction, double vStart, const CancelToken* cancel) {
   const double v1 = s.v0() + vFraction * (s.v1() - s.v0()), vBegin = s.v0() + vStart * (s.v1() - s.v0());
   int nu = std::max(2, tol::kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsU).size() - 1));
   int nv = std::max(2, tol::kStartCellsPerSpan * static_cast<int>(distinctKnots(s.knotsV).size() - 1));
@@ -521,15 +528,18 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
   for (;;) {
     P.assign(static_cast<size_t>(nu + 1) * (nv + 1), glm::dvec3(0));
     S.assign(P.size(), glm::dvec3(0));
-    for (int i = 0; i <= nu; ++i)
+    for (int i = 0; i <= nu; ++i) {
+      if (stopRequested(cancel)) return Mesh();  // per grid row: a fine grid takes long
       for (int j = 0; j <= nv; ++j) {
         P[i * (nv + 1) + j] = s.eval(uAt(i), vAt(j));
         S[i * (nv + 1) + j] = view.project(P[i * (nv + 1) + j]);
       }
+    }
     // Chord deviation in screen space at edge midpoints, per direction.
     bool refineU = false, refineV = false;
     auto visible = [&](const glm::dvec3& a) { return a.z > view.nearDist; };
-    for (int i = 0; i <= nu && !(refineU && refineV); ++i)
+    for (int i = 0; i <= nu && !(refineU && refineV); ++i) {
+      if (stopRequested(cancel)) return Mesh();
       for (int j = 0; j <= nv; ++j) {
         const glm::dvec3& a = S[i * (nv + 1) + j];
         if (i < nu && !refineU) {
@@ -551,6 +561,7 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
           }
         }
       }
+    }
     refineU = refineU && 2 * nu <= maxCells;
     refineV = refineV && 2 * nv <= maxCells;
     if (!refineU && !refineV) break;
@@ -563,17 +574,20 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
   m.uv.resize(P.size());
   for (int i = 0; i <= nu; ++i)
     for (int j = 0; j <= nv; ++j) m.uv[i * (nv + 1) + j] = {uAt(i), vAt(j)};
-  for (int i = 0; i <= nu; ++i)
+  for (int i = 0; i <= nu; ++i) {
+    if (stopRequested(cancel)) return Mesh();
     for (int j = 0; j <= nv; ++j) {
       const glm::dvec3 n = s.normal(uAt(i), vAt(j));
       const double l = glm::length(n);
       m.nrm[i * (nv + 1) + j] = l > 0 ? (reversed ? -n : n) / l : glm::dvec3(0);
     }
+  }
   // The cells whose centre is in the trimmed domain, a row of centres (fixed v) at a time.
   std::vector<double> us(nu);
   for (int i = 0; i < nu; ++i) us[i] = 0.5 * (uAt(i) + uAt(i + 1));
   std::vector<std::vector<std::uint8_t>> keep(nv);
   for (int j = 0; j < nv; ++j) {
+    if (stopRequested(cancel)) return Mesh();
     if (trimmed) trim->insideRow(0.5 * (vAt(j) + vAt(j + 1)), us, keep[j]);
     else keep[j].assign(nu, 1);
   }
@@ -585,6 +599,21 @@ Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, 
       m.tri.push_back({a, b + 1, a + 1});
     }
   return m;
+}
+
+/// The image of a render stopped by its token: the camera's size, no surface (white, mask
+/// kMaskNoSurface); the stats say cancelled.
+Image stoppedImage(const Camera& camera, RenderStats& stats, RenderStats* statsOut) {
+  Image img;
+  img.width = camera.width;
+  img.height = camera.height;
+  const size_t npix = static_cast<size_t>(camera.width) * camera.height;
+  img.rgb.assign(3 * npix, 255);
+  img.mask.assign(npix, kMaskNoSurface);
+  img.covered.assign(npix, 0);
+  stats.cancelled = true;
+  if (statsOut) *statsOut = stats;
+  return img;
 }
 
 Image renderScene(const Model& model, const std::vector<SceneLight>& lights, const Camera& camera, const RenderOptions& opt,
@@ -610,6 +639,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   if (o.progress) o.progress("tessellate", 0, 1);
   const std::vector<Mesh> meshes = tessellateFaces(scene, view, o.tolPixels, o.cancel);
   stats.tessellateMs = msSince(t0);
+  if (stopRequested(o.cancel)) return stoppedImage(camera, stats, statsOut);  // no Z-buffer allocated
   // Raster, counts and shading of the pixels' centres; the eye's counts are the same for every
   // sample (the eye does not move).
   if (o.progress) o.progress("raster", 0, 1);
@@ -617,6 +647,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   stats.eyeCounts = eyeCounts(model, lights, view, o);
   stats.shadowMs += msSince(t0);
   const Sample centre = renderSample(scene, meshes, lights, stats.eyeCounts, view, o, nullptr, stats);
+  if (stopRequested(o.cancel)) return stoppedImage(camera, stats, statsOut);
   std::vector<glm::dvec3> colour = centre.colour;
   if (o.samplesPerPixel > 1) addSamples(scene, meshes, lights, stats.eyeCounts, camera, nearDist, o, centre, colour, stats);
   // The image, and the mask of the centres: no surface, lit by every light, or in some light's shadow.

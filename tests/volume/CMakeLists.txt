@@ -28,7 +28,7 @@ gtest_discover_tests(volume_cli_tests TEST_PREFIX "volume." DISCOVERY_TIMEOUT 60
 gtest_discover_tests(volume_real_files_tests TEST_PREFIX "volume." PROPERTIES LABELS "real" TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 
 # The renderer's shadow mask against a ray-traced oracle (OCCT ray intersections).
-add_executable(render_tests render_test.cpp render_eye_in_shadow_test.cpp render_options_test.cpp)
+add_executable(render_tests render_test.cpp render_eye_in_shadow_test.cpp render_options_test.cpp render_cancel_test.cpp)
 target_include_directories(render_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(render_tests PRIVATE sv::render sv::occ sv::core ${SV_OCC_LIBRARIES} GTest::gtest_main sv_warnings)
 target_compile_definitions(render_tests PRIVATE SV_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples")

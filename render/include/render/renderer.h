@@ -85,9 +85,9 @@ struct Mesh {
 /// until every projected chord stays within tolPixels of the projected surface (checked at
 /// cell midpoints), at most maxCells per direction; triangles kept when their centroid is in
 /// the trimmed domain (trim may be null: the whole domain). Normals are Su × Sv, negated when
-/// `reversed`.
+/// `reversed`. A `cancel` token that stops (checked per grid row) gives an empty mesh.
 Mesh tessellate(const BSplineSurface& s, const TrimRegion* trim, bool reversed, const View& view, double tolPixels,
-                int maxCells = 512, double vFraction = 1.0, double vStart = 0.0);
+                int maxCells = 512, double vFraction = 1.0, double vStart = 0.0, const CancelToken* cancel = nullptr);
 
 /// A shadow surface of one light: the ruled surface, oriented out of the shadow, and its
 /// occlusion count (2 silhouettes and shared edges, 1 boundaries).
@@ -121,8 +121,10 @@ struct RenderOptions {
   /// light, "shade"; anti-aliasing's passes as "sample K/N shadows" ...) with the work done and
   /// the total (may be empty).
   std::function<void(const std::string& stage, int done, int total)> progress;
-  /// Stops the render at its next check (before each face is tessellated, each shadow surface
-  /// counted, each light): the image then is incomplete and RenderStats::cancelled says so.
+  /// Stops the render at its next check (each grid row of a face's tessellation, each batch of
+  /// triangles rastered, each shadow surface counted, each light; after a stopped raster nothing
+  /// is refined, counted or shaded): the image then is incomplete and RenderStats::cancelled
+  /// says so.
   /// May be null.
   const CancelToken* cancel = nullptr;
   glm::dvec3 ambient{0.12};
