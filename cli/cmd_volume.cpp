@@ -6,6 +6,8 @@
 /// degree 1 in V (V = 0 the contour, V growing away from the light); one compound per light in
 /// the order given, XCAF names telling light, kind, occlusion count and source.
 #include <optional>
+#include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -26,13 +28,22 @@ namespace {
 /// The clip box must contain the model's box up to this fraction of its diagonal.
 constexpr double kClipContainsRel = 1e-9;
 
-/// --clip-box X0,Y0,Z0,X1,Y1,Z1 (empty: none). False after reporting a malformed box.
-bool parseClipBox(const std::string& text, std::optional<Box>& clip) {
-  if (text.empty()) return true;
-  const auto comma = text.find(',', text.find(',', text.find(',') + 1) + 1);
+/// --clip-box X0,Y0,Z0,X1,Y1,Z1 (empty: none), or its numbers as `value`. False after reporting
+/// a malformed box.
+bool parseClipBox(const std::string& text, const std::optional<std::array<double, 6>>& value, std::optional<Box>& clip) {
+  if (text.empty() && !value) return true;
   glm::dvec3 lo, hi;
   std::string error;
-  if (comma == std::string::npos || !parseVector3(text.substr(0, comma), lo, error) || !parseVector3(text.substr(comma + 1), hi, error)) {
+  if (value) {
+    lo = {(*value)[0], (*value)[1], (*value)[2]};
+    hi = {(*value)[3], (*value)[4], (*value)[5]};
+    if (!std::all_of(value->begin(), value->end(), [](double x) { return std::isfinite(x); })) {
+      reportError("--clip-box '" + text + "': the numbers must be finite");
+      return false;
+    }
+  } else if (const auto comma = text.find(',', text.find(',', text.find(',') + 1) + 1);
+             comma == std::string::npos || !parseVector3(text.substr(0, comma), lo, error) ||
+             !parseVector3(text.substr(comma + 1), hi, error)) {
     reportError("--clip-box '" + text + "': " + (error.empty() ? "expected six numbers X0,Y0,Z0,X1,Y1,Z1" : error));
     return false;
   }
@@ -58,7 +69,7 @@ CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options) {
 int computeVolume(const VolumeOptions& vo, VolumeRun& run) {
   const SilhouettesOptions& options = vo.contour;
   // --clip-box: six numbers, lo < hi, checked before reading; containing the model, after.
-  if (!parseClipBox(vo.clipBox, run.clip)) return kExitUsage;
+  if (!parseClipBox(vo.clipBox, vo.clipBoxValue, run.clip)) return kExitUsage;
   const std::optional<Box>& clip = run.clip;
   auto checkClip = [&](const Model& m) {
     if (clip && !(clip->contains(m.box.lo, kClipContainsRel * m.box.diagonal()) &&

@@ -5,6 +5,7 @@
 /// work, returns the exit code). The cli holds no algorithm: it calls the modules and prints.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -139,6 +140,9 @@ struct VolumeOptions {
   SilhouettesOptions contour;  ///< the options shared with `silhouettes`
   bool withModel = false;      ///< also write the model's own faces (last, after the lights)
   std::string clipBox;         ///< "X0,Y0,Z0,X1,Y1,Z1": rulings end exactly on this box (empty = none)
+  /// The clip box given as numbers (the Python module), used instead of parsing clipBox (which
+  /// then only names it in messages).
+  std::optional<std::array<double, 6>> clipBoxValue;
 };
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options);
 int runVolume(const VolumeOptions& options);

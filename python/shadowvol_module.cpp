@@ -227,18 +227,6 @@ std::string vectorText(const py::handle& v, const char* what) {
   return number(py::cast<double>(s[0])) + "," + number(py::cast<double>(s[1])) + "," + number(py::cast<double>(s[2]));
 }
 
-/// A string as it is, or a sequence of `count` numbers joined by `sep` (whole numbers when
-/// `integers`), for options such as --size WxH and --clip-box X0,...,Z1.
-std::string textOrJoined(const py::handle& v, const char* sep, size_t count, bool integers, const char* what) {
-  if (py::isinstance<py::str>(v)) return py::cast<std::string>(v);
-  if (!py::isinstance<py::sequence>(v) || py::len(v) != count)
-    throw py::type_error(std::string(what) + ": expected a string or a sequence of " + std::to_string(count) + " numbers");
-  std::string text;
-  for (const py::handle x : v)
-    text += (text.empty() ? "" : sep) + (integers ? std::to_string(py::cast<long long>(x)) : number(py::cast<double>(x)));
-  return text;
-}
-
 bool isNumber(const py::handle& h) { return py::isinstance<py::float_>(h) || py::isinstance<py::int_>(h); }
 
 /// "X,Y,Z" of a vector ("%.17g": exact round trip), as the command's spec of a direction.
@@ -254,7 +242,8 @@ std::vector<sv::cli::VectorArgument> vectorArguments(const py::handle& arg, cons
     const py::sequence v = py::reinterpret_borrow<py::sequence>(l);
     if (!py::isinstance<py::sequence>(l) || py::len(v) != 3)
       throw py::type_error(what + ": expected a string or a sequence of three numbers");
-    return sv::cli::VectorArgument{{}, glm::dvec3(py::cast<double>(v[0]), py::cast<double>(v[1]), py::cast<double>(v[2]))};
+    const glm::dvec3 value(py::cast<double>(v[0]), py::cast<double>(v[1]), py::cast<double>(v[2]));
+    return sv::cli::VectorArgument{vectorText(value), value};  // the text names it in messages
   };
   if (py::isinstance<py::str>(arg)) return {one(arg)};
   if (!py::isinstance<py::sequence>(arg)) throw py::type_error(what + ": expected a string, a direction or a list of them");
@@ -348,7 +337,7 @@ struct CommandCall {
     o.reportReturned = true;
     o.quiet = true;
     for (const sv::cli::VectorArgument& l : lights)
-      o.lightValues.push_back(l.value ? sv::cli::directionalLightSpec(*l.value, "dir:" + vectorText(*l.value))
+      o.lightValues.push_back(l.value ? sv::cli::directionalLightSpec(*l.value, "dir:" + l.text)
                                           : sv::cli::parseLightSpec(l.text));
   }
 
@@ -468,7 +457,16 @@ py::dict volumeCommand(const py::object& model, const py::object& lights, std::o
   call.setModel(model, name);
   sv::cli::VolumeOptions vo;
   call.contourOptions(vo.contour, "volume", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
-  if (!clipBox.is_none()) vo.clipBox = textOrJoined(clipBox, ",", 6, false, "clip_box");
+  if (py::isinstance<py::str>(clipBox)) {
+    vo.clipBox = py::cast<std::string>(clipBox);
+  } else if (!clipBox.is_none()) {
+    if (!py::isinstance<py::sequence>(clipBox) || py::len(clipBox) != 6)
+      throw py::type_error("clip_box: expected a string or a sequence of 6 numbers");
+    std::array<double, 6> box{};
+    for (size_t k = 0; k < 6; ++k) box[k] = py::cast<double>(clipBox[py::int_(k)]);
+    vo.clipBoxValue = box;
+    for (size_t k = 0; k < 6; ++k) vo.clipBox += (k ? "," : "") + number(box[k]);  // names it in messages
+  }
   vo.withModel = withModel;
   // `shadowvol volume` to its outputs (computeVolume); the surfaces (and the model) as BREP.
   sv::cli::VolumeRun run;
@@ -680,7 +678,7 @@ PyModel readStepTyped(const std::string& path, std::optional<int> threads, bool 
 std::vector<sv::Light> typedLights(const py::handle& lights) {
   std::vector<sv::Light> out;
   for (const sv::cli::VectorArgument& a : vectorArguments(lights, "lights")) {
-    const sv::cli::LightSpecResult l = a.value ? sv::cli::directionalLightSpec(*a.value, "dir:" + vectorText(*a.value))
+    const sv::cli::LightSpecResult l = a.value ? sv::cli::directionalLightSpec(*a.value, "dir:" + a.text)
                                                    : sv::cli::parseLightSpec(a.text);
     if (!l.ok) throw py::value_error("light '" + l.spec.text + "': " + l.error);
     out.push_back(l.spec.light);
