@@ -5,11 +5,14 @@
 /// work, returns the exit code). The cli holds no algorithm: it calls the modules and prints.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "light_spec.h"
+#include "occ_bridge/step_reader.h"
 #include "shadowvol/cancel.h"
 #include "shadowvol/silhouette.h"
 
@@ -54,6 +57,19 @@ struct RunContext {
   bool readingAbandoned = false;
 };
 
+/// Sends this thread's reportError lines to `sink` (none: stderr) while it lives: run() holds
+/// one for its call; a caller of a command's typed run (command_runs.h) holds its own.
+class ErrorSinkScope {
+ public:
+  explicit ErrorSinkScope(const ErrorSink& sink);
+  ~ErrorSinkScope();
+  ErrorSinkScope(const ErrorSinkScope&) = delete;
+  ErrorSinkScope& operator=(const ErrorSinkScope&) = delete;
+
+ private:
+  const ErrorSink* previous_;
+};
+
 /// "shadowvol 0.1.0 (OpenCASCADE 7.6.3)": the project's and OpenCASCADE's versions.
 std::string versionText();
 
@@ -86,11 +102,17 @@ int runInfo(const InfoOptions& options);
 /// [--report R.json] [--threads N] [--scene FILE]`: interior silhouettes of every face for
 /// every light, written as one STEP curve group per light plus an optional JSON report.
 struct SilhouettesOptions {
-  std::string model;                ///< path of the STEP file
+  std::string model;                ///< path of the STEP file (with `source`: the name of the text)
+  /// The model as text (the Python module's STEP or BREP text); null: the file `model`.
+  const occ::ModelSource* source = nullptr;
   std::vector<std::string> lights;  ///< light specs from the command line (override the scene's)
+  /// Lights parsed by the caller (the Python module: spec strings and directions given as
+  /// numbers), used instead of `lights` when not empty; one not ok is reported as --light's.
+  std::vector<LightSpecResult> lightValues;
   std::string output;               ///< CURVES.step
   double tol = 1e-7;                ///< relative to the model's bounding-box diagonal
   std::string report;               ///< R.json; empty = none
+  bool reportReturned = false;      ///< the report is returned as a value (messages say "listed in the report")
   int threads = 0;                  ///< 0 = all hardware threads
   std::string cache;                ///< --cache DIR: the model cache (empty: SHADOWVOL_CACHE, else none)
   std::string scene;                ///< scene preset; its lights are used when no --light is given
@@ -118,6 +140,9 @@ struct VolumeOptions {
   SilhouettesOptions contour;  ///< the options shared with `silhouettes`
   bool withModel = false;      ///< also write the model's own faces (last, after the lights)
   std::string clipBox;         ///< "X0,Y0,Z0,X1,Y1,Z1": rulings end exactly on this box (empty = none)
+  /// The clip box given as numbers (the Python module), used instead of parsing clipBox (which
+  /// then only names it in messages).
+  std::optional<std::array<double, 6>> clipBoxValue;
 };
 CLI::App* addVolumeCommand(CLI::App& app, VolumeOptions& options);
 int runVolume(const VolumeOptions& options);
@@ -137,15 +162,24 @@ struct RenderCommandOptions {
   int shadowMap = 0;            ///< > 0: shadow-map baseline of this size instead of the volumes
   int spp = 1;                  ///< anti-aliasing samples per pixel (render::RenderOptions::samplesPerPixel)
   std::string ground = "auto";  ///< on, off, or auto: on when the camera is framed automatically
+  /// The camera given as values (the Python module), used instead of eye, target, up, size.
+  std::optional<glm::dvec3> eyeValue, targetValue, upValue;
+  std::optional<std::pair<int, int>> sizeValue;
 };
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options);
 int runRender(const RenderCommandOptions& options);
 
 /// `shadowvol access PART.step --dir X,Y,Z [--dir ...] -o OUT.step [--report R.json] [--mould]
 /// [--search] [--tol T] ...`: faces split into accessible and inaccessible regions.
+/// The default cut-line tolerance of `access` (relative to the diagonal).
+constexpr double kAccessTol = 1e-6;
+
 struct AccessCommandOptions {
   SilhouettesOptions contour;     ///< model, -o, --report, --tol, --threads, timeouts (lights: from --dir)
   std::vector<std::string> dirs;  ///< "X,Y,Z" directions the tool travels
+  /// Directions given by the caller (the Python module: strings or numbers), used instead of
+  /// `dirs` when not empty; `text` names a direction given as numbers in messages.
+  std::vector<VectorArgument> dirValues;
   bool mould = false;             ///< each direction with its opposite
   bool search = false;            ///< rank candidate pull directions by undercut area
   double draftAngle = 0;          ///< --draft-angle A (degrees; 0 = no draft analysis)

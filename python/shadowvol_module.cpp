@@ -1,29 +1,35 @@
 /// \file shadowvol_module.cpp
 /// The Python module `shadowvol` (pybind11): the `shadowvol` commands `silhouettes`, `volume`,
-/// `render` and `access` as functions. Each call builds the command line from its arguments and
-/// runs it through sv::cli::run — the same parsing, checks, algorithms, reports and messages
-/// as the command — in a temporary folder, then returns the outputs as Python objects: shapes
-/// as OpenCASCADE BREP text (FreeCAD: `Part.Shape().importBrepFromString(text)`), with the
-/// names (and, for `access`, classes and colours) of their faces in `Shape.Faces` order, the
-/// JSON report as a dict, images as PNG bytes. A failure raises `shadowvol.Error` whose text
-/// is the command's own error lines ("shadowvol: <input>: <what is wrong>") and whose
+/// `render` and `access` as functions. Each call fills the command's typed options and runs
+/// its typed run (cli/command_runs.h: computeSilhouettes, computeVolume, computeRender,
+/// computeAccess — the same checks, algorithms and messages as the command), then takes the
+/// results as values: the report from the command's own builder (cli/report_json.h) as a dict,
+/// shapes as OpenCASCADE BREP text built by the bridge in memory (FreeCAD:
+/// `Part.Shape().importBrepFromString(text)`) with the names (and, for `access`, the pieces'
+/// classes as fields and colours) of their faces in `Shape.Faces` order, images as PNG bytes.
+/// No command line, no temporary file, no name parsed. A failure raises `shadowvol.Error` whose
+/// text is the command's own error lines ("shadowvol: <input>: <what is wrong>") and whose
 /// `exit_code` is the command's exit code; exit 4 (partial) returns with `partial` True and the
-/// lines in `warnings`.
+/// lines in `warnings`. The report's command_line is ["python", "shadowvol.<function>", model]
+/// and access's parting_lines_file is "" (no file).
 ///
 /// Models are given as a path (STEP, or BREP with a .brep/.brp name), as STEP or BREP text, or
-/// as any object with `exportBrepToString()` (a FreeCAD `Part.Shape`): BREP goes to a STEP file
-/// through the bridge (occ_bridge/brep_exchange.h). The binding itself has no OpenCASCADE type.
+/// as any object with `exportBrepToString()` (a FreeCAD `Part.Shape`): text is read by the
+/// bridge from memory (occ::readModel). The binding itself has no OpenCASCADE type.
 ///
 /// Every function takes `timeout=` (seconds for the whole call, reading included: it raises
 /// shadowvol.TimeoutError, nothing returned) and `progress=` (a callable(stage, done, total),
 /// called on the caller's thread in order), and Ctrl-C (KeyboardInterrupt) stops it within
 /// tens of milliseconds — the interpreter goes on (the command runs on a thread of its own
-/// under a cancellation token; see Call::run). Calls on several Python threads run at once.
+/// under a cancellation token; see CommandCall::run). Calls on several Python threads run at once.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
 #include <cctype>
 #include <chrono>
 #include <condition_variable>
@@ -42,7 +48,9 @@
 #include <string>
 #include <vector>
 
+#include "command_runs.h"
 #include "commands.h"
+#include "report_json.h"
 #include "light_spec.h"
 #include "occ_bridge/brep_exchange.h"
 #include "occ_bridge/step_reader.h"
@@ -94,28 +102,6 @@ std::string number(double v);
   PyErr_SetObject(gErrorType, error.ptr());
   throw py::error_already_set();
 }
-
-/// A folder for one call's files, removed with its content at the end of the call.
-class TempFolder {
- public:
-  TempFolder() {
-    std::string pattern = (fs::temp_directory_path() / "shadowvol-py-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) raiseError(sv::cli::kExitOutput, {"shadowvol: cannot create a temporary folder in " + fs::temp_directory_path().string()});
-    path_ = pattern;
-  }
-  ~TempFolder() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  /// The folder's path with a trailing separator (stripped from messages).
-  std::string prefix() const { return path_.string() + "/"; }
-
- private:
-  fs::path path_;
-};
 
 std::string readFile(const std::string& path, bool& ok) {
   std::ifstream in(path, std::ios::binary);
@@ -225,133 +211,6 @@ void startTimeout(sv::CancelToken& token, std::optional<double> timeout) {
   token.setTimeout(*timeout);
 }
 
-/// One call: its temporary folder, the model's STEP path, and the lines the command reports.
-struct Call {
-  TempFolder folder;
-  std::string model;               ///< the STEP path given to the command
-  std::vector<std::string> lines;  ///< the command's error and warning lines, temporary folder removed
-
-  /// Resolve the model argument to a STEP file (see the file comment). `name` names text
-  /// inputs in messages and is the temporary file's stem.
-  void setModel(const py::handle& input, const std::string& name) {
-    const std::string label = name + ".step";
-    std::string brep;
-    if (py::hasattr(input, "exportBrepToString")) {
-      brep = py::cast<std::string>(input.attr("exportBrepToString")());
-    } else {
-      std::string text;
-      if (py::isinstance<py::bytes>(input))
-        text = py::cast<std::string>(input);
-      else if (py::isinstance<py::str>(input) || py::hasattr(input, "__fspath__"))
-        text = py::cast<std::string>(py::module_::import("os").attr("fsdecode")(input));
-      else
-        throw py::type_error("model: expected a path, STEP or BREP text, or an object with exportBrepToString() (got " +
-                             py::cast<std::string>(py::str(input.get_type())) + ")");
-      if (text.find('\n') == std::string::npos) {
-        // A path: STEP goes to the command as it is (its checks, its messages).
-        if (!(endsWithNoCase(text, ".brep") || endsWithNoCase(text, ".brp"))) {
-          model = text;
-          return;
-        }
-        bool ok = false;
-        std::error_code ec;
-        if (!fs::is_regular_file(text, ec)) fail(sv::cli::kExitInput, text + ": " + (fs::exists(text, ec) ? "not a regular file" : "no such file"));
-        brep = readFile(text, ok);
-        if (!ok) fail(sv::cli::kExitInput, text + ": cannot open the file for reading");
-      } else if (looksLikeStep(text)) {
-        model = folder.file(label);
-        std::ofstream out(model, std::ios::binary);
-        out << text;
-        if (!out.flush()) fail(sv::cli::kExitOutput, label + ": cannot write the temporary STEP file");
-        return;
-      } else {
-        brep = std::move(text);
-      }
-    }
-    model = folder.file(label);
-    const sv::occ::WriteResult w = sv::occ::writeBrepAsStep(brep, model, name);
-    if (!w.ok()) fail(w.status == sv::occ::WriteStatus::InvalidInput ? sv::cli::kExitInput : sv::cli::kExitOutput, clean(w.message));
-  }
-
-  [[noreturn]] void fail(int code, const std::string& message) { raiseError(code, {"shadowvol: " + message}); }
-
-  std::string clean(std::string line) const {
-    const std::string p = folder.prefix();
-    for (size_t at; (at = line.find(p)) != std::string::npos;) line.erase(at, p.size());
-    return line;
-  }
-
-  /// Stops the command: KeyboardInterrupt (seen by the waiting loop), `timeout=` (a deadline).
-  sv::CancelToken token;
-  /// `progress=`: called on the calling thread with the GIL, in the order the stages come.
-  py::object progress = py::none();
-
-  /// Run the command on a thread of its own while this one, without the GIL, waits: every
-  /// kPoll it takes the GIL to hand on the progress that arrived and to run Python's signal
-  /// handlers (PyErr_CheckSignals: KeyboardInterrupt cancels the token; the command then stops
-  /// at its next check — within tens of milliseconds, also while OpenCASCADE reads, whose
-  /// reading is then left to finish on its own thread). Raises unless it returns 0 or 4:
-  /// KeyboardInterrupt, shadowvol.TimeoutError after `timeout=`, else shadowvol.Error.
-  int run(const std::vector<std::string>& args, std::optional<double> timeout) {
-    startTimeout(token, timeout);
-    struct Shared : Channel {
-      int code = sv::cli::kExitOk;
-      std::string thrown;
-      std::vector<std::string> lines;
-    };
-    auto shared = std::make_shared<Shared>();
-    sv::cli::RunContext context;
-    context.cancel = &token;
-    context.errors = [shared](const std::string& line) {
-      const std::lock_guard<std::mutex> lock(shared->mutex);
-      shared->lines.push_back(line);
-    };
-    if (!progress.is_none()) context.progress = Channel::progressInto(shared);
-    std::thread worker([&args, &context, shared] {
-      try {
-        shared->code = sv::cli::run(args, context);
-      } catch (const std::exception& e) {
-        shared->thrown = e.what();
-      }
-      shared->finish();
-    });
-    const WaitEnd end = waitFor(*shared, token, progress, false);
-    {
-      py::gil_scoped_release release;
-      worker.join();
-    }
-    for (const std::string& l : shared->lines) lines.push_back(clean(l));
-    raiseIfStopped(end, timeout, lines);
-    if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
-    const int code = shared->code;
-    if (!returns(code)) raiseError(code, lines);
-    return code;
-  }
-
-  /// The report file as a dict.
-  py::object report(const std::string& path) {
-    bool ok = false;
-    const std::string text = readFile(path, ok);
-    if (!ok) fail(sv::cli::kExitOutput, "the report was not written");
-    return py::module_::import("json").attr("loads")(text);
-  }
-
-  /// A STEP output of the command as BREP shapes.
-  sv::occ::StepAsBrep shapes(const std::string& path) {
-    sv::occ::StepAsBrep s = sv::occ::readStepAsBrep(path);
-    if (!s.ok()) fail(sv::cli::kExitOutput, "reading the command's output back: " + clean(s.message));
-    return s;
-  }
-
-  py::dict result(int code, py::object report) const {
-    py::dict d;
-    d["report"] = std::move(report);
-    d["partial"] = code == sv::cli::kExitPartial;
-    d["warnings"] = lines;
-    return d;
-  }
-};
-
 /// "%.17g" (exact round trip) for numbers put on the command line.
 std::string number(double v) {
   char b[40];
@@ -368,59 +227,175 @@ std::string vectorText(const py::handle& v, const char* what) {
   return number(py::cast<double>(s[0])) + "," + number(py::cast<double>(s[1])) + "," + number(py::cast<double>(s[2]));
 }
 
-/// A string as it is, or a sequence of `count` numbers joined by `sep` (whole numbers when
-/// `integers`), for options such as --size WxH and --clip-box X0,...,Z1.
-std::string textOrJoined(const py::handle& v, const char* sep, size_t count, bool integers, const char* what) {
-  if (py::isinstance<py::str>(v)) return py::cast<std::string>(v);
-  if (!py::isinstance<py::sequence>(v) || py::len(v) != count)
-    throw py::type_error(std::string(what) + ": expected a string or a sequence of " + std::to_string(count) + " numbers");
-  std::string text;
-  for (const py::handle x : v)
-    text += (text.empty() ? "" : sep) + (integers ? std::to_string(py::cast<long long>(x)) : number(py::cast<double>(x)));
-  return text;
-}
-
 bool isNumber(const py::handle& h) { return py::isinstance<py::float_>(h) || py::isinstance<py::int_>(h); }
 
-/// Light specs from a spec string, a direction (three numbers: dir:X,Y,Z), or a list of them.
-std::vector<std::string> lightSpecs(const py::handle& lights) {
-  std::vector<std::string> out;
-  if (lights.is_none()) return out;
-  auto one = [](const py::handle& l) { return py::isinstance<py::str>(l) ? py::cast<std::string>(l) : "dir:" + vectorText(l, "light"); };
-  if (py::isinstance<py::str>(lights)) return {py::cast<std::string>(lights)};
-  const py::sequence s = py::reinterpret_borrow<py::sequence>(lights);
-  if (!py::isinstance<py::sequence>(lights)) throw py::type_error("lights: expected a spec string, a direction or a list of them");
-  if (py::len(s) == 3 && isNumber(s[0])) return {one(lights)};
+/// "X,Y,Z" of a vector ("%.17g": exact round trip), as the command's spec of a direction.
+std::string vectorText(const glm::dvec3& v) { return number(v.x) + "," + number(v.y) + "," + number(v.z); }
+
+/// A lights or dirs argument: a string (a light spec, or "X,Y,Z"), three numbers, or a list of
+/// them; `what` names the argument in type errors.
+std::vector<sv::cli::VectorArgument> vectorArguments(const py::handle& arg, const std::string& what) {
+  std::vector<sv::cli::VectorArgument> out;
+  if (arg.is_none()) return out;
+  auto one = [&what](const py::handle& l) {
+    if (py::isinstance<py::str>(l)) return sv::cli::VectorArgument{py::cast<std::string>(l), std::nullopt};
+    const py::sequence v = py::reinterpret_borrow<py::sequence>(l);
+    if (!py::isinstance<py::sequence>(l) || py::len(v) != 3)
+      throw py::type_error(what + ": expected a string or a sequence of three numbers");
+    const glm::dvec3 value(py::cast<double>(v[0]), py::cast<double>(v[1]), py::cast<double>(v[2]));
+    return sv::cli::VectorArgument{vectorText(value), value};  // the text names it in messages
+  };
+  if (py::isinstance<py::str>(arg)) return {one(arg)};
+  if (!py::isinstance<py::sequence>(arg)) throw py::type_error(what + ": expected a string, a direction or a list of them");
+  const py::sequence s = py::reinterpret_borrow<py::sequence>(arg);
+  if (py::len(s) == 3 && isNumber(s[0])) return {one(arg)};
   for (const py::handle l : s) out.push_back(one(l));
   return out;
 }
 
-/// Access directions from "X,Y,Z", three numbers, or a list of them.
-std::vector<std::string> directions(const py::handle& dirs) {
-  std::vector<std::string> out;
-  if (dirs.is_none()) return out;
-  if (py::isinstance<py::str>(dirs)) return {py::cast<std::string>(dirs)};
-  const py::sequence s = py::reinterpret_borrow<py::sequence>(dirs);
-  if (!py::isinstance<py::sequence>(dirs)) throw py::type_error("dirs: expected 'X,Y,Z', a direction or a list of them");
-  if (py::len(s) == 3 && isNumber(s[0])) return {vectorText(dirs, "dir")};
-  for (const py::handle d : s) out.push_back(vectorText(d, "dir"));
-  return out;
+/// A report (nlohmann::json) as Python values: objects as dicts, arrays as lists, numbers as
+/// int or float as json.loads would give them (a non-finite number as None, as it is written).
+py::object toPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer: return py::int_(j.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned: return py::int_(j.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float: {
+      const double v = j.get<double>();
+      return std::isfinite(v) ? py::object(py::float_(v)) : py::object(py::none());
+    }
+    case nlohmann::json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const nlohmann::json& v : j) l.append(toPython(v));
+      return std::move(l);
+    }
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = toPython(it.value());
+      return std::move(d);
+    }
+    default: return py::none();
+  }
 }
 
-/// The options every command shares, appended when given (absent: the command's defaults).
-struct Common {
-  std::optional<double> tol, faceTimeout;
-  std::optional<int> threads;
-  void append(std::vector<std::string>& a) const {
-    if (tol) a.insert(a.end(), {"--tol", number(*tol)});
-    if (threads) a.insert(a.end(), {"--threads", std::to_string(*threads)});
-    if (faceTimeout) a.insert(a.end(), {"--face-timeout", number(*faceTimeout)});
+/// One call of a command function on the commands' typed runs (command_runs.h): the model's
+/// source, the token, the progress callback and the lines the command reported.
+struct CommandCall {
+  sv::occ::ModelSource source;
+  std::vector<std::string> lines;  ///< the command's error and warning lines
+  sv::CancelToken token;           ///< stops the run: KeyboardInterrupt, timeout= (a deadline)
+  py::object progress = py::none();  ///< progress=: called on the calling thread, in order
+
+  /// The model argument (see the file comment): a STEP path as it is (the file's checks and
+  /// messages), STEP text named "<name>.step", BREP text or a BREP file or a shape named `name`.
+  void setModel(const py::handle& input, const std::string& name) {
+    using Kind = sv::occ::ModelSource::Kind;
+    if (py::hasattr(input, "exportBrepToString")) {
+      source = {Kind::BrepText, py::cast<std::string>(input.attr("exportBrepToString")()), name};
+      return;
+    }
+    std::string text;
+    if (py::isinstance<py::bytes>(input))
+      text = py::cast<std::string>(input);
+    else if (py::isinstance<py::str>(input) || py::hasattr(input, "__fspath__"))
+      text = py::cast<std::string>(py::module_::import("os").attr("fsdecode")(input));
+    else
+      throw py::type_error("model: expected a path, STEP or BREP text, or an object with exportBrepToString() (got " +
+                           py::cast<std::string>(py::str(input.get_type())) + ")");
+    if (text.find('\n') != std::string::npos) {
+      source = looksLikeStep(text) ? sv::occ::ModelSource{Kind::StepText, std::move(text), name + ".step"}
+                                   : sv::occ::ModelSource{Kind::BrepText, std::move(text), name};
+      return;
+    }
+    if (!(endsWithNoCase(text, ".brep") || endsWithNoCase(text, ".brp"))) {
+      source = {Kind::StepFile, text, {}};
+      return;
+    }
+    std::error_code ec;
+    if (!fs::is_regular_file(text, ec))
+      raiseError(sv::cli::kExitInput, {"shadowvol: " + text + ": " + (fs::exists(text, ec) ? "not a regular file" : "no such file")});
+    bool ok = false;
+    std::string brep = readFile(text, ok);
+    if (!ok) raiseError(sv::cli::kExitInput, {"shadowvol: " + text + ": cannot open the file for reading"});
+    source = {Kind::BrepText, std::move(brep), name};
+  }
+
+  /// The options every contour command shares, for `command` (named in the report's
+  /// command_line): the model, the lights (spec strings or directions), scene, tol, threads,
+  /// face_timeout; the report returned, not written.
+  void contourOptions(sv::cli::SilhouettesOptions& o, const std::string& command, const std::vector<sv::cli::VectorArgument>& lights,
+                      const std::optional<std::string>& scene, std::optional<double> tol, std::optional<int> threads,
+                      std::optional<double> faceTimeout) const {
+    o.model = source.name();
+    if (source.kind != sv::occ::ModelSource::Kind::StepFile) o.source = &source;
+    o.commandLine = {"python", "shadowvol." + command, o.model};
+    if (scene) o.scene = *scene;
+    if (tol) o.tol = *tol;
+    if (threads) o.threads = *threads;
+    if (faceTimeout) o.faceTimeout = *faceTimeout;
+    o.reportReturned = true;
+    o.quiet = true;
+    for (const sv::cli::VectorArgument& l : lights)
+      o.lightValues.push_back(l.value ? sv::cli::directionalLightSpec(*l.value, "dir:" + l.text)
+                                          : sv::cli::parseLightSpec(l.text));
+  }
+
+  /// Run `body` (a command's typed run, given the run's context) on a thread of its own while
+  /// this one, without the GIL, waits (waitFor: progress handed on in order, KeyboardInterrupt
+  /// and timeout= cancel the token; the run stops at its next check, also while OpenCASCADE
+  /// reads, whose reading is then left to finish on its own thread). The body's reportError
+  /// lines go to `lines`. Raises unless it returns 0 or 4.
+  int run(const std::function<int(sv::cli::RunContext&)>& body, std::optional<double> timeout) {
+    startTimeout(token, timeout);
+    struct Shared : Channel {
+      int code = sv::cli::kExitOk;
+      std::string thrown;
+      std::vector<std::string> lines;
+    };
+    auto shared = std::make_shared<Shared>();
+    sv::cli::RunContext context;
+    context.cancel = &token;
+    context.errors = [shared](const std::string& line) {
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+      shared->lines.push_back(line);
+    };
+    if (!progress.is_none()) context.progress = Channel::progressInto(shared);
+    std::thread worker([&body, &context, shared] {
+      try {
+        const sv::cli::ErrorSinkScope sink(context.errors);
+        shared->code = body(context);
+      } catch (const std::exception& e) {
+        shared->thrown = e.what();
+      }
+      shared->finish();
+    });
+    const WaitEnd end = waitFor(*shared, token, progress, false);
+    {
+      py::gil_scoped_release release;
+      worker.join();
+    }
+    lines = shared->lines;
+    raiseIfStopped(end, timeout, lines);
+    if (!shared->thrown.empty()) raiseError(1, {"shadowvol: " + shared->thrown});
+    if (!returns(shared->code)) raiseError(shared->code, lines);
+    return shared->code;
+  }
+
+  py::dict result(int code, const nlohmann::json& report) const {
+    py::dict d;
+    d["report"] = toPython(report);
+    d["partial"] = code == sv::cli::kExitPartial;
+    d["warnings"] = lines;
+    return d;
   }
 };
 
-void appendLights(std::vector<std::string>& a, const py::handle& lights, const std::optional<std::string>& scene) {
-  for (const std::string& l : lightSpecs(lights)) a.insert(a.end(), {"--light", l});
-  if (scene) a.insert(a.end(), {"--scene", *scene});
+/// A BREP output that could not be made: reported as the command reports an output it could
+/// not write (exit 5).
+int outputFailed(const std::string& message) {
+  sv::cli::reportError(message);
+  return sv::cli::kExitOutput;
 }
 
 py::dict shapeDict(const sv::occ::BrepShape& s) {
@@ -437,23 +412,35 @@ py::dict shapeDict(const sv::occ::BrepShape& s) {
 
 py::dict silhouettesCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
                      std::optional<double> faceTimeout, std::optional<std::string> scene, std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("curves.step"), rep = call.folder.file("curves.json");
-  std::vector<std::string> a{"silhouettes", call.model, "-o", out, "--report", rep};
-  appendLights(a, lights, scene);
-  Common{tol, faceTimeout, threads}.append(a);
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  const sv::occ::StepAsBrep shapes = call.shapes(out);
+  sv::cli::SilhouettesOptions o;
+  call.contourOptions(o, "silhouettes", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
+  // `shadowvol silhouettes` to its outputs (computeSilhouettes); the curves as BREP shapes.
+  sv::cli::ContourJob job;
+  sv::occ::StepAsBrep shapes;
+  nlohmann::json report;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeSilhouettes(o, job); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        const auto t0 = std::chrono::steady_clock::now();
+        shapes = sv::occ::curvesAsBrep(sv::cli::silhouetteCurveGroups(job));
+        if (!shapes.ok()) return outputFailed(shapes.message);
+        report = sv::cli::silhouettesReport(job, o, sv::cli::msSince(t0));
+        sv::cli::stampReport(report, sv::cli::partialCode(job));
+        return sv::cli::reportPartial(job, o);
+      },
+      timeout);
   py::list perLight;
-  const py::list lightReports = report["lights"];
   for (size_t i = 0; i < shapes.shapes.size(); ++i) {
     py::dict d = shapeDict(shapes.shapes[i]);
     py::list names;
-    if (i < py::len(lightReports))
-      for (const py::handle c : lightReports[i]["curves"]) names.append(c["name"]);
+    if (i < report["lights"].size())
+      for (const nlohmann::json& c : report["lights"][i]["curves"]) names.append(c["name"].get<std::string>());
     d["curves"] = names;  // the report's curves, in the compound's order
     perLight.append(d);
   }
@@ -465,24 +452,48 @@ py::dict silhouettesCommand(const py::object& model, const py::object& lights, s
 py::dict volumeCommand(const py::object& model, const py::object& lights, std::optional<double> tol, std::optional<int> threads,
                 std::optional<double> faceTimeout, std::optional<std::string> scene, const py::object& clipBox, bool withModel,
                 std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("volume.step"), rep = call.folder.file("volume.json");
-  std::vector<std::string> a{"volume", call.model, "-o", out, "--report", rep};
-  appendLights(a, lights, scene);
-  Common{tol, faceTimeout, threads}.append(a);
-  if (!clipBox.is_none()) a.insert(a.end(), {"--clip-box", textOrJoined(clipBox, ",", 6, false, "clip_box")});
-  if (withModel) a.push_back("--with-model");
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  const sv::occ::StepAsBrep shapes = call.shapes(out);
-  const size_t lightCount = py::len(report["lights"]);
+  sv::cli::VolumeOptions vo;
+  call.contourOptions(vo.contour, "volume", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
+  if (py::isinstance<py::str>(clipBox)) {
+    vo.clipBox = py::cast<std::string>(clipBox);
+  } else if (!clipBox.is_none()) {
+    if (!py::isinstance<py::sequence>(clipBox) || py::len(clipBox) != 6)
+      throw py::type_error("clip_box: expected a string or a sequence of 6 numbers");
+    std::array<double, 6> box{};
+    for (size_t k = 0; k < 6; ++k) box[k] = py::cast<double>(clipBox[py::int_(k)]);
+    vo.clipBoxValue = box;
+    for (size_t k = 0; k < 6; ++k) vo.clipBox += (k ? "," : "") + number(box[k]);  // names it in messages
+  }
+  vo.withModel = withModel;
+  // `shadowvol volume` to its outputs (computeVolume); the surfaces (and the model) as BREP.
+  sv::cli::VolumeRun run;
+  sv::occ::StepAsBrep shapes;
+  nlohmann::json report;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        sv::cli::SilhouettesOptions& o = vo.contour;
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeVolume(vo, run); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        const auto t0 = std::chrono::steady_clock::now();
+        shapes = sv::occ::surfacesAsBrep(run.groups, withModel ? &call.source : nullptr);
+        if (!shapes.ok()) return outputFailed(shapes.message);
+        report = sv::cli::volumeReport(run, vo, sv::cli::msSince(t0));
+        sv::cli::stampReport(report, run.code());
+        sv::cli::reportPartial(run.job, o);
+        for (const std::string& p : run.castProblems) sv::cli::reportError(p);
+        return run.code();
+      },
+      timeout);
   py::list perLight;
   py::dict r = call.result(code, report);
   for (size_t i = 0; i < shapes.shapes.size(); ++i) {
     py::dict d = shapeDict(shapes.shapes[i]);
-    if (i < lightCount)
+    if (i < run.groups.size())
       perLight.append(d);
     else
       r["model"] = d;
@@ -491,81 +502,116 @@ py::dict volumeCommand(const py::object& model, const py::object& lights, std::o
   return r;
 }
 
+/// A camera argument: "X,Y,Z" text as the command reads it, or three numbers as a value.
+void cameraVector(const py::object& v, const char* what, std::string& text, std::optional<glm::dvec3>& value) {
+  if (v.is_none()) return;
+  const std::vector<sv::cli::VectorArgument> a = vectorArguments(v, what);
+  if (a.size() != 1) throw py::type_error(std::string(what) + ": expected 'X,Y,Z' or a sequence of three numbers");
+  text = a[0].text;
+  value = a[0].value;
+}
+
+/// The PNG of an image (kExitOutput after reporting when libpng fails).
+int encodeImage(const sv::render::Image& img, const std::vector<std::uint8_t>& rgb, std::vector<std::uint8_t>& png) {
+  const std::string problem = sv::render::encodePng(img.width, img.height, rgb, png);
+  return problem.empty() ? static_cast<int>(sv::cli::kExitOk) : outputFailed("the image: " + problem);
+}
+
 py::dict renderCommand(const py::object& model, const py::object& lights, const py::object& size, const py::object& eye,
                 const py::object& target, const py::object& up, std::optional<double> fov, std::optional<std::string> scene,
                 std::optional<std::string> volumes, bool shadowMask, bool noShadows, std::optional<double> pixelTol,
                 std::optional<int> shadowMap, std::optional<double> tol, std::optional<int> threads,
                 std::optional<double> faceTimeout, std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("render.png"), rep = call.folder.file("render.json"),
-                    mask = call.folder.file("mask.png");
-  std::vector<std::string> a{"render", call.model, "-o", out, "--report", rep};
-  appendLights(a, lights, scene);
-  Common{tol, faceTimeout, threads}.append(a);
-  if (!size.is_none()) a.insert(a.end(), {"--size", textOrJoined(size, "x", 2, true, "size")});
-  if (!eye.is_none()) a.insert(a.end(), {"--eye", vectorText(eye, "eye")});
-  if (!target.is_none()) a.insert(a.end(), {"--target", vectorText(target, "target")});
-  if (!up.is_none()) a.insert(a.end(), {"--up", vectorText(up, "up")});
-  if (fov) a.insert(a.end(), {"--fov", number(*fov)});
-  if (volumes) a.insert(a.end(), {"--volumes", *volumes});
-  if (shadowMask) a.insert(a.end(), {"--shadow-mask", mask});
-  if (noShadows) a.push_back("--no-shadows");
-  if (pixelTol) a.insert(a.end(), {"--pixel-tol", number(*pixelTol)});
-  if (shadowMap) a.insert(a.end(), {"--shadow-map", std::to_string(*shadowMap)});
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  py::dict r = call.result(code, report);
-  bool ok = false;
-  r["png"] = py::bytes(readFile(out, ok));
-  if (!ok) call.fail(sv::cli::kExitOutput, "the image was not written");
-  r["width"] = report["camera"]["size"][py::int_(0)];
-  r["height"] = report["camera"]["size"][py::int_(1)];
-  r["shadow_mask"] = py::none();
-  if (shadowMask) {
-    r["shadow_mask"] = py::bytes(readFile(mask, ok));
-    if (!ok) call.fail(sv::cli::kExitOutput, "the shadow mask was not written");
+  sv::cli::RenderCommandOptions ro;
+  call.contourOptions(ro.contour, "render", vectorArguments(lights, "lights"), scene, tol, threads, faceTimeout);
+  if (py::isinstance<py::str>(size)) ro.size = py::cast<std::string>(size);
+  else if (!size.is_none()) {
+    if (!py::isinstance<py::sequence>(size) || py::len(size) != 2) throw py::type_error("size: expected 'WxH' or (W, H)");
+    ro.sizeValue = std::make_pair(py::cast<int>(size[py::int_(0)]), py::cast<int>(size[py::int_(1)]));
   }
+  cameraVector(eye, "eye", ro.eye, ro.eyeValue);
+  cameraVector(target, "target", ro.target, ro.targetValue);
+  cameraVector(up, "up", ro.up, ro.upValue);
+  ro.fov = fov;
+  if (volumes) ro.volumes = *volumes;
+  ro.noShadows = noShadows;
+  if (pixelTol) ro.pixelTol = *pixelTol;
+  if (shadowMap) ro.shadowMap = *shadowMap;
+  // `shadowvol render` to its outputs (computeRender); the image and the mask as PNG bytes.
+  sv::cli::RenderRun run;
+  std::vector<std::uint8_t> png, mask;
+  nlohmann::json report;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        sv::cli::SilhouettesOptions& o = ro.contour;
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeRender(ro, run); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        if (const int c = encodeImage(run.image, run.image.rgb, png); c != sv::cli::kExitOk) return c;
+        if (shadowMask)
+          if (const int c = encodeImage(run.image, sv::cli::maskRgb(run.image), mask); c != sv::cli::kExitOk) return c;
+        report = sv::cli::renderReport(run, o);
+        sv::cli::stampReport(report, run.code());
+        sv::cli::reportRenderProblems(o, run);
+        return run.code();
+      },
+      timeout);
+  py::dict r = call.result(code, report);
+  r["png"] = py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
+  r["width"] = run.image.width;
+  r["height"] = run.image.height;
+  r["shadow_mask"] = shadowMask ? py::object(py::bytes(reinterpret_cast<const char*>(mask.data()), mask.size())) : py::object(py::none());
   return r;
-}
-
-/// The class of an `access` piece from its name "face F piece K CLASS".
-std::string pieceClass(const std::string& faceName) {
-  const size_t piece = faceName.find(" piece ");
-  const size_t last = faceName.rfind(' ');
-  return piece == std::string::npos || last == std::string::npos ? std::string() : faceName.substr(last + 1);
 }
 
 py::dict accessCommand(const py::object& model, const py::object& dirs, bool mould, bool search, std::optional<double> tol,
                 std::optional<int> threads, std::optional<double> faceTimeout, std::optional<double> timeout, const py::object& progress, const std::string& name) {
-  Call call;
+  CommandCall call;
   call.progress = progress;
   call.setModel(model, name);
-  const std::string out = call.folder.file("access.step"), rep = call.folder.file("access.json");
-  const std::string linesFile = call.folder.file("access_lines.step");
-  std::vector<std::string> a{"access", call.model, "-o", out, "--report", rep, "--parting-lines", linesFile};
-  for (const std::string& d : directions(dirs)) a.insert(a.end(), {"--dir", d});
-  if (mould) a.push_back("--mould");
-  if (search) a.push_back("--search");
-  Common{tol, faceTimeout, threads}.append(a);
-  const int code = call.run(a, timeout);
-  py::object report = call.report(rep);
-  const sv::occ::StepAsBrep shapes = call.shapes(out);
-  if (shapes.shapes.empty()) call.fail(sv::cli::kExitOutput, "the accessibility output holds no shape");
-  py::dict r = call.result(code, report);
-  // The split part; the parting lines (one compound per direction) come in their own file.
-  py::dict part = shapeDict(shapes.shapes.front());
+  sv::cli::AccessCommandOptions ao;
+  sv::cli::SilhouettesOptions& o = ao.contour;
+  o.tol = sv::cli::kAccessTol;  // as `shadowvol access`
+  o.progressNoun = "direction";
+  call.contourOptions(o, "access", {}, std::nullopt, tol, threads, faceTimeout);
+  ao.dirValues = vectorArguments(dirs, "dirs");
+  ao.mould = mould;
+  ao.search = search;
+  // `shadowvol access` to its outputs (computeAccess); the split part and the parting lines as BREP.
+  sv::cli::AccessRun run;
+  sv::occ::PiecesAsBrep part;
+  sv::occ::StepAsBrep partingLines;
+  const int code = call.run(
+      [&](sv::cli::RunContext& context) {
+        o.context = &context;
+        o.cancel = context.cancel;
+        if (const int c = sv::cli::computeAccess(ao, run); c != sv::cli::kExitOk) return c;
+        if (const int c = sv::cli::stopIfInterrupted(o); c != sv::cli::kExitOk) return c;
+        part = sv::occ::piecesAsBrep(run.job.read.model, sv::cli::accessPartName(o), run.pieces, ao.solids);
+        if (!part.shapes.ok() || part.shapes.shapes.empty()) return outputFailed(part.shapes.message);
+        partingLines = sv::occ::curvesAsBrep(run.partingLines);
+        if (!partingLines.ok()) return outputFailed(partingLines.message);
+        const int c = sv::cli::finishAccessReport(run, part.warnings, "");
+        sv::cli::reportAccessProblems(o, run, part.warnings);
+        return c;
+      },
+      timeout);
+  py::dict r = call.result(code, run.report);
+  // The split part: per face of Shape.Faces its piece's class (the typed pieces, in face order).
+  py::dict partDict = shapeDict(part.shapes.shapes.front());
   py::list classes;
-  for (const std::string& n : shapes.shapes.front().faceNames) classes.append(pieceClass(n));
-  part["classes"] = classes;
-  r["part"] = part;
+  for (const int k : part.facePieces) classes.append(k >= 0 ? run.pieceClasses[static_cast<size_t>(k)] : std::string());
+  partDict["classes"] = classes;
+  r["part"] = partDict;
   py::list lines;
-  for (const auto& shape : call.shapes(linesFile).shapes) lines.append(shapeDict(shape));
+  for (const auto& shape : partingLines.shapes) lines.append(shapeDict(shape));
   r["parting_lines"] = lines;
   return r;
 }
-
 
 // ---- The typed API: Model objects and results as objects with attributes and NumPy arrays ----
 // (no argument strings, no temporary files, no names parsed: the library's calls themselves).
@@ -631,9 +677,10 @@ PyModel readStepTyped(const std::string& path, std::optional<int> threads, bool 
 
 std::vector<sv::Light> typedLights(const py::handle& lights) {
   std::vector<sv::Light> out;
-  for (const std::string& text : lightSpecs(lights)) {
-    const sv::cli::LightSpecResult l = sv::cli::parseLightSpec(text);
-    if (!l.ok) throw py::value_error("light '" + text + "': " + l.error);
+  for (const sv::cli::VectorArgument& a : vectorArguments(lights, "lights")) {
+    const sv::cli::LightSpecResult l = a.value ? sv::cli::directionalLightSpec(*a.value, "dir:" + a.text)
+                                                   : sv::cli::parseLightSpec(a.text);
+    if (!l.ok) throw py::value_error("light '" + l.spec.text + "': " + l.error);
     out.push_back(l.spec.light);
   }
   if (out.empty()) throw py::value_error("lights: give at least one light");
@@ -733,10 +780,10 @@ py::dict renderTyped(const PyModel& m, const py::object& lights, std::pair<int, 
 std::shared_ptr<sv::AccessResult> accessTyped(const PyModel& m, const py::object& dirs, double tol, int threads,
                                               std::optional<double> timeout, const py::object& progress) {
   std::vector<glm::dvec3> ds;
-  for (const std::string& text : directions(dirs)) {
-    glm::dvec3 d;
+  for (const sv::cli::VectorArgument& a : vectorArguments(dirs, "dirs")) {
+    glm::dvec3 d = a.value.value_or(glm::dvec3(0));
     std::string error;
-    if (!sv::cli::parseVector3(text, d, error)) throw py::value_error("dir '" + text + "': " + error);
+    if (!a.value && !sv::cli::parseVector3(a.text, d, error)) throw py::value_error("dir '" + a.text + "': " + error);
     ds.push_back(d);
   }
   if (ds.empty()) throw py::value_error("dirs: give at least one direction");
