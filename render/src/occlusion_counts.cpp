@@ -190,6 +190,65 @@ std::pair<double, double> keptStretch(const BSplineSurface& s, const View& view,
   return {keepLo, keepHi};
 }
 
+/// How each triangle of a shadow surface's tessellation counts: +1 where it faces the eye (a
+/// ray through it enters the shadow), −1 where it faces away, and how far along the viewing
+/// direction the surface itself may lie from the triangle's fragments (model units; infinite
+/// where the triangle is seen edge-on or its facing is unclear).
+struct TriangleCount {
+  int sign;
+  double band;
+};
+
+/// The depth error of a fragment (the "error bound"): the tessellation is the grid of
+/// tessellate() on the ruled surface, two triangles per cell, whose edges at constant u are
+/// rulings (on the surface); across the rulings the surface strays from a cell's chords by its
+/// sag, estimated at the chords' midpoints (d1, d2, taken twice: the largest sag of a smooth
+/// arc between grid points is not far from the midpoint's, the grid being refined until that is
+/// below the pixel tolerance), plus a quarter of the cell's twist (how far its bilinear patch
+/// leaves the two triangles). Along a ray making the angle θ with the triangle's normal that
+/// distance is at most dev / |cos θ|; |cos θ| is taken at the corners' rays (the least, the
+/// triangle's plane not passing the eye).
+std::vector<TriangleCount> triangleCounts(const BSplineSurface& s, const Mesh& m, const View& view) {
+  std::vector<TriangleCount> out(m.tri.size(), {1, INFINITY});
+  for (size_t c = 0; c + 1 < m.tri.size(); c += 2) {
+    // The cell: corners (i, j), (i+1, j), (i+1, j+1), (i, j+1) as tessellate() emits them.
+    const int a = m.tri[c][0], b = m.tri[c][1], b1 = m.tri[c][2], a1 = m.tri[c + 1][2];
+    const double um = 0.5 * (m.uv[a].x + m.uv[b].x);
+    const double d1 = glm::length(s.eval(um, m.uv[a].y) - 0.5 * (m.pos[a] + m.pos[b]));
+    const double d2 = glm::length(s.eval(um, m.uv[a1].y) - 0.5 * (m.pos[a1] + m.pos[b1]));
+    const double dev = 2 * std::max(d1, d2) + 0.25 * glm::length(m.pos[a] - m.pos[b] - m.pos[a1] + m.pos[b1]);
+    for (size_t t = c; t < c + 2; ++t) {
+      const std::array<int, 3>& T = m.tri[t];
+      glm::dvec3 n = glm::cross(m.pos[T[1]] - m.pos[T[0]], m.pos[T[2]] - m.pos[T[0]]);
+      const glm::dvec3 ns = m.nrm[T[0]] + m.nrm[T[1]] + m.nrm[T[2]];
+      const double ln = glm::length(n), ls = glm::length(ns);
+      if (!(ln > 0) || !(ls > 0)) continue;
+      n /= ln;
+      if (glm::dot(n, ns) < 0) n = -n;  // oriented as the surface (out of the shadow)
+      if (glm::dot(n, ns) < 0.5 * ls) continue;  // the normals disagree: unclear, exact
+      double cmin = INFINITY, smin = INFINITY, smax = -INFINITY;
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 r = m.pos[T[k]] - view.eye;
+        const double cs = glm::dot(n, r) / glm::length(r);
+        cmin = std::min(cmin, std::abs(cs));
+        smin = std::min(smin, cs);
+        smax = std::max(smax, cs);
+      }
+      if (!(smin > 0 || smax < 0) || !(cmin > 0)) continue;  // the eye in (or near) its plane
+      out[t] = {smax < 0 ? 1 : -1, dev / cmin};
+    }
+  }
+  // Where the surface folds in the view (its facing flips between triangles that share a
+  // corner) the tessellation's fold and the surface's differ: those triangles are exact.
+  std::vector<std::uint8_t> facing(m.pos.size(), 0);  // bit 0: some +1 triangle, bit 1: some −1
+  for (size_t t = 0; t < m.tri.size(); ++t)
+    for (int v : m.tri[t]) facing[v] |= out[t].sign > 0 ? 1 : 2;
+  for (size_t t = 0; t < m.tri.size(); ++t)
+    for (int v : m.tri[t])
+      if (facing[v] == 3) out[t].band = INFINITY;
+  return out;
+}
+
 /// One worker's buffers: its counts, and the per-pixel scratch of the surface it draws.
 struct Worker {
   std::vector<int> count, fragCount, fragSum;
@@ -229,28 +288,34 @@ void countSurface(const ShadowSurface& ss, const View& view, const VisibleSurfac
                                                   std::min(view.nearDist, vis.depth[k] - opt.bias), 0.0);
     }
   }
-  // Fragments: each counts +occlusion where its triangle faces the eye (the ray enters the
-  // shadow), −occlusion where it faces away; only those in front of the visible point (within
-  // the band) are kept.
-  for (const auto& t : m.tri)
-    for (const auto& st : clipNear(view, m, t)) {
-      const glm::dvec3 n = st[0].n + st[1].n + st[2].n;
-      const glm::dvec3 c = (st[0].p + st[1].p + st[2].p) / 3.0;
-      const int sign = glm::dot(n, view.eye - c) > 0 ? 1 : -1;
-      scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3&) {
+  // Fragments (the classic z-pass count): each counts +occlusion where its triangle faces the
+  // eye (the ray enters the shadow), −occlusion where it faces away, when it lies in front of
+  // the visible point. Where its depth is within the error bounds of the two (the triangle's
+  // band, and opt.band for a visible point Newton did not put on its face) the pixel is marked
+  // for the exact crossings.
+  const std::vector<TriangleCount> tc = triangleCounts(ss.surface, m, view);
+  const std::vector<glm::dvec3> screen = projectVertices(view, m);
+  for (size_t t = 0; t < m.tri.size(); ++t) {
+    const int add = tc[t].sign * ss.occlusion;
+    const double band = tc[t].band + opt.bias;
+    forEachScreenPiece(view, m, screen, m.tri[t], [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+      scanTriangle(a, b, c, W, 0, H, [&](int i, int j, double iz) {
         const size_t k = static_cast<size_t>(j) * W + i;
-        if (vis.face[k] < 0 || z >= vis.depth[k] + opt.band) return;
+        if (vis.face[k] < 0) return;
+        const double z = 1 / iz, bk = vis.exact[k] ? band : band + opt.band;
+        if (z >= vis.depth[k] + bk) return;
         if (w.fragCount[k]++ == 0) w.touchedPixels.push_back(k);
-        if (z > vis.depth[k] - opt.band) w.nearVisible[k] = 1;
-        w.fragSum[k] += sign * ss.occlusion;
+        if (z > vis.depth[k] - bk) w.nearVisible[k] = 1;
+        w.fragSum[k] += add;
       });
-    }
+    });
+  }
   // The fragments decide where unambiguous (one fragment, well in front of the visible
   // point); elsewhere (the surface folds in the view, or passes near the visible point) the
   // ray's exact crossings do.
   for (size_t k : w.touchedPixels) {
     int add = w.fragSum[k];
-    if (w.fragCount[k] > 1 || w.nearVisible[k]) {
+    if (w.nearVisible[k]) {
       const int i = static_cast<int>(k % W), j = static_cast<int>(k / W);
       add = ss.occlusion * exactCrossings(rows, cp, ss.surface, view, view.ray(i, j), vis.depth[k] - opt.bias, view.nearDist);
       ++w.stats.fragmentsRefined;

@@ -31,6 +31,8 @@ inline constexpr int kCullChunks = 16;
 inline constexpr double kMapBiasTexels = 1.5;
 /// A pixel behind both its neighbours by more than this (relative to depth) is a crack.
 inline constexpr double kCrackDepthRel = 1e-3;
+/// Rows per band of the Z-buffer's scan conversion (bands are drawn in parallel).
+inline constexpr int kRasterBandRows = 8;
 /// Display gamma of the PNG output.
 inline constexpr double kGamma = 2.2;
 

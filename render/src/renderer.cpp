@@ -51,7 +51,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 /// (kept at the tessellation's point) or leaves the domain.
 bool rayOnSurface(const BSplineSurface& s, const glm::dvec3& o, const glm::dvec3& d, glm::dvec2& uv, double& w, glm::dvec3& p,
                   glm::dvec3& n) {
-  SurfaceDerivs D = s.derivs(uv.x, uv.y);
+  SurfaceDerivs D = s.firstDerivs(uv.x, uv.y);
   w = glm::dot(D.S - o, d);
   const double scale = std::max({std::abs(s.u1() - s.u0()), std::abs(s.v1() - s.v0())});
   for (int it = 0; it < tol::kRayNewton; ++it) {
@@ -66,7 +66,7 @@ bool rayOnSurface(const BSplineSurface& s, const glm::dvec3& o, const glm::dvec3
     uv += glm::dvec2(du, dv);
     w += dw;
     if (uv.x < s.u0() || uv.x > s.u1() || uv.y < s.v0() || uv.y > s.v1()) return false;
-    D = s.derivs(uv.x, uv.y);
+    D = s.firstDerivs(uv.x, uv.y);
     if (std::abs(du) + std::abs(dv) <= tol::kRayNewtonStepRel * scale) {
       p = D.S;
       const glm::dvec3 nn = glm::cross(D.Su, D.Sv);
@@ -118,16 +118,11 @@ void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light&
   std::vector<double> depth(static_cast<size_t>(n) * n, std::numeric_limits<double>::infinity());
   for (const Mesh& m : meshes)
     for (const auto& t : m.tri) {
-      std::array<SV, 3> st;
-      bool ok = true;
-      for (int k = 0; k < 3; ++k) {
-        st[k].s = toMap(m.pos[t[k]]);
-        ok = ok && st[k].s.z > 0;
-      }
-      if (!ok) continue;
-      scanTriangle(st, n, n, [&](int i, int j, double z, const glm::dvec3&) {
+      const glm::dvec3 a = toMap(m.pos[t[0]]), b = toMap(m.pos[t[1]]), c = toMap(m.pos[t[2]]);
+      if (!(a.z > 0 && b.z > 0 && c.z > 0)) continue;
+      scanTriangle(a, b, c, n, 0, n, [&](int i, int j, double iz) {
         double& d = depth[static_cast<size_t>(j) * n + i];
-        d = std::min(d, z);
+        d = std::min(d, 1 / iz);
       });
     }
   const double bias = tol::kMapBiasTexels * texel;
@@ -159,34 +154,94 @@ std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double t
   return meshes;
 }
 
+/// The model's triangles on the screen: each mesh's vertices projected once (View::project);
+/// the triangles that reach the image, in the meshes' order, as (face, triangle, piece): piece
+/// −1 for a triangle wholly in front of the near plane, else the index of one of its parts in
+/// front of it (clipNear) in `pieces`.
+struct ScreenTriangles {
+  std::vector<std::vector<glm::dvec3>> screen;
+  struct Entry {
+    int face, tri, piece;
+  };
+  std::vector<Entry> entries;
+  std::vector<std::array<glm::dvec3, 3>> pieces;
+  template <class F>
+  void corners(const std::vector<Mesh>& meshes, const Entry& e, F&& f) const {
+    if (e.piece >= 0) return f(pieces[e.piece][0], pieces[e.piece][1], pieces[e.piece][2]);
+    const std::vector<glm::dvec3>& s = screen[e.face];
+    const std::array<int, 3>& t = meshes[e.face].tri[e.tri];
+    f(s[t[0]], s[t[1]], s[t[2]]);
+  }
+};
+
+ScreenTriangles screenTriangles(const std::vector<Mesh>& meshes, const View& view, RenderStats& stats) {
+  ScreenTriangles st;
+  size_t total = 0;
+  for (const Mesh& m : meshes) total += m.tri.size();
+  st.entries.reserve(total);
+  for (size_t fi = 0; fi < meshes.size(); ++fi) {
+    const Mesh& m = meshes[fi];
+    stats.modelTriangles += static_cast<long>(m.tri.size());
+    if (!m.tri.empty()) ++stats.facesDrawn;
+    st.screen.push_back(projectVertices(view, m));
+    const std::vector<glm::dvec3>& screen = st.screen.back();
+    for (size_t t = 0; t < m.tri.size(); ++t) {
+      const glm::dvec3 &a = screen[m.tri[t][0]], &b = screen[m.tri[t][1]], &c = screen[m.tri[t][2]];
+      const bool inFront = a.z > view.nearDist && b.z > view.nearDist && c.z > view.nearDist;
+      forEachScreenPiece(view, m, screen, m.tri[t], [&](const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& r) {
+        if (std::max({p.x, q.x, r.x}) < 0 || std::min({p.x, q.x, r.x}) > view.width || std::max({p.y, q.y, r.y}) < 0 ||
+            std::min({p.y, q.y, r.y}) > view.height)
+          return;
+        if (!inFront) st.pieces.push_back({p, q, r});
+        st.entries.push_back({static_cast<int>(fi), static_cast<int>(t), inFront ? -1 : static_cast<int>(st.pieces.size()) - 1});
+      });
+    }
+  }
+  return st;
+}
+
 /// The faces' triangles scan-converted into the Z-buffer: per pixel the nearest fragment's
-/// depth, face, and interpolated position, normal and (u, v).
-VisibleSurface rasterFaces(const std::vector<Mesh>& meshes, const View& view, RenderStats& stats) {
-  const int W = view.width, H = view.height;
+/// depth, face and triangle (the attributes come later, once per visible pixel:
+/// resolveVisiblePoints). The image is cut into bands of tol::kRasterBandRows rows drawn in
+/// parallel, each by the triangles that reach it in the meshes' order, so every pixel sees the
+/// same fragments in the same order for any thread count; the nearest wins, the first on a tie.
+VisibleSurface rasterFaces(const std::vector<Mesh>& meshes, const View& view, int threads, RenderStats& stats) {
+  const int W = view.width, H = view.height, R = tol::kRasterBandRows;
   const size_t npix = static_cast<size_t>(W) * H;
+  const ScreenTriangles st = screenTriangles(meshes, view, stats);
+  const int bands = (H + R - 1) / R;
+  std::vector<std::vector<int>> inBand(bands);
+  for (size_t k = 0; k < st.entries.size(); ++k)
+    st.corners(meshes, st.entries[k], [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+      const int j0 = static_cast<int>(std::ceil(std::min({a.y, b.y, c.y}) - 0.5));
+      const int j1 = static_cast<int>(std::floor(std::max({a.y, b.y, c.y}) - 0.5));
+      for (int band = std::max(0, j0) / R; j1 >= 0 && band <= std::min(H - 1, j1) / R; ++band) inBand[band].push_back(static_cast<int>(k));
+    });
+  std::vector<double> invz(npix, 0.0);
+  std::vector<int> id(npix, -1);
+  parallelRows(bands, threads, [&](int band, int) {
+    const int r0 = band * R, r1 = std::min(H, r0 + R);
+    for (const int k : inBand[band])
+      st.corners(meshes, st.entries[k], [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+        scanTriangle(a, b, c, W, r0, r1, [&](int i, int j, double iz) {
+          const size_t p = static_cast<size_t>(j) * W + i;
+          if (iz <= invz[p]) return;
+          invz[p] = iz;
+          id[p] = k;
+        });
+      });
+  });
   VisibleSurface vis;
   vis.width = W;
   vis.height = H;
   vis.depth.assign(npix, std::numeric_limits<double>::infinity());
   vis.face.assign(npix, -1);
-  vis.pos.resize(npix);
-  vis.nrm.resize(npix);
-  vis.uv.resize(npix);
-  for (size_t fi = 0; fi < meshes.size(); ++fi) {
-    const Mesh& m = meshes[fi];
-    stats.modelTriangles += static_cast<long>(m.tri.size());
-    if (!m.tri.empty()) ++stats.facesDrawn;
-    for (const auto& t : m.tri)
-      for (const auto& st : clipNear(view, m, t))
-        scanTriangle(st, W, H, [&](int i, int j, double z, const glm::dvec3& w) {
-          const size_t k = static_cast<size_t>(j) * W + i;
-          if (z >= vis.depth[k]) return;
-          vis.depth[k] = z;
-          vis.face[k] = static_cast<int>(fi);
-          vis.pos[k] = w.x * st[0].p + w.y * st[1].p + w.z * st[2].p;
-          vis.nrm[k] = w.x * st[0].n + w.y * st[1].n + w.z * st[2].n;
-          vis.uv[k] = w.x * st[0].uv + w.y * st[1].uv + w.z * st[2].uv;
-        });
+  vis.tri.assign(npix, -1);
+  for (size_t p = 0; p < npix; ++p) {
+    if (id[p] < 0) continue;
+    vis.depth[p] = 1 / invz[p];
+    vis.face[p] = st.entries[id[p]].face;
+    vis.tri[p] = st.entries[id[p]].tri;
   }
   return vis;
 }
@@ -217,31 +272,60 @@ void fillCracks(const Model& model, VisibleSurface& vis, RenderStats& stats) {
         const size_t from = z0[a] == znear ? a : b;
         vis.depth[k] = z0[from];
         vis.face[k] = f0[from];
-        vis.pos[k] = vis.pos[from];
-        vis.nrm[k] = vis.nrm[from];
-        vis.uv[k] = vis.uv[from];
+        vis.tri[k] = vis.tri[from];
         ++stats.cracksFilled;
         break;
       }
     }
 }
 
-/// Visible points onto the true surfaces: the ray through each pixel's sample (View::ray) meets
-/// the face where Newton from the tessellation's (u, v) settles.
-void refineVisiblePoints(const Model& model, const View& view, VisibleSurface& vis, int threads, RenderStats& stats) {
+/// The tessellation's point seen through pixel (i, j): the ray meets the plane of its triangle
+/// (Möller–Trumbore); the position, normal and (u, v) interpolated there, the depth along forward.
+void pointOnTriangle(const Mesh& m, const std::array<int, 3>& t, const View& view, const glm::dvec3& d, VisibleSurface& vis,
+                     size_t k) {
+  const glm::dvec3 &p0 = m.pos[t[0]], e1 = m.pos[t[1]] - p0, e2 = m.pos[t[2]] - p0;
+  const glm::dvec3 pv = glm::cross(d, e2), tv = view.eye - p0, qv = glm::cross(tv, e1);
+  const double det = glm::dot(e1, pv);
+  double b1 = 1.0 / 3, b2 = 1.0 / 3;  // the ray along the triangle's plane: its centroid
+  if (std::abs(det) > 0) {
+    b1 = glm::dot(tv, pv) / det;
+    b2 = glm::dot(d, qv) / det;
+  }
+  const double b0 = 1 - b1 - b2;
+  vis.pos[k] = b0 * p0 + b1 * m.pos[t[1]] + b2 * m.pos[t[2]];
+  vis.nrm[k] = b0 * m.nrm[t[0]] + b1 * m.nrm[t[1]] + b2 * m.nrm[t[2]];
+  vis.uv[k] = b0 * m.uv[t[0]] + b1 * m.uv[t[1]] + b2 * m.uv[t[2]];
+  if (std::abs(det) > 0) vis.depth[k] = glm::dot(vis.pos[k] - view.eye, view.forward);
+}
+
+/// Visible points, once per visible pixel (in rows, threads): the tessellation's point of the
+/// pixel's triangle (pointOnTriangle), then the face itself where the ray through the pixel's
+/// sample (View::ray) meets it, Newton from the tessellation's (u, v) (`exact` set when it
+/// settles).
+void resolveVisiblePoints(const Model& model, const std::vector<Mesh>& meshes, const View& view, VisibleSurface& vis, int threads,
+                          RenderStats& stats) {
+  const size_t npix = vis.size();
+  vis.pos.resize(npix);
+  vis.nrm.resize(npix);
+  vis.uv.resize(npix);
+  vis.exact.assign(npix, 0);
   std::vector<long> refined(workerCount(threads, vis.height), 0);
   parallelRows(vis.height, threads, [&](int j, int worker) {
     for (int i = 0; i < vis.width; ++i) {
       const size_t k = static_cast<size_t>(j) * vis.width + i;
       if (vis.face[k] < 0) continue;
+      const glm::dvec3 d = view.ray(i, j);
+      const Mesh& m = meshes[vis.face[k]];
+      pointOnTriangle(m, m.tri[vis.tri[k]], view, d, vis, k);
       const Face& f = model.faces[vis.face[k]];
       glm::dvec2 uv = vis.uv[k];
       double w;
       glm::dvec3 p, n;
-      if (rayOnSurface(f.surface, view.eye, view.ray(i, j), uv, w, p, n)) {
-        vis.depth[k] = w * glm::dot(view.ray(i, j), view.forward);
+      if (rayOnSurface(f.surface, view.eye, d, uv, w, p, n)) {
+        vis.depth[k] = w * glm::dot(d, view.forward);
         vis.pos[k] = p;
         vis.nrm[k] = f.reversed ? -n : n;
+        vis.exact[k] = 1;
         ++refined[worker];
       }
     }
@@ -327,12 +411,18 @@ std::vector<glm::dvec3> shade(const Model& model, const std::vector<SceneLight>&
   return col;
 }
 
-/// Linear radiance to 8-bit sRGB-like output (gamma 2.2).
+/// Linear radiance to 8-bit sRGB-like output (gamma 2.2): the byte lround(255·c^(1/γ)), found
+/// among the 255 radiances where it steps, ((k − ½)/255)^γ, by bisection (no pow per channel).
 std::vector<std::uint8_t> toRgb(const std::vector<glm::dvec3>& col) {
+  std::array<double, 256> step;  // step[k]: the least radiance given byte k (k ≥ 1)
+  step[0] = -INFINITY;
+  for (int k = 1; k < 256; ++k) step[k] = std::pow((k - 0.5) / 255, tol::kGamma);
   std::vector<std::uint8_t> rgb(col.size() * 3);
   for (size_t k = 0; k < col.size(); ++k)
-    for (int c = 0; c < 3; ++c)
-      rgb[3 * k + c] = static_cast<std::uint8_t>(std::lround(255 * std::pow(std::clamp(col[k][c], 0.0, 1.0), 1 / tol::kGamma)));
+    for (int c = 0; c < 3; ++c) {
+      const double x = std::clamp(col[k][c], 0.0, 1.0);
+      rgb[3 * k + c] = static_cast<std::uint8_t>(std::upper_bound(step.begin(), step.end(), x) - step.begin() - 1);
+    }
   return rgb;
 }
 
@@ -351,12 +441,12 @@ Sample renderSample(const Model& model, const std::vector<Mesh>& meshes, const s
   Sample s;
   // Raster: the Z-buffer, its cracks filled, its visible points on the true surfaces.
   auto t0 = std::chrono::steady_clock::now();
-  s.vis = rasterFaces(meshes, view, stats);
+  s.vis = rasterFaces(meshes, view, opt.threads, stats);
   fillCracks(model, s.vis, stats);
   if (only)
     for (size_t k = 0; k < s.vis.size(); ++k)
       if (!(*only)[k]) s.vis.face[k] = -1;  // not needed: no refinement, no count, no shading
-  refineVisiblePoints(model, view, s.vis, opt.threads, stats);
+  resolveVisiblePoints(model, meshes, view, s.vis, opt.threads, stats);
   stats.rasterMs += msSince(t0);
   // Counts: per light, which visible points it does not reach (section 5).
   t0 = std::chrono::steady_clock::now();

@@ -105,9 +105,9 @@ SurfaceDerivs BSplineSurface::derivs(double u, double v) const {
   return {SKL[0][0], SKL[1][0], SKL[0][1], SKL[2][0], SKL[1][1], SKL[0][2]};
 }
 
-glm::dvec3 BSplineSurface::normal(double u, double v) const {
+SurfaceDerivs BSplineSurface::firstDerivs(double u, double v) const {
   // First derivatives only (A3.6 with d = 1, then A4.4's first-order quotient rule): the same
-  // Su, Sv as derivs() gives, at a third of its cost (the area integrals call this most).
+  // S, Su, Sv as derivs() gives, at a third of its cost.
   u = std::clamp(u, u0(), u1());
   v = std::clamp(v, v0(), v1());
   const int ku = findSpan(nu - 1, degreeU, u, knotsU), kv = findSpan(nv - 1, degreeV, v, knotsV);
@@ -127,9 +127,16 @@ glm::dvec3 BSplineSurface::normal(double u, double v) const {
     A01 += Nu[a] * row1;
   }
   const double w = A00.w;
-  const glm::dvec3 S = glm::dvec3(A00) / w;
-  const glm::dvec3 Su = (glm::dvec3(A10) - A10.w * S) / w, Sv = (glm::dvec3(A01) - A01.w * S) / w;
-  return glm::cross(Su, Sv);  // Eq. 1
+  SurfaceDerivs D{};
+  D.S = glm::dvec3(A00) / w;
+  D.Su = (glm::dvec3(A10) - A10.w * D.S) / w;
+  D.Sv = (glm::dvec3(A01) - A01.w * D.S) / w;
+  return D;
+}
+
+glm::dvec3 BSplineSurface::normal(double u, double v) const {
+  const SurfaceDerivs D = firstDerivs(u, v);  // the area integrals call this most
+  return glm::cross(D.Su, D.Sv);  // Eq. 1
 }
 
 Box BSplineSurface::poleBox() const {

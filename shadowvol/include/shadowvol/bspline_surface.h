@@ -48,6 +48,8 @@ struct BSplineSurface {
   glm::dvec4 evalHomogeneous(double u, double v) const;
   /// Position and derivatives to second order (NURBS Book A3.6, rational by A4.4).
   SurfaceDerivs derivs(double u, double v) const;
+  /// Position and first derivatives only (Suu, Suv, Svv left zero): derivs() at a third of its cost.
+  SurfaceDerivs firstDerivs(double u, double v) const;
   /// Unnormalised normal Su × Sv (Eq. 1).
   glm::dvec3 normal(double u, double v) const;
 
