@@ -140,17 +140,17 @@ void shadowMapPass(const std::vector<Mesh>& meshes, const Box& box, const Light&
   }
 }
 
-/// The model's faces tessellated for this view (no global polygonal approximation).
-std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels, const CancelToken* cancel) {
-  std::vector<Mesh> meshes;
-  for (const Face& f : model.faces) {
-    if (stopRequested(cancel)) {  // the faces left untessellated are not drawn
-      meshes.emplace_back();
-      continue;
-    }
+/// The model's faces tessellated for this view (no global polygonal approximation), in
+/// threads: one face at a time to each worker, each face's mesh in its own slot (the same
+/// meshes for any thread count).
+std::vector<Mesh> tessellateFaces(const Model& model, const View& view, double tolPixels, int threads, const CancelToken* cancel) {
+  std::vector<Mesh> meshes(model.faces.size());
+  parallelRows(static_cast<int>(model.faces.size()), threads, [&](int fi, int) {
+    if (stopRequested(cancel)) return;  // the faces left untessellated are not drawn
+    const Face& f = model.faces[fi];
     const TrimRegion trim(f, model);
-    meshes.push_back(tessellate(f.surface, &trim, f.reversed, view, tolPixels));
-  }
+    meshes[fi] = tessellate(f.surface, &trim, f.reversed, view, tolPixels);
+  });
   return meshes;
 }
 
@@ -699,7 +699,7 @@ Image renderScene(const Model& model, const std::vector<SceneLight>& lights, con
   // offsets change no projected chord by more than a pixel's fraction).
   auto t0 = std::chrono::steady_clock::now();
   if (o.progress) o.progress("tessellate", 0, 1);
-  const std::vector<Mesh> meshes = tessellateFaces(scene, view, o.tolPixels, o.cancel);
+  const std::vector<Mesh> meshes = tessellateFaces(scene, view, o.tolPixels, o.threads, o.cancel);
   stats.tessellateMs = msSince(t0);
   // Raster, counts and shading of the pixels' centres; the eye's counts are the same for every
   // sample (the eye does not move).
