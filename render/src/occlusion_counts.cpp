@@ -213,6 +213,8 @@ std::vector<TriangleCount> triangleCounts(const BSplineSurface& s, const Mesh& m
   for (size_t c = 0; c + 1 < m.tri.size(); c += 2) {
     // The cell: corners (i, j), (i+1, j), (i+1, j+1), (i, j+1) as tessellate() emits them.
     const int a = m.tri[c][0], b = m.tri[c][1], b1 = m.tri[c][2], a1 = m.tri[c + 1][2];
+    if (m.tri[c + 1][0] != a || m.tri[c + 1][1] != b1 || m.uv[a].y != m.uv[b].y || m.uv[a].x != m.uv[a1].x)
+      continue;  // not that layout: no bound, the exact crossings decide
     const double um = 0.5 * (m.uv[a].x + m.uv[b].x);
     const double d1 = glm::length(s.eval(um, m.uv[a].y) - 0.5 * (m.pos[a] + m.pos[b]));
     const double d2 = glm::length(s.eval(um, m.uv[a1].y) - 0.5 * (m.pos[a1] + m.pos[b1]));
@@ -297,7 +299,10 @@ void countSurface(const ShadowSurface& ss, const View& view, const VisibleSurfac
   const std::vector<glm::dvec3> screen = projectVertices(view, m);
   for (size_t t = 0; t < m.tri.size(); ++t) {
     const int add = tc[t].sign * ss.occlusion;
-    const double band = tc[t].band + opt.bias;
+    // A triangle the near plane cuts: its pieces and its neighbours' meet along cuts computed
+    // apart (a sliver may be drawn twice or not at all), so its fragments take the exact crossings.
+    const bool cut = std::min({screen[m.tri[t][0]].z, screen[m.tri[t][1]].z, screen[m.tri[t][2]].z}) <= view.nearDist;
+    const double band = cut ? INFINITY : tc[t].band + opt.bias;
     forEachScreenPiece(view, m, screen, m.tri[t], [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
       scanTriangle(a, b, c, W, 0, H, [&](int i, int j, double iz) {
         const size_t k = static_cast<size_t>(j) * W + i;

@@ -8,10 +8,12 @@
 /// out of the shading where the total is positive. The total starts from the eye's own count:
 /// the number of the model's sheets between the eye and the light.
 ///
-/// Crossings are taken from the rasterised shadow surfaces where they are unambiguous (one
-/// fragment of the surface at the pixel, well in front of the visible point); elsewhere (the
-/// surface folds in the view, passes near the visible point, or between the eye and the near
-/// plane) the ray's exact crossings with the ruled surface decide.
+/// Crossings are taken from the rasterised shadow surfaces (the classic z-pass count, one
+/// add per fragment) where they are unambiguous: the fragment's depth is farther from the
+/// visible point's than its triangle's depth error bound (occlusion_counts.cpp,
+/// triangleCounts). Elsewhere — within the bound, where the surface folds in the view, where
+/// Newton did not settle the visible point (then CountingOptions::band), or between the eye and
+/// the near plane — the ray's exact crossings with the ruled surface decide.
 #include <vector>
 
 #include "render/renderer.h"
@@ -32,7 +34,7 @@ int eyeOcclusionCount(const RayCaster& caster, const glm::dvec3& eye, const Ligh
 struct CountingOptions {
   double tolPixels = 0.5;  ///< screen-space tessellation tolerance of the shadow surfaces
   double bias = 0;         ///< a crossing counts when it is this far in front of the visible point (model units)
-  double band = 0;         ///< fragments within this of the visible depth are refined (model units)
+  double band = 0;         ///< fragments within this of a visible point not on its face (Newton did not settle) are refined (model units)
   int threads = 0;         ///< worker threads (0 = all hardware threads)
   const CancelToken* cancel = nullptr;  ///< stops before the next surface (may be null)
 };

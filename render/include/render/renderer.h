@@ -137,8 +137,9 @@ struct RenderOptions {
   /// (Newton on S(u, v) = eye + w·d from the tessellation's (u, v)): the shadow test compares
   /// exact depths. A crossing counts when it is this far (relative to the diagonal) in front.
   double depthBiasRel = 1e-9;
-  /// Shadow fragments within this of the visible depth (relative to the diagonal; covers the
-  /// tessellations' sag) are refined before the comparison.
+  /// Shadow fragments within this of the depth of a visible point that Newton did not put on its
+  /// face (relative to the diagonal; covers the model tessellation's sag) are refined before the
+  /// comparison; elsewhere each fragment's own depth error bound decides (occlusion_counts.h).
   double refineBandRel = 2e-2;
 };
 
