@@ -91,6 +91,11 @@ TEST(BSplineSurface, DerivativesMatchFiniteDifferences) {
       ASSERT_LE(glm::length(D.Svv - Svv), kFdRel * s2) << "seed " << seed;
       ASSERT_LE(glm::length(D.Suv - Suv), kFdRel * s2) << "seed " << seed;
       ASSERT_LE(glm::length(D.Suv - Svu), kFdRel * s2) << "seed " << seed;
+      // firstDerivs (the renderer's Newton) against the same differences of eval.
+      const SurfaceDerivs F = c.s.firstDerivs(u, v);
+      ASSERT_LE(glm::length(F.S - c.s.eval(u, v)), kEvalRel * c.scale) << "seed " << seed;
+      ASSERT_LE(glm::length(F.Su - Su), kFdRel * s1) << "seed " << seed;
+      ASSERT_LE(glm::length(F.Sv - Sv), kFdRel * s1) << "seed " << seed;
     }
   }
 }
