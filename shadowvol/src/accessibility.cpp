@@ -71,10 +71,7 @@ constexpr size_t kConvergeMinPoints = 3;
 /// ... and at most 1/kConvergeMaxShare of them (more: the run lies along the silhouette).
 constexpr size_t kConvergeMaxShare = 5;
 /// A run's end at a first hit with |n̂·d̂| at most this is grazing (endGrazingOnSilhouettes).
-constexpr double kGrazeEnd = 2e-2;
-/// ... and meets the face's silhouette within this many first-order distances to it
-/// (distanceToSilhouette), at most kContourEndReachRel.
-constexpr double kGrazeReachFactor = 3;
+constexpr double kGrazeEnd = 1e-2;
 /// Longest chord of a traced polyline.
 constexpr double kMaxChordRel = 2e-2;
 /// A chord shorter than kChordDone polyline tolerances is not refined further.
@@ -625,40 +622,15 @@ void endOnSilhouettes(const BSplineSurface& S, const SampledSilhouettes& sil, st
     }
 }
 
-/// The first-order distance on S from (u, v) to the silhouette of direction d, where
-/// g = n̂·d̂ vanishes (the silhouette condition N·V = 0 for parallel light): |g| over the
-/// length of g's surface gradient, ∇g in (u, v) measured with the first fundamental form.
-/// Infinite where g does not change (a plane).
-double distanceToSilhouette(const BSplineSurface& S, glm::dvec2 uv, const glm::dvec3& d) {
-  uv = wrapIntoDomain(S, closedInU(S), closedInV(S), uv);
-  const SurfaceDerivs D = S.derivs(uv.x, uv.y);
-  const glm::dvec3 n = glm::cross(D.Su, D.Sv), nu = glm::cross(D.Suu, D.Sv) + glm::cross(D.Su, D.Suv),
-                   nv = glm::cross(D.Suv, D.Sv) + glm::cross(D.Su, D.Svv);
-  const double len = glm::length(n);
-  if (!(len > 0)) return INFINITY;
-  const glm::dvec3 dh = glm::normalize(d);
-  const double g = glm::dot(n, dh) / len;
-  // ∂(n·d/|n|) = (∂n·d)/|n| − (n·d)(n·∂n)/|n|³
-  const double gu = glm::dot(nu, dh) / len - glm::dot(n, dh) * glm::dot(n, nu) / (len * len * len);
-  const double gv = glm::dot(nv, dh) / len - glm::dot(n, dh) * glm::dot(n, nv) / (len * len * len);
-  const double E = glm::dot(D.Su, D.Su), F = glm::dot(D.Su, D.Sv), G = glm::dot(D.Sv, D.Sv), det = E * G - F * F;
-  if (!(det > 0)) return INFINITY;
-  const double grad2 = (G * gu * gu - 2 * F * gu * gv + E * gv * gv) / det;  // ∇gᵀ I⁻¹ ∇g
-  return grad2 > 0 ? std::abs(g) / std::sqrt(grad2) : INFINITY;
-}
-
 /// A run whose end is a grazing first hit (|n̂·d̂| ≤ kGrazeEnd) stops where the rulings leave
-/// the face tangentially, that is on its silhouette (n̂·d̂ = 0): near it the hits slide along the
-/// face by the ruling's offset over the sine, and hits grazing a ruling's own face are refused
-/// (kSelfGraze), so a grazing trace stops short of it. The end is joined to the nearest point
-/// of the face's silhouette of its direction within kGrazeReachFactor first-order distances
-/// to it (at most `cap`), unless another run shares the end or the segment crosses a run
-/// (ec_turbine-A face 19 under +z: a free edge's shadow, |n̂·d̂| = 2.6e-3 at its last hit,
-/// stopped 0.009 mm short of the face's silhouette near the corner where it ends, and the
-/// shadowed wedge was one region with the lit face). `tol`: ends nearer than kJoinFactor·tol
-/// are met already.
-void endGrazingOnSilhouettes(const BSplineSurface& S, const SampledSilhouettes& sil, const std::vector<glm::dvec3>& dirs,
-                             std::vector<std::pair<Run*, int>>& runs, double tol, double cap) {
+/// the face tangentially, that is on its silhouette (n̂·d̂ = 0): the end is joined to the
+/// nearest point of the face's silhouette of its direction within `cap` and within `tol` over
+/// the sine — the hit slides along the face by the ruling's offset over the sine, so a
+/// grazing trace stops short of the tangency by that much (ec_turbine-A face 19 under +z: a
+/// free edge's shadow, |n̂·d̂| = 2.6e-3 at its last hit, stopped 0.02 mm short of the corner
+/// where the face's silhouette ends, and the shadowed wedge was one region with the lit face).
+void endGrazingOnSilhouettes(const BSplineSurface& S, const SampledSilhouettes& sil, std::vector<std::pair<Run*, int>>& runs,
+                             double tol, double cap) {
   for (auto& [r, dir] : runs)
     for (bool front : {true, false}) {
       std::vector<glm::dvec2>& uv = r->uv;
@@ -667,8 +639,7 @@ void endGrazingOnSilhouettes(const BSplineSurface& S, const SampledSilhouettes& 
       const glm::dvec2 end = front ? uv.front() : uv.back();
       if (sharedEnd(runs, r, end)) continue;
       const glm::dvec3 E = evalWrapped(S, end.x, end.y);
-      const double toSilhouette = distanceToSilhouette(S, end, dirs[dir]);
-      const SampledSilhouettes::Near at = sil.nearest(E, dir, std::min(cap, kGrazeReachFactor * toSilhouette));
+      const SampledSilhouettes::Near at = sil.nearest(E, dir, std::min(cap, tol / std::max(cosine, 1e-300)));
       if (at.curve < 0 || at.distance <= kJoinFactor * tol) continue;  // met there already
       const glm::dvec2 p = sil.closest(at, E, end);
       if (crossesOtherRun(runs, r, r, end, p)) continue;
@@ -813,7 +784,7 @@ std::vector<std::vector<UvCut>> gatherCuts(const Model& model, const RayCaster& 
     joinRunEnds(model.faces[f].surface, byFace[f], kJoinFactor * polyTol, kContourEndReachRel * diag);
     const SampledSilhouettes sil(model.faces[f].surface, cuts[f]);
     endOnSilhouettes(model.faces[f].surface, sil, byFace[f], kConvergeFactor * polyTol);
-    endGrazingOnSilhouettes(model.faces[f].surface, sil, dirs, byFace[f], polyTol, kContourEndReachRel * diag);
+    endGrazingOnSilhouettes(model.faces[f].surface, sil, byFace[f], polyTol, kContourEndReachRel * diag);
     for (const auto& [r, dir] : byFace[f]) {
       cuts[f].push_back({fitRun(model.faces[f].surface, r->uv, fitTol, polyTol), dir});
       ++out.stats.traces;
