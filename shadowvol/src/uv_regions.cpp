@@ -805,6 +805,21 @@ void Arrangement::dropOutsideAndDuplicates() {
     const P2 m = s.at(0.5 * (g.ta + g.tb));
     if (trimIndex_->signedDist(m) < -(tol_ + chord)) g.alive = false;
   }
+  // Step 1b: a cut edge from a node back to it that encloses no area (thin: as dropSlivers
+  // judges faces) and lies along a trim (within the tolerance and the loops' chords) is a spur
+  // folded onto its node — a cut's overshoot past a trim it runs nearly along, both ends
+  // joined to that trim's one node. Left in, it sat among the node's
+  // half-edges and face tracing went round it: the cuts through that node were dropped as
+  // dangling (ec_turbine-A face 2 under (−0.6, 0.2, −0.75)).
+  for (GraphEdge& g : edges_) {
+    if (!g.alive || g.n0 != g.n1 || srcs_[g.src].isTrim() || g.poly.size() < 2) continue;
+    const P2 m = srcs_[g.src].at(0.5 * (g.ta + g.tb));
+    if (std::abs(trimIndex_->signedDist(m)) > tol_ + chord) continue;  // along a trim only
+    double area2 = 0;
+    for (size_t i = 0; i < g.poly.size(); ++i) area2 += cross2(g.poly[i] - g.poly[0], g.poly[(i + 1) % g.poly.size()] - g.poly[0]);
+    const double perimeter = polylineLength(g.poly) + glm::length(g.poly.back() - g.poly.front());
+    if (std::abs(area2) <= kThinTolFactor * tol_ * perimeter) g.alive = false;
+  }
   // Step 2: edges between the same two nodes that lie within the tolerance of each other are
   // one: the trim (or the earlier cut) is kept.
   auto distToEdge = [&](const GraphEdge& f, P2 p) {

@@ -14,7 +14,7 @@ add_dependencies(access_tests shadowvol)
 set(SV_ACCESS_SLOW "Access.Part*:Access.Pawn*:Access.TorusSphere:Access.Teapot*:Access.Mould*:AccessExact.PartUndercut*")
 # Real parts of ../shared/data/step (label "real", the Release pass): t20_data, ec_turbine-A and wrenchnut against the oracle
 # (issue #7's acceptance), every file through `access` (a result or a clear error).
-set(SV_ACCESS_REAL "AccessReal.T20Data:AccessReal.EcTurbineAlongMinusZ:AccessReal.WrenchnutAlongMinusX:AccessFiles.*")
+set(SV_ACCESS_REAL "AccessReal.T20Data:AccessReal.EcTurbineAlongMinusZ:AccessReal.EcTurbineOblique:AccessReal.WrenchnutAlongMinusX:AccessFiles.*")
 # Issue #16's acceptance sweep (label "sweep", run by `ctest -L sweep`, not by scripts/test.sh:
 # it takes about an hour on 2 cores): every sample and real part for the six axis directions and
 # three oblique ones against the mesh oracle, and the two oracles compared (AccessOracles).

@@ -396,6 +396,13 @@ TEST(AccessReal, EcTurbineAlongMinusZ) {
   SV_REAL_PART("ec_turbine-A.stp");
   checkAgainstOracle(path, {0, 0, -1}, "ec_turbine_A");
 }
+/// The slab (face 2) under an oblique pull: a shadow line's overshoot past the slab's outer
+/// loop, both its ends joined to one node of that loop, was a loop edge at that node, and the
+/// shadow line through it was dropped (0 % shadowed against the oracle's 9.7 %).
+TEST(AccessReal, EcTurbineOblique) {
+  SV_REAL_PART("ec_turbine-A.stp");
+  checkAgainstOracle(path, glm::normalize(glm::dvec3(-0.6, 0.2, -0.75)), "ec_turbine_A_oblique");
+}
 
 }  // namespace
 
